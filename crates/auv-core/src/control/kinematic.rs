@@ -1,0 +1,213 @@
+//! Kinematic path-following controller (LS07 Prop. 1, eq. 10; SPEC §4).
+//!
+//! Inputs: yaw rate r, with the surge speed held at u = u_d. The sideslip
+//! rate β̇ depends on r through the sway dynamics, so the law
+//! ψ̇ − δ̇ = −k1(ψ − δ) is solved for r:
+//!
+//! ```text
+//! v̇ = −(m_ur u r + d_v)/m_v  ⇒  β̇ = (u v̇ − v u̇)/v_t² = −q3 cos²β r − u d_v/(m_v v_t²) − v u̇/v_t²
+//! r = [δ̇ + u d_v/(m_v v_t²) + v u̇/v_t² − k1(ψ − δ) + c_c ṡ] / (1 − q3 cos²β)
+//! δ̇ = δ′(y1) ẏ1,   ṡ = v_t cos ψ + k2 s1
+//! ```
+//! Here u̇ = 0 (the surge speed is held at the constant u_d). Property:
+//! V1 = ½(ψ − δ)² has V̇1 = −k1(ψ − δ)².
+
+use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR, MIN_SPEED};
+use crate::error::{Error, RunError};
+use crate::guidance::{advance_target, errors2, ApproachAngle};
+use crate::model::{Infante, KinematicCommand};
+use crate::path::{Frame2, Path};
+use nalgebra::Vector6;
+
+/// The first layer every 2-D law shares: geometry, errors, virtual-target
+/// rate, approach angle and their first derivatives at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Layer1 {
+    /// Path frame at the target: ψ_F, c_c, g_c, |P′|.
+    pub psi_f: f64,
+    pub cc: f64,
+    pub gc: f64,
+    pub s1: f64,
+    pub y1: f64,
+    /// ψ (wrapped).
+    pub psi: f64,
+    pub beta: f64,
+    pub vt: f64,
+    /// cos²β = u²/v_t².
+    pub cos2b: f64,
+    /// 1 − q3 cos²β.
+    pub denominator: f64,
+    /// Surge acceleration u̇ used by the law.
+    pub udot: f64,
+    /// v̇ from the model.
+    pub vdot: f64,
+    pub vtdot: f64,
+    pub betadot: f64,
+    pub sdot: f64,
+    pub s1dot: f64,
+    pub y1dot: f64,
+    /// ψ̇ = r + β̇ − c_c ṡ.
+    pub psidot: f64,
+    pub delta: f64,
+    /// dδ/dy1, d²δ/dy1².
+    pub ddelta: f64,
+    pub dddelta: f64,
+    pub deltadot: f64,
+}
+
+/// Evaluate [`Layer1`] for state `x = [x, y, ψ_B, u, v, r]`, target `mu` and
+/// surge acceleration `udot`.
+#[inline]
+pub(crate) fn layer1<P: Path<2> + ?Sized>(
+    model: &Infante,
+    path: &P,
+    gains: &Gains2,
+    approach: &ApproachAngle,
+    x: &Vector6<f64>,
+    mu: f64,
+    udot: f64,
+) -> Result<Layer1, RunError> {
+    let frame = Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu })?;
+    let (u, v, r) = (x[3], x[4], x[5]);
+    let e = errors2(x[0], x[1], x[2], u, v, &frame);
+    let vt = e.vt;
+    if !(vt >= MIN_SPEED) {
+        return Err(RunError::SpeedTooLow { vt });
+    }
+    let vt2 = vt * vt;
+    let cos2b = u * u / vt2;
+    let denominator = 1.0 - model.q3() * cos2b;
+    if !(denominator > MIN_DENOMINATOR) {
+        return Err(RunError::SingularDenominator { value: denominator });
+    }
+    let (sp, cp) = crate::math::sin_cos(e.psi);
+    let vdot = model.v_dot(u, v, r);
+    let vtdot = (u * udot + v * vdot) / vt;
+    let betadot = (u * vdot - v * udot) / vt2;
+    let cc = frame.cc;
+    let sdot = vt * cp + gains.k2 * e.s1;
+    let s1dot = -sdot * (1.0 - cc * e.y1) + vt * cp;
+    let y1dot = -cc * sdot * e.s1 + vt * sp;
+    let (delta, ddelta, dddelta) = approach.eval(e.y1);
+    Ok(Layer1 {
+        psi_f: frame.psi_f,
+        cc,
+        gc: frame.gc,
+        s1: e.s1,
+        y1: e.y1,
+        psi: e.psi,
+        beta: e.beta,
+        vt,
+        cos2b,
+        denominator,
+        udot,
+        vdot,
+        vtdot,
+        betadot,
+        sdot,
+        s1dot,
+        y1dot,
+        psidot: r + betadot - cc * sdot,
+        delta,
+        ddelta,
+        dddelta,
+        deltadot: ddelta * y1dot,
+    })
+}
+
+/// The kinematic controller of LS07 Prop. 1. Output: (u_d, r).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kinematic<P> {
+    model: Infante,
+    path: P,
+    gains: Gains2,
+    approach: ApproachAngle,
+    mu0: f64,
+    mu: f64,
+    wraps: WrapCounter,
+}
+
+impl<P: Path<2>> Kinematic<P> {
+    /// Controller on `model` (its own model of the vehicle), following `path`
+    /// from the target parameter `mu0`. Uses u_d, k1, k2, k_δ, ψ_a of `gains`.
+    pub fn new(model: Infante, path: P, gains: Gains2, mu0: f64) -> Result<Self, Error> {
+        let approach = gains.validate(false)?;
+        let mu0 = check_mu0(mu0)?;
+        Ok(Kinematic {
+            model,
+            path,
+            gains,
+            approach,
+            mu0,
+            mu: mu0,
+            wraps: WrapCounter::default(),
+        })
+    }
+
+    /// The current virtual-target parameter μ.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+    /// The path followed.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+    /// The gains.
+    pub fn gains(&self) -> &Gains2 {
+        &self.gains
+    }
+    /// The controller's model.
+    pub fn model(&self) -> &Infante {
+        &self.model
+    }
+
+    /// The law at state `x` and target `mu`, without advancing anything.
+    pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(KinematicCommand, Layer1), RunError> {
+        let l = layer1(&self.model, &self.path, &self.gains, &self.approach, x, mu, 0.0)?;
+        let (u, v) = (x[3], x[4]);
+        let vt2 = l.vt * l.vt;
+        let e = l.psi - l.delta;
+        let num = l.deltadot + u * self.model.d_v(u, v) * self.model.inv_m_v() / vt2 + v * l.udot / vt2
+            - self.gains.k1 * e
+            + l.cc * l.sdot;
+        let r = num / l.denominator;
+        if !r.is_finite() {
+            return Err(RunError::NonFiniteCommand);
+        }
+        Ok((KinematicCommand { u: self.gains.u_d, r }, l))
+    }
+}
+
+impl<P: Path<2>> Controller<6> for Kinematic<P> {
+    type Command = KinematicCommand;
+    type Diagnostics = Diagnostics2;
+
+    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(KinematicCommand, Diagnostics2), RunError> {
+        check_input(x, dt)?;
+        let (cmd, l) = self.law(x, self.mu)?;
+        let mu = self.mu;
+        self.mu = advance_target(&self.path, mu, l.sdot, dt)?;
+        let e = l.psi - l.delta;
+        Ok((
+            cmd,
+            Diagnostics2 {
+                mu,
+                s1: l.s1,
+                y1: l.y1,
+                psi_e: l.psi,
+                delta: l.delta,
+                eps: 0.0,
+                lyapunov: 0.5 * e * e,
+                sdot: l.sdot,
+                vt: l.vt,
+                denominator: l.denominator,
+                psi_wraps: self.wraps.update(l.psi),
+            },
+        ))
+    }
+
+    fn reset(&mut self) {
+        self.mu = self.mu0;
+        self.wraps = WrapCounter::default();
+    }
+}

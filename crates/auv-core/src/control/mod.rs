@@ -1,0 +1,150 @@
+//! Path-following controllers. Every controller runs at a fixed rate:
+//! `step(measurement, dt) -> (command, diagnostics)`, owning and advancing its
+//! internal states (the virtual-target parameter μ, adaptive estimates).
+//! Construction validates gains; the step path never panics or allocates.
+
+pub mod backstepping;
+pub mod kinematic;
+
+pub use backstepping::{Backstepping, Signals};
+pub use kinematic::Kinematic;
+
+use crate::error::{finite, positive, Error, RunError};
+use crate::guidance::ApproachAngle;
+use nalgebra::SVector;
+
+/// Smallest total speed v_t (m/s) at which the 2-D laws are evaluated: β and
+/// ψ are undefined at v_t = 0.
+pub const MIN_SPEED: f64 = 1e-6;
+/// Smallest admissible value of the denominator 1 − q3 cos²β.
+pub const MIN_DENOMINATOR: f64 = 1e-6;
+
+/// A fixed-rate controller of an N-state plant.
+pub trait Controller<const N: usize> {
+    /// The command held over the control period.
+    type Command: Copy;
+    /// What the controller reports about a tick.
+    type Diagnostics: Copy;
+
+    /// One control tick from the measured state; advances internal states by `dt`.
+    fn step(&mut self, x: &SVector<f64, N>, dt: f64) -> Result<(Self::Command, Self::Diagnostics), RunError>;
+
+    /// Restore the initial internal state.
+    fn reset(&mut self);
+}
+
+/// Gains of the 2-D controllers (LS07 Table III: all 1, ψ_a = π/4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains2 {
+    /// Desired surge speed u_d, m/s (constant: u̇_d = ü_d = 0).
+    pub u_d: f64,
+    /// Heading-error gain k1, 1/s.
+    pub k1: f64,
+    /// Virtual-target gain k2, 1/s.
+    pub k2: f64,
+    /// Yaw-rate error gain k3, 1/s (dynamic controller).
+    pub k3: f64,
+    /// Surge-speed error gain k4, 1/s (dynamic controller).
+    pub k4: f64,
+    /// Backstepping coupling weight k5, 1/s² (dynamic controller).
+    pub k5: f64,
+    /// Approach-angle gain k_δ, 1/m.
+    pub k_delta: f64,
+    /// Approach angle ψ_a, rad, in (0, π/2).
+    pub psi_a: f64,
+}
+
+impl Gains2 {
+    /// LS07 Table III: k1 = … = k5 = 1, k_δ = 1, ψ_a = π/4, u_d = 1 m/s.
+    pub const LS07: Gains2 = Gains2 {
+        u_d: 1.0,
+        k1: 1.0,
+        k2: 1.0,
+        k3: 1.0,
+        k4: 1.0,
+        k5: 1.0,
+        k_delta: 1.0,
+        psi_a: core::f64::consts::FRAC_PI_4,
+    };
+
+    /// Validate the gains a controller uses; `dynamic` also checks k3..k5.
+    pub(crate) fn validate(&self, dynamic: bool) -> Result<ApproachAngle, Error> {
+        positive("u_d", self.u_d)?;
+        positive("k1", self.k1)?;
+        positive("k2", self.k2)?;
+        if dynamic {
+            positive("k3", self.k3)?;
+            positive("k4", self.k4)?;
+            positive("k5", self.k5)?;
+        }
+        ApproachAngle::new(self.psi_a, self.k_delta)
+    }
+}
+
+impl Default for Gains2 {
+    /// [`Gains2::LS07`].
+    fn default() -> Self {
+        Self::LS07
+    }
+}
+
+/// What a 2-D controller reports about one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Diagnostics2 {
+    /// Virtual-target parameter μ used in this tick.
+    pub mu: f64,
+    /// Along-track error s1, m.
+    pub s1: f64,
+    /// Cross-track error y1, m.
+    pub y1: f64,
+    /// Velocity-to-tangent angle ψ (SPEC §3), rad.
+    pub psi_e: f64,
+    /// Approach angle δ(y1), rad.
+    pub delta: f64,
+    /// Backstepping error ε = r − ζ, rad/s (0 for the kinematic controller).
+    pub eps: f64,
+    /// Lyapunov value: V1 = ½(ψ−δ)² (kinematic) or V2 = ½k5(ψ−δ)² + ½ε² + ½(u−u_d)² (dynamic).
+    pub lyapunov: f64,
+    /// Arc-length rate of the virtual target ṡ, m/s.
+    pub sdot: f64,
+    /// Total speed v_t, m/s.
+    pub vt: f64,
+    /// Denominator 1 − q3 cos²β of the solved yaw law.
+    pub denominator: f64,
+    /// Times ψ has wrapped across ±π so far (ζ and ε then jump by 2πk1).
+    pub psi_wraps: u32,
+}
+
+/// Reject a non-finite measurement or a non-positive time step.
+#[inline]
+pub(crate) fn check_input<const N: usize>(x: &SVector<f64, N>, dt: f64) -> Result<(), RunError> {
+    if !x.iter().all(|v| v.is_finite()) || !(dt > 0.0 && dt.is_finite()) {
+        return Err(RunError::NonFiniteState);
+    }
+    Ok(())
+}
+
+/// Validate an initial virtual-target parameter.
+pub(crate) fn check_mu0(mu0: f64) -> Result<f64, Error> {
+    finite("mu0", mu0)
+}
+
+/// Tracks wraps of ψ across ±π between ticks.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct WrapCounter {
+    last: Option<f64>,
+    count: u32,
+}
+
+impl WrapCounter {
+    #[inline]
+    pub(crate) fn update(&mut self, psi: f64) -> u32 {
+        if let Some(last) = self.last {
+            if (psi - last).abs() > core::f64::consts::PI {
+                self.count = self.count.saturating_add(1);
+            }
+        }
+        self.last = Some(psi);
+        self.count
+    }
+}

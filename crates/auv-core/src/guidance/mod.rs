@@ -1,0 +1,129 @@
+//! Serret–Frenet path-following errors, approach angle and virtual-target
+//! law in the plane (SPEC §3; LS07 §II-B).
+//!
+//! ```text
+//! [s1, y1]ᵀ = R(ψ_F) (q − P(μ)),  R(ψ) = [[cos ψ, sin ψ], [−sin ψ, cos ψ]]
+//! ψ = wrap(ψ_B + β − ψ_F),  β = atan2(v, u),  v_t = √(u² + v²)
+//! ṡ1 = −ṡ (1 − c_c y1) + v_t cos ψ
+//! ẏ1 = −c_c ṡ s1 + v_t sin ψ
+//! δ(y1) = −ψ_a tanh(k_δ y1)                 approach angle (LS07 eq. 8)
+//! ṡ = v_t cos ψ + k2 s1                       virtual-target law
+//! μ̇ = ṡ / |P′(μ)|
+//! ```
+//!
+//! The errors are always computed from geometry, never integrated. The
+//! target parameter μ is advanced over a control period by integrating
+//! dμ/dτ = ṡ/|P′(μ)| with ṡ held ([`advance_target`]): the target then moves
+//! by ṡ·dt of arc length, and no O(dt) bias appears in s1 (a forward-Euler
+//! update of μ leaves one of ≈1e−5 m at dt = 0.01 s).
+
+use crate::error::{finite, Error, RunError};
+use crate::integrate::rk4_scalar;
+use crate::math;
+use crate::path::{Frame2, Path};
+use core::f64::consts::FRAC_PI_2;
+
+/// Geometric path-following errors of a planar vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Errors2 {
+    /// Along-track error s1, m.
+    pub s1: f64,
+    /// Cross-track error y1, m (positive to the left of the path).
+    pub y1: f64,
+    /// Angle of the velocity to the path tangent ψ = ψ_B + β − ψ_F, rad, wrapped to (−π, π].
+    pub psi: f64,
+    /// Sideslip β = atan2(v, u), rad.
+    pub beta: f64,
+    /// Total speed v_t, m/s.
+    pub vt: f64,
+}
+
+/// Errors of the vehicle at `(x, y, ψ_B, u, v)` with respect to `frame`.
+#[inline]
+pub fn errors2(x: f64, y: f64, psi_b: f64, u: f64, v: f64, frame: &Frame2) -> Errors2 {
+    let (sf, cf) = math::sin_cos(frame.psi_f);
+    let dx = x - frame.p[0];
+    let dy = y - frame.p[1];
+    let beta = math::atan2(v, u);
+    Errors2 {
+        s1: cf * dx + sf * dy,
+        y1: -sf * dx + cf * dy,
+        psi: math::wrap_angle(psi_b + beta - frame.psi_f),
+        beta,
+        vt: math::hypot(u, v),
+    }
+}
+
+/// Approach angle δ(y1) = −ψ_a tanh(k_δ y1) and its derivatives (LS07 eq. 8).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachAngle {
+    psi_a: f64,
+    k_delta: f64,
+}
+
+impl ApproachAngle {
+    /// `psi_a` ∈ (0, π/2) rad, `k_delta` > 0 (1/m).
+    pub fn new(psi_a: f64, k_delta: f64) -> Result<Self, Error> {
+        finite("psi_a", psi_a)?;
+        if !(psi_a > 0.0 && psi_a < FRAC_PI_2) {
+            return Err(Error::OutOfRange {
+                field: "psi_a",
+                value: psi_a,
+                allowed: "(0, pi/2)",
+            });
+        }
+        crate::error::positive("k_delta", k_delta)?;
+        Ok(ApproachAngle { psi_a, k_delta })
+    }
+
+    /// (δ, dδ/dy1, d²δ/dy1²).
+    #[inline]
+    pub fn eval(&self, y1: f64) -> (f64, f64, f64) {
+        let k = self.k_delta;
+        let t = math::tanh(k * y1);
+        let sech2 = 1.0 - t * t;
+        (
+            -self.psi_a * t,
+            -self.psi_a * k * sech2,
+            2.0 * self.psi_a * k * k * sech2 * t,
+        )
+    }
+}
+
+/// Advance the virtual-target parameter over one control period: one RK4
+/// step of dμ/dτ = ṡ/|P′(μ)| with ṡ held, so the target moves by ṡ·dt of arc
+/// length (exactly on paths with constant |P′|).
+#[inline]
+pub fn advance_target<P: Path<2> + ?Sized>(path: &P, mu: f64, sdot: f64, dt: f64) -> Result<f64, RunError> {
+    let next = rk4_scalar(|m| sdot / path.speed(m), mu, dt);
+    if next.is_finite() {
+        Ok(next)
+    } else {
+        Err(RunError::PathNotRegular { mu })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approach_angle_derivatives_match_finite_differences() {
+        let a = ApproachAngle::new(0.7, 0.8).unwrap();
+        for &y in &[-3.0, -0.4, 0.0, 0.3, 2.5] {
+            let h = 1e-5;
+            let (_, d1, d2) = a.eval(y);
+            let fd1 = (a.eval(y + h).0 - a.eval(y - h).0) / (2.0 * h);
+            let fd2 = (a.eval(y + h).1 - a.eval(y - h).1) / (2.0 * h);
+            assert!((d1 - fd1).abs() < 1e-8, "{d1} {fd1}");
+            assert!((d2 - fd2).abs() < 1e-8, "{d2} {fd2}");
+        }
+    }
+
+    #[test]
+    fn approach_angle_rejects_out_of_range() {
+        assert_eq!(ApproachAngle::new(FRAC_PI_2, 1.0).unwrap_err().field(), "psi_a");
+        assert_eq!(ApproachAngle::new(0.0, 1.0).unwrap_err().field(), "psi_a");
+        assert_eq!(ApproachAngle::new(0.5, 0.0).unwrap_err().field(), "k_delta");
+    }
+}

@@ -1,0 +1,79 @@
+//! # auv-core
+//!
+//! Path-following guidance and control of autonomous underwater vehicles:
+//! vehicle models, parametric paths, Serret–Frenet virtual-target guidance
+//! with approach angles, nonlinear controllers and RK4 integration, all
+//! stepped at a fixed rate. `no_std`-capable; nothing in a control tick
+//! allocates.
+//!
+//! ## Frames and sign conventions (2-D)
+//! Inertial frame {U} with x, y in the horizontal plane; yaw ψ_B about z;
+//! body velocities u (surge), v (sway), r (yaw rate):
+//!
+//! ```text
+//! ẋ = u cos ψ_B − v sin ψ_B,   ẏ = u sin ψ_B + v cos ψ_B,   ψ̇_B = r
+//! ```
+//! Angles in radians; angle differences wrapped to (−π, π]. SI units.
+//!
+//! ## Notation
+//! | symbol | meaning | unit |
+//! |---|---|---|
+//! | P(μ), μ | path and its parameter (virtual target) | m, – |
+//! | ψ_F, c_c, g_c | tangent angle, signed curvature, dc_c/ds | rad, 1/m, 1/m² |
+//! | s1, y1 | along-track, cross-track error in the path frame | m |
+//! | β, v_t | sideslip atan2(v, u), total speed √(u²+v²) | rad, m/s |
+//! | ψ | ψ_B + β − ψ_F: velocity angle to the tangent | rad |
+//! | δ(y1) | approach angle −ψ_a tanh(k_δ y1) | rad |
+//! | ṡ | virtual-target arc-length rate | m/s |
+//! | F, Γ | surge force, yaw torque | N, N m |
+//!
+//! Papers: LS07 (Lapierre & Soetanto, Ocean Eng. 2007), LJ08 (Lapierre &
+//! Jouvencel, IEEE JOE 2008), Z21 (Zhang et al., Appl. Ocean Res. 2021).
+//!
+//! ## Features
+//! | feature | default | effect |
+//! |---|---|---|
+//! | `std` | yes | std math; implies `alloc` |
+//! | `alloc` | with `std` | waypoint splines (segments allocated at construction) |
+//! | `libm` | no | scalar math through `libm` for `no_std` targets |
+//!
+//! One of `std` or `libm` is required.
+//!
+//! ## Example
+//! ```
+//! use auv_core::{control::{Backstepping, Gains2}, model::Infante, path::{Path2, Polynomial}};
+//! use auv_core::sim::{run, SimConfig};
+//! use nalgebra::Vector6;
+//!
+//! let plant = Infante::infante();
+//! let path: Path2 = Polynomial::table_i().into();
+//! let mut ctrl = Backstepping::new(plant, path, Gains2::LS07, 0.0).unwrap();
+//! let cfg = SimConfig::new(0.01, 60.0, 1).unwrap();
+//! let x0 = Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
+//! let mut last_y1 = f64::NAN;
+//! let out = run(&plant, &mut ctrl, &x0, &cfg, |s| last_y1 = s.diagnostics.y1);
+//! assert!(out.failure.is_none());
+//! assert!(last_y1.abs() < 0.1);
+//! ```
+#![no_std]
+#![forbid(unsafe_code)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("auv-core needs either the `std` feature (default) or the `libm` feature for its scalar mathematics");
+
+#[cfg(feature = "std")]
+extern crate std;
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+pub mod control;
+pub mod error;
+pub mod guidance;
+pub mod integrate;
+pub mod math;
+pub mod model;
+pub mod path;
+pub mod sim;
+
+pub use error::{Error, RunError};

@@ -1,0 +1,32 @@
+//! Vehicle models (plants). A plant is pure: `derivative(&self, t, x, input)`
+//! with parameters validated at construction and inverse masses precomputed.
+
+pub mod infante;
+
+pub use infante::{Infante, InfanteParams, KinematicInfante, Forces2, KinematicCommand};
+
+use crate::integrate::rk4_substeps;
+use nalgebra::SVector;
+
+/// A continuous-time vehicle model ẋ = f(t, x, input).
+pub trait Plant<const N: usize> {
+    /// The input held over a control period (zero-order hold).
+    type Input: Copy;
+
+    /// ẋ at time `t`, state `x`, input `input`.
+    fn derivative(&self, t: f64, x: &SVector<f64, N>, input: &Self::Input) -> SVector<f64, N>;
+
+    /// Apply a held input that sets states directly (a perfectly tracking
+    /// inner loop, as the kinematic model's u and r). The default does nothing.
+    #[inline]
+    fn hold(&self, _x: &mut SVector<f64, N>, _input: &Self::Input) {}
+
+    /// Integrate over one control period `dt` with the input held, by
+    /// `substeps` RK4 steps (≥ 1).
+    #[inline]
+    fn step(&self, t: f64, x: &SVector<f64, N>, input: &Self::Input, dt: f64, substeps: u32) -> SVector<f64, N> {
+        let mut x0 = *x;
+        self.hold(&mut x0, input);
+        rk4_substeps(|ti, xi| self.derivative(ti, xi, input), t, &x0, dt, substeps)
+    }
+}

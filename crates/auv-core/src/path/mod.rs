@@ -1,0 +1,149 @@
+//! Regular parametric paths P(μ) with analytic derivatives (SPEC §2).
+//!
+//! A path is evaluated at its own parameter μ (not necessarily arc length);
+//! [`PathPoint`] carries P and its first three derivatives with respect to μ.
+//! The Serret–Frenet quantities the 2-D guidance needs are computed from them
+//! once, in [`Frame2::from_point`]:
+//!
+//! ```text
+//! ψ_F = atan2(y′, x′)
+//! c_c = (x′y″ − y′x″) / |P′|³                       signed curvature
+//! g_c = dc_c/ds = (dc_c/dμ) / |P′|
+//! dc_c/dμ = (x′y‴ − y′x‴)/|P′|³ − 3 (x′y″ − y′x″)(x′x″ + y′y″)/|P′|⁵
+//! ```
+//!
+//! The virtual target moves along the path at the arc-length rate ṡ the
+//! controller prescribes: μ̇ = ṡ / |P′(μ)| (LJ08 §IV-A).
+
+mod circle;
+mod line;
+mod polynomial;
+#[cfg(feature = "alloc")]
+mod spline;
+
+pub use circle::Circle;
+pub use line::Line;
+pub use polynomial::{Polynomial, MAX_COEFFS};
+#[cfg(feature = "alloc")]
+pub use spline::{Spline, Spline2, Spline3};
+
+use crate::math;
+use nalgebra::{SVector, Vector2};
+
+/// P(μ) and its first three derivatives with respect to μ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPoint<const D: usize> {
+    pub p: SVector<f64, D>,
+    pub d1: SVector<f64, D>,
+    pub d2: SVector<f64, D>,
+    pub d3: SVector<f64, D>,
+}
+
+/// A regular parametric curve in the plane (D = 2) or in space (D = 3).
+///
+/// Implementations are pure and allocation-free; they are defined for every
+/// finite μ (paths with ends are extended smoothly beyond them, see each
+/// type's documentation).
+pub trait Path<const D: usize> {
+    /// P(μ), P′(μ), P″(μ), P‴(μ).
+    fn point(&self, mu: f64) -> PathPoint<D>;
+
+    /// |P′(μ)|: the arc-length rate ds/dμ.
+    #[inline]
+    fn speed(&self, mu: f64) -> f64 {
+        self.point(mu).d1.norm()
+    }
+}
+
+/// Serret–Frenet frame of a planar path at the virtual target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame2 {
+    /// Target position P(μ), m.
+    pub p: Vector2<f64>,
+    /// Tangent angle ψ_F, rad.
+    pub psi_f: f64,
+    /// Signed curvature c_c, 1/m (positive when the path turns left).
+    pub cc: f64,
+    /// Curvature derivative with respect to arc length g_c = dc_c/ds, 1/m².
+    pub gc: f64,
+    /// |P′(μ)| = ds/dμ.
+    pub speed: f64,
+}
+
+impl Frame2 {
+    /// Frame from P and its derivatives. Returns `None` where |P′| = 0.
+    pub fn from_point(pt: &PathPoint<2>) -> Option<Frame2> {
+        let (x1, y1) = (pt.d1[0], pt.d1[1]);
+        let (x2, y2) = (pt.d2[0], pt.d2[1]);
+        let (x3, y3) = (pt.d3[0], pt.d3[1]);
+        let sp2 = x1 * x1 + y1 * y1;
+        let speed = math::sqrt(sp2);
+        if !(speed > 1e-12) {
+            return None;
+        }
+        let sp3 = sp2 * speed;
+        let cross = x1 * y2 - y1 * x2;
+        let cc = cross / sp3;
+        let dcc_dmu = (x1 * y3 - y1 * x3) / sp3 - 3.0 * cross * (x1 * x2 + y1 * y2) / (sp3 * sp2);
+        Some(Frame2 {
+            p: pt.p,
+            psi_f: math::atan2(y1, x1),
+            cc,
+            gc: dcc_dmu / speed,
+            speed,
+        })
+    }
+}
+
+/// Any planar path of the library, dispatched by `match` (no trait objects,
+/// no allocation in evaluation).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Path2 {
+    Line(Line),
+    Circle(Circle),
+    Polynomial(Polynomial),
+    #[cfg(feature = "alloc")]
+    Spline(Spline2),
+}
+
+impl Path<2> for Path2 {
+    #[inline]
+    fn point(&self, mu: f64) -> PathPoint<2> {
+        match self {
+            Path2::Line(p) => p.point(mu),
+            Path2::Circle(p) => p.point(mu),
+            Path2::Polynomial(p) => p.point(mu),
+            #[cfg(feature = "alloc")]
+            Path2::Spline(p) => p.point(mu),
+        }
+    }
+}
+
+impl From<Line> for Path2 {
+    fn from(p: Line) -> Self {
+        Path2::Line(p)
+    }
+}
+impl From<Circle> for Path2 {
+    fn from(p: Circle) -> Self {
+        Path2::Circle(p)
+    }
+}
+impl From<Polynomial> for Path2 {
+    fn from(p: Polynomial) -> Self {
+        Path2::Polynomial(p)
+    }
+}
+#[cfg(feature = "alloc")]
+impl From<Spline2> for Path2 {
+    fn from(p: Spline2) -> Self {
+        Path2::Spline(p)
+    }
+}
+
+impl<const D: usize, T: Path<D> + ?Sized> Path<D> for &T {
+    #[inline]
+    fn point(&self, mu: f64) -> PathPoint<D> {
+        (**self).point(mu)
+    }
+}

@@ -1,0 +1,52 @@
+"""Exception hierarchy of auvpath.
+
+Every error raised by the library derives from :class:`AuvPathError`.
+Configuration errors are also :class:`ValueError`, so code that already
+catches ``ValueError`` keeps working.
+"""
+
+from __future__ import annotations
+
+__all__ = ["AuvPathError", "ConfigError", "SimulationError"]
+
+
+class AuvPathError(Exception):
+    """Base class of every auvpath error."""
+
+
+class ConfigError(AuvPathError, ValueError):
+    """A scenario, parameter or constructor argument was rejected.
+
+    Parameters
+    ----------
+    message:
+        Human-readable explanation naming the key and the allowed range.
+    key:
+        The offending key, section-qualified where known (``"controller.k1"``),
+        or ``None``.
+    """
+
+    def __init__(self, message: str, key: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.key = key
+
+    def __str__(self) -> str:
+        return self.message
+
+
+class SimulationError(AuvPathError):
+    """A step-level call met a state it cannot handle (non-finite input,
+    vanishing speed or denominator, irregular path).
+
+    ``simulate()`` never raises this: it returns the partial result with a
+    failure ``status`` instead.
+    """
+
+    def __init__(self, message: str, cause: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.cause = cause
+
+    def __str__(self) -> str:
+        return self.message

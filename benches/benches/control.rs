@@ -1,1 +1,107 @@
-fn main() {}
+//! Real-time budget of auv-core (criterion).
+//!
+//! Groups:
+//! - `tick`: one control tick of each controller (law + virtual-target update);
+//! - `plant`: one RK4 step of the Infante model over dt = 0.01 s;
+//! - `tick+rk4`: one dynamic-controller tick plus one RK4 step — the per-period
+//!   cost of a simulated control loop (budget: ≤ 1 µs on the project's 2-core
+//!   development machines; a 100 Hz loop on a microcontroller-class core at
+//!   ~1/50 of that speed still spends < 0.5 % of its period);
+//! - `scenario`: a whole 300 s run at dt = 0.01 s (30 000 ticks) with samples
+//!   recorded, as `auvpath.simulate` does.
+//!
+//! Run: `cargo bench -p auv-bench`. States are taken from a real trajectory
+//! (the LS07 start after 5 s), not from a trivial point.
+
+use auv_core::control::{Backstepping, Controller, Gains2, Kinematic};
+use auv_core::model::{Forces2, Infante, KinematicInfante, Plant};
+use auv_core::path::{Path2, Polynomial};
+use auv_core::sim::{run, SimConfig};
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Vector6;
+use std::hint::black_box;
+
+fn setup() -> (Infante, Backstepping<Path2>, Vector6<f64>) {
+    let plant = Infante::infante();
+    let mut ctrl =
+        Backstepping::new(plant, Polynomial::table_i().into(), Gains2::LS07, 0.0).unwrap();
+    let cfg = SimConfig::new(0.01, 5.0, 1).unwrap();
+    let mut x = Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
+    run(&plant, &mut ctrl, &x.clone(), &cfg, |s| x = *s.state);
+    (plant, ctrl, x)
+}
+
+fn ticks(c: &mut Criterion) {
+    let (plant, ctrl, x) = setup();
+    let mut g = c.benchmark_group("tick");
+    let mut dynamic = ctrl.clone();
+    g.bench_function("dynamic", |b| {
+        b.iter(|| {
+            let mu = dynamic.mu();
+            let out = dynamic.step(black_box(&x), black_box(0.01));
+            dynamic.set_mu(mu);
+            out
+        })
+    });
+    let mut kin =
+        Kinematic::new(plant, Polynomial::table_i().into(), Gains2::LS07, ctrl.mu()).unwrap();
+    let mu0 = kin.mu();
+    g.bench_function("kinematic", |b| {
+        b.iter(|| {
+            let out = kin.step(black_box(&x), black_box(0.01));
+            kin.reset();
+            out
+        })
+    });
+    let _ = mu0;
+    g.finish();
+
+    let mut g = c.benchmark_group("plant");
+    let cmd = Forces2 {
+        f: 120.0,
+        gamma: -300.0,
+    };
+    g.bench_function("rk4_infante", |b| {
+        b.iter(|| plant.step(0.0, black_box(&x), black_box(&cmd), 0.01, 1))
+    });
+    g.bench_function("rk4_kinematic", |b| {
+        let k = KinematicInfante(plant);
+        let kc = auv_core::model::KinematicCommand { u: 1.0, r: 0.05 };
+        b.iter(|| k.step(0.0, black_box(&x), black_box(&kc), 0.01, 1))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("tick+rk4");
+    let mut dynamic = ctrl.clone();
+    g.bench_function("dynamic", |b| {
+        b.iter(|| {
+            let mu = dynamic.mu();
+            let (f, _) = dynamic.step(black_box(&x), 0.01).unwrap();
+            dynamic.set_mu(mu);
+            plant.step(0.0, &x, &f, 0.01, 1)
+        })
+    });
+    g.finish();
+}
+
+fn scenario(c: &mut Criterion) {
+    let plant = Infante::infante();
+    let ctrl =
+        Backstepping::new(plant, Path2::from(Polynomial::table_i()), Gains2::LS07, 0.0).unwrap();
+    let cfg = SimConfig::new(0.01, 300.0, 1).unwrap();
+    let x0 = Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
+    let mut g = c.benchmark_group("scenario");
+    g.sample_size(20);
+    g.bench_function("ls07_dynamic_30000_ticks", |b| {
+        b.iter(|| {
+            let mut c = ctrl.clone();
+            let mut y1 = Vec::with_capacity(cfg.samples());
+            run(&plant, &mut c, &x0, &cfg, |s| y1.push(s.diagnostics.y1));
+            y1
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, ticks, scenario);
+criterion_main!(benches);

@@ -110,7 +110,9 @@ impl fmt::Display for RunError {
             RunError::SingularDenominator { value } => {
                 write!(f, "denominator 1 - q3 cos^2(beta) = {value:e} not positive")
             }
-            RunError::PathNotRegular { mu } => write!(f, "path not regular (|P'| = 0) at mu = {mu}"),
+            RunError::PathNotRegular { mu } => {
+                write!(f, "path not regular (|P'| = 0) at mu = {mu}")
+            }
             RunError::PitchLimit { theta } => write!(f, "pitch beyond limit (theta = {theta} rad)"),
         }
     }

@@ -57,7 +57,11 @@ impl SimConfig {
         }
         // Round to the nearest whole number of periods (duration/dt = 9999.9999… → 10000).
         let steps = (steps + 0.5) as usize;
-        Ok(SimConfig { dt, steps, substeps })
+        Ok(SimConfig {
+            dt,
+            steps,
+            substeps,
+        })
     }
 
     /// Number of samples a complete run records (N + 1).
@@ -105,7 +109,13 @@ pub struct Outcome {
 
 /// Run `controller` on `plant` from `x0` (the controller's own initial state,
 /// such as μ0, is whatever it holds). Each tick is passed to `sink`.
-pub fn run<const N: usize, P, C, S>(plant: &P, controller: &mut C, x0: &SVector<f64, N>, cfg: &SimConfig, mut sink: S) -> Outcome
+pub fn run<const N: usize, P, C, S>(
+    plant: &P,
+    controller: &mut C,
+    x0: &SVector<f64, N>,
+    cfg: &SimConfig,
+    mut sink: S,
+) -> Outcome
 where
     P: Plant<N>,
     C: Controller<N, Command = P::Input>,
@@ -117,7 +127,11 @@ where
     for k in 0..=cfg.steps {
         let t = k as f64 * cfg.dt;
         if !x.iter().all(|v| v.is_finite()) {
-            failure = Some(Failure { step: k, t, error: RunError::NonFiniteState });
+            failure = Some(Failure {
+                step: k,
+                t,
+                error: RunError::NonFiniteState,
+            });
             break;
         }
         let (command, diagnostics) = match controller.step(&x, cfg.dt) {

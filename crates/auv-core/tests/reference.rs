@@ -22,13 +22,25 @@ fn check(name: &str, path: Path2, u_d: f64, x0: [f64; 6]) {
     let reference = load(name);
     let duration = reference.last().unwrap()[0];
     let plant = Infante::infante();
-    let gains = Gains2 { u_d, ..Gains2::LS07 };
+    let gains = Gains2 {
+        u_d,
+        ..Gains2::LS07
+    };
     let mut ctrl = Backstepping::new(plant, path, gains, 0.0).unwrap();
     let cfg = SimConfig::new(0.01, duration, 1).unwrap();
     let mut rows = Vec::new();
     let out = run(&plant, &mut ctrl, &Vector6::from(x0), &cfg, |s| {
         if s.k % 50 == 0 {
-            rows.push((s.t, s.state[0], s.state[1], s.diagnostics.mu, s.diagnostics.s1, s.diagnostics.y1, s.command.f, s.command.gamma));
+            rows.push((
+                s.t,
+                s.state[0],
+                s.state[1],
+                s.diagnostics.mu,
+                s.diagnostics.s1,
+                s.diagnostics.y1,
+                s.command.f,
+                s.command.gamma,
+            ));
         }
     });
     assert!(out.failure.is_none(), "{:?}", out.failure);
@@ -38,14 +50,25 @@ fn check(name: &str, path: Path2, u_d: f64, x0: [f64; 6]) {
         assert!((row.0 - r[0]).abs() < 1e-9);
         let d = ((row.1 - r[1]).powi(2) + (row.2 - r[2]).powi(2)).sqrt();
         worst = worst.max(d);
-        assert!(d < 1e-3, "{name}: t = {}: position differs by {d} m ({:?} vs {:?})", r[0], row, &r[..3]);
+        assert!(
+            d < 1e-3,
+            "{name}: t = {}: position differs by {d} m ({:?} vs {:?})",
+            r[0],
+            row,
+            &r[..3]
+        );
     }
     eprintln!("{name}: worst position gap {worst:e} m");
 }
 
 #[test]
 fn ls07_polynomial_ud1() {
-    check("ls07_dynamic_poly_ud1_start_m20_30.csv", Polynomial::table_i().into(), 1.0, [-20.0, 30.0, 0.0, 0.5, 0.0, 0.0]);
+    check(
+        "ls07_dynamic_poly_ud1_start_m20_30.csv",
+        Polynomial::table_i().into(),
+        1.0,
+        [-20.0, 30.0, 0.0, 0.5, 0.0, 0.0],
+    );
 }
 
 #[test]

@@ -44,21 +44,34 @@ fn run_err(e: RunError) -> PyErr {
 /// Extract a float, rejecting `bool` (which Python would silently accept as 0/1).
 fn float_arg(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<f64> {
     if obj.is_instance_of::<PyBool>() {
-        return Err(ConfigError::new_err((format!("{key}: expected a number, got bool"), key.to_string())));
+        return Err(ConfigError::new_err((
+            format!("{key}: expected a number, got bool"),
+            key.to_string(),
+        )));
     }
-    obj.extract::<f64>()
-        .map_err(|_| ConfigError::new_err((format!("{key}: expected a number, got {}", type_name(obj)), key.to_string())))
+    obj.extract::<f64>().map_err(|_| {
+        ConfigError::new_err((
+            format!("{key}: expected a number, got {}", type_name(obj)),
+            key.to_string(),
+        ))
+    })
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
 }
 
 fn check_dt(dt: f64) -> PyResult<()> {
     if dt > 0.0 && dt.is_finite() {
         Ok(())
     } else {
-        Err(ConfigError::new_err((format!("dt = {dt}: out of range, allowed (0, inf)"), "dt")))
+        Err(ConfigError::new_err((
+            format!("dt = {dt}: out of range, allowed (0, inf)"),
+            "dt",
+        )))
     }
 }
 
@@ -92,7 +105,10 @@ impl PyInfante {
                 let key: String = k.extract()?;
                 let Some(i) = InfanteParams::NAMES.iter().position(|n| *n == key) else {
                     return Err(ConfigError::new_err((
-                        format!("{key}: unknown vehicle parameter, allowed: {}", InfanteParams::NAMES.join(", ")),
+                        format!(
+                            "{key}: unknown vehicle parameter, allowed: {}",
+                            InfanteParams::NAMES.join(", ")
+                        ),
                         key,
                     )));
                 };
@@ -140,26 +156,52 @@ impl PyInfante {
     /// Derived masses (m_u, m_v, m_r, m_ur).
     #[getter]
     fn masses(&self) -> (f64, f64, f64, f64) {
-        (self.inner.m_u, self.inner.m_v, self.inner.m_r, self.inner.m_ur)
+        (
+            self.inner.m_u,
+            self.inner.m_v,
+            self.inner.m_r,
+            self.inner.m_ur,
+        )
     }
 
     /// ẋ for state (x, y, psi, u, v, r) and command (F, Gamma).
     fn derivative(&self, state: [f64; 6], command: [f64; 2]) -> PyResult<[f64; 6]> {
         finite_state(&state)?;
-        let d = self.inner.derivative(0.0, &Vector6::from(state), &Forces2 { f: command[0], gamma: command[1] });
+        let d = self.inner.derivative(
+            0.0,
+            &Vector6::from(state),
+            &Forces2 {
+                f: command[0],
+                gamma: command[1],
+            },
+        );
         Ok(d.into())
     }
 
     /// One control period: `substeps` RK4 steps over `dt` with the command held.
     #[pyo3(signature = (state, command, dt, substeps = 1))]
-    fn step(&self, state: [f64; 6], command: [f64; 2], dt: f64, substeps: u32) -> PyResult<[f64; 6]> {
+    fn step(
+        &self,
+        state: [f64; 6],
+        command: [f64; 2],
+        dt: f64,
+        substeps: u32,
+    ) -> PyResult<[f64; 6]> {
         check_dt(dt)?;
         finite_state(&state)?;
         if substeps == 0 {
-            return Err(ConfigError::new_err(("substeps = 0: out of range, allowed integer >= 1", "substeps")));
+            return Err(ConfigError::new_err((
+                "substeps = 0: out of range, allowed integer >= 1",
+                "substeps",
+            )));
         }
-        let cmd = Forces2 { f: command[0], gamma: command[1] };
-        let x = self.inner.step(0.0, &Vector6::from(state), &cmd, dt, substeps);
+        let cmd = Forces2 {
+            f: command[0],
+            gamma: command[1],
+        };
+        let x = self
+            .inner
+            .step(0.0, &Vector6::from(state), &cmd, dt, substeps);
         let out: [f64; 6] = x.into();
         finite_state(&out)?;
         Ok(out)
@@ -197,7 +239,8 @@ impl PyPath {
 
     /// Serret–Frenet frame at `mu`: dict(x, y, psi_f, cc, gc, speed).
     fn frame<'py>(&self, py: Python<'py>, mu: f64) -> PyResult<Bound<'py, PyDict>> {
-        let f = Frame2::from_point(&self.inner.point(mu)).ok_or_else(|| run_err(RunError::PathNotRegular { mu }))?;
+        let f = Frame2::from_point(&self.inner.point(mu))
+            .ok_or_else(|| run_err(RunError::PathNotRegular { mu }))?;
         let d = PyDict::new(py);
         d.set_item("x", f.p[0])?;
         d.set_item("y", f.p[1])?;
@@ -209,7 +252,11 @@ impl PyPath {
     }
 
     /// Positions P(μ) at every μ of a 1-D array: an (N, 2) float64 array.
-    fn sample<'py>(&self, py: Python<'py>, mu: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        mu: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let mu = mu.as_slice()?;
         let mut out = Vec::with_capacity(mu.len());
         for &m in mu {
@@ -287,8 +334,26 @@ impl PyWaypoints {
 // ---------------------------------------------------------------- controllers
 
 #[allow(clippy::too_many_arguments)]
-fn gains(u_d: f64, k1: f64, k2: f64, k3: f64, k4: f64, k5: f64, k_delta: f64, psi_a: f64) -> Gains2 {
-    Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a }
+fn gains(
+    u_d: f64,
+    k1: f64,
+    k2: f64,
+    k3: f64,
+    k4: f64,
+    k5: f64,
+    k_delta: f64,
+    psi_a: f64,
+) -> Gains2 {
+    Gains2 {
+        u_d,
+        k1,
+        k2,
+        k3,
+        k4,
+        k5,
+        k_delta,
+        psi_a,
+    }
 }
 
 fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'py, PyDict>> {
@@ -320,16 +385,31 @@ impl PyKinematic {
     #[new]
     #[pyo3(signature = (model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k_delta = 1.0, psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0))]
     #[allow(clippy::too_many_arguments)]
-    fn new(model: PyRef<'_, PyInfante>, path: PyRef<'_, PyPath>, u_d: f64, k1: f64, k2: f64, k_delta: f64, psi_a: f64, mu0: f64) -> PyResult<Self> {
+    fn new(
+        model: PyRef<'_, PyInfante>,
+        path: PyRef<'_, PyPath>,
+        u_d: f64,
+        k1: f64,
+        k2: f64,
+        k_delta: f64,
+        psi_a: f64,
+        mu0: f64,
+    ) -> PyResult<Self> {
         let g = gains(u_d, k1, k2, 1.0, 1.0, 1.0, k_delta, psi_a);
         let inner = Kinematic::new(model.inner, path.inner.clone(), g, mu0).map_err(config_err)?;
-        Ok(PyKinematic { inner, last: Diagnostics2::default() })
+        Ok(PyKinematic {
+            inner,
+            last: Diagnostics2::default(),
+        })
     }
 
     /// One tick: the command (u, r) at `state`; advances μ by `dt`.
     fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
         check_dt(dt)?;
-        let (c, d) = self.inner.step(&Vector6::from(state), dt).map_err(run_err)?;
+        let (c, d) = self
+            .inner
+            .step(&Vector6::from(state), dt)
+            .map_err(run_err)?;
         self.last = d;
         Ok((c.u, c.r))
     }
@@ -380,14 +460,21 @@ impl PyDynamic {
         mu0: f64,
     ) -> PyResult<Self> {
         let g = gains(u_d, k1, k2, k3, k4, k5, k_delta, psi_a);
-        let inner = Backstepping::new(model.inner, path.inner.clone(), g, mu0).map_err(config_err)?;
-        Ok(PyDynamic { inner, last: Diagnostics2::default() })
+        let inner =
+            Backstepping::new(model.inner, path.inner.clone(), g, mu0).map_err(config_err)?;
+        Ok(PyDynamic {
+            inner,
+            last: Diagnostics2::default(),
+        })
     }
 
     /// One tick: the command (F, Gamma) at `state`; advances μ by `dt`.
     fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
         check_dt(dt)?;
-        let (c, d) = self.inner.step(&Vector6::from(state), dt).map_err(run_err)?;
+        let (c, d) = self
+            .inner
+            .step(&Vector6::from(state), dt)
+            .map_err(run_err)?;
         self.last = d;
         Ok((c.f, c.gamma))
     }
@@ -419,17 +506,53 @@ struct Record2 {
 }
 
 const COLUMNS_2D: [&str; 18] = [
-    "t", "x", "y", "psi", "u", "v", "r", "mu", "s1", "y1", "psi_e", "delta", "F", "Gamma", "eps", "V", "vt", "denominator",
+    "t",
+    "x",
+    "y",
+    "psi",
+    "u",
+    "v",
+    "r",
+    "mu",
+    "s1",
+    "y1",
+    "psi_e",
+    "delta",
+    "F",
+    "Gamma",
+    "eps",
+    "V",
+    "vt",
+    "denominator",
 ];
 
 impl Record2 {
     fn new(n: usize) -> Self {
-        Record2 { cols: std::array::from_fn(|_| Vec::with_capacity(n)) }
+        Record2 {
+            cols: std::array::from_fn(|_| Vec::with_capacity(n)),
+        }
     }
     #[inline]
     fn push(&mut self, t: f64, x: &Vector6<f64>, f: f64, gamma: f64, d: &Diagnostics2) {
         let row = [
-            t, x[0], x[1], x[2], x[3], x[4], x[5], d.mu, d.s1, d.y1, d.psi_e, d.delta, f, gamma, d.eps, d.lyapunov, d.vt, d.denominator,
+            t,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[4],
+            x[5],
+            d.mu,
+            d.s1,
+            d.y1,
+            d.psi_e,
+            d.delta,
+            f,
+            gamma,
+            d.eps,
+            d.lyapunov,
+            d.vt,
+            d.denominator,
         ];
         for (c, v) in self.cols.iter_mut().zip(row) {
             c.push(v);
@@ -453,7 +576,10 @@ fn simulate_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = SimConfig::new(dt, duration, substeps).map_err(config_err)?;
     if !initial.iter().all(|v| v.is_finite()) {
-        return Err(ConfigError::new_err(("initial: state must be finite", "initial")));
+        return Err(ConfigError::new_err((
+            "initial: state must be finite",
+            "initial",
+        )));
     }
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
@@ -462,7 +588,9 @@ fn simulate_2d<'py>(
         let mut ctrl = c.borrow().inner.clone();
         py.detach(move || {
             let mut rec = Record2::new(n);
-            let out = run(&plant, &mut ctrl, &x0, &cfg, |s| rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics));
+            let out = run(&plant, &mut ctrl, &x0, &cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
+            });
             (rec, out)
         })
     } else if let Ok(c) = controller.cast::<PyKinematic>() {
@@ -470,10 +598,16 @@ fn simulate_2d<'py>(
         let kplant = KinematicInfante(plant);
         py.detach(move || {
             let mut rec = Record2::new(n);
-            let out = run(&kplant, &mut ctrl, &x0, &cfg, |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
-                let _: &KinematicCommand = s.command;
-                rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
-            });
+            let out = run(
+                &kplant,
+                &mut ctrl,
+                &x0,
+                &cfg,
+                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
+                    let _: &KinematicCommand = s.command;
+                    rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
+                },
+            );
             (rec, out)
         })
     } else {
@@ -494,7 +628,10 @@ fn simulate_2d<'py>(
         }
         Some(f) => {
             d.set_item("status", status_name(&f.error))?;
-            d.set_item("message", format!("step {} (t = {} s): {}", f.step, f.t, f.error))?;
+            d.set_item(
+                "message",
+                format!("step {} (t = {} s): {}", f.step, f.t, f.error),
+            )?;
             d.set_item("fail_step", f.step)?;
         }
     }

@@ -12,7 +12,10 @@
 //! Here u̇ = 0 (the surge speed is held at the constant u_d). Property:
 //! V1 = ½(ψ − δ)² has V̇1 = −k1(ψ − δ)².
 
-use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR, MIN_SPEED};
+use super::{
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
+    MIN_SPEED,
+};
 use crate::error::{Error, RunError};
 use crate::guidance::{advance_target, errors2, ApproachAngle};
 use crate::model::{Infante, KinematicCommand};
@@ -163,18 +166,33 @@ impl<P: Path<2>> Kinematic<P> {
 
     /// The law at state `x` and target `mu`, without advancing anything.
     pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(KinematicCommand, Layer1), RunError> {
-        let l = layer1(&self.model, &self.path, &self.gains, &self.approach, x, mu, 0.0)?;
+        let l = layer1(
+            &self.model,
+            &self.path,
+            &self.gains,
+            &self.approach,
+            x,
+            mu,
+            0.0,
+        )?;
         let (u, v) = (x[3], x[4]);
         let vt2 = l.vt * l.vt;
         let e = l.psi - l.delta;
-        let num = l.deltadot + u * self.model.d_v(u, v) * self.model.inv_m_v() / vt2 + v * l.udot / vt2
-            - self.gains.k1 * e
-            + l.cc * l.sdot;
+        let num =
+            l.deltadot + u * self.model.d_v(u, v) * self.model.inv_m_v() / vt2 + v * l.udot / vt2
+                - self.gains.k1 * e
+                + l.cc * l.sdot;
         let r = num / l.denominator;
         if !r.is_finite() {
             return Err(RunError::NonFiniteCommand);
         }
-        Ok((KinematicCommand { u: self.gains.u_d, r }, l))
+        Ok((
+            KinematicCommand {
+                u: self.gains.u_d,
+                r,
+            },
+            l,
+        ))
     }
 }
 
@@ -182,7 +200,11 @@ impl<P: Path<2>> Controller<6> for Kinematic<P> {
     type Command = KinematicCommand;
     type Diagnostics = Diagnostics2;
 
-    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(KinematicCommand, Diagnostics2), RunError> {
+    fn step(
+        &mut self,
+        x: &Vector6<f64>,
+        dt: f64,
+    ) -> Result<(KinematicCommand, Diagnostics2), RunError> {
         check_input(x, dt)?;
         let (cmd, l) = self.law(x, self.mu)?;
         let mu = self.mu;

@@ -27,7 +27,11 @@ pub trait Controller<const N: usize> {
     type Diagnostics: Copy;
 
     /// One control tick from the measured state; advances internal states by `dt`.
-    fn step(&mut self, x: &SVector<f64, N>, dt: f64) -> Result<(Self::Command, Self::Diagnostics), RunError>;
+    fn step(
+        &mut self,
+        x: &SVector<f64, N>,
+        dt: f64,
+    ) -> Result<(Self::Command, Self::Diagnostics), RunError>;
 
     /// Restore the initial internal state.
     fn reset(&mut self);

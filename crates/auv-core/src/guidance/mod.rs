@@ -94,7 +94,12 @@ impl ApproachAngle {
 /// step of dμ/dτ = ṡ/|P′(μ)| with ṡ held, so the target moves by ṡ·dt of arc
 /// length (exactly on paths with constant |P′|).
 #[inline]
-pub fn advance_target<P: Path<2> + ?Sized>(path: &P, mu: f64, sdot: f64, dt: f64) -> Result<f64, RunError> {
+pub fn advance_target<P: Path<2> + ?Sized>(
+    path: &P,
+    mu: f64,
+    sdot: f64,
+    dt: f64,
+) -> Result<f64, RunError> {
     let next = rk4_scalar(|m| sdot / path.speed(m), mu, dt);
     if next.is_finite() {
         Ok(next)
@@ -122,7 +127,10 @@ mod tests {
 
     #[test]
     fn approach_angle_rejects_out_of_range() {
-        assert_eq!(ApproachAngle::new(FRAC_PI_2, 1.0).unwrap_err().field(), "psi_a");
+        assert_eq!(
+            ApproachAngle::new(FRAC_PI_2, 1.0).unwrap_err().field(),
+            "psi_a"
+        );
         assert_eq!(ApproachAngle::new(0.0, 1.0).unwrap_err().field(), "psi_a");
         assert_eq!(ApproachAngle::new(0.5, 0.0).unwrap_err().field(), "k_delta");
     }

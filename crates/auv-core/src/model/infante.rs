@@ -14,9 +14,9 @@
 //! controllers requires q3 = m_ur/m_v < 1 (LS07 eq. 11), checked at
 //! construction.
 
+use super::Plant;
 use crate::error::{finite, positive, Error};
 use crate::math;
-use super::Plant;
 use nalgebra::Vector6;
 
 /// Parameters of the 2-D model. Names follow the scenario keys
@@ -73,14 +73,26 @@ impl InfanteParams {
 
     /// Parameter names in a fixed order (the scenario keys).
     pub const NAMES: [&'static str; 13] = [
-        "m", "Iz", "X_udot", "Y_vdot", "N_rdot", "X_uu", "X_vv", "Y_v", "Y_vv", "Y_r", "N_v", "N_vv", "N_r",
+        "m", "Iz", "X_udot", "Y_vdot", "N_rdot", "X_uu", "X_vv", "Y_v", "Y_vv", "Y_r", "N_v",
+        "N_vv", "N_r",
     ];
 
     /// The parameters as an array in the order of [`Self::NAMES`].
     pub fn to_array(&self) -> [f64; 13] {
         [
-            self.m, self.Iz, self.X_udot, self.Y_vdot, self.N_rdot, self.X_uu, self.X_vv, self.Y_v,
-            self.Y_vv, self.Y_r, self.N_v, self.N_vv, self.N_r,
+            self.m,
+            self.Iz,
+            self.X_udot,
+            self.Y_vdot,
+            self.N_rdot,
+            self.X_uu,
+            self.X_vv,
+            self.Y_v,
+            self.Y_vv,
+            self.Y_r,
+            self.N_v,
+            self.N_vv,
+            self.N_r,
         ]
     }
 

@@ -3,7 +3,7 @@
 
 pub mod infante;
 
-pub use infante::{Infante, InfanteParams, KinematicInfante, Forces2, KinematicCommand};
+pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
 
 use crate::integrate::rk4_substeps;
 use nalgebra::SVector;
@@ -24,9 +24,22 @@ pub trait Plant<const N: usize> {
     /// Integrate over one control period `dt` with the input held, by
     /// `substeps` RK4 steps (≥ 1).
     #[inline]
-    fn step(&self, t: f64, x: &SVector<f64, N>, input: &Self::Input, dt: f64, substeps: u32) -> SVector<f64, N> {
+    fn step(
+        &self,
+        t: f64,
+        x: &SVector<f64, N>,
+        input: &Self::Input,
+        dt: f64,
+        substeps: u32,
+    ) -> SVector<f64, N> {
         let mut x0 = *x;
         self.hold(&mut x0, input);
-        rk4_substeps(|ti, xi| self.derivative(ti, xi, input), t, &x0, dt, substeps)
+        rk4_substeps(
+            |ti, xi| self.derivative(ti, xi, input),
+            t,
+            &x0,
+            dt,
+            substeps,
+        )
     }
 }

@@ -102,9 +102,17 @@ mod tests {
         let c = [1.0, -2.0, 0.5, 3.0, -0.25];
         let mu = 1.7;
         let d = horner(&c, mu);
-        let p: f64 = c.iter().enumerate().map(|(i, ci)| ci * mu.powi(i as i32)).sum();
-        let p1: f64 = (1..5).map(|i| c[i] * i as f64 * mu.powi(i as i32 - 1)).sum();
-        let p2: f64 = (2..5).map(|i| c[i] * (i * (i - 1)) as f64 * mu.powi(i as i32 - 2)).sum();
+        let p: f64 = c
+            .iter()
+            .enumerate()
+            .map(|(i, ci)| ci * mu.powi(i as i32))
+            .sum();
+        let p1: f64 = (1..5)
+            .map(|i| c[i] * i as f64 * mu.powi(i as i32 - 1))
+            .sum();
+        let p2: f64 = (2..5)
+            .map(|i| c[i] * (i * (i - 1)) as f64 * mu.powi(i as i32 - 2))
+            .sum();
         let p3: f64 = (3..5)
             .map(|i| c[i] * (i * (i - 1) * (i - 2)) as f64 * mu.powi(i as i32 - 3))
             .sum();

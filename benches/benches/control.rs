@@ -24,7 +24,7 @@ use std::hint::black_box;
 fn setup() -> (Infante, Backstepping<Path2>, Vector6<f64>) {
     let plant = Infante::infante();
     let mut ctrl =
-        Backstepping::new(plant, Polynomial::table_i().into(), Gains2::LS07, 0.0).unwrap();
+        Backstepping::new(plant, Path2::from(Polynomial::table_i()), Gains2::LS07, 0.0).unwrap();
     let cfg = SimConfig::new(0.01, 5.0, 1).unwrap();
     let mut x = Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
     run(&plant, &mut ctrl, &x.clone(), &cfg, |s| x = *s.state);
@@ -44,8 +44,7 @@ fn ticks(c: &mut Criterion) {
         })
     });
     let mut kin =
-        Kinematic::new(plant, Polynomial::table_i().into(), Gains2::LS07, ctrl.mu()).unwrap();
-    let mu0 = kin.mu();
+        Kinematic::new(plant, Path2::from(Polynomial::table_i()), Gains2::LS07, ctrl.mu()).unwrap();
     g.bench_function("kinematic", |b| {
         b.iter(|| {
             let out = kin.step(black_box(&x), black_box(0.01));
@@ -53,7 +52,6 @@ fn ticks(c: &mut Criterion) {
             out
         })
     });
-    let _ = mu0;
     g.finish();
 
     let mut g = c.benchmark_group("plant");

@@ -121,15 +121,18 @@ impl<P: Path<2>> Backstepping<P> {
         let ue = u - g.u_d;
         let udot = -g.k4 * ue;
         let uddot = -g.k4 * udot;
-        let l = layer1(m, &self.path, g, &self.approach, x, mu, udot)?;
-        let (sp, cp) = crate::math::sin_cos(l.psi);
+        let l = layer1(
+            &self.path,
+            g,
+            &self.approach,
+            x,
+            mu,
+            m.q3(),
+            udot,
+            m.v_dot(u, v, r),
+        )?;
         let vt2 = l.vt * l.vt;
-
-        let sddot = l.vtdot * cp - l.vt * sp * l.psidot + g.k2 * l.s1dot;
-        let y1ddot = -l.gc * l.sdot * l.sdot * l.s1 - l.cc * sddot * l.s1 - l.cc * l.sdot * l.s1dot
-            + l.vtdot * sp
-            + l.vt * cp * l.psidot;
-        let deltaddot = l.dddelta * l.y1dot * l.y1dot + l.ddelta * y1ddot;
+        let (sddot, y1ddot, deltaddot) = l.second_order(g.k2);
 
         let e = l.psi - l.delta;
         let zeta = l.deltadot - l.betadot - g.k1 * e + l.cc * l.sdot;

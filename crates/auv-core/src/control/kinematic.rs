@@ -58,41 +58,41 @@ pub struct Layer1 {
     pub deltadot: f64,
 }
 
-/// Evaluate [`Layer1`] for state `x = [x, y, ψ_B, u, v, r]`, target `mu` and
-/// surge acceleration `udot`.
+/// Evaluate [`Layer1`] for state `x = [x, y, ψ_B, u, v, r]`, target `mu`,
+/// the denominator's q3, surge acceleration `udot` and sway acceleration
+/// `vdot` (the model's, for the laws of LS07; an assumed value for the
+/// robust law, which is affine in the unknown v̇).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn layer1<P: Path<2> + ?Sized>(
-    model: &Infante,
     path: &P,
     gains: &Gains2,
     approach: &ApproachAngle,
     x: &Vector6<f64>,
     mu: f64,
+    q3: f64,
     udot: f64,
+    vdot: f64,
 ) -> Result<Layer1, RunError> {
     let frame = Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu })?;
-    let (u, v, r) = (x[3], x[4], x[5]);
+    let (u, v) = (x[3], x[4]);
     let e = errors2(x[0], x[1], x[2], u, v, &frame);
     let vt = e.vt;
     if !(vt >= MIN_SPEED) {
         return Err(RunError::SpeedTooLow { vt });
     }
-    let vt2 = vt * vt;
-    let cos2b = u * u / vt2;
-    let denominator = 1.0 - model.q3() * cos2b;
+    let cos2b = u * u / (vt * vt);
+    let denominator = 1.0 - q3 * cos2b;
     if !(denominator > MIN_DENOMINATOR) {
         return Err(RunError::SingularDenominator { value: denominator });
     }
     let (sp, cp) = crate::math::sin_cos(e.psi);
-    let vdot = model.v_dot(u, v, r);
-    let vtdot = (u * udot + v * vdot) / vt;
-    let betadot = (u * vdot - v * udot) / vt2;
     let cc = frame.cc;
     let sdot = vt * cp + gains.k2 * e.s1;
     let s1dot = -sdot * (1.0 - cc * e.y1) + vt * cp;
     let y1dot = -cc * sdot * e.s1 + vt * sp;
     let (delta, ddelta, dddelta) = approach.eval(e.y1);
-    Ok(Layer1 {
+    let mut l = Layer1 {
         psi_f: frame.psi_f,
         cc,
         gc: frame.gc,
@@ -104,18 +104,50 @@ pub(crate) fn layer1<P: Path<2> + ?Sized>(
         cos2b,
         denominator,
         udot,
-        vdot,
-        vtdot,
-        betadot,
         sdot,
         s1dot,
         y1dot,
-        psidot: r + betadot - cc * sdot,
         delta,
         ddelta,
         dddelta,
         deltadot: ddelta * y1dot,
-    })
+        ..Layer1::default()
+    };
+    l.set_vdot(x, vdot);
+    Ok(l)
+}
+
+impl Layer1 {
+    /// Fill the rates that depend on the sway acceleration v̇ (v̇_t, β̇, ψ̇).
+    #[inline]
+    pub(crate) fn set_vdot(&mut self, x: &Vector6<f64>, vdot: f64) {
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let vt2 = self.vt * self.vt;
+        self.vdot = vdot;
+        self.vtdot = (u * self.udot + v * vdot) / self.vt;
+        self.betadot = (u * vdot - v * self.udot) / vt2;
+        self.psidot = r + self.betadot - self.cc * self.sdot;
+    }
+
+    /// Second-order rates (s̈, ÿ1, δ̈) of SPEC §5, given the first layer:
+    ///
+    /// ```text
+    /// s̈ = v̇_t cos ψ − v_t sin ψ ψ̇ + k2 ṡ1
+    /// ÿ1 = −g_c ṡ² s1 − c_c s̈ s1 − c_c ṡ ṡ1 + v̇_t sin ψ + v_t cos ψ ψ̇
+    /// δ̈ = δ″ ẏ1² + δ′ ÿ1
+    /// ```
+    #[inline]
+    pub(crate) fn second_order(&self, k2: f64) -> (f64, f64, f64) {
+        let (sp, cp) = crate::math::sin_cos(self.psi);
+        let sddot = self.vtdot * cp - self.vt * sp * self.psidot + k2 * self.s1dot;
+        let y1ddot = -self.gc * self.sdot * self.sdot * self.s1
+            - self.cc * sddot * self.s1
+            - self.cc * self.sdot * self.s1dot
+            + self.vtdot * sp
+            + self.vt * cp * self.psidot;
+        let deltaddot = self.dddelta * self.y1dot * self.y1dot + self.ddelta * y1ddot;
+        (sddot, y1ddot, deltaddot)
+    }
 }
 
 /// The kinematic controller of LS07 Prop. 1. Output: (u_d, r).
@@ -166,16 +198,18 @@ impl<P: Path<2>> Kinematic<P> {
 
     /// The law at state `x` and target `mu`, without advancing anything.
     pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(KinematicCommand, Layer1), RunError> {
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let m = &self.model;
         let l = layer1(
-            &self.model,
             &self.path,
             &self.gains,
             &self.approach,
             x,
             mu,
+            m.q3(),
             0.0,
+            m.v_dot(u, v, r),
         )?;
-        let (u, v) = (x[3], x[4]);
         let vt2 = l.vt * l.vt;
         let e = l.psi - l.delta;
         let num =

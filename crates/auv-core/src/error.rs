@@ -145,7 +145,6 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, Error> {
 }
 
 /// Check that `value` is finite and ≥ 0.
-#[allow(dead_code)]
 pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, Error> {
     finite(field, value)?;
     if value >= 0.0 {

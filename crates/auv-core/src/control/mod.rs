@@ -5,9 +5,11 @@
 
 pub mod backstepping;
 pub mod kinematic;
+pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
-pub use kinematic::Kinematic;
+pub use kinematic::{Kinematic, Layer1};
+pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};
 use crate::guidance::ApproachAngle;

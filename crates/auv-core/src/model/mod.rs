@@ -2,8 +2,10 @@
 //! with parameters validated at construction and inverse masses precomputed.
 
 pub mod infante;
+pub mod rich;
 
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
+pub use rich::{InfanteRich, RichTerms};
 
 use crate::integrate::rk4_substeps;
 use nalgebra::SVector;

@@ -1,0 +1,573 @@
+//! Robust hybrid adaptive/switching path-following controller (LJ08 §III-D;
+//! SPEC §6).
+//!
+//! Parameter groups of the kinematic reference, from
+//! v̇ = −q3 u r + q1 u v + q2 v|v|:
+//!
+//! ```text
+//! q1 = Y_v/m_v,  q2 = Y_v|v|/m_v,  q3 = m_ur/m_v
+//! g1 = u² v/v_t²,  g2 = u v|v|/v_t²,  g3 = u²/v_t² = cos²β
+//! β̇ = q1 g1 + q2 g2 − q3 g3 r − v u̇/v_t²
+//! ```
+//!
+//! Kinematic reference with estimates q̂ (fixed-point form, LJ08 eq. 19–20):
+//!
+//! ```text
+//! r̃_d = [f_r − q̂1 g1 − q̂2 g2 + v u̇/v_t²] / (1 − q̂3 g3),   f_r = δ̇ − k1(ψ−δ) + c_c ṡ
+//! ```
+//!
+//! Switching (LJ08 eq. 28, with the q3 rule derived from the cross term
+//! (ψ−δ)(Δq1 g1 + Δq2 g2 − Δq3 g3 r), Δq = q − q̂, made ≤ 0):
+//!
+//! ```text
+//! q̂1 = q1_hi if (ψ−δ) g1 > 0 else q1_lo;   q̂2 likewise with g2
+//! q̂3 = q3_lo if (ψ−δ) r > 0 else q3_hi      (LJ08 as printed: the opposite)
+//! ```
+//!
+//! Surge (LJ08 eq. 24–25): F = d̂ᵀl, d = [m_u, X_uu, X_vv],
+//! l = [u̇_d − k4(u−u_d), −u², −v²], d̂̇ = −λ_d ⊙ (u − u_d) l.
+//!
+//! Yaw (LJ08 eq. 21–23): with q̂ held between switches, ṙ̃_d is affine in the
+//! unknown v̇, ṙ̃_d = R0 + R_v̇ v̇ (R0, R_v̇ from the measured state and the
+//! commanded u̇, ü). With ε̃ = r − r̃_d:
+//!
+//! ```text
+//! Γ = p̂ᵀ f,  p = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r]
+//! f = [R0 − k3 ε̃ − k5(ψ−δ), −R_v̇ u r, R_v̇ u v, R_v̇ v|v|, −u v, −v|v|, −u r]
+//! p̂̇ = −λ_p ⊙ ε̃ f
+//! ```
+//! The "lyapunov" variant uses f1 = R0 − k3 ε̃ − k5 (1 − q̂3 g3)(ψ−δ), which
+//! cancels the cross term −k5 q̂3 g3 (ψ−δ) ε̃ that the paper's form leaves in
+//! the composite V̇ (SPEC §6).
+//!
+//! R0 and R_v̇ are obtained without a separate hand derivation of each
+//! coefficient: every rate in the chain (v̇_t, β̇, ψ̇, s̈, ÿ1, δ̈, ġᵢ) is affine
+//! in v̇, with no product of two v̇-dependent factors, so ṙ̃_d evaluated at
+//! v̇ = 0 gives R0 and the difference at v̇ = 1 gives R_v̇ exactly. The chain
+//! itself is the one of SPEC §5, checked against finite differences.
+//!
+//! Estimates are advanced by forward Euler over the control period after the
+//! command is computed, then (optionally) projected onto user intervals.
+
+use super::kinematic::{layer1, Layer1};
+use super::{
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
+};
+use crate::error::{finite, Error, RunError};
+use crate::guidance::{advance_target, ApproachAngle};
+use crate::model::{Forces2, Infante};
+use crate::path::Path;
+use nalgebra::{SVector, Vector6};
+
+/// Form of the first regressor entry f1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Variant {
+    /// LJ08 as published: f1 = R0 − k3 ε̃ − k5(ψ−δ).
+    #[default]
+    Paper,
+    /// f1 = R0 − k3 ε̃ − k5(1 − q̂3 g3)(ψ−δ): cancels the cross term exactly.
+    Lyapunov,
+}
+
+/// Switching rule of q̂3.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Q3Rule {
+    /// q̂3 = q3_lo if (ψ−δ) r > 0 else q3_hi (derived; makes the cross term ≤ 0).
+    #[default]
+    Derived,
+    /// LJ08 eq. 28 as printed: q̂3 = q3_hi if (ψ−δ) r > 0 else q3_lo.
+    Lj08Printed,
+}
+
+/// Intervals onto which the adapted estimates are projected.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Projection {
+    /// [lo, hi] for each of the seven p̂.
+    pub p: [[f64; 2]; 7],
+    /// [lo, hi] for each of the three d̂.
+    pub d: [[f64; 2]; 3],
+}
+
+/// Configuration of the robust controller. The defaults are the paper's law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobustConfig {
+    /// u_d, k1..k5, k_δ, ψ_a as for the dynamic controller.
+    pub gains: Gains2,
+    /// Switching bounds [lo, hi] of q1, q2, q3.
+    pub q_bounds: [[f64; 2]; 3],
+    /// Adaptation gains of p̂ (≥ 0; 0 switches a parameter's adaptation off).
+    pub lambda_p: [f64; 7],
+    /// Adaptation gains of d̂ (≥ 0).
+    pub lambda_d: [f64; 3],
+    /// f1 form.
+    pub variant: Variant,
+    /// q̂3 rule.
+    pub q3_rule: Q3Rule,
+    /// `false`: q̂ fixed at the controller model's q (no switching).
+    pub switching: bool,
+    /// Shortest time between two switches of one q̂ᵢ, s (0: none).
+    pub dwell_time: f64,
+    /// Hysteresis band on each switching function σ1 = (ψ−δ)g1, σ2 = (ψ−δ)g2,
+    /// σ3 = (ψ−δ)r (0: none). Within the band the estimate keeps its value.
+    pub hysteresis: [f64; 3],
+    /// Optional projection of p̂, d̂.
+    pub projection: Option<Projection>,
+}
+
+/// Field names used in errors.
+const Q_FIELDS: [&str; 3] = ["q1", "q2", "q3"];
+
+impl RobustConfig {
+    /// The paper's law with the given switching bounds and adaptation gains.
+    pub fn new(
+        gains: Gains2,
+        q_bounds: [[f64; 2]; 3],
+        lambda_p: [f64; 7],
+        lambda_d: [f64; 3],
+    ) -> Self {
+        RobustConfig {
+            gains,
+            q_bounds,
+            lambda_p,
+            lambda_d,
+            variant: Variant::Paper,
+            q3_rule: Q3Rule::Derived,
+            switching: true,
+            dwell_time: 0.0,
+            hysteresis: [0.0; 3],
+            projection: None,
+        }
+    }
+
+    fn validate(&self) -> Result<ApproachAngle, Error> {
+        let approach = self.gains.validate(true)?;
+        for (i, b) in self.q_bounds.iter().enumerate() {
+            finite(Q_FIELDS[i], b[0])?;
+            finite(Q_FIELDS[i], b[1])?;
+            if !(b[0] < b[1]) {
+                return Err(Error::OutOfRange {
+                    field: Q_FIELDS[i],
+                    value: b[0],
+                    allowed: "[lo, hi] with lo < hi",
+                });
+            }
+        }
+        if !(self.q_bounds[2][1] < 1.0) {
+            return Err(Error::OutOfRange {
+                field: "q3",
+                value: self.q_bounds[2][1],
+                allowed: "upper bound < 1 (the denominator 1 - q3 g3 must stay positive)",
+            });
+        }
+        for &l in &self.lambda_p {
+            nonneg("lambda_p", l)?;
+        }
+        for &l in &self.lambda_d {
+            nonneg("lambda_d", l)?;
+        }
+        nonneg("dwell_time", self.dwell_time)?;
+        for &h in &self.hysteresis {
+            nonneg("hysteresis", h)?;
+        }
+        Ok(approach)
+    }
+}
+
+fn nonneg(field: &'static str, v: f64) -> Result<f64, Error> {
+    crate::error::non_negative(field, v)
+}
+
+/// The kinematic reference and its rate, ṙ̃_d = R0 + R_v̇ v̇.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reference {
+    /// r̃_d, rad/s.
+    pub r_tilde_d: f64,
+    /// R0 (ṙ̃_d at v̇ = 0), rad/s².
+    pub r0: f64,
+    /// R_v̇ = ∂ṙ̃_d/∂v̇, rad/m.
+    pub r_vdot: f64,
+    /// 1 − q̂3 g3.
+    pub denominator: f64,
+    /// g1, g2, g3.
+    pub g: [f64; 3],
+    /// ψ − δ.
+    pub e: f64,
+    /// Commanded surge acceleration u̇.
+    pub udot: f64,
+    /// Geometric errors s1, y1 (m), ψ, δ (rad), total speed v_t, target rate ṡ.
+    pub s1: f64,
+    pub y1: f64,
+    pub psi: f64,
+    pub delta: f64,
+    pub vt: f64,
+    pub sdot: f64,
+}
+
+/// g1 = u² v/v_t², g2 = u v|v|/v_t², g3 = u²/v_t².
+#[inline]
+fn regressors(u: f64, v: f64, vt2: f64) -> [f64; 3] {
+    [u * u * v / vt2, u * v * v.abs() / vt2, u * u / vt2]
+}
+
+/// The robust controller of LJ08. Output: (F, Γ).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robust<P> {
+    model: Infante,
+    path: P,
+    cfg: RobustConfig,
+    approach: ApproachAngle,
+    mu0: f64,
+    mu: f64,
+    wraps: WrapCounter,
+    p0: [f64; 7],
+    d0: [f64; 3],
+    p_hat: SVector<f64, 7>,
+    d_hat: SVector<f64, 3>,
+    q_hat: [f64; 3],
+    /// Which bound each q̂ᵢ sits on (`None` before the first tick).
+    q_hi: [Option<bool>; 3],
+    last_switch: [f64; 3],
+    switches: [u64; 3],
+    t: f64,
+}
+
+impl<P: Path<2>> Robust<P> {
+    /// Controller with its own `model` (the initial p̂, d̂ come from it), the
+    /// path, the configuration and the initial target parameter `mu0`.
+    pub fn new(model: Infante, path: P, cfg: RobustConfig, mu0: f64) -> Result<Self, Error> {
+        let approach = cfg.validate()?;
+        let mu0 = check_mu0(mu0)?;
+        let p0 = Self::p_of(&model);
+        let d0 = Self::d_of(&model);
+        if let Some(proj) = &cfg.projection {
+            for (i, b) in proj.p.iter().enumerate() {
+                check_interval("p_bounds", *b, p0[i])?;
+            }
+            for (i, b) in proj.d.iter().enumerate() {
+                check_interval("d_bounds", *b, d0[i])?;
+            }
+        }
+        let q_fixed = [model.q1(), model.q2(), model.q3()];
+        Ok(Robust {
+            model,
+            path,
+            cfg,
+            approach,
+            mu0,
+            mu: mu0,
+            wraps: WrapCounter::default(),
+            p0,
+            d0,
+            p_hat: SVector::from(p0),
+            d_hat: SVector::from(d0),
+            q_hat: q_fixed,
+            q_hi: [None; 3],
+            last_switch: [f64::NEG_INFINITY; 3],
+            switches: [0; 3],
+            t: 0.0,
+        })
+    }
+
+    /// p = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] of a model.
+    pub fn p_of(m: &Infante) -> [f64; 7] {
+        let p = m.params();
+        [
+            m.m_r,
+            m.m_r * m.q3(),
+            m.m_r * m.q1(),
+            m.m_r * m.q2(),
+            p.N_v,
+            p.N_vv,
+            p.N_r,
+        ]
+    }
+
+    /// d = [m_u, X_uu, X_vv] of a model.
+    pub fn d_of(m: &Infante) -> [f64; 3] {
+        [m.m_u, m.params().X_uu, m.params().X_vv]
+    }
+
+    /// Current estimates q̂ = (q̂1, q̂2, q̂3).
+    pub fn q_hat(&self) -> [f64; 3] {
+        self.q_hat
+    }
+    /// Current p̂.
+    pub fn p_hat(&self) -> [f64; 7] {
+        self.p_hat.into()
+    }
+    /// Current d̂.
+    pub fn d_hat(&self) -> [f64; 3] {
+        self.d_hat.into()
+    }
+    /// Number of switches of each q̂ᵢ so far.
+    pub fn switches(&self) -> [u64; 3] {
+        self.switches
+    }
+    /// The current virtual-target parameter μ.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+    /// The configuration.
+    pub fn config(&self) -> &RobustConfig {
+        &self.cfg
+    }
+    /// The controller's model.
+    pub fn model(&self) -> &Infante {
+        &self.model
+    }
+    /// The path followed.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+
+    /// The first layer at state `x`, target `mu` (the denominator there is
+    /// left at 1: the robust law forms its own, 1 − q̂3 g3).
+    fn geometry(&self, x: &Vector6<f64>, mu: f64) -> Result<Layer1, RunError> {
+        let g = &self.cfg.gains;
+        let udot = -g.k4 * (x[3] - g.u_d);
+        layer1(&self.path, g, &self.approach, x, mu, 0.0, udot, 0.0)
+    }
+
+    /// The kinematic reference r̃_d and its rate coefficients R0, R_v̇ at
+    /// state `x`, target `mu`, with the estimates `q_hat` held.
+    pub fn reference(
+        &self,
+        x: &Vector6<f64>,
+        mu: f64,
+        q_hat: [f64; 3],
+    ) -> Result<Reference, RunError> {
+        let l = self.geometry(x, mu)?;
+        self.reference_from(l, x, q_hat)
+    }
+
+    fn reference_from(
+        &self,
+        mut l: Layer1,
+        x: &Vector6<f64>,
+        q_hat: [f64; 3],
+    ) -> Result<Reference, RunError> {
+        let g = &self.cfg.gains;
+        let (u, v) = (x[3], x[4]);
+        let udot = l.udot;
+        let uddot = -g.k4 * udot;
+        let vt = l.vt;
+        let vt2 = vt * vt;
+        let [g1, g2, g3] = regressors(u, v, vt2);
+        let den = 1.0 - q_hat[2] * g3;
+        if !(den > MIN_DENOMINATOR) {
+            return Err(RunError::SingularDenominator { value: den });
+        }
+        let e = l.psi - l.delta;
+        let f_r = l.deltadot - g.k1 * e + l.cc * l.sdot;
+        let w = v * udot / vt2; // v u̇ / v_t²
+        let num = f_r - q_hat[0] * g1 - q_hat[1] * g2 + w;
+        let r_tilde_d = num / den;
+
+        // ṙ̃_d at an assumed v̇ (affine in v̇).
+        let mut rate = |vdot: f64| {
+            l.set_vdot(x, vdot);
+            let (sddot, _y1ddot, deltaddot) = l.second_order(g.k2);
+            let fr_dot =
+                deltaddot - g.k1 * (l.psidot - l.deltadot) + l.gc * l.sdot * l.sdot + l.cc * sddot;
+            // d/dt (· / v_t²) contributes −2 (v̇_t / v_t) (·).
+            let k = 2.0 * l.vtdot / vt;
+            let g1dot = (2.0 * u * udot * v + u * u * vdot) / vt2 - k * g1;
+            let g2dot = (udot * v * v.abs() + 2.0 * u * v.abs() * vdot) / vt2 - k * g2;
+            let g3dot = 2.0 * u * udot / vt2 - k * g3;
+            let wdot = (vdot * udot + v * uddot) / vt2 - k * w;
+            let num_dot = fr_dot - q_hat[0] * g1dot - q_hat[1] * g2dot + wdot;
+            let den_dot = -q_hat[2] * g3dot;
+            (num_dot - r_tilde_d * den_dot) / den
+        };
+        let r0 = rate(0.0);
+        let r_vdot = rate(1.0) - r0;
+        l.set_vdot(x, 0.0);
+        Ok(Reference {
+            r_tilde_d,
+            r0,
+            r_vdot,
+            denominator: den,
+            g: [g1, g2, g3],
+            e,
+            udot,
+            s1: l.s1,
+            y1: l.y1,
+            psi: l.psi,
+            delta: l.delta,
+            vt,
+            sdot: l.sdot,
+        })
+    }
+
+    /// The command at state `x` and target `mu` with the current estimates
+    /// q̂, p̂, d̂ held (no switching, no adaptation, nothing advanced); also
+    /// returns the reference and ε̃ = r − r̃_d. For analysis and tests of the
+    /// continuous-time law.
+    pub fn evaluate(
+        &self,
+        x: &Vector6<f64>,
+        mu: f64,
+    ) -> Result<(Forces2, Reference, f64), RunError> {
+        let rf = self.reference(x, mu, self.q_hat)?;
+        let (cmd, _, _, eps) = self.law(x, &rf)?;
+        Ok((cmd, rf, eps))
+    }
+
+    /// Update the switched estimates from the switching functions.
+    fn switch(&mut self, e: f64, g: [f64; 3], r: f64) {
+        if !self.cfg.switching {
+            return;
+        }
+        let sigma = [e * g[0], e * g[1], e * r];
+        for i in 0..3 {
+            // c > 0 calls for the upper bound.
+            let c = if i == 2 && self.cfg.q3_rule == Q3Rule::Derived {
+                -sigma[i]
+            } else {
+                sigma[i]
+            };
+            let h = self.cfg.hysteresis[i];
+            let want = match self.q_hi[i] {
+                None => Some(c > 0.0),
+                Some(true) if c < -h => Some(false),
+                Some(false) if c > h => Some(true),
+                _ => None,
+            };
+            if let Some(hi) = want {
+                let first = self.q_hi[i].is_none();
+                if first || self.t - self.last_switch[i] >= self.cfg.dwell_time {
+                    if !first {
+                        self.switches[i] += 1;
+                        self.last_switch[i] = self.t;
+                    }
+                    self.q_hi[i] = Some(hi);
+                    self.q_hat[i] = self.cfg.q_bounds[i][hi as usize];
+                }
+            }
+        }
+    }
+
+    /// The command and the estimates' rates at state `x`, with the current q̂.
+    #[allow(clippy::type_complexity)]
+    fn law(
+        &self,
+        x: &Vector6<f64>,
+        rf: &Reference,
+    ) -> Result<(Forces2, SVector<f64, 7>, SVector<f64, 3>, f64), RunError> {
+        let gn = &self.cfg.gains;
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let eps = r - rf.r_tilde_d;
+        let coupling = match self.cfg.variant {
+            Variant::Paper => 1.0,
+            Variant::Lyapunov => rf.denominator,
+        };
+        let f = SVector::<f64, 7>::from([
+            rf.r0 - gn.k3 * eps - gn.k5 * coupling * rf.e,
+            -rf.r_vdot * u * r,
+            rf.r_vdot * u * v,
+            rf.r_vdot * v * v.abs(),
+            -u * v,
+            -v * v.abs(),
+            -u * r,
+        ]);
+        let ue = u - gn.u_d;
+        let l = SVector::<f64, 3>::new(rf.udot, -u * u, -v * v);
+        let cmd = Forces2 {
+            f: self.d_hat.dot(&l),
+            gamma: self.p_hat.dot(&f),
+        };
+        if !(cmd.f.is_finite() && cmd.gamma.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        let lp = SVector::<f64, 7>::from(self.cfg.lambda_p);
+        let ld = SVector::<f64, 3>::from(self.cfg.lambda_d);
+        let p_rate = -lp.component_mul(&f) * eps;
+        let d_rate = -ld.component_mul(&l) * ue;
+        Ok((cmd, p_rate, d_rate, eps))
+    }
+}
+
+fn check_interval(field: &'static str, b: [f64; 2], x0: f64) -> Result<(), Error> {
+    finite(field, b[0])?;
+    finite(field, b[1])?;
+    if !(b[0] <= b[1]) {
+        return Err(Error::OutOfRange {
+            field,
+            value: b[0],
+            allowed: "[lo, hi] with lo <= hi",
+        });
+    }
+    if !(b[0] <= x0 && x0 <= b[1]) {
+        return Err(Error::OutOfRange {
+            field,
+            value: x0,
+            allowed: "an interval containing the initial estimate",
+        });
+    }
+    Ok(())
+}
+
+impl<P: Path<2>> Controller<6> for Robust<P> {
+    type Command = Forces2;
+    type Diagnostics = Diagnostics2;
+
+    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, Diagnostics2), RunError> {
+        check_input(x, dt)?;
+        // The switching functions need only ψ − δ, g and r, which do not
+        // depend on q̂: switch first, then form the reference with the new q̂.
+        let l = self.geometry(x, self.mu)?;
+        let vt2 = l.vt * l.vt;
+        self.switch(l.psi - l.delta, regressors(x[3], x[4], vt2), x[5]);
+        let rf = self.reference_from(l, x, self.q_hat)?;
+        let (cmd, p_rate, d_rate, eps) = self.law(x, &rf)?;
+        // Adaptation (forward Euler over the period), then projection.
+        let mut p = self.p_hat + p_rate * dt;
+        let mut d = self.d_hat + d_rate * dt;
+        if let Some(proj) = &self.cfg.projection {
+            for i in 0..7 {
+                p[i] = p[i].clamp(proj.p[i][0], proj.p[i][1]);
+            }
+            for i in 0..3 {
+                d[i] = d[i].clamp(proj.d[i][0], proj.d[i][1]);
+            }
+        }
+        if !(p.iter().chain(d.iter()).all(|v| v.is_finite())) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        let mu = self.mu;
+        self.mu = advance_target(&self.path, mu, rf.sdot, dt)?;
+        self.p_hat = p;
+        self.d_hat = d;
+        self.t += dt;
+        let ue = x[3] - self.cfg.gains.u_d;
+        let k5 = self.cfg.gains.k5;
+        Ok((
+            cmd,
+            Diagnostics2 {
+                mu,
+                s1: rf.s1,
+                y1: rf.y1,
+                psi_e: rf.psi,
+                delta: rf.delta,
+                eps,
+                lyapunov: 0.5 * k5 * rf.e * rf.e + 0.5 * eps * eps + 0.5 * ue * ue,
+                sdot: rf.sdot,
+                vt: rf.vt,
+                denominator: rf.denominator,
+                psi_wraps: self.wraps.update(rf.psi),
+            },
+        ))
+    }
+
+    fn reset(&mut self) {
+        self.mu = self.mu0;
+        self.wraps = WrapCounter::default();
+        self.p_hat = SVector::from(self.p0);
+        self.d_hat = SVector::from(self.d0);
+        self.q_hat = [self.model.q1(), self.model.q2(), self.model.q3()];
+        self.q_hi = [None; 3];
+        self.last_switch = [f64::NEG_INFINITY; 3];
+        self.switches = [0; 3];
+        self.t = 0.0;
+    }
+}

@@ -43,8 +43,13 @@ fn ticks(c: &mut Criterion) {
             out
         })
     });
-    let mut kin =
-        Kinematic::new(plant, Path2::from(Polynomial::table_i()), Gains2::LS07, ctrl.mu()).unwrap();
+    let mut kin = Kinematic::new(
+        plant,
+        Path2::from(Polynomial::table_i()),
+        Gains2::LS07,
+        ctrl.mu(),
+    )
+    .unwrap();
     g.bench_function("kinematic", |b| {
         b.iter(|| {
             let out = kin.step(black_box(&x), black_box(0.01));

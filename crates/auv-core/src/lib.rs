@@ -57,6 +57,9 @@
 //! ```
 #![no_std]
 #![forbid(unsafe_code)]
+// Range checks are written `!(x > 0.0)` on purpose: the negated form also
+// rejects NaN, which `x <= 0.0` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("auv-core needs either the `std` feature (default) or the `libm` feature for its scalar mathematics");

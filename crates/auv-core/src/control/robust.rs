@@ -419,12 +419,12 @@ impl<P: Path<2>> Robust<P> {
             return;
         }
         let sigma = [e * g[0], e * g[1], e * r];
-        for i in 0..3 {
+        for (i, &sigma_i) in sigma.iter().enumerate() {
             // c > 0 calls for the upper bound.
             let c = if i == 2 && self.cfg.q3_rule == Q3Rule::Derived {
-                -sigma[i]
+                -sigma_i
             } else {
-                sigma[i]
+                sigma_i
             };
             let h = self.cfg.hysteresis[i];
             let want = match self.q_hi[i] {

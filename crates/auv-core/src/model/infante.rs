@@ -195,6 +195,7 @@ impl Infante {
     }
 
     /// The Infante preset.
+    #[allow(clippy::self_named_constructors)]
     pub fn infante() -> Self {
         Self::new(InfanteParams::INFANTE).expect("the Infante preset is valid")
     }

@@ -5,13 +5,19 @@
 //! `auvpath.errors`, and `simulate_2d` runs the whole fixed-rate loop in Rust
 //! with the GIL released, writing into buffers allocated once.
 
-use auv_core::control::{Backstepping, Controller, Diagnostics2, Gains2, Kinematic};
-use auv_core::model::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante, Plant};
+use auv_core::control::{
+    Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Projection, Q3Rule, Robust,
+    RobustConfig, Variant,
+};
+use auv_core::model::{
+    Forces2, Infante, InfanteParams, InfanteRich, KinematicCommand, KinematicInfante, Plant,
+    RichTerms,
+};
 use auv_core::path::{Circle, Frame2, Line, Path, Path2, Polynomial, Spline2};
 use auv_core::sim::{run, Outcome, SimConfig};
 use auv_core::{Error, RunError};
 use nalgebra::Vector6;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
@@ -498,12 +504,267 @@ impl PyDynamic {
     }
 }
 
-// ---------------------------------------------------------------- whole run
-
-/// The recorded channels of a 2-D run, each allocated once.
-struct Record2 {
-    cols: [Vec<f64>; 18],
+/// Robust hybrid adaptive/switching controller (LJ08; SPEC §6):
+/// `step(state, dt) -> (F, Gamma)`. The initial p̂, d̂ come from `model`.
+#[pyclass(name = "RobustController", module = "auvpath._core")]
+#[derive(Clone)]
+struct PyRobust {
+    inner: Robust<Path2>,
+    last: Diagnostics2,
 }
+
+fn parse_variant(s: &str) -> PyResult<Variant> {
+    match s {
+        "paper" => Ok(Variant::Paper),
+        "lyapunov" => Ok(Variant::Lyapunov),
+        _ => Err(ConfigError::new_err((
+            format!("variant = {s:?}: allowed \"paper\" or \"lyapunov\""),
+            "variant",
+        ))),
+    }
+}
+
+fn parse_q3_rule(s: &str) -> PyResult<Q3Rule> {
+    match s {
+        "derived" => Ok(Q3Rule::Derived),
+        "lj08_printed" => Ok(Q3Rule::Lj08Printed),
+        _ => Err(ConfigError::new_err((
+            format!("q3_rule = {s:?}: allowed \"derived\" or \"lj08_printed\""),
+            "q3_rule",
+        ))),
+    }
+}
+
+/// A scalar applied to all three switching functions, or three values.
+fn three(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<[f64; 3]> {
+    if let Ok(v) = obj.extract::<[f64; 3]>() {
+        return Ok(v);
+    }
+    let v = float_arg(obj, key)?;
+    Ok([v; 3])
+}
+
+#[pymethods]
+impl PyRobust {
+    #[new]
+    #[pyo3(signature = (
+        model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k3 = 1.0, k4 = 1.0, k5 = 1.0, k_delta = 1.0,
+        psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0,
+        q1 = [-0.1051, -0.0526], q2 = [-0.2534, -0.0676], q3 = [0.5, 0.7],
+        lambda_p = [10.0; 7], lambda_d = [100.0; 3],
+        variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
+        hysteresis = None, p_bounds = None, d_bounds = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        model: PyRef<'_, PyInfante>,
+        path: PyRef<'_, PyPath>,
+        u_d: f64,
+        k1: f64,
+        k2: f64,
+        k3: f64,
+        k4: f64,
+        k5: f64,
+        k_delta: f64,
+        psi_a: f64,
+        mu0: f64,
+        q1: [f64; 2],
+        q2: [f64; 2],
+        q3: [f64; 2],
+        lambda_p: [f64; 7],
+        lambda_d: [f64; 3],
+        variant: &str,
+        q3_rule: &str,
+        switching: bool,
+        dwell_time: f64,
+        hysteresis: Option<&Bound<'_, PyAny>>,
+        p_bounds: Option<[[f64; 2]; 7]>,
+        d_bounds: Option<[[f64; 2]; 3]>,
+    ) -> PyResult<Self> {
+        let g = gains(u_d, k1, k2, k3, k4, k5, k_delta, psi_a);
+        let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
+        cfg.variant = parse_variant(variant)?;
+        cfg.q3_rule = parse_q3_rule(q3_rule)?;
+        cfg.switching = switching;
+        cfg.dwell_time = dwell_time;
+        if let Some(h) = hysteresis {
+            cfg.hysteresis = three(h, "hysteresis")?;
+        }
+        cfg.projection = match (p_bounds, d_bounds) {
+            (None, None) => None,
+            (Some(p), Some(d)) => Some(Projection { p, d }),
+            _ => {
+                return Err(ConfigError::new_err((
+                    "projection needs both p_bounds (7 intervals) and d_bounds (3 intervals)",
+                    if p_bounds.is_none() {
+                        "p_bounds"
+                    } else {
+                        "d_bounds"
+                    },
+                )))
+            }
+        };
+        let inner = Robust::new(model.inner, path.inner.clone(), cfg, mu0).map_err(config_err)?;
+        Ok(PyRobust {
+            inner,
+            last: Diagnostics2::default(),
+        })
+    }
+
+    /// One tick: the command (F, Gamma) at `state`; switches q̂, adapts p̂ and
+    /// d̂ and advances μ by `dt`.
+    fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
+        check_dt(dt)?;
+        let (c, d) = self
+            .inner
+            .step(&Vector6::from(state), dt)
+            .map_err(run_err)?;
+        self.last = d;
+        Ok((c.f, c.gamma))
+    }
+
+    /// Diagnostics of the last tick (with q_hat, p_hat, d_hat, switches).
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = diagnostics_dict(py, &self.last)?;
+        d.set_item("q_hat", self.inner.q_hat().to_vec())?;
+        d.set_item("p_hat", self.inner.p_hat().to_vec())?;
+        d.set_item("d_hat", self.inner.d_hat().to_vec())?;
+        d.set_item("switches", self.inner.switches().to_vec())?;
+        Ok(d)
+    }
+
+    /// Current (q̂1, q̂2, q̂3).
+    #[getter]
+    fn q_hat(&self) -> Vec<f64> {
+        self.inner.q_hat().to_vec()
+    }
+    /// Current p̂ = estimates of [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r].
+    #[getter]
+    fn p_hat(&self) -> Vec<f64> {
+        self.inner.p_hat().to_vec()
+    }
+    /// Current d̂ = estimates of [m_u, X_uu, X_vv].
+    #[getter]
+    fn d_hat(&self) -> Vec<f64> {
+        self.inner.d_hat().to_vec()
+    }
+    /// Switches of each q̂ᵢ so far.
+    #[getter]
+    fn switches(&self) -> Vec<u64> {
+        self.inner.switches().to_vec()
+    }
+    /// The current virtual-target parameter μ.
+    #[getter]
+    fn mu(&self) -> f64 {
+        self.inner.mu()
+    }
+    /// Restore the initial state (μ0, estimates from the model).
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.last = Diagnostics2::default();
+    }
+    /// p of a model, [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] (to compare estimates with).
+    #[staticmethod]
+    fn p_of(model: PyRef<'_, PyInfante>) -> Vec<f64> {
+        Robust::<Path2>::p_of(&model.inner).to_vec()
+    }
+    /// d of a model, [m_u, X_uu, X_vv].
+    #[staticmethod]
+    fn d_of(model: PyRef<'_, PyInfante>) -> Vec<f64> {
+        Robust::<Path2>::d_of(&model.inner).to_vec()
+    }
+}
+
+// ---------------------------------------------------------------- richer plant
+
+/// The Infante model plus unmodelled terms (LJ08 §III-D): a Munk yaw moment
+/// `munk`·u·v (kg), quadratic yaw damping `N_rr`·r|r| (kg m²), the surge
+/// Coriolis term m_v v r, and sign-correct surge drag. Placeholder defaults.
+#[pyclass(name = "InfanteRich", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+struct PyInfanteRich {
+    inner: InfanteRich,
+}
+
+#[pymethods]
+impl PyInfanteRich {
+    #[new]
+    #[pyo3(signature = (base, *, munk = RichTerms::DEFAULT.munk, N_rr = RichTerms::DEFAULT.n_rr, surge_coriolis = true))]
+    #[allow(non_snake_case)]
+    fn new(
+        base: PyRef<'_, PyInfante>,
+        munk: f64,
+        N_rr: f64,
+        surge_coriolis: bool,
+    ) -> PyResult<Self> {
+        let inner = InfanteRich::new(
+            base.inner,
+            RichTerms {
+                munk,
+                n_rr: N_rr,
+                surge_coriolis,
+            },
+        )
+        .map_err(config_err)?;
+        Ok(PyInfanteRich { inner })
+    }
+
+    /// The base model's parameters.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = params_dict(py, self.inner.base().params())?;
+        d.set_item("munk", self.inner.terms().munk)?;
+        d.set_item("N_rr", self.inner.terms().n_rr)?;
+        d.set_item("surge_coriolis", self.inner.terms().surge_coriolis)?;
+        Ok(d)
+    }
+
+    /// ẋ for state (x, y, psi, u, v, r) and command (F, Gamma).
+    fn derivative(&self, state: [f64; 6], command: [f64; 2]) -> PyResult<[f64; 6]> {
+        finite_state(&state)?;
+        let d = self.inner.derivative(
+            0.0,
+            &Vector6::from(state),
+            &Forces2 {
+                f: command[0],
+                gamma: command[1],
+            },
+        );
+        Ok(d.into())
+    }
+
+    /// One control period: `substeps` RK4 steps over `dt` with the command held.
+    #[pyo3(signature = (state, command, dt, substeps = 1))]
+    fn step(
+        &self,
+        state: [f64; 6],
+        command: [f64; 2],
+        dt: f64,
+        substeps: u32,
+    ) -> PyResult<[f64; 6]> {
+        check_dt(dt)?;
+        finite_state(&state)?;
+        if substeps == 0 {
+            return Err(ConfigError::new_err((
+                "substeps = 0: out of range, allowed integer >= 1",
+                "substeps",
+            )));
+        }
+        let cmd = Forces2 {
+            f: command[0],
+            gamma: command[1],
+        };
+        let out: [f64; 6] = self
+            .inner
+            .step(0.0, &Vector6::from(state), &cmd, dt, substeps)
+            .into();
+        finite_state(&out)?;
+        Ok(out)
+    }
+}
+
+// ---------------------------------------------------------------- whole run
 
 const COLUMNS_2D: [&str; 18] = [
     "t",
@@ -526,10 +787,33 @@ const COLUMNS_2D: [&str; 18] = [
     "denominator",
 ];
 
+/// The recorded channels of a 2-D run, each allocated once; `extra` holds
+/// the adaptive estimates of the robust controller (q̂, p̂, d̂ row-major).
+struct Record2 {
+    cols: [Vec<f64>; 18],
+    q_hat: Vec<f64>,
+    p_hat: Vec<f64>,
+    d_hat: Vec<f64>,
+    switches: [u64; 3],
+    psi_wraps: u32,
+}
+
 impl Record2 {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, adaptive: bool) -> Self {
+        let cap = |k: usize| {
+            if adaptive {
+                Vec::with_capacity(n * k)
+            } else {
+                Vec::new()
+            }
+        };
         Record2 {
             cols: std::array::from_fn(|_| Vec::with_capacity(n)),
+            q_hat: cap(3),
+            p_hat: cap(7),
+            d_hat: cap(3),
+            switches: [0; 3],
+            psi_wraps: 0,
         }
     }
     #[inline]
@@ -557,17 +841,63 @@ impl Record2 {
         for (c, v) in self.cols.iter_mut().zip(row) {
             c.push(v);
         }
+        self.psi_wraps = d.psi_wraps;
+    }
+    #[inline]
+    fn push_robust<P: Path<2>>(&mut self, c: &Robust<P>) {
+        self.q_hat.extend_from_slice(&c.q_hat());
+        self.p_hat.extend_from_slice(&c.p_hat());
+        self.d_hat.extend_from_slice(&c.d_hat());
+        self.switches = c.switches();
+    }
+}
+
+/// The plant of a run.
+#[derive(Clone, Copy)]
+enum Plant2 {
+    Base(Infante),
+    Rich(InfanteRich),
+}
+
+fn plant_arg(obj: &Bound<'_, PyAny>) -> PyResult<Plant2> {
+    if let Ok(p) = obj.cast::<PyInfante>() {
+        Ok(Plant2::Base(p.get().inner))
+    } else if let Ok(p) = obj.cast::<PyInfanteRich>() {
+        Ok(Plant2::Rich(p.get().inner))
+    } else {
+        Err(PyTypeError::new_err(format!(
+            "plant: expected Infante or InfanteRich, got {}",
+            type_name(obj)
+        )))
+    }
+}
+
+/// Run a force-driven controller on either plant.
+fn run_forces<C, S>(
+    plant: Plant2,
+    ctrl: &mut C,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+    sink: S,
+) -> Outcome
+where
+    C: Controller<6, Command = Forces2>,
+    S: FnMut(&auv_core::sim::Sample<'_, 6, C>),
+{
+    match plant {
+        Plant2::Base(p) => run(&p, ctrl, x0, cfg, sink),
+        Plant2::Rich(p) => run(&p, ctrl, x0, cfg, sink),
     }
 }
 
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64
-/// arrays plus `status`, `message`, `fail_step` (see the stub file for keys).
+/// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
 #[pyfunction]
 #[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1))]
 fn simulate_2d<'py>(
     py: Python<'py>,
-    plant: PyRef<'py, PyInfante>,
+    plant: &Bound<'py, PyAny>,
     controller: &Bound<'py, PyAny>,
     initial: [f64; 6],
     dt: f64,
@@ -583,21 +913,38 @@ fn simulate_2d<'py>(
     }
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
-    let plant = plant.inner;
+    let plant = plant_arg(plant)?;
+    let mut adaptive = false;
     let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
         let mut ctrl = c.borrow().inner.clone();
         py.detach(move || {
-            let mut rec = Record2::new(n);
-            let out = run(&plant, &mut ctrl, &x0, &cfg, |s| {
+            let mut rec = Record2::new(n, false);
+            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
             });
             (rec, out)
         })
-    } else if let Ok(c) = controller.cast::<PyKinematic>() {
+    } else if let Ok(c) = controller.cast::<PyRobust>() {
+        adaptive = true;
         let mut ctrl = c.borrow().inner.clone();
-        let kplant = KinematicInfante(plant);
         py.detach(move || {
-            let mut rec = Record2::new(n);
+            let mut rec = Record2::new(n, true);
+            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
+                rec.push_robust(s.controller);
+            });
+            (rec, out)
+        })
+    } else if let Ok(c) = controller.cast::<PyKinematic>() {
+        let Plant2::Base(base) = plant else {
+            return Err(PyTypeError::new_err(
+                "the kinematic controller drives the Infante model only (plant: Infante)",
+            ));
+        };
+        let mut ctrl = c.borrow().inner.clone();
+        let kplant = KinematicInfante(base);
+        py.detach(move || {
+            let mut rec = Record2::new(n, false);
             let out = run(
                 &kplant,
                 &mut ctrl,
@@ -612,13 +959,30 @@ fn simulate_2d<'py>(
         })
     } else {
         return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController or DynamicController, got {}",
+            "controller: expected KinematicController, DynamicController or RobustController, got {}",
             type_name(controller)
         )));
     };
     let d = PyDict::new(py);
+    let rows = rec.cols[0].len();
     for (name, col) in COLUMNS_2D.iter().zip(rec.cols) {
         d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    d.set_item("psi_wraps", rec.psi_wraps)?;
+    if adaptive {
+        d.set_item(
+            "q_hat",
+            PyArray1::from_vec(py, rec.q_hat).reshape([rows, 3])?,
+        )?;
+        d.set_item(
+            "p_hat",
+            PyArray1::from_vec(py, rec.p_hat).reshape([rows, 7])?,
+        )?;
+        d.set_item(
+            "d_hat",
+            PyArray1::from_vec(py, rec.d_hat).reshape([rows, 3])?,
+        )?;
+        d.set_item("switches", rec.switches.to_vec())?;
     }
     match outcome.failure {
         None => {
@@ -648,6 +1012,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWaypoints>()?;
     m.add_class::<PyKinematic>()?;
     m.add_class::<PyDynamic>()?;
+    m.add_class::<PyRobust>()?;
+    m.add_class::<PyInfanteRich>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     Ok(())

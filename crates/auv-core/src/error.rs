@@ -88,6 +88,8 @@ pub enum RunError {
     NonFiniteState,
     /// The controller produced a non-finite command or internal state.
     NonFiniteCommand,
+    /// An adaptive estimate (p̂, d̂, …) went non-finite.
+    NonFiniteEstimate,
     /// The total speed v_t = √(u² + v²) fell below the controller's minimum:
     /// the sideslip β and the path-angle error ψ are undefined at v_t = 0.
     SpeedTooLow { vt: f64 },
@@ -106,6 +108,7 @@ impl fmt::Display for RunError {
         match *self {
             RunError::NonFiniteState => write!(f, "non-finite state"),
             RunError::NonFiniteCommand => write!(f, "non-finite command or controller state"),
+            RunError::NonFiniteEstimate => write!(f, "an adaptive estimate went non-finite"),
             RunError::SpeedTooLow { vt } => write!(f, "total speed v_t = {vt:e} m/s too low"),
             RunError::SingularDenominator { value } => {
                 write!(f, "denominator 1 - q3 cos^2(beta) = {value:e} not positive")

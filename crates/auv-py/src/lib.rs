@@ -35,6 +35,7 @@ fn status_name(e: &RunError) -> &'static str {
     match e {
         RunError::NonFiniteState => "non_finite_state",
         RunError::NonFiniteCommand => "non_finite_command",
+        RunError::NonFiniteEstimate => "non_finite_estimate",
         RunError::SpeedTooLow { .. } => "speed_too_low",
         RunError::SingularDenominator { .. } => "singular_denominator",
         RunError::PathNotRegular { .. } => "path_not_regular",

@@ -532,7 +532,7 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
             }
         }
         if !(p.iter().chain(d.iter()).all(|v| v.is_finite())) {
-            return Err(RunError::NonFiniteCommand);
+            return Err(RunError::NonFiniteEstimate);
         }
         let mu = self.mu;
         self.mu = advance_target(&self.path, mu, rf.sdot, dt)?;

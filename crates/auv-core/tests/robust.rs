@@ -4,6 +4,8 @@
 //! bookkeeping of both f1 variants, the switching rule's sign property,
 //! dwell time and hysteresis, projection, and bad configurations.
 
+#![allow(clippy::needless_range_loop)] // parallel arrays indexed together read clearer
+
 use auv_core::control::{
     Backstepping, Controller, Gains2, Projection, Q3Rule, Robust, RobustConfig, Variant,
 };
@@ -316,10 +318,10 @@ fn dwell_time_and_hysteresis_limit_switching() {
         let mut last = [0u64; 3];
         let out = run(&plant, &mut c, &x0, &sim, |s| {
             let sw = s.controller.switches();
-            for i in 0..3 {
-                if sw[i] != last[i] {
-                    times[i].push(s.t);
-                    last[i] = sw[i];
+            for ((t, l), &n) in times.iter_mut().zip(last.iter_mut()).zip(sw.iter()) {
+                if n != *l {
+                    t.push(s.t);
+                    *l = n;
                 }
             }
         });

@@ -78,6 +78,9 @@ pub(crate) fn layer1<P: Path<2> + ?Sized>(
     let (u, v) = (x[3], x[4]);
     let e = errors2(x[0], x[1], x[2], u, v, &frame);
     let vt = e.vt;
+    if !vt.is_finite() {
+        return Err(RunError::NonFiniteState);
+    }
     if !(vt >= MIN_SPEED) {
         return Err(RunError::SpeedTooLow { vt });
     }

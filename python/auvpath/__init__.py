@@ -1,0 +1,62 @@
+"""auvpath: nonlinear path-following control of autonomous underwater vehicles.
+
+The mathematics (vehicle models, paths, guidance, controllers, the fixed-rate
+simulator) lives in the compiled core :mod:`auvpath._core` (Rust); this package
+adds scenarios, results, plots and a command line.
+
+Example
+-------
+>>> import auvpath
+>>> result = auvpath.simulate("ls07_fig3_6", **{"simulation.duration": 5.0})
+>>> result.ok, len(result)
+(True, 501)
+>>> sorted(auvpath.bundled_scenarios())[:2]
+['circle_centre', 'lawnmower']
+
+``import auvpath`` does not import matplotlib; :mod:`auvpath.plotting` (or
+:meth:`Result.plot`) does.
+"""
+
+from __future__ import annotations
+
+from importlib import metadata as _metadata
+
+from auvpath._core import (
+    Circle,
+    DynamicController,
+    Infante,
+    KinematicController,
+    Line,
+    Polynomial,
+    Waypoints,
+)
+from auvpath.errors import AuvPathError, ConfigError, SimulationError
+from auvpath.result import Result
+from auvpath.scenario import DEFAULT_SCENARIO, Scenario, bundled_scenarios, load_scenario, scenario_path
+from auvpath.sim import simulate
+
+try:
+    __version__ = _metadata.version("auvpath")
+except _metadata.PackageNotFoundError:  # running from a source tree
+    __version__ = "0+unknown"
+
+__all__ = [
+    "DEFAULT_SCENARIO",
+    "AuvPathError",
+    "Circle",
+    "ConfigError",
+    "DynamicController",
+    "Infante",
+    "KinematicController",
+    "Line",
+    "Polynomial",
+    "Result",
+    "Scenario",
+    "SimulationError",
+    "Waypoints",
+    "__version__",
+    "bundled_scenarios",
+    "load_scenario",
+    "scenario_path",
+    "simulate",
+]

@@ -1,0 +1,205 @@
+"""Command line: ``auvpath run | list | validate``.
+
+Exit codes: 0 success; 1 the run failed (its outputs are still written) or an
+output could not be written; 2 an invalid scenario or command line (message on
+stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import tomllib
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from auvpath.errors import AuvPathError, ConfigError
+
+__all__ = ["main"]
+
+EXIT_OK = 0
+EXIT_RUN_FAILED = 1
+EXIT_CONFIG = 2
+
+
+def _parser() -> argparse.ArgumentParser:
+    from auvpath import DEFAULT_SCENARIO, __version__
+
+    parser = argparse.ArgumentParser(
+        prog="auvpath",
+        description="Path-following control of autonomous underwater vehicles (2-D, Infante AUV).",
+    )
+    parser.add_argument("--version", action="version", version=f"auvpath {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    run = sub.add_parser("run", help="simulate a scenario and write result.npz, metrics.json and plots")
+    run.add_argument(
+        "scenario",
+        nargs="?",
+        default=DEFAULT_SCENARIO,
+        metavar="SCENARIO",
+        help=f"a TOML file or a bundled scenario name (default: {DEFAULT_SCENARIO}; see 'auvpath list')",
+    )
+    run.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="output directory (default: ./auvpath-out/<scenario name>)",
+    )
+    run.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="override a value, e.g. --set controller.k1=2 --set simulation.duration=20 "
+        '(VALUE is TOML: 2, 0.5, true, "kinematic", [0, 1]); repeatable',
+    )
+    run.add_argument(
+        "--threshold", type=float, default=0.1, metavar="M", help="error band for the settling time, m (default: 0.1)"
+    )
+
+    sub.add_parser("list", help="list the bundled scenarios")
+
+    validate = sub.add_parser("validate", help="check a scenario without running it")
+    validate.add_argument("scenario", metavar="SCENARIO", help="a TOML file or a bundled scenario name")
+    return parser
+
+
+def _parse_override(text: str) -> tuple[str, Any]:
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. controller.k1=2", key=None)
+    try:
+        parsed = tomllib.loads(f"value = {value.strip()}")["value"]
+    except tomllib.TOMLDecodeError:
+        parsed = value.strip()  # a bare word: a string, e.g. --set controller.kind=kinematic
+    return key, parsed
+
+
+def _json_safe(value: Any) -> Any:
+    """NaN and infinities to ``None`` (strict JSON has neither)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    return value
+
+
+def _fmt(value: Any, unit: str = "", spec: str = ".4g") -> str:
+    if value is None:
+        return "n/a"
+    if isinstance(value, bool):
+        return "yes" if value else "NO"
+    return f"{value:{spec}}{' ' + unit if unit else ''}"
+
+
+def _summary(result: Any, metrics: dict[str, Any], threshold: float) -> str:
+    sc = result.scenario
+    m = metrics
+    rows = [
+        ("scenario", f"{sc.name} ({sc['controller.kind']} controller, {sc['path.kind']} path)"),
+        ("status", result.status + (f": {result.message}" if result.message else "")),
+        ("samples", f"{len(result)}" + (f" (t = 0 .. {result.t[-1]:g} s)" if len(result) else "")),
+        ("settling time", f"{_fmt(m['settling_time'], 's')} (|y1|, |s1| < {threshold:g} m)"),
+        ("final s1, y1", f"{_fmt(m['final_s1'], 'm', '.3e')}, {_fmt(m['final_y1'], 'm', '.3e')}"),
+        ("final |u - u_d|", _fmt(m["final_u_error"], "m/s", ".3e")),
+        ("rms y1, last half", _fmt(m["rms_y1_last_half"], "m", ".3e")),
+        ("peak |F|, |Gamma|", f"{_fmt(m['peak_F'], 'N')}, {_fmt(m['peak_Gamma'], 'N m')}"),
+        ("min v_t", f"{_fmt(m['min_vt'], 'm/s')} (positive: {_fmt(m['vt_positive'])})"),
+        ("min denominator", f"{_fmt(m['min_denominator'])} (positive: {_fmt(m['denominators_positive'])})"),
+    ]
+    return "\n".join(f"{label:<18} {value}" for label, value in rows)
+
+
+def _safe_dirname(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
+
+
+def _run(args: argparse.Namespace) -> int:
+    from auvpath import load_scenario, simulate
+
+    overrides = dict(_parse_override(text) for text in args.overrides)
+    scenario = load_scenario(args.scenario, **overrides)
+    if not args.threshold > 0:
+        raise ConfigError(f"--threshold = {args.threshold}: out of range, allowed (0, inf) m", key=None)
+    out = args.out if args.out is not None else Path("auvpath-out") / _safe_dirname(scenario.name)
+
+    result = simulate(scenario)
+    metrics = result.metrics(threshold=args.threshold)
+
+    out.mkdir(parents=True, exist_ok=True)
+    result.to_npz(out / "result.npz")
+    report = {
+        "scenario": scenario.name,
+        "status": result.status,
+        "message": result.message,
+        "fail_step": result.fail_step,
+        "threshold": args.threshold,
+        "metrics": _json_safe(metrics),
+        "config": scenario.to_dict(),
+    }
+    (out / "metrics.json").write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    written = [out / "result.npz", out / "metrics.json"]
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from auvpath.plotting import save_figures
+
+        written += save_figures(result, out)
+
+    print(_summary(result, metrics, args.threshold))
+    print(f"{'wrote':<18} {', '.join(str(p) for p in written)}")
+    if not result.ok:
+        print(f"auvpath: run failed: {result.status}: {result.message}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    return EXIT_OK
+
+
+def _list(_args: argparse.Namespace) -> int:
+    from auvpath import DEFAULT_SCENARIO, bundled_scenarios
+
+    scenarios = bundled_scenarios()
+    width = max(len(name) for name in scenarios)
+    for name, description in scenarios.items():
+        mark = " (default)" if name == DEFAULT_SCENARIO else ""
+        print(f"{name:<{width}}  {' '.join(description.split())}{mark}")
+    return EXIT_OK
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from auvpath import load_scenario
+
+    sc = load_scenario(args.scenario)
+    sim = sc["simulation"]
+    print(
+        f"ok: {sc.name}: {sc['controller.kind']} controller on a {sc['path.kind']} path, "
+        f"{sim['duration']:g} s at dt = {sim['dt']:g} s"
+    )
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, usage errors
+        return e.code if isinstance(e.code, int) else EXIT_CONFIG
+    command = {"run": _run, "list": _list, "validate": _validate}[args.command]
+    try:
+        return command(args)
+    except ConfigError as e:
+        print(f"auvpath: error: {e.message}", file=sys.stderr)
+        return EXIT_CONFIG
+    except (AuvPathError, OSError) as e:
+        print(f"auvpath: error: {e}", file=sys.stderr)
+        return EXIT_RUN_FAILED

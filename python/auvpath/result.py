@@ -1,0 +1,319 @@
+"""The result of a run: named time series, the run's status and a metrics summary."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from auvpath.scenario import Scenario
+
+__all__ = ["Result"]
+
+#: Keys of the simulator's output that are not time series.
+_META_KEYS = ("status", "message", "fail_step")
+#: Name of the JSON metadata entry in an ``.npz`` file.
+_NPZ_META = "__meta__"
+_NPZ_FORMAT = 1
+
+
+class Result:
+    """A simulated run: float64 time series of equal length, plus status.
+
+    Each series is an attribute (``result.t``, ``result.y1``, ...) and an entry
+    of :attr:`arrays`; it is 1-D, or time-major 2-D ``(N, n)`` for vector
+    histories. The simulator (:func:`auvpath.simulate`) returns at least
+
+    =============  ======  =====================================================
+    name           unit    meaning
+    =============  ======  =====================================================
+    t              s       sample time t_k = k dt
+    x, y           m       position
+    psi            rad     yaw psi_B
+    u, v           m/s     surge, sway
+    r              rad/s   yaw rate
+    mu             --      virtual-target parameter
+    s1, y1         m       along-track, cross-track error
+    psi_e          rad     velocity-to-tangent angle psi (SPEC section 3)
+    delta          rad     approach angle delta(y1)
+    F              N       surge force (0 for the kinematic controller)
+    Gamma          N m     yaw torque (0 for the kinematic controller)
+    eps            rad/s   backstepping error r - zeta (0 for kinematic)
+    V              --      Lyapunov value (V1 kinematic, V2 dynamic)
+    vt             m/s     total speed
+    denominator    --      1 - q3 cos^2(beta) of the solved yaw law
+    =============  ======  =====================================================
+
+    A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
+    the last sample computed; :attr:`status` and :attr:`message` say why.
+    Whatever else the simulator reports that is not a time series (such as
+    ``psi_wraps``, the number of times psi crossed +-pi) is in :attr:`info`.
+
+    Parameters
+    ----------
+    arrays:
+        Name -> 1-D array or time-major 2-D array, all with the same number
+        of samples (stored read-only, float64).
+    status:
+        ``"ok"`` or the failure cause (e.g. ``"speed_too_low"``).
+    message:
+        Human-readable failure description ("" when ok).
+    scenario:
+        The :class:`~auvpath.Scenario` that produced the run, if known.
+    fail_step:
+        Control step at which the run failed, or ``None``.
+    info:
+        Other results of the run (JSON-compatible values).
+    """
+
+    __slots__ = ("_arrays", "status", "message", "scenario", "fail_step", "info")
+
+    def __init__(
+        self,
+        arrays: Mapping[str, ArrayLike],
+        *,
+        status: str = "ok",
+        message: str = "",
+        scenario: Scenario | None = None,
+        fail_step: int | None = None,
+        info: Mapping[str, Any] | None = None,
+    ) -> None:
+        stored: dict[str, NDArray[np.float64]] = {}
+        length = None
+        for name, values in arrays.items():
+            a = np.array(values, dtype=np.float64, order="C")  # a copy: the Result owns its data
+            if a.ndim not in (1, 2):
+                raise ValueError(f"Result array {name!r} must be 1-D or time-major 2-D, got shape {a.shape}")
+            if length is not None and a.shape[0] != length:
+                raise ValueError(f"Result array {name!r} has {a.shape[0]} samples, expected {length}")
+            length = a.shape[0]
+            a.flags.writeable = False
+            stored[name] = a
+        self._arrays = stored
+        self.status = str(status)
+        self.message = str(message)
+        self.scenario = scenario
+        self.fail_step = None if fail_step is None else int(fail_step)
+        self.info = dict(info or {})
+
+    @classmethod
+    def from_core(cls, output: Mapping[str, Any], scenario: Scenario | None = None) -> Result:
+        """Wrap the dict returned by ``auvpath._core.simulate_2d``: its arrays
+        become the time series, its other entries (besides status, message and
+        fail_step) go to :attr:`info`."""
+        arrays = {k: v for k, v in output.items() if isinstance(v, np.ndarray)}
+        info = {k: v for k, v in output.items() if k not in arrays and k not in _META_KEYS}
+        return cls(
+            arrays,
+            status=output.get("status", "ok"),
+            message=output.get("message", ""),
+            scenario=scenario,
+            fail_step=output.get("fail_step"),
+            info=info,
+        )
+
+    # ---------------------------------------------------------------- access
+
+    @property
+    def ok(self) -> bool:
+        """``True`` when the run completed (``status == "ok"``)."""
+        return self.status == "ok"
+
+    @property
+    def arrays(self) -> dict[str, NDArray[np.float64]]:
+        """Name -> read-only float64 array (a new dict; the arrays are shared)."""
+        return dict(self._arrays)
+
+    def __getattr__(self, name: str) -> NDArray[np.float64]:
+        if name.startswith("_"):  # not an array name; also keeps copy/pickle from recursing
+            raise AttributeError(name)
+        try:
+            return self._arrays[name]
+        except KeyError:
+            raise AttributeError(f"Result has no array {name!r}; arrays: {', '.join(self._arrays)}") from None
+
+    def __dir__(self) -> list[str]:
+        return sorted({*super().__dir__(), *self._arrays})
+
+    def __len__(self) -> int:
+        """Number of samples."""
+        return next(iter(self._arrays.values())).shape[0] if self._arrays else 0
+
+    def __repr__(self) -> str:
+        name = repr(self.scenario.name) if self.scenario is not None else "(no scenario)"
+        parts = [f"<Result {name} status={self.status}", f"{len(self)} samples"]
+        t = self._arrays.get("t")
+        if t is not None and t.size:
+            parts.append(f"t = {t[0]:g}..{t[-1]:g} s")
+        y1 = self._arrays.get("y1")
+        if y1 is not None and y1.size:
+            parts.append(f"final y1 = {y1[-1]:.3g} m")
+        return ", ".join(parts) + ">"
+
+    # --------------------------------------------------------------- metrics
+
+    def metrics(self, threshold: float = 0.1) -> dict[str, Any]:
+        """Summary statistics of the run (statistics of the arrays, no model).
+
+        Parameters
+        ----------
+        threshold:
+            Error band for the settling time, m.
+
+        Returns
+        -------
+        dict
+            ``settling_time`` (s)
+                The first sample time t_k such that ``|y1| < threshold`` and
+                ``|s1| < threshold`` at t_k and at every later sample; ``None``
+                if the last sample is outside the band or the run failed
+                (a truncated run has no "every later sample").
+            ``final_s1``, ``final_y1`` (m)
+                Signed errors at the last sample.
+            ``final_u_error`` (m/s)
+                ``|u - u_d|`` at the last sample (``u_d`` from the scenario;
+                ``None`` without a scenario).
+            ``rms_y1_last_half`` (m)
+                RMS of y1 over the samples with ``t >= (t_0 + t_end)/2``.
+            ``peak_F`` (N), ``peak_Gamma`` (N m)
+                Largest ``|F|``, ``|Gamma|``.
+            ``min_vt`` (m/s), ``min_denominator``
+                Smallest total speed and smallest yaw-law denominator.
+            ``vt_positive``, ``denominators_positive``
+                Whether those minima are > 0 (``False`` if any is NaN).
+            ``psi_wraps``
+                Times psi crossed +-pi during the run (then zeta and eps jump
+                by 2 pi k1, SPEC section 3); ``None`` if not reported.
+            ``status``, ``samples``
+                The run's status and number of samples.
+
+            Values are plain Python floats/bools, ``None`` where undefined
+            (empty run, missing array).
+        """
+        if not threshold > 0:
+            raise ValueError(f"threshold = {threshold}: must be > 0")
+        n = len(self)
+        a = self._arrays
+
+        def last(name: str) -> float | None:
+            return float(a[name][-1]) if name in a and n else None
+
+        def peak_abs(name: str) -> float | None:
+            return float(np.max(np.abs(a[name]))) if name in a and n else None
+
+        def minimum(name: str) -> float | None:
+            return float(np.min(a[name])) if name in a and n else None
+
+        settling = None
+        if self.ok and n and "s1" in a and "y1" in a and "t" in a:
+            inside = (np.abs(a["y1"]) < threshold) & (np.abs(a["s1"]) < threshold)
+            if inside[-1]:
+                outside = np.flatnonzero(~inside)
+                first = int(outside[-1]) + 1 if outside.size else 0
+                settling = float(a["t"][first])
+
+        rms = None
+        if n and "y1" in a and "t" in a:
+            t = a["t"]
+            half = a["y1"][t >= 0.5 * (t[0] + t[-1])]
+            rms = float(np.sqrt(np.mean(np.square(half))))
+
+        u_error = None
+        if self.scenario is not None and n and "u" in a:
+            u_error = float(abs(a["u"][-1] - self.scenario["controller.u_d"]))
+
+        min_vt = minimum("vt")
+        min_den = minimum("denominator")
+        return {
+            "status": self.status,
+            "samples": n,
+            "settling_time": settling,
+            "final_s1": last("s1"),
+            "final_y1": last("y1"),
+            "final_u_error": u_error,
+            "rms_y1_last_half": rms,
+            "peak_F": peak_abs("F"),
+            "peak_Gamma": peak_abs("Gamma"),
+            "min_vt": min_vt,
+            "min_denominator": min_den,
+            "vt_positive": min_vt is not None and min_vt > 0,
+            "denominators_positive": min_den is not None and min_den > 0,
+            "psi_wraps": self.info.get("psi_wraps"),
+        }
+
+    # ------------------------------------------------------------------- I/O
+
+    def to_npz(self, path: str | os.PathLike[str]) -> None:
+        """Save to a compressed ``.npz``: one entry per array plus JSON metadata
+        (status, message, fail_step and the scenario's :meth:`~auvpath.Scenario.to_dict`)."""
+        meta = {
+            "format": _NPZ_FORMAT,
+            "status": self.status,
+            "message": self.message,
+            "fail_step": self.fail_step,
+            "info": self.info,
+            "scenario": None if self.scenario is None else self.scenario.to_dict(),
+        }
+        if _NPZ_META in self._arrays:
+            raise ValueError(f"an array may not be named {_NPZ_META!r}")
+        entries: dict[str, Any] = {**self._arrays, _NPZ_META: np.array(json.dumps(meta, default=_to_json))}
+        np.savez_compressed(path, **entries)
+
+    @classmethod
+    def from_npz(cls, path: str | os.PathLike[str]) -> Result:
+        """Load a file written by :meth:`to_npz` (the scenario is re-validated)."""
+        from auvpath.scenario import Scenario
+
+        with np.load(path, allow_pickle=False) as data:
+            if _NPZ_META not in data.files:
+                raise ValueError(f"{os.fspath(path)}: not an auvpath result (no {_NPZ_META} entry)")
+            meta = json.loads(str(data[_NPZ_META][()]))
+            arrays = {k: data[k] for k in data.files if k != _NPZ_META}
+        scenario = None if meta.get("scenario") is None else Scenario(meta["scenario"])
+        return cls(
+            arrays,
+            status=meta["status"],
+            message=meta["message"],
+            scenario=scenario,
+            fail_step=meta.get("fail_step"),
+            info=meta.get("info"),
+        )
+
+    # -------------------------------------------------------------- plotting
+
+    def plot(self, kind: str = "all", ax: Any = None) -> Figure:
+        """Plot with :mod:`auvpath.plotting` (imports matplotlib).
+
+        ``kind`` is ``"all"``, ``"trajectory"``, ``"errors"``, ``"heading"``,
+        ``"velocities"`` or ``"controls"``; returns the figure.
+        """
+        from auvpath import plotting
+
+        functions: dict[str, Callable[..., Figure]] = {
+            "trajectory": plotting.plot_trajectory,
+            "errors": plotting.plot_errors,
+            "heading": plotting.plot_heading,
+            "velocities": plotting.plot_velocities,
+            "controls": plotting.plot_controls,
+        }
+        if kind == "all":
+            if ax is not None:
+                raise ValueError('kind="all" makes its own figure; do not pass ax')
+            return plotting.plot_all(self)
+        if kind not in functions:
+            raise ValueError(f"unknown plot kind {kind!r}; allowed: all, {', '.join(functions)}")
+        return functions[kind](self, ax=ax)
+
+
+def _to_json(value: Any) -> Any:
+    """numpy scalars and arrays in :attr:`Result.info` as plain Python values."""
+    if isinstance(value, (np.generic, np.ndarray)):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")

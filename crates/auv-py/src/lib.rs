@@ -552,7 +552,7 @@ impl PyRobust {
         model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k3 = 1.0, k4 = 1.0, k5 = 1.0, k_delta = 1.0,
         psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0,
         q1 = [-0.1051, -0.0526], q2 = [-0.2534, -0.0676], q3 = [0.5, 0.7],
-        lambda_p = [10.0; 7], lambda_d = [100.0; 3],
+        lambda_p = auv_core::control::robust::DEFAULT_LAMBDA_P, lambda_d = auv_core::control::robust::DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
         hysteresis = None, p_bounds = None, d_bounds = None
     ))]

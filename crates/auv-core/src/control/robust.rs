@@ -114,6 +114,13 @@ pub struct RobustConfig {
     pub projection: Option<Projection>,
 }
 
+/// Default adaptation gains of p̂ (LJ08 Table V is not recovered): chosen on
+/// the bundled LJ08 Fig. 7–14 scenario, where λ_p ∈ [20, 50] gives the same
+/// steady error (~2e-7 m); see the sensitivity table in the docs.
+pub const DEFAULT_LAMBDA_P: [f64; 7] = [30.0; 7];
+/// Default adaptation gains of d̂: fast enough to identify X_uu within the run.
+pub const DEFAULT_LAMBDA_D: [f64; 3] = [100.0; 3];
+
 /// Field names used in errors.
 const Q_FIELDS: [&str; 3] = ["q1", "q2", "q3"];
 

@@ -124,6 +124,9 @@ where
     let mut x = *x0;
     let mut failure = None;
     let mut samples = 0;
+    // The input held before the first tick (for an IMU reading at t = 0): none.
+    let mut held = P::Input::default();
+    let imu = controller.uses_rates();
     for k in 0..=cfg.steps {
         let t = k as f64 * cfg.dt;
         if !x.iter().all(|v| v.is_finite()) {
@@ -133,6 +136,9 @@ where
                 error: RunError::NonFiniteState,
             });
             break;
+        }
+        if imu {
+            controller.observe_rates(&plant.derivative(t, &x, &held));
         }
         let (command, diagnostics) = match controller.step(&x, cfg.dt) {
             Ok(out) => out,
@@ -152,6 +158,7 @@ where
         samples += 1;
         if k < cfg.steps {
             x = plant.step(t, &x, &command, cfg.dt, cfg.substeps);
+            held = command;
         }
     }
     Outcome { samples, failure }

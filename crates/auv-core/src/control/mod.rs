@@ -4,11 +4,19 @@
 //! Construction validates gains; the step path never panics or allocates.
 
 pub mod backstepping;
+pub mod fsmc;
+pub mod fuzzy;
 pub mod kinematic;
+pub mod kinematic3;
 pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
+pub use fsmc::{FsmcConfig, FuzzySmc};
+pub use fuzzy::{AdaptiveFuzzy, FuzzyBasis, FuzzyConfig, FuzzyLaw};
 pub use kinematic::{Kinematic, Layer1};
+pub use kinematic3::{
+    Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
+};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};
@@ -37,6 +45,16 @@ pub trait Controller<const N: usize> {
 
     /// Restore the initial internal state.
     fn reset(&mut self);
+
+    /// Whether the controller reads the plant's state derivative (an IMU:
+    /// accelerations and angular rates) before each tick. Default: no.
+    fn uses_rates(&self) -> bool {
+        false
+    }
+
+    /// Receive the state derivative at the coming tick's measurement (called
+    /// by [`crate::sim::run`] when [`Self::uses_rates`]).
+    fn observe_rates(&mut self, _xdot: &SVector<f64, N>) {}
 }
 
 /// Gains of the 2-D controllers (LS07 Table III: all 1, ψ_a = π/4).

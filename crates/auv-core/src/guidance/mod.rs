@@ -23,6 +23,8 @@ use crate::math;
 use crate::path::{Frame2, Path};
 use core::f64::consts::FRAC_PI_2;
 
+pub mod three;
+
 /// Geometric path-following errors of a planar vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Errors2 {
@@ -94,7 +96,7 @@ impl ApproachAngle {
 /// step of dμ/dτ = ṡ/|P′(μ)| with ṡ held, so the target moves by ṡ·dt of arc
 /// length (exactly on paths with constant |P′|).
 #[inline]
-pub fn advance_target<P: Path<2> + ?Sized>(
+pub fn advance_target<const D: usize, P: Path<D> + ?Sized>(
     path: &P,
     mu: f64,
     sdot: f64,

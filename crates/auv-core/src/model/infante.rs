@@ -36,7 +36,7 @@ pub struct InfanteParams {
     pub N_rdot: f64,
     /// Quadratic surge drag X_uu, kg/m.
     pub X_uu: f64,
-    /// Surge drag due to sway X_vv, kg/m (a placeholder value, PARAMETERS.md [G]).
+    /// Surge drag due to sway X_vv, kg/m (a placeholder value, PARAMETERS.md \[G\]).
     pub X_vv: f64,
     /// Linear sway damping Y_v, kg/m.
     pub Y_v: f64,

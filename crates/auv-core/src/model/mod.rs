@@ -1,9 +1,15 @@
 //! Vehicle models (plants). A plant is pure: `derivative(&self, t, x, input)`
 //! with parameters validated at construction and inverse masses precomputed.
 
+pub mod disturbance;
+pub mod do_pan;
 pub mod infante;
 pub mod rich;
 
+pub use disturbance::Disturbance;
+#[cfg(feature = "alloc")]
+pub use disturbance::Series;
+pub use do_pan::{DoPan, DoPanParams, DoPanPlant, Forces3, State3};
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
 pub use rich::{InfanteRich, RichTerms};
 
@@ -13,7 +19,7 @@ use nalgebra::SVector;
 /// A continuous-time vehicle model ẋ = f(t, x, input).
 pub trait Plant<const N: usize> {
     /// The input held over a control period (zero-order hold).
-    type Input: Copy;
+    type Input: Copy + Default;
 
     /// ẋ at time `t`, state `x`, input `input`.
     fn derivative(&self, t: f64, x: &SVector<f64, N>, input: &Self::Input) -> SVector<f64, N>;

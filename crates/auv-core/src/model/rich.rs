@@ -10,7 +10,7 @@
 //!
 //! The coefficients m_uv, N_r|r| have no published Infante values: the
 //! defaults of [`RichTerms::DEFAULT`] are documented placeholders
-//! (PARAMETERS.md [G]) sized to perturb the yaw dynamics by ~20 %.
+//! (PARAMETERS.md \[G\]) sized to perturb the yaw dynamics by ~20 %.
 
 use super::{Forces2, Infante, Plant};
 use crate::error::{finite, Error};
@@ -29,7 +29,7 @@ pub struct RichTerms {
 }
 
 impl RichTerms {
-    /// Placeholder values [G]: m_uv = 150 kg (≈ 22 % of |N_v|, destabilising),
+    /// Placeholder values \[G\]: m_uv = 150 kg (≈ 22 % of |N_v|, destabilising),
     /// N_r|r| = −500 kg m², surge Coriolis on.
     pub const DEFAULT: RichTerms = RichTerms {
         munk: 150.0,

@@ -16,13 +16,19 @@
 //! controller prescribes: μ̇ = ṡ / |P′(μ)| (LJ08 §IV-A).
 
 mod circle;
+mod frame3;
+mod helix;
 mod line;
+mod line3;
 mod polynomial;
 #[cfg(feature = "alloc")]
 mod spline;
 
 pub use circle::Circle;
+pub use frame3::{Frame3, Path3};
+pub use helix::Helix;
 pub use line::Line;
+pub use line3::Line3;
 pub use polynomial::{Polynomial, MAX_COEFFS};
 #[cfg(feature = "alloc")]
 pub use spline::{Spline, Spline2, Spline3};

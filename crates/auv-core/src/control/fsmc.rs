@@ -1,0 +1,181 @@
+//! Fuzzy sliding-mode baseline (Z21 eq. 43–44, after Yu et al. 2018;
+//! SPEC §10): a model-based comparison controller on the same 3-D
+//! kinematic layer.
+//!
+//! ```text
+//! τ_u = [u̇_d − f_u − k1f u_e − x_e cosθ_e cosψ_e / cos α − k2f sgn(u_e)]/g_u − ρ̂_u
+//! τ_q = [q̇_d − f_q − k3f q_e − θ_e + θ_app − k4f sgn(q_e)]/g_q − ρ̂_q
+//! τ_r = [ṙ_d − f_r − k5f r_e − ψ_e + ψ_app − k6f sgn(r_e)]/g_r − ρ̂_r
+//! ρ̂_j = ξ̂_jᵀ S_j,   ξ̂̇_j = g_j j_e S_j / ζ_j
+//! ```
+//! f and g come from the nominal model: f = the free accelerations
+//! (u̇, q̇, ṙ with zero input and no disturbance), g = (1/m11, 1/m55, 1/m66).
+//! The weight law follows from V = ½ j_e² + ½ ζ_j ξ̃_jᵀξ̃_j with the
+//! disturbance written g_j ξ*ᵀS_j. q̇_d, ṙ_d by filtered differentiation;
+//! u̇_d = 0 (constant u_d). The fuzzy bases are those of the adaptive
+//! controller ([`FuzzyBasis`]).
+
+use super::fuzzy::{FuzzyBasis, NODES};
+use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, RateFilter};
+use super::Controller;
+use crate::error::{non_negative, positive, Error, RunError};
+use crate::math;
+use crate::model::{DoPan, Forces3};
+use crate::path::Path;
+use nalgebra::SVector;
+
+/// Gains of the fuzzy SMC (Z21 §4 / SPEC §10).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FsmcConfig {
+    /// The kinematic layer.
+    pub kinematic: Kinematic3Config,
+    /// k1f … k6f.
+    pub kf: [f64; 6],
+    /// ζ_uf, ζ_qf, ζ_rf.
+    pub zeta: [f64; 3],
+    /// Fuzzy input spans per channel (as the adaptive controller).
+    pub span: [f64; 3],
+    /// Time constant of the filtered derivatives of q_d, r_d, s.
+    pub t_f: f64,
+}
+
+impl FsmcConfig {
+    /// k1f = 0.5, k2f = 0.1, k3f = 0.5, k4f = 0.1, k5f = 0.8, k6f = 0.5,
+    /// ζ_uf = 1.0, ζ_qf = 0.5, ζ_rf = 0.2 (SPEC §10), on Z21's kinematic layer.
+    pub const Z21: FsmcConfig = FsmcConfig {
+        kinematic: Kinematic3Config::Z21,
+        kf: [0.5, 0.1, 0.5, 0.1, 0.8, 0.5],
+        zeta: [1.0, 0.5, 0.2],
+        span: [2.0, 0.5, 0.5],
+        t_f: 0.1,
+    };
+
+    fn validate(&self) -> Result<(), Error> {
+        for k in self.kf {
+            non_negative("kf", k)?;
+        }
+        for z in self.zeta {
+            positive("zeta_f", z)?;
+        }
+        positive("t_f", self.t_f)?;
+        Ok(())
+    }
+}
+
+/// The fuzzy sliding-mode controller. Output: commanded (τ_u, τ_q, τ_r).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FuzzySmc<P> {
+    kin: Kinematic3<P>,
+    cfg: FsmcConfig,
+    model: DoPan,
+    basis: [FuzzyBasis; 3],
+    xi: [SVector<f64, NODES>; 3],
+    rho: [f64; 3],
+    qd_f: RateFilter,
+    rd_f: RateFilter,
+}
+
+fn sgn(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl<P: Path<3>> FuzzySmc<P> {
+    /// The controller with nominal `model`, on `path` from `varpi0`.
+    pub fn new(model: DoPan, path: P, cfg: FsmcConfig, varpi0: f64) -> Result<Self, Error> {
+        cfg.validate()?;
+        let kin = Kinematic3::new(path, cfg.kinematic, varpi0)?;
+        let basis = [
+            FuzzyBasis::new(cfg.span[0])?,
+            FuzzyBasis::new(cfg.span[1])?,
+            FuzzyBasis::new(cfg.span[2])?,
+        ];
+        Ok(FuzzySmc {
+            kin,
+            cfg,
+            model,
+            basis,
+            xi: [SVector::zeros(); 3],
+            rho: [0.0; 3],
+            qd_f: RateFilter::new(cfg.t_f, false),
+            rd_f: RateFilter::new(cfg.t_f, false),
+        })
+    }
+
+    /// ρ̂ = ξ̂ᵀS of the last tick, per channel [u, q, r].
+    pub fn rho(&self) -> [f64; 3] {
+        self.rho
+    }
+    /// The kinematic layer.
+    pub fn kinematic(&self) -> &Kinematic3<P> {
+        &self.kin
+    }
+}
+
+impl<P: Path<3>> Controller<10> for FuzzySmc<P> {
+    type Command = Forces3;
+    type Diagnostics = Diagnostics3;
+
+    fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<(Forces3, Diagnostics3), RunError> {
+        let k = self.kin.step(x, dt)?;
+        let qd_dot = self.qd_f.update(k.q_d, dt);
+        let rd_dot = self.rd_f.update(k.r_d, dt);
+        let free = self.model.kinetics(x, &Forces3::default(), &[0.0; 5]);
+        let f = [free[0], free[3], free[4]];
+        let p = self.model.params();
+        let g = [1.0 / p.m11, 1.0 / p.m55, 1.0 / p.m66];
+        let e = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
+        let kf = &self.cfg.kf;
+        let (spe, cpe) = math::sin_cos(k.psi_e);
+        let cte = math::cos(k.theta_e);
+        let _ = spe;
+        let couple_u = k.xe * cte * cpe / math::cos(k.alpha);
+        let v = [
+            0.0 - f[0] - kf[0] * e[0] - couple_u - kf[1] * sgn(e[0]),
+            qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * sgn(e[1]),
+            rd_dot - f[2] - kf[4] * e[2] - k.psi_e + k.psi_app - kf[5] * sgn(e[2]),
+        ];
+        let mut tau = [0.0; 3];
+        let mut xi = self.xi;
+        for i in 0..3 {
+            let s = self.basis[i].eval(e[i]);
+            self.rho[i] = self.xi[i].dot(&s);
+            tau[i] = v[i] / g[i] - self.rho[i];
+            xi[i] += s * (g[i] * e[i] / self.cfg.zeta[i] * dt);
+        }
+        if !tau.iter().all(|t| t.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        if !xi.iter().all(|w| w.iter().all(|v| v.is_finite())) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.xi = xi;
+        Ok((
+            Forces3 {
+                tau_u: tau[0],
+                tau_q: tau[1],
+                tau_r: tau[2],
+            },
+            Diagnostics3 { kin: k, errors: e },
+        ))
+    }
+
+    fn reset(&mut self) {
+        self.kin.reset();
+        self.xi = [SVector::zeros(); 3];
+        self.rho = [0.0; 3];
+        self.qd_f.reset();
+        self.rd_f.reset();
+    }
+    fn uses_rates(&self) -> bool {
+        self.kin.uses_rates()
+    }
+    fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+        self.kin.observe_rates(xdot)
+    }
+}

@@ -1,0 +1,443 @@
+//! The 3-D kinematic (guidance) layer shared by the Z21 controllers
+//! (SPEC §8; Z21 eq. 21–22 with the corrections SPEC §8 records).
+//!
+//! ```text
+//! ṡ   = v_t cosψ_e cosθ_e + k1 x_e,   ϖ̇ = ṡ / |P′(ϖ)|            (sign fixed by Z21's own eq. 34–35)
+//! ω_θ = θ̇_app − k2(θ_e − θ_app) + z_e v_t f(θ_e, θ_app)/γ
+//! ω_ψ = ψ̇_app − k3(ψ_e − ψ_app) − y_e v_t cosθ_e f(ψ_e, ψ_app)/γ
+//! q_d = −α̇ + c2 ṡ + sat_L(ω_θ)
+//! r_d = cosθ [−β̇ + c1 ṡ + sat_L(ω_ψ)]
+//! ```
+//! ω_θ, ω_ψ are the flight-path-rate parts of the virtual inputs: on
+//! q = q_d, r = r_d the velocity direction obeys θ̇_e = ω_θ, ψ̇_e = ω_ψ.
+//! With V1 = ½|d_e|²/γ + ½(θ_e−θ_app)² + ½(ψ_e−ψ_app)² and no limit L,
+//! V̇1 = −k1x_e²/γ − k2(θ_e−θ_app)² − k3(ψ_e−ψ_app)² + v_t cosθ_e y_e sinψ_app/γ − v_t z_e sinθ_app/γ ≤ 0.
+//! Z21 prints γ = 1, no limit and no cosθ_e on the y_e term ("paper"
+//! configuration); γ (m²) and the limit L (rad/s) are what a working design on
+//! this vehicle needs (SPEC §8). The approach-angle rates use the exact ḋ_e.
+//!
+//! α̇, β̇ are not measured. Default: a filtered derivative s/(T_f s + 1) of
+//! the exact flow angles, discretised exactly for a zero-order hold:
+//! y_{k+1} = y_k + (1 − e^{−dt/T_f})(α_k − y_k), α̇ ≈ (α_k − y_k)/T_f.
+//! Option: exact rates from the IMU (the plant's accelerations and angular
+//! rates, [`Controller::observe_rates`]).
+
+use super::{check_mu0, Controller};
+use crate::error::{finite, positive, Error, RunError};
+use crate::guidance::advance_target;
+use crate::guidance::three::{
+    errors3, errors3_rate, sin_difference_quotient, ApproachAngles3, Errors3,
+};
+use crate::math;
+use crate::model::do_pan::rotation;
+use crate::path::{Frame3, Path};
+use nalgebra::{Matrix3, SVector, Vector3};
+
+/// How the kinematic layer obtains α̇, β̇.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FlowRates {
+    /// Filtered derivative s/(T_f s + 1) with time constant `t_f` (s).
+    Filtered { t_f: f64 },
+    /// Exact rates from the IMU (accelerations and angular rates).
+    Imu,
+}
+
+/// Configuration of the 3-D kinematic layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kinematic3Config {
+    /// Desired surge speed u_d, m/s.
+    pub u_d: f64,
+    /// Virtual-target gain k1, 1/s.
+    pub k1: f64,
+    /// Elevation gain k2, 1/s.
+    pub k2: f64,
+    /// Azimuth gain k3, 1/s.
+    pub k3: f64,
+    /// Approach angles ψ_a, θ_a ∈ (0, π/2], rad.
+    pub psi_a: f64,
+    pub theta_a: f64,
+    /// Approach-angle gains k_ψ, k_θ, 1/m.
+    pub k_psi: f64,
+    pub k_theta: f64,
+    /// Position weight γ in V1, m² (Z21: 1).
+    pub gamma: f64,
+    /// Bound L on the flight-path-rate parts ω_θ, ω_ψ, rad/s (`None`: Z21, unbounded).
+    pub rate_limit: Option<f64>,
+    /// Include cosθ_e on the y_e cross term (exact cancellation; not in Z21).
+    pub cos_theta_e: bool,
+    /// Source of α̇, β̇.
+    pub flow_rates: FlowRates,
+    /// |θ| at which the run stops (the Euler kinematics are singular at π/2), rad.
+    pub pitch_limit: f64,
+}
+
+impl Kinematic3Config {
+    /// Z21 §4 gains: ψ_a = π/2, θ_a = π/3, k_ψ = 0.8, k_θ = 0.5, k1 = 0.5,
+    /// k2 = 1, k3 = 1.5, u_d = 4 m/s (Case 1), γ = 1, no limit, no cosθ_e,
+    /// α̇/β̇ filtered with T_f = 0.1 s, pitch limit 1.5 rad (86°).
+    pub const Z21: Kinematic3Config = Kinematic3Config {
+        u_d: 4.0,
+        k1: 0.5,
+        k2: 1.0,
+        k3: 1.5,
+        psi_a: core::f64::consts::FRAC_PI_2,
+        theta_a: core::f64::consts::FRAC_PI_3,
+        k_psi: 0.8,
+        k_theta: 0.5,
+        gamma: 1.0,
+        rate_limit: None,
+        cos_theta_e: false,
+        flow_rates: FlowRates::Filtered { t_f: 0.1 },
+        pitch_limit: 1.5,
+    };
+
+    /// The practical design: Z21's gains with γ = 20 m², L = 0.4 rad/s and
+    /// the cosθ_e factor (SPEC §8).
+    pub const PRACTICAL: Kinematic3Config = Kinematic3Config {
+        gamma: 20.0,
+        rate_limit: Some(0.4),
+        cos_theta_e: true,
+        ..Self::Z21
+    };
+
+    fn validate(&self) -> Result<ApproachAngles3, Error> {
+        positive("u_d", self.u_d)?;
+        positive("k1", self.k1)?;
+        positive("k2", self.k2)?;
+        positive("k3", self.k3)?;
+        positive("gamma", self.gamma)?;
+        if let Some(l) = self.rate_limit {
+            positive("rate_limit", l)?;
+        }
+        if let FlowRates::Filtered { t_f } = self.flow_rates {
+            positive("t_f", t_f)?;
+        }
+        finite("pitch_limit", self.pitch_limit)?;
+        if !(self.pitch_limit > 0.0 && self.pitch_limit < core::f64::consts::FRAC_PI_2) {
+            return Err(Error::OutOfRange {
+                field: "pitch_limit",
+                value: self.pitch_limit,
+                allowed: "(0, pi/2)",
+            });
+        }
+        ApproachAngles3::new(self.psi_a, self.theta_a, self.k_psi, self.k_theta)
+    }
+}
+
+/// A filtered derivative s/(T_f s + 1), discretised exactly for a
+/// zero-order hold, for angles (differences wrapped) or plain signals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RateFilter {
+    t_f: f64,
+    y: Option<f64>,
+    wrap: bool,
+}
+
+impl RateFilter {
+    /// Filter with time constant `t_f` > 0; `wrap` for angles.
+    pub fn new(t_f: f64, wrap: bool) -> Self {
+        RateFilter { t_f, y: None, wrap }
+    }
+    /// The derivative estimate at input `x`; advances the state by `dt`.
+    #[inline]
+    pub fn update(&mut self, x: f64, dt: f64) -> f64 {
+        let y = self.y.unwrap_or(x);
+        let mut d = x - y;
+        if self.wrap {
+            d = math::wrap_angle(d);
+        }
+        let a = 1.0 - math::exp(-dt / self.t_f);
+        let mut next = y + a * d;
+        if self.wrap {
+            next = math::wrap_angle(next);
+        }
+        self.y = Some(next);
+        d / self.t_f
+    }
+    /// Forget the state.
+    pub fn reset(&mut self) {
+        self.y = None;
+    }
+}
+
+/// What the kinematic layer computes at one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kinematic3Out {
+    /// Path parameter ϖ used at this tick.
+    pub varpi: f64,
+    /// Errors d_e in the path frame, m.
+    pub xe: f64,
+    pub ye: f64,
+    pub ze: f64,
+    /// ψ_e, θ_e, ψ_app, θ_app, rad.
+    pub psi_e: f64,
+    pub theta_e: f64,
+    pub psi_app: f64,
+    pub theta_app: f64,
+    /// Flow angles and their rate estimates.
+    pub alpha: f64,
+    pub beta: f64,
+    pub alphadot: f64,
+    pub betadot: f64,
+    /// Total speed, virtual-target rate.
+    pub vt: f64,
+    pub sdot: f64,
+    /// Virtual inputs.
+    pub u_d: f64,
+    pub q_d: f64,
+    pub r_d: f64,
+    /// Flight-path-rate parts before the limit.
+    pub omega_theta: f64,
+    pub omega_psi: f64,
+    /// V1.
+    pub lyapunov: f64,
+}
+
+/// What a 3-D controller reports about a tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Diagnostics3 {
+    /// The kinematic layer.
+    pub kin: Kinematic3Out,
+    /// Velocity errors u_e, q_e, r_e.
+    pub errors: [f64; 3],
+}
+
+/// The 3-D kinematic layer: virtual target, errors, approach angles, q_d, r_d.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kinematic3<P> {
+    path: P,
+    cfg: Kinematic3Config,
+    approach: ApproachAngles3,
+    varpi0: f64,
+    varpi: f64,
+    alpha_f: RateFilter,
+    beta_f: RateFilter,
+    last_rates: Option<SVector<f64, 10>>,
+}
+
+impl<P: Path<3>> Kinematic3<P> {
+    /// The layer on `path` from the parameter `varpi0`.
+    pub fn new(path: P, cfg: Kinematic3Config, varpi0: f64) -> Result<Self, Error> {
+        let approach = cfg.validate()?;
+        let varpi0 = check_mu0(varpi0)?;
+        let t_f = match cfg.flow_rates {
+            FlowRates::Filtered { t_f } => t_f,
+            FlowRates::Imu => 1.0,
+        };
+        Ok(Kinematic3 {
+            path,
+            cfg,
+            approach,
+            varpi0,
+            varpi: varpi0,
+            alpha_f: RateFilter::new(t_f, false),
+            beta_f: RateFilter::new(t_f, true),
+            last_rates: None,
+        })
+    }
+
+    /// Current ϖ.
+    pub fn varpi(&self) -> f64 {
+        self.varpi
+    }
+    /// The configuration.
+    pub fn config(&self) -> &Kinematic3Config {
+        &self.cfg
+    }
+    /// The path.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+    /// Back to the initial state.
+    pub fn reset(&mut self) {
+        self.varpi = self.varpi0;
+        self.alpha_f.reset();
+        self.beta_f.reset();
+        self.last_rates = None;
+    }
+
+    /// Store the plant's state derivative (IMU) for the next tick.
+    pub fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+        self.last_rates = Some(*xdot);
+    }
+
+    /// Whether this layer reads the IMU.
+    pub fn uses_rates(&self) -> bool {
+        self.cfg.flow_rates == FlowRates::Imu
+    }
+
+    /// Geometry and errors at state `x` and parameter `varpi`.
+    pub fn errors(
+        &self,
+        x: &SVector<f64, 10>,
+        varpi: f64,
+    ) -> Result<(Frame3, Errors3, Matrix3<f64>), RunError> {
+        let frame = Frame3::from_point(&self.path.point(varpi))
+            .ok_or(RunError::PathNotRegular { mu: varpi })?;
+        let (theta, psi) = (x[3], x[4]);
+        let j = rotation(theta, psi);
+        let v_i = j * Vector3::new(x[5], x[6], x[7]);
+        let p = Vector3::new(x[0], x[1], x[2]);
+        Ok((frame, errors3(&p, theta, psi, &v_i, &frame), j))
+    }
+
+    /// One tick of the kinematic layer: q_d, r_d and diagnostics; advances
+    /// ϖ and the rate filters by `dt`.
+    pub fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<Kinematic3Out, RunError> {
+        if !(x.iter().all(|v| v.is_finite()) && dt > 0.0 && dt.is_finite()) {
+            return Err(RunError::NonFiniteState);
+        }
+        let theta = x[3];
+        if !(theta.abs() < self.cfg.pitch_limit) {
+            return Err(RunError::PitchLimit { theta });
+        }
+        let (frame, e, j) = self.errors(x, self.varpi)?;
+        let vt = e.vt;
+        if !(vt >= super::MIN_SPEED) {
+            return Err(RunError::SpeedTooLow { vt });
+        }
+        let c = &self.cfg;
+        let (xe, ye, ze) = (e.d_e[0], e.d_e[1], e.d_e[2]);
+        let (spe, cpe) = math::sin_cos(e.psi_e);
+        let (_ste, cte) = math::sin_cos(e.theta_e);
+        let sdot = vt * cpe * cte + c.k1 * xe;
+        let de_dot = errors3_rate(&e, &frame, sdot);
+        let (psi_app, dpsi_app) = self.approach.psi_app(ye);
+        let (theta_app, dtheta_app) = self.approach.theta_app(ze);
+        let psi_app_dot = dpsi_app * de_dot[1];
+        let theta_app_dot = dtheta_app * de_dot[2];
+
+        let (alphadot, betadot) = match c.flow_rates {
+            FlowRates::Filtered { .. } => (
+                self.alpha_f.update(e.alpha, dt),
+                self.beta_f.update(e.beta, dt),
+            ),
+            FlowRates::Imu => match self.last_rates {
+                Some(xd) => flow_rates_from_imu(x, &xd, &j, &frame, &e, sdot),
+                None => (0.0, 0.0),
+            },
+        };
+
+        let cos_y = if c.cos_theta_e { cte } else { 1.0 };
+        let omega_theta = theta_app_dot - c.k2 * (e.theta_e - theta_app)
+            + ze * vt * sin_difference_quotient(e.theta_e, theta_app) / c.gamma;
+        let omega_psi = psi_app_dot
+            - c.k3 * (e.psi_e - psi_app)
+            - ye * vt * cos_y * sin_difference_quotient(e.psi_e, psi_app) / c.gamma;
+        let lim = |w: f64| match c.rate_limit {
+            Some(l) => w.clamp(-l, l),
+            None => w,
+        };
+        let q_d = -alphadot + frame.c2 * sdot + lim(omega_theta);
+        let r_d = math::cos(theta) * (-betadot + frame.c1 * sdot + lim(omega_psi));
+        if !(q_d.is_finite() && r_d.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        let varpi = self.varpi;
+        self.varpi = advance_target(&self.path, varpi, sdot, dt)?;
+        let dth = e.theta_e - theta_app;
+        let dps = e.psi_e - psi_app;
+        let _ = spe;
+        Ok(Kinematic3Out {
+            varpi,
+            xe,
+            ye,
+            ze,
+            psi_e: e.psi_e,
+            theta_e: e.theta_e,
+            psi_app,
+            theta_app,
+            alpha: e.alpha,
+            beta: e.beta,
+            alphadot,
+            betadot,
+            vt,
+            sdot,
+            u_d: c.u_d,
+            q_d,
+            r_d,
+            omega_theta,
+            omega_psi,
+            lyapunov: 0.5 * e.d_e.norm_squared() / c.gamma + 0.5 * (dth * dth + dps * dps),
+        })
+    }
+}
+
+/// Exact α̇, β̇ from the plant's state derivative (IMU): with
+/// a_I = J ν̇ + (∂J/∂θ θ̇ + ∂J/∂ψ ψ̇) ν and v̇_F = R_IFᵀ a_I − ω_F × v_F,
+/// α̇ = θ̇_e + c2 ṡ − q, β̇ = ψ̇_e + c1 ṡ − r/cosθ.
+fn flow_rates_from_imu(
+    x: &SVector<f64, 10>,
+    xd: &SVector<f64, 10>,
+    j: &Matrix3<f64>,
+    frame: &Frame3,
+    e: &Errors3,
+    sdot: f64,
+) -> (f64, f64) {
+    let (theta, psi) = (x[3], x[4]);
+    let nu = Vector3::new(x[5], x[6], x[7]);
+    let nudot = Vector3::new(xd[5], xd[6], xd[7]);
+    let (st, ct) = math::sin_cos(theta);
+    let (sp, cp) = math::sin_cos(psi);
+    let dj_dtheta = Matrix3::new(
+        -st * cp,
+        0.0,
+        ct * cp,
+        -st * sp,
+        0.0,
+        ct * sp,
+        -ct,
+        0.0,
+        -st,
+    );
+    let dj_dpsi = Matrix3::new(
+        -ct * sp,
+        -cp,
+        -st * sp,
+        ct * cp,
+        -sp,
+        st * cp,
+        0.0,
+        0.0,
+        0.0,
+    );
+    let a_i = j * nudot + (dj_dtheta * xd[3] + dj_dpsi * xd[4]) * nu;
+    let (stp, ctp) = math::sin_cos(frame.theta_p);
+    let w = Vector3::new(-stp * frame.c1, frame.c2, ctp * frame.c1) * sdot;
+    let vf = e.v_f;
+    let vfd = frame.r_if.transpose() * a_i - w.cross(&vf);
+    let h2 = vf[0] * vf[0] + vf[1] * vf[1];
+    let h = math::sqrt(h2);
+    let psi_e_dot = (vf[0] * vfd[1] - vf[1] * vfd[0]) / h2;
+    let hd = (vf[0] * vfd[0] + vf[1] * vfd[1]) / h;
+    let theta_e_dot = (-vfd[2] * h + vf[2] * hd) / (h2 + vf[2] * vf[2]);
+    (
+        theta_e_dot + frame.c2 * sdot - x[8],
+        psi_e_dot + frame.c1 * sdot - x[9] / ct,
+    )
+}
+
+/// Kinematic layer as a controller on its own (for analysis): the command
+/// is the virtual input (u_d, q_d, r_d).
+impl<P: Path<3>> Controller<10> for Kinematic3<P> {
+    type Command = [f64; 3];
+    type Diagnostics = Kinematic3Out;
+
+    fn step(
+        &mut self,
+        x: &SVector<f64, 10>,
+        dt: f64,
+    ) -> Result<([f64; 3], Kinematic3Out), RunError> {
+        let out = Kinematic3::step(self, x, dt)?;
+        Ok(([out.u_d, out.q_d, out.r_d], out))
+    }
+    fn reset(&mut self) {
+        Kinematic3::reset(self)
+    }
+    fn uses_rates(&self) -> bool {
+        Kinematic3::uses_rates(self)
+    }
+    fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+        Kinematic3::observe_rates(self, xdot)
+    }
+}

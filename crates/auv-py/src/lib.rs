@@ -22,6 +22,8 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
+mod three;
+
 pyo3::import_exception!(auvpath.errors, ConfigError);
 pyo3::import_exception!(auvpath.errors, SimulationError);
 
@@ -39,7 +41,7 @@ fn status_name(e: &RunError) -> &'static str {
         RunError::SpeedTooLow { .. } => "speed_too_low",
         RunError::SingularDenominator { .. } => "singular_denominator",
         RunError::PathNotRegular { .. } => "path_not_regular",
-        RunError::PitchLimit { .. } => "pitch_limit",
+        RunError::PitchLimit { .. } => "pitch_beyond_limit",
         _ => "failed",
     }
 }
@@ -1017,5 +1019,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyInfanteRich>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
+    three::register(m)?;
     Ok(())
 }

@@ -1,0 +1,1005 @@
+//! Bindings of the 3-D part: the 5-DOF Do & Pan plant with saturation and
+//! disturbances, 3-D paths, the Z21 controllers and `simulate_3d`.
+//! Conversion only.
+
+use crate::{config_err, float_arg, run_err, status_name, type_name, ConfigError};
+use auv_core::control::{
+    AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
+    FuzzySmc, Kinematic3Config,
+};
+use auv_core::model::{Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Plant, Series};
+use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Spline3};
+use auv_core::sim::{run, Outcome, SimConfig};
+use auv_core::RunError;
+use nalgebra::SVector;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+type State = SVector<f64, 10>;
+
+fn finite10(x: &[f64; 10]) -> PyResult<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(run_err(RunError::NonFiniteState))
+    }
+}
+
+fn forces(c: [f64; 3]) -> Forces3 {
+    Forces3 {
+        tau_u: c[0],
+        tau_q: c[1],
+        tau_r: c[2],
+    }
+}
+
+// ---------------------------------------------------------------- vehicle
+
+/// The 5-DOF Do & Pan AUV (SPEC §7; PARAMETERS.md). Keyword arguments
+/// override the preset: m11, m22, m33, m55, m66, d11, d22, d33, d55, d66,
+/// d_u2, d_v2, d_v3, d_w2, d_w3, W, GM_L, tau_u_max, tau_q_max, tau_r_max.
+/// GM_L = 0.1 m is a documented placeholder.
+#[pyclass(name = "DoPan", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+pub struct PyDoPan {
+    pub inner: DoPan,
+}
+
+#[pymethods]
+impl PyDoPan {
+    #[new]
+    #[pyo3(signature = (**overrides))]
+    fn new(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut values = DoPanParams::DO_PAN.to_array();
+        if let Some(d) = overrides {
+            for (k, v) in d.iter() {
+                let key: String = k.extract()?;
+                let Some(i) = DoPanParams::NAMES.iter().position(|n| *n == key) else {
+                    return Err(ConfigError::new_err((
+                        format!(
+                            "{key}: unknown vehicle parameter, allowed: {}",
+                            DoPanParams::NAMES.join(", ")
+                        ),
+                        key,
+                    )));
+                };
+                values[i] = float_arg(&v, &key)?;
+            }
+        }
+        let inner = DoPan::new(DoPanParams::from_array(values)).map_err(config_err)?;
+        Ok(PyDoPan { inner })
+    }
+
+    /// Parameter names, in order.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn PARAMETER_NAMES() -> Vec<&'static str> {
+        DoPanParams::NAMES.to_vec()
+    }
+
+    /// The preset parameters.
+    #[staticmethod]
+    fn defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        params_dict(py, &DoPanParams::DO_PAN)
+    }
+
+    /// All parameters of this vehicle.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        params_dict(py, self.inner.params())
+    }
+
+    /// Saturation limits (tau_u_max, tau_q_max, tau_r_max).
+    #[getter]
+    fn limits(&self) -> (f64, f64, f64) {
+        let p = self.inner.params();
+        (p.tau_u_max, p.tau_q_max, p.tau_r_max)
+    }
+
+    /// The saturated (applied) forces for a command.
+    fn saturate(&self, command: [f64; 3]) -> (f64, f64, f64) {
+        let f = self.inner.saturate(&forces(command));
+        (f.tau_u, f.tau_q, f.tau_r)
+    }
+}
+
+fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in DoPanParams::NAMES.iter().zip(p.to_array()) {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+/// A disturbance model of the 5-DOF plant. Build with the static methods
+/// `none()`, `z21(sudden)`, `current(velocity)`, `series(t, values)`.
+#[pyclass(name = "Disturbance", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+pub struct PyDisturbance {
+    pub inner: Disturbance,
+    kind: &'static str,
+}
+
+#[pymethods]
+impl PyDisturbance {
+    /// No disturbance.
+    #[staticmethod]
+    fn none() -> Self {
+        PyDisturbance {
+            inner: Disturbance::None,
+            kind: "none",
+        }
+    }
+    /// Z21 eq. 42, with the 100–105 s sudden extra if `sudden`.
+    #[staticmethod]
+    #[pyo3(signature = (sudden = false))]
+    fn z21(sudden: bool) -> Self {
+        PyDisturbance {
+            inner: Disturbance::Z21 { sudden },
+            kind: "z21",
+        }
+    }
+    /// A constant ocean current (inertial NED velocity, m/s).
+    #[staticmethod]
+    fn current(velocity: [f64; 3]) -> PyResult<Self> {
+        let inner = Disturbance::Current { velocity };
+        inner.validate().map_err(config_err)?;
+        Ok(PyDisturbance {
+            inner,
+            kind: "current",
+        })
+    }
+    /// User time series of the five generalized forces (τ_du, τ_dv, τ_dw, τ_dq, τ_dr), linearly interpolated.
+    #[staticmethod]
+    fn series(t: Vec<f64>, values: Vec<[f64; 5]>) -> PyResult<Self> {
+        let s = Series::new(&t, &values).map_err(config_err)?;
+        Ok(PyDisturbance {
+            inner: Disturbance::Series(s),
+            kind: "series",
+        })
+    }
+    /// The kind name.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.kind
+    }
+    /// Generalized disturbance forces at time `t` on `vehicle`.
+    fn forces(&self, t: f64, vehicle: PyRef<'_, PyDoPan>) -> [f64; 5] {
+        self.inner.forces(t, &vehicle.inner)
+    }
+}
+
+/// The plant a 3-D simulation integrates: vehicle + disturbance, saturating
+/// the commanded forces.
+#[pyclass(name = "DoPanPlant", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+pub struct PyDoPanPlant {
+    pub inner: DoPanPlant,
+}
+
+#[pymethods]
+impl PyDoPanPlant {
+    #[new]
+    #[pyo3(signature = (vehicle, disturbance = None))]
+    fn new(
+        vehicle: PyRef<'_, PyDoPan>,
+        disturbance: Option<PyRef<'_, PyDisturbance>>,
+    ) -> PyResult<Self> {
+        let d = disturbance
+            .map(|d| d.inner.clone())
+            .unwrap_or(Disturbance::None);
+        Ok(PyDoPanPlant {
+            inner: DoPanPlant::new(vehicle.inner, d).map_err(config_err)?,
+        })
+    }
+
+    /// ẋ for state (x, y, z, theta, psi, u, v, w, q, r), commanded (tau_u, tau_q, tau_r), time t.
+    #[pyo3(signature = (state, command, t = 0.0))]
+    fn derivative(&self, state: [f64; 10], command: [f64; 3], t: f64) -> PyResult<[f64; 10]> {
+        finite10(&state)?;
+        Ok(self
+            .inner
+            .derivative(t, &State::from(state), &forces(command))
+            .into())
+    }
+
+    /// One control period from time `t`: `substeps` RK4 steps over `dt`, command held.
+    #[pyo3(signature = (state, command, dt, t = 0.0, substeps = 1))]
+    fn step(
+        &self,
+        state: [f64; 10],
+        command: [f64; 3],
+        dt: f64,
+        t: f64,
+        substeps: u32,
+    ) -> PyResult<[f64; 10]> {
+        crate::check_dt(dt)?;
+        finite10(&state)?;
+        if substeps == 0 {
+            return Err(ConfigError::new_err((
+                "substeps = 0: out of range, allowed integer >= 1",
+                "substeps",
+            )));
+        }
+        let out: [f64; 10] = self
+            .inner
+            .step(t, &State::from(state), &forces(command), dt, substeps)
+            .into();
+        finite10(&out)?;
+        Ok(out)
+    }
+
+    /// The forces that act for a command (saturated).
+    fn applied(&self, command: [f64; 3]) -> (f64, f64, f64) {
+        let f = self.inner.applied(&forces(command));
+        (f.tau_u, f.tau_q, f.tau_r)
+    }
+}
+
+// ---------------------------------------------------------------- 3-D paths
+
+/// Base class of the 3-D paths. `varpi` is the path's own parameter.
+#[pyclass(name = "Path3", module = "auvpath._core", subclass, frozen)]
+pub struct PyPath3 {
+    pub inner: Path3,
+}
+
+#[pymethods]
+impl PyPath3 {
+    /// (P, P′, P″, P‴) at `varpi`, each an (x, y, z) tuple.
+    #[allow(clippy::type_complexity)]
+    fn point(&self, varpi: f64) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+        let p = self.inner.point(varpi);
+        (p.p.into(), p.d1.into(), p.d2.into(), p.d3.into())
+    }
+
+    /// Path frame at `varpi`: dict(x, y, z, psi_p, theta_p, c1, c2, speed).
+    fn frame<'py>(&self, py: Python<'py>, varpi: f64) -> PyResult<Bound<'py, PyDict>> {
+        let f = Frame3::from_point(&self.inner.point(varpi))
+            .ok_or_else(|| run_err(RunError::PathNotRegular { mu: varpi }))?;
+        let d = PyDict::new(py);
+        d.set_item("x", f.p[0])?;
+        d.set_item("y", f.p[1])?;
+        d.set_item("z", f.p[2])?;
+        d.set_item("psi_p", f.psi_p)?;
+        d.set_item("theta_p", f.theta_p)?;
+        d.set_item("c1", f.c1)?;
+        d.set_item("c2", f.c2)?;
+        d.set_item("speed", f.speed)?;
+        Ok(d)
+    }
+
+    /// Positions P(ϖ) at every ϖ of a 1-D array: an (N, 3) float64 array.
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        varpi: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v = varpi.as_slice()?;
+        let mut out = Vec::with_capacity(v.len() * 3);
+        for &m in v {
+            out.extend_from_slice(self.inner.point(m).p.as_slice());
+        }
+        PyArray1::from_vec(py, out).reshape([v.len(), 3])
+    }
+}
+
+/// 3-D straight line from `start` along `direction`; ϖ = arc length.
+#[pyclass(name = "Line3", module = "auvpath._core", extends = PyPath3, frozen)]
+pub struct PyLine3;
+
+#[pymethods]
+impl PyLine3 {
+    #[new]
+    fn new(start: [f64; 3], direction: [f64; 3]) -> PyResult<(Self, PyPath3)> {
+        let p = Line3::new(start, direction).map_err(config_err)?;
+        Ok((PyLine3, PyPath3 { inner: p.into() }))
+    }
+}
+
+/// Helix x = cx + R cos(cϖ), y = cy + R sin(cϖ), z = z0 + dz·ϖ.
+#[pyclass(name = "Helix", module = "auvpath._core", extends = PyPath3, frozen)]
+pub struct PyHelix;
+
+#[pymethods]
+impl PyHelix {
+    #[new]
+    #[pyo3(signature = (radius, c, z0, dz, center = [0.0, 0.0]))]
+    fn new(radius: f64, c: f64, z0: f64, dz: f64, center: [f64; 2]) -> PyResult<(Self, PyPath3)> {
+        let p = Helix::new(center, radius, c, z0, dz).map_err(config_err)?;
+        Ok((PyHelix, PyPath3 { inner: p.into() }))
+    }
+}
+
+/// Quintic C⁴ spline through 3-D waypoints; ϖ = cumulative chord length.
+#[pyclass(name = "Waypoints3", module = "auvpath._core", extends = PyPath3, frozen)]
+pub struct PyWaypoints3 {
+    knots: Vec<f64>,
+}
+
+#[pymethods]
+impl PyWaypoints3 {
+    #[new]
+    fn new(points: Vec<[f64; 3]>) -> PyResult<(Self, PyPath3)> {
+        let s = Spline3::new(&points).map_err(config_err)?;
+        let knots = s.knots().to_vec();
+        Ok((PyWaypoints3 { knots }, PyPath3 { inner: s.into() }))
+    }
+    /// ϖ at each waypoint.
+    #[getter]
+    fn knots(&self) -> Vec<f64> {
+        self.knots.clone()
+    }
+}
+
+// ---------------------------------------------------------------- controllers
+
+/// Kinematic-layer keyword overrides shared by both 3-D controllers.
+#[derive(Default, Clone, Copy)]
+struct KinArgs {
+    u_d: Option<f64>,
+    k1: Option<f64>,
+    k2: Option<f64>,
+    k3: Option<f64>,
+    psi_a: Option<f64>,
+    theta_a: Option<f64>,
+    k_psi: Option<f64>,
+    k_theta: Option<f64>,
+    gamma: Option<f64>,
+    rate_limit: Option<f64>,
+    cos_theta_e: Option<bool>,
+    t_f: Option<f64>,
+    pitch_limit: Option<f64>,
+}
+
+fn set<T: Copy>(dst: &mut T, v: Option<T>) {
+    if let Some(v) = v {
+        *dst = v;
+    }
+}
+
+fn kinematic(
+    base: Kinematic3Config,
+    a: &KinArgs,
+    flow_rates: Option<&str>,
+) -> PyResult<Kinematic3Config> {
+    let mut k = base;
+    set(&mut k.u_d, a.u_d);
+    set(&mut k.k1, a.k1);
+    set(&mut k.k2, a.k2);
+    set(&mut k.k3, a.k3);
+    set(&mut k.psi_a, a.psi_a);
+    set(&mut k.theta_a, a.theta_a);
+    set(&mut k.k_psi, a.k_psi);
+    set(&mut k.k_theta, a.k_theta);
+    set(&mut k.gamma, a.gamma);
+    set(&mut k.cos_theta_e, a.cos_theta_e);
+    set(&mut k.pitch_limit, a.pitch_limit);
+    if let Some(l) = a.rate_limit {
+        // 0 or inf: no limit.
+        k.rate_limit = if l == 0.0 || l.is_infinite() {
+            None
+        } else {
+            Some(l)
+        };
+    }
+    let t_f = match k.flow_rates {
+        FlowRates::Filtered { t_f } => t_f,
+        FlowRates::Imu => 0.1,
+    };
+    k.flow_rates = match flow_rates {
+        None => k.flow_rates,
+        Some("filtered") => FlowRates::Filtered { t_f },
+        Some("imu") => FlowRates::Imu,
+        Some(other) => {
+            return Err(ConfigError::new_err((
+                format!("flow_rates = {other:?}: allowed \"filtered\" or \"imu\""),
+                "flow_rates",
+            )))
+        }
+    };
+    if let (Some(t), FlowRates::Filtered { .. }) = (a.t_f, k.flow_rates) {
+        k.flow_rates = FlowRates::Filtered { t_f: t };
+    }
+    Ok(k)
+}
+
+fn diagnostics3<'py>(py: Python<'py>, d: &Diagnostics3) -> PyResult<Bound<'py, PyDict>> {
+    let k = &d.kin;
+    let out = PyDict::new(py);
+    for (name, v) in [
+        ("varpi", k.varpi),
+        ("xe", k.xe),
+        ("ye", k.ye),
+        ("ze", k.ze),
+        ("psi_e", k.psi_e),
+        ("theta_e", k.theta_e),
+        ("psi_app", k.psi_app),
+        ("theta_app", k.theta_app),
+        ("alpha", k.alpha),
+        ("beta", k.beta),
+        ("alphadot", k.alphadot),
+        ("betadot", k.betadot),
+        ("vt", k.vt),
+        ("sdot", k.sdot),
+        ("u_d", k.u_d),
+        ("q_d", k.q_d),
+        ("r_d", k.r_d),
+        ("V", k.lyapunov),
+        ("u_e", d.errors[0]),
+        ("q_e", d.errors[1]),
+        ("r_e", d.errors[2]),
+    ] {
+        out.set_item(name, v)?;
+    }
+    Ok(out)
+}
+
+fn config_name(s: &str) -> PyResult<bool> {
+    match s {
+        "practical" => Ok(true),
+        "paper" => Ok(false),
+        _ => Err(ConfigError::new_err((
+            format!("config = {s:?}: allowed \"paper\" or \"practical\""),
+            "config",
+        ))),
+    }
+}
+
+/// Z21 indirect adaptive fuzzy controller with input saturation:
+/// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
+/// `config = "practical"` (the working design) or `"paper"` (Z21 as printed);
+/// every other keyword overrides that preset.
+#[pyclass(name = "FuzzyController", module = "auvpath._core")]
+#[derive(Clone)]
+pub struct PyFuzzy {
+    pub inner: AdaptiveFuzzy<Path3>,
+    last: Diagnostics3,
+}
+
+#[pymethods]
+impl PyFuzzy {
+    #[new]
+    #[pyo3(signature = (
+        path, *, config = "practical", varpi0 = 0.0, flow_rates = None,
+        u_d = None, k1 = None, k2 = None, k3 = None, psi_a = None, theta_a = None, k_psi = None, k_theta = None,
+        gamma = None, rate_limit = None, cos_theta_e = None, t_f = None, pitch_limit = None,
+        k4 = None, k5 = None, k6 = None,
+        zeta_xiu = None, zeta_Du = None, zeta_gu = None, zeta_xiq = None, zeta_Dq = None, zeta_gq = None,
+        zeta_xir = None, zeta_Dr = None, zeta_gr = None,
+        boundary = None, g_max = None, g0 = None, D0 = None, span = None, units = "si", model = None
+    ))]
+    #[allow(clippy::too_many_arguments, non_snake_case)]
+    fn new(
+        path: PyRef<'_, PyPath3>,
+        config: &str,
+        varpi0: f64,
+        flow_rates: Option<&str>,
+        u_d: Option<f64>,
+        k1: Option<f64>,
+        k2: Option<f64>,
+        k3: Option<f64>,
+        psi_a: Option<f64>,
+        theta_a: Option<f64>,
+        k_psi: Option<f64>,
+        k_theta: Option<f64>,
+        gamma: Option<f64>,
+        rate_limit: Option<f64>,
+        cos_theta_e: Option<bool>,
+        t_f: Option<f64>,
+        pitch_limit: Option<f64>,
+        k4: Option<f64>,
+        k5: Option<f64>,
+        k6: Option<f64>,
+        zeta_xiu: Option<f64>,
+        zeta_Du: Option<f64>,
+        zeta_gu: Option<f64>,
+        zeta_xiq: Option<f64>,
+        zeta_Dq: Option<f64>,
+        zeta_gq: Option<f64>,
+        zeta_xir: Option<f64>,
+        zeta_Dr: Option<f64>,
+        zeta_gr: Option<f64>,
+        boundary: Option<[f64; 3]>,
+        g_max: Option<f64>,
+        g0: Option<[f64; 3]>,
+        D0: Option<[f64; 3]>,
+        span: Option<[f64; 3]>,
+        units: &str,
+        model: Option<PyRef<'_, PyDoPan>>,
+    ) -> PyResult<Self> {
+        let practical = config_name(config)?;
+        let mut c = if practical {
+            FuzzyConfig::PRACTICAL
+        } else {
+            FuzzyConfig::Z21
+        };
+        let ka = KinArgs {
+            u_d,
+            k1,
+            k2,
+            k3,
+            psi_a,
+            theta_a,
+            k_psi,
+            k_theta,
+            gamma,
+            rate_limit,
+            cos_theta_e,
+            t_f,
+            pitch_limit,
+        };
+        c.kinematic = kinematic(c.kinematic, &ka, flow_rates)?;
+        set(&mut c.k[0], k4);
+        set(&mut c.k[1], k5);
+        set(&mut c.k[2], k6);
+        set(&mut c.zeta_xi[0], zeta_xiu);
+        set(&mut c.zeta_xi[1], zeta_xiq);
+        set(&mut c.zeta_xi[2], zeta_xir);
+        set(&mut c.zeta_d[0], zeta_Du);
+        set(&mut c.zeta_d[1], zeta_Dq);
+        set(&mut c.zeta_d[2], zeta_Dr);
+        set(&mut c.zeta_g[0], zeta_gu);
+        set(&mut c.zeta_g[1], zeta_gq);
+        set(&mut c.zeta_g[2], zeta_gr);
+        set(&mut c.g0, g0);
+        set(&mut c.d0, D0);
+        set(&mut c.span, span);
+        match (&mut c.law, boundary, g_max) {
+            (FuzzyLaw::Practical { boundary: b, g_max: g }, nb, ng) => {
+                set(b, nb);
+                set(g, ng);
+            }
+            (FuzzyLaw::Paper, None, None) => {}
+            (FuzzyLaw::Paper, _, _) => {
+                return Err(ConfigError::new_err((
+                    "boundary and g_max belong to the practical law (config = \"practical\"); the paper law uses sign() and an unbounded g",
+                    if boundary.is_some() { "boundary" } else { "g_max" },
+                )))
+            }
+        }
+        let vehicle = model.map(|m| m.inner).unwrap_or_else(DoPan::do_pan);
+        c.scale = match units {
+            "si" => [1.0; 3],
+            "acceleration" => {
+                let p = vehicle.params();
+                [p.m11, p.m55, p.m66]
+            }
+            _ => {
+                return Err(ConfigError::new_err((
+                    format!("units = {units:?}: allowed \"si\" or \"acceleration\""),
+                    "units",
+                )))
+            }
+        };
+        let inner = AdaptiveFuzzy::new(path.inner.clone(), c, varpi0).map_err(config_err)?;
+        Ok(PyFuzzy {
+            inner,
+            last: Diagnostics3::default(),
+        })
+    }
+
+    /// One tick: the commanded forces at `state`; adapts and advances ϖ by `dt`.
+    fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
+        crate::check_dt(dt)?;
+        let (c, d) = self.inner.step(&State::from(state), dt).map_err(run_err)?;
+        self.last = d;
+        Ok((c.tau_u, c.tau_q, c.tau_r))
+    }
+
+    /// Diagnostics of the last tick, with the adaptive states.
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = diagnostics3(py, &self.last)?;
+        let ch = self.inner.channels();
+        d.set_item("D_hat", ch.iter().map(|c| c.d).collect::<Vec<_>>())?;
+        d.set_item("g_hat", ch.iter().map(|c| c.g).collect::<Vec<_>>())?;
+        d.set_item("fuzzy", ch.iter().map(|c| c.approx).collect::<Vec<_>>())?;
+        d.set_item(
+            "xi_hat",
+            ch.iter()
+                .map(|c| c.xi.iter().copied().collect::<Vec<_>>())
+                .collect::<Vec<_>>(),
+        )?;
+        Ok(d)
+    }
+
+    /// Current ϖ.
+    #[getter]
+    fn varpi(&self) -> f64 {
+        self.inner.kinematic().varpi()
+    }
+
+    /// Whether this controller reads the IMU (`flow_rates = "imu"`): then
+    /// call `observe_rates(plant.derivative(state, last_command, t))` before each step.
+    #[getter]
+    fn uses_rates(&self) -> bool {
+        self.inner.uses_rates()
+    }
+
+    /// Feed the plant's state derivative (IMU reading) for the next step.
+    fn observe_rates(&mut self, xdot: [f64; 10]) {
+        self.inner.observe_rates(&State::from(xdot));
+    }
+
+    /// Back to the initial state.
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.last = Diagnostics3::default();
+    }
+}
+
+/// Fuzzy sliding-mode baseline (Z21 eq. 43–44) with nominal `model`:
+/// `step(state, dt) -> (tau_u, tau_q, tau_r)`. `config` picks the kinematic
+/// layer ("practical" or "paper"); other keywords override.
+#[pyclass(name = "FsmcController", module = "auvpath._core")]
+#[derive(Clone)]
+pub struct PyFsmc {
+    pub inner: FuzzySmc<Path3>,
+    last: Diagnostics3,
+}
+
+#[pymethods]
+impl PyFsmc {
+    #[new]
+    #[pyo3(signature = (
+        model, path, *, config = "practical", varpi0 = 0.0, flow_rates = None,
+        u_d = None, k1 = None, k2 = None, k3 = None, psi_a = None, theta_a = None, k_psi = None, k_theta = None,
+        gamma = None, rate_limit = None, cos_theta_e = None, t_f = None, pitch_limit = None,
+        k1f = None, k2f = None, k3f = None, k4f = None, k5f = None, k6f = None,
+        zeta_uf = None, zeta_qf = None, zeta_rf = None, span = None, t_fd = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        model: PyRef<'_, PyDoPan>,
+        path: PyRef<'_, PyPath3>,
+        config: &str,
+        varpi0: f64,
+        flow_rates: Option<&str>,
+        u_d: Option<f64>,
+        k1: Option<f64>,
+        k2: Option<f64>,
+        k3: Option<f64>,
+        psi_a: Option<f64>,
+        theta_a: Option<f64>,
+        k_psi: Option<f64>,
+        k_theta: Option<f64>,
+        gamma: Option<f64>,
+        rate_limit: Option<f64>,
+        cos_theta_e: Option<bool>,
+        t_f: Option<f64>,
+        pitch_limit: Option<f64>,
+        k1f: Option<f64>,
+        k2f: Option<f64>,
+        k3f: Option<f64>,
+        k4f: Option<f64>,
+        k5f: Option<f64>,
+        k6f: Option<f64>,
+        zeta_uf: Option<f64>,
+        zeta_qf: Option<f64>,
+        zeta_rf: Option<f64>,
+        span: Option<[f64; 3]>,
+        t_fd: Option<f64>,
+    ) -> PyResult<Self> {
+        let practical = config_name(config)?;
+        let mut c = FsmcConfig::Z21;
+        let base = if practical {
+            Kinematic3Config::PRACTICAL
+        } else {
+            Kinematic3Config::Z21
+        };
+        let ka = KinArgs {
+            u_d,
+            k1,
+            k2,
+            k3,
+            psi_a,
+            theta_a,
+            k_psi,
+            k_theta,
+            gamma,
+            rate_limit,
+            cos_theta_e,
+            t_f,
+            pitch_limit,
+        };
+        c.kinematic = kinematic(base, &ka, flow_rates)?;
+        for (i, v) in [k1f, k2f, k3f, k4f, k5f, k6f].into_iter().enumerate() {
+            set(&mut c.kf[i], v);
+        }
+        set(&mut c.zeta[0], zeta_uf);
+        set(&mut c.zeta[1], zeta_qf);
+        set(&mut c.zeta[2], zeta_rf);
+        set(&mut c.span, span);
+        set(&mut c.t_f, t_fd);
+        let inner =
+            FuzzySmc::new(model.inner, path.inner.clone(), c, varpi0).map_err(config_err)?;
+        Ok(PyFsmc {
+            inner,
+            last: Diagnostics3::default(),
+        })
+    }
+
+    /// One tick: the commanded forces at `state`; advances ϖ by `dt`.
+    fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
+        crate::check_dt(dt)?;
+        let (c, d) = self.inner.step(&State::from(state), dt).map_err(run_err)?;
+        self.last = d;
+        Ok((c.tau_u, c.tau_q, c.tau_r))
+    }
+
+    /// Diagnostics of the last tick (with rho = ξ̂ᵀS per channel).
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = diagnostics3(py, &self.last)?;
+        d.set_item("rho", self.inner.rho().to_vec())?;
+        Ok(d)
+    }
+
+    /// Current ϖ.
+    #[getter]
+    fn varpi(&self) -> f64 {
+        self.inner.kinematic().varpi()
+    }
+
+    /// Whether this controller reads the IMU (see FuzzyController.uses_rates).
+    #[getter]
+    fn uses_rates(&self) -> bool {
+        self.inner.uses_rates()
+    }
+
+    /// Feed the plant's state derivative (IMU reading) for the next step.
+    fn observe_rates(&mut self, xdot: [f64; 10]) {
+        self.inner.observe_rates(&State::from(xdot));
+    }
+
+    /// Back to the initial state.
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.last = Diagnostics3::default();
+    }
+}
+
+// ---------------------------------------------------------------- whole run
+
+pub const COLUMNS_3D: [&str; 35] = [
+    "t",
+    "x",
+    "y",
+    "z",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "q",
+    "r",
+    "varpi",
+    "xe",
+    "ye",
+    "ze",
+    "psi_e",
+    "theta_e",
+    "psi_app",
+    "theta_app",
+    "alpha",
+    "beta",
+    "alphadot",
+    "betadot",
+    "sdot",
+    "u_d",
+    "q_d",
+    "r_d",
+    "V",
+    "tau_u",
+    "tau_q",
+    "tau_r",
+    "tau_u_applied",
+    "tau_q_applied",
+    "tau_r_applied",
+    "vt",
+];
+
+struct Record3 {
+    cols: [Vec<f64>; 35],
+    /// Per-channel histories (N×3): D̂, ĝ, ξ̂ᵀS (fuzzy) or ρ̂ (FSMC).
+    d_hat: Vec<f64>,
+    g_hat: Vec<f64>,
+    fuzzy: Vec<f64>,
+}
+
+impl Record3 {
+    fn new(n: usize) -> Self {
+        Record3 {
+            cols: std::array::from_fn(|_| Vec::with_capacity(n)),
+            d_hat: Vec::with_capacity(3 * n),
+            g_hat: Vec::with_capacity(3 * n),
+            fuzzy: Vec::with_capacity(3 * n),
+        }
+    }
+    #[inline]
+    fn push(&mut self, t: f64, x: &State, cmd: &Forces3, applied: &Forces3, d: &Diagnostics3) {
+        let k = &d.kin;
+        let row = [
+            t,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[4],
+            x[5],
+            x[6],
+            x[7],
+            x[8],
+            x[9],
+            k.varpi,
+            k.xe,
+            k.ye,
+            k.ze,
+            k.psi_e,
+            k.theta_e,
+            k.psi_app,
+            k.theta_app,
+            k.alpha,
+            k.beta,
+            k.alphadot,
+            k.betadot,
+            k.sdot,
+            k.u_d,
+            k.q_d,
+            k.r_d,
+            k.lyapunov,
+            cmd.tau_u,
+            cmd.tau_q,
+            cmd.tau_r,
+            applied.tau_u,
+            applied.tau_q,
+            applied.tau_r,
+            k.vt,
+        ];
+        for (c, v) in self.cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+    }
+}
+
+fn run3<C, S>(
+    plant: &DoPanPlant,
+    ctrl: &mut C,
+    x0: &State,
+    cfg: &SimConfig,
+    n: usize,
+    mut extra: S,
+) -> (Record3, Outcome)
+where
+    C: Controller<10, Command = Forces3, Diagnostics = Diagnostics3>,
+    S: FnMut(&mut Record3, &C),
+{
+    let mut rec = Record3::new(n);
+    let out = run(plant, ctrl, x0, cfg, |s| {
+        let applied = plant.applied(s.command);
+        rec.push(s.t, s.state, s.command, &applied, s.diagnostics);
+        extra(&mut rec, s.controller);
+    });
+    (rec, out)
+}
+
+/// Run a whole 3-D scenario in Rust (GIL released). Returns a dict of
+/// float64 arrays (see `_core.pyi`), plus `status`, `message`, `fail_step`.
+/// The plant and controller passed in are not modified.
+#[pyfunction]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1))]
+pub fn simulate_3d<'py>(
+    py: Python<'py>,
+    plant: PyRef<'py, PyDoPanPlant>,
+    controller: &Bound<'py, PyAny>,
+    initial: [f64; 10],
+    dt: f64,
+    duration: f64,
+    substeps: u32,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = SimConfig::new(dt, duration, substeps).map_err(config_err)?;
+    if !initial.iter().all(|v| v.is_finite()) {
+        return Err(ConfigError::new_err((
+            "initial: state must be finite",
+            "initial",
+        )));
+    }
+    if initial[3].abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
+        return Err(ConfigError::new_err((
+            format!("initial.theta = {}: out of range, allowed (-pi/2, pi/2) (the Euler kinematics are singular at ±pi/2)", initial[3]),
+            "initial.theta",
+        )));
+    }
+    let x0 = State::from(initial);
+    let n = cfg.samples();
+    let p = plant.inner.clone();
+    let (rec, outcome, kind) = if let Ok(c) = controller.cast::<PyFuzzy>() {
+        let mut ctrl = c.borrow().inner.clone();
+        let (r, o) = py.detach(move || {
+            run3(
+                &p,
+                &mut ctrl,
+                &x0,
+                &cfg,
+                n,
+                |rec, c: &AdaptiveFuzzy<Path3>| {
+                    for ch in c.channels() {
+                        rec.d_hat.push(ch.d);
+                        rec.g_hat.push(ch.g);
+                        rec.fuzzy.push(ch.approx);
+                    }
+                },
+            )
+        });
+        (r, o, "fuzzy")
+    } else if let Ok(c) = controller.cast::<PyFsmc>() {
+        let mut ctrl = c.borrow().inner.clone();
+        let (r, o) = py.detach(move || {
+            run3(&p, &mut ctrl, &x0, &cfg, n, |rec, c: &FuzzySmc<Path3>| {
+                rec.fuzzy.extend_from_slice(&c.rho())
+            })
+        });
+        (r, o, "fsmc")
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "controller: expected FuzzyController or FsmcController, got {}",
+            type_name(controller)
+        )));
+    };
+    let d = PyDict::new(py);
+    let rows = rec.cols[0].len();
+    for (name, col) in COLUMNS_3D.iter().zip(rec.cols) {
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    if kind == "fuzzy" {
+        d.set_item(
+            "D_hat",
+            PyArray1::from_vec(py, rec.d_hat).reshape([rows, 3])?,
+        )?;
+        d.set_item(
+            "g_hat",
+            PyArray1::from_vec(py, rec.g_hat).reshape([rows, 3])?,
+        )?;
+        d.set_item(
+            "fuzzy",
+            PyArray1::from_vec(py, rec.fuzzy).reshape([rows, 3])?,
+        )?;
+    } else {
+        d.set_item("rho", PyArray1::from_vec(py, rec.fuzzy).reshape([rows, 3])?)?;
+    }
+    match outcome.failure {
+        None => {
+            d.set_item("status", "ok")?;
+            d.set_item("message", "")?;
+            d.set_item("fail_step", py.None())?;
+        }
+        Some(f) => {
+            d.set_item("status", status_name(&f.error))?;
+            d.set_item(
+                "message",
+                format!("step {} (t = {} s): {}", f.step, f.t, f.error),
+            )?;
+            d.set_item("fail_step", f.step)?;
+        }
+    }
+    Ok(d)
+}
+
+/// Register the 3-D classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyDoPan>()?;
+    m.add_class::<PyDisturbance>()?;
+    m.add_class::<PyDoPanPlant>()?;
+    m.add_class::<PyPath3>()?;
+    m.add_class::<PyLine3>()?;
+    m.add_class::<PyHelix>()?;
+    m.add_class::<PyWaypoints3>()?;
+    m.add_class::<PyFuzzy>()?;
+    m.add_class::<PyFsmc>()?;
+    m.add_function(wrap_pyfunction!(simulate_3d, m)?)?;
+    m.add("COLUMNS_3D", COLUMNS_3D.to_vec())?;
+    Ok(())
+}

@@ -13,9 +13,14 @@
 //! Run: `cargo bench -p auv-bench`. States are taken from a real trajectory
 //! (the LS07 start after 5 s), not from a trivial point.
 
-use auv_core::control::{Backstepping, Controller, Gains2, Kinematic};
-use auv_core::model::{Forces2, Infante, KinematicInfante, Plant};
-use auv_core::path::{Path2, Polynomial};
+use auv_core::control::{
+    AdaptiveFuzzy, Backstepping, Controller, FsmcConfig, FuzzyConfig, FuzzySmc, Gains2, Kinematic,
+    Kinematic3Config, Robust, RobustConfig,
+};
+use auv_core::model::{
+    Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, KinematicInfante, Plant,
+};
+use auv_core::path::{Helix, Path2, Path3, Polynomial};
 use auv_core::sim::{run, SimConfig};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector6;
@@ -56,6 +61,73 @@ fn ticks(c: &mut Criterion) {
             kin.reset();
             out
         })
+    });
+    let rcfg = RobustConfig::new(
+        Gains2 {
+            u_d: 1.0,
+            ..Gains2::LS07
+        },
+        [[-0.1051, -0.0526], [-0.2534, -0.0676], [0.5, 0.7]],
+        auv_core::control::robust::DEFAULT_LAMBDA_P,
+        auv_core::control::robust::DEFAULT_LAMBDA_D,
+    );
+    let robust = Robust::new(plant, Path2::from(Polynomial::table_i()), rcfg, ctrl.mu()).unwrap();
+    g.bench_function("robust", |b| {
+        b.iter_batched_ref(
+            || robust.clone(),
+            |c| c.step(black_box(&x), black_box(0.01)),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    g.finish();
+
+    // 3-D: the Z21 helix case, from a state on a real trajectory (after 20 s).
+    let veh = DoPan::do_pan();
+    let plant3 = DoPanPlant::new(veh, Disturbance::Z21 { sudden: true }).unwrap();
+    let helix: Path3 = Helix::z21_case2().into();
+    let mut fuzzy = AdaptiveFuzzy::new(helix.clone(), FuzzyConfig::PRACTICAL, 0.0).unwrap();
+    let mut x3 = nalgebra::SVector::<f64, 10>::from([
+        90.0, -5.0, 45.0, -0.785, 2.356, 3.0, 0.0, 0.0, 0.0, 0.0,
+    ]);
+    run(
+        &plant3,
+        &mut fuzzy,
+        &x3.clone(),
+        &SimConfig::new(0.05, 20.0, 1).unwrap(),
+        |s| x3 = *s.state,
+    );
+    let fsmc = FuzzySmc::new(
+        veh,
+        helix,
+        FsmcConfig {
+            kinematic: Kinematic3Config::PRACTICAL,
+            ..FsmcConfig::Z21
+        },
+        fuzzy.kinematic().varpi(),
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("tick3d");
+    g.bench_function("fuzzy", |b| {
+        b.iter_batched_ref(
+            || fuzzy.clone(),
+            |c| c.step(black_box(&x3), 0.05),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    g.bench_function("fsmc", |b| {
+        b.iter_batched_ref(
+            || fsmc.clone(),
+            |c| c.step(black_box(&x3), 0.05),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    let cmd3 = Forces3 {
+        tau_u: 800.0,
+        tau_q: -2000.0,
+        tau_r: 3000.0,
+    };
+    g.bench_function("rk4_do_pan", |b| {
+        b.iter(|| plant3.step(100.0, black_box(&x3), black_box(&cmd3), 0.05, 1))
     });
     g.finish();
 

@@ -89,3 +89,63 @@ fn simulation_loop_does_not_allocate() {
     assert_eq!(n, 0);
     assert!(y1[cfg.steps].abs() < 0.1);
 }
+
+#[test]
+fn robust_and_3d_ticks_do_not_allocate() {
+    use auv_core::control::{
+        AdaptiveFuzzy, FsmcConfig, FuzzyConfig, FuzzySmc, Kinematic3Config, Robust, RobustConfig,
+    };
+    use auv_core::model::{Disturbance, DoPan, DoPanPlant};
+    use auv_core::path::{Helix, Path3, Spline3};
+
+    let plant = Infante::infante();
+    let cfg = RobustConfig::new(
+        Gains2::LS07,
+        [[-0.1051, -0.0526], [-0.2534, -0.0676], [0.5, 0.7]],
+        auv_core::control::robust::DEFAULT_LAMBDA_P,
+        auv_core::control::robust::DEFAULT_LAMBDA_D,
+    );
+    let mut robust = Robust::new(plant, Path2::from(Polynomial::table_i()), cfg, 0.0).unwrap();
+    let veh = DoPan::do_pan();
+    let plant3 = DoPanPlant::new(veh, Disturbance::Z21 { sudden: true }).unwrap();
+    let spline: Path3 = Spline3::new(&[
+        [0.0, 0.0, 50.0],
+        [40.0, 10.0, 55.0],
+        [80.0, 0.0, 60.0],
+        [120.0, -20.0, 58.0],
+    ])
+    .unwrap()
+    .into();
+    let starts = [
+        [82.0, -1.0, 51.0, 0.0, 1.6, 3.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 51.0, 0.0, 0.2, 3.0, 0.0, 0.0, 0.0, 0.0],
+    ];
+    for (path, x30) in [Path3::from(Helix::z21_case2()), spline]
+        .into_iter()
+        .zip(starts)
+    {
+        let mut fuzzy = AdaptiveFuzzy::new(path.clone(), FuzzyConfig::PRACTICAL, 0.0).unwrap();
+        let fcfg = FsmcConfig {
+            kinematic: Kinematic3Config::PRACTICAL,
+            ..FsmcConfig::Z21
+        };
+        let mut fsmc = FuzzySmc::new(veh, path, fcfg, 0.0).unwrap();
+        let (n, ok) = count(|| {
+            let mut x = Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
+            let mut x3 = nalgebra::SVector::<f64, 10>::from(x30);
+            let mut ok = true;
+            for k in 0..1000 {
+                let (f, _) = robust.step(&x, 0.01).unwrap();
+                x = plant.step(0.0, &x, &f, 0.01, 1);
+                let (c, _) = fuzzy.step(&x3, 0.05).unwrap();
+                let (c2, _) = fsmc.step(&x3, 0.05).unwrap();
+                let _ = c2;
+                x3 = plant3.step(k as f64 * 0.05, &x3, &c, 0.05, 1);
+                ok &= x.iter().chain(x3.iter()).all(|v| v.is_finite());
+            }
+            ok
+        });
+        assert!(ok);
+        assert_eq!(n, 0, "{n} allocations in 1000 ticks");
+    }
+}

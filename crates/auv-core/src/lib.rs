@@ -15,6 +15,17 @@
 //! ```
 //! Angles in radians; angle differences wrapped to (−π, π]. SI units.
 //!
+//! ## Frames and sign conventions (3-D)
+//! NED inertial frame (z down); body {B} with u forward, v starboard, w
+//! down; pitch θ positive nose-up, no roll (5 DOF: u, v, w, q, r):
+//!
+//! ```text
+//! ẋ = u cosθ cosψ − v sinψ + w sinθ cosψ,  ẏ = u cosθ sinψ + v cosψ + w sinθ sinψ
+//! ż = −u sinθ + w cosθ,  θ̇ = q,  ψ̇ = r / cosθ
+//! ```
+//! Path frame {F} at the virtual target P(ϖ): R_IF = R_z(ψ_p) R_y(θ_p), x_F
+//! along the tangent.
+//!
 //! ## Notation
 //! | symbol | meaning | unit |
 //! |---|---|---|
@@ -26,6 +37,21 @@
 //! | δ(y1) | approach angle −ψ_a tanh(k_δ y1) | rad |
 //! | ṡ | virtual-target arc-length rate | m/s |
 //! | F, Γ | surge force, yaw torque | N, N m |
+//! | ϖ | 3-D path parameter (virtual target) | – |
+//! | ψ_p, θ_p, c1, c2 | path azimuth, elevation, dψ_p/ds, dθ_p/ds | rad, rad, 1/m, 1/m |
+//! | x_e, y_e, z_e | errors in the path frame | m |
+//! | ψ_e, θ_e | velocity azimuth, elevation relative to the path | rad |
+//! | α, β | flow angles θ_e + θ_p − θ, ψ_e + ψ_p − ψ | rad |
+//! | τ_u, τ_q, τ_r | surge force, pitch and yaw moments | N, N m, N m |
+//!
+//! ## Controllers
+//! | type | law | paper |
+//! |---|---|---|
+//! | [`control::Kinematic`] | yaw-rate law solved for r | LS07 Prop. 1 |
+//! | [`control::Backstepping`] | dynamic backstepping (F, Γ) | LS07 Prop. 2 |
+//! | [`control::Robust`] | hybrid adaptive/switching (F, Γ) | LJ08 §III-D |
+//! | [`control::AdaptiveFuzzy`] | 3-D guidance + indirect adaptive fuzzy kinetics with saturation | Z21 |
+//! | [`control::FuzzySmc`] | 3-D guidance + fuzzy sliding mode (baseline) | Z21 eq. 43–44 |
 //!
 //! Papers: LS07 (Lapierre & Soetanto, Ocean Eng. 2007), LJ08 (Lapierre &
 //! Jouvencel, IEEE JOE 2008), Z21 (Zhang et al., Appl. Ocean Res. 2021).

@@ -125,3 +125,101 @@ def test_empty_failed_result_still_plots(tmp_path, short_toml):
     failed = auvpath.simulate(short_toml, initial={"u": 1e-9})
     assert len(failed) == 0
     assert len(plotting.save_figures(failed, tmp_path)) == 5
+
+
+# ------------------------------------------------ robust controller's estimates
+
+
+@pytest.fixture(scope="module")
+def robust_result():
+    return auvpath.simulate("lj08_fig7_14_robust", **{"simulation.duration": 30.0})
+
+
+ESTIMATE_FUNCTIONS = [plotting.plot_q_hat, plotting.plot_p_hat, plotting.plot_d_hat]
+
+
+@pytest.mark.parametrize("function", ESTIMATE_FUNCTIONS, ids=lambda f: f.__name__)
+def test_estimate_plots(function, robust_result):
+    fig = function(robust_result)
+    assert isinstance(fig, Figure)
+    assert "lj08_fig7_14_robust" in fig.axes[0].get_title()
+    for ax in fig.axes:
+        assert "[" in ax.get_ylabel()
+        labels = [line.get_label() for line in ax.lines]
+        assert any(label.startswith("true") for label in labels), labels
+        estimate = ax.lines[0]
+        assert len(estimate.get_xdata()) == len(robust_result) and estimate.get_linewidth() <= 1.0
+
+
+def test_q_hat_is_a_step_plot_with_bounds_and_true_q(robust_result):
+    fig = plotting.plot_q_hat(robust_result)
+    assert len(fig.axes) == 3
+    true = robust_result.scenario.parameter_groups()["q"]
+    for i, ax in enumerate(fig.axes):
+        estimate = ax.lines[0]
+        assert estimate.get_drawstyle() == "steps-post"
+        assert f"{robust_result.switches[i]} switches" in estimate.get_label()
+        levels = {float(line.get_ydata()[0]) for line in ax.lines[1:]}
+        assert set(robust_result.scenario[f"controller.q{i + 1}"]) | {true[i]} == levels
+
+
+def test_p_hat_is_normalised_by_the_true_values(robust_result):
+    fig = plotting.plot_p_hat(robust_result)
+    (ax,) = fig.axes
+    assert len(ax.lines) == 8  # seven estimates and the true value (1)
+    true = robust_result.scenario.parameter_groups()["p"]
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), robust_result.p_hat[:, 0] / true[0])
+    assert list(ax.lines[-1].get_ydata()) == [1.0, 1.0]
+
+
+def test_d_hat_panels_show_the_true_values(robust_result):
+    fig = plotting.plot_d_hat(robust_result)
+    true = robust_result.scenario.parameter_groups()["d"]
+    for i, ax in enumerate(fig.axes):
+        np.testing.assert_array_equal(ax.lines[0].get_ydata(), robust_result.d_hat[:, i])
+        assert float(ax.lines[1].get_ydata()[0]) == true[i]
+
+
+@pytest.mark.parametrize("function", ESTIMATE_FUNCTIONS, ids=lambda f: f.__name__)
+def test_estimate_plots_into_one_axes_normalise(function, robust_result):
+    fig, ax = plt.subplots()
+    assert function(robust_result, ax=ax) is fig
+    assert ax.get_ylabel().startswith("estimate / true value")
+
+
+def test_estimate_plots_need_the_estimates(result):
+    for function in ESTIMATE_FUNCTIONS:
+        with pytest.raises(ValueError, match="robust"):
+            function(result)
+
+
+def test_estimate_plot_without_scenario(robust_result):
+    bare = Result(robust_result.arrays)  # no scenario: no true values, divided by the initial values
+    fig = plotting.plot_p_hat(bare)
+    assert fig.axes[0].get_ylabel().startswith("estimate / initial value")
+    assert isinstance(plotting.plot_q_hat(bare), Figure)
+
+
+def test_controls_show_every_sample_thin_with_a_zoom(robust_result):
+    fig = plotting.plot_controls(robust_result)
+    for ax in fig.axes:
+        line = ax.lines[0]
+        assert len(line.get_xdata()) == len(robust_result) and line.get_linewidth() <= 1.0
+        (inset,) = ax.child_axes
+        assert inset.lines[0].get_xdata()[0] >= robust_result.t[-1] - 5.0
+    assert not plotting.plot_controls(robust_result, zoom=0).axes[0].child_axes
+
+
+@pytest.mark.parametrize("kind", ["q_hat", "p_hat", "d_hat", "all"])
+def test_result_plot_estimates(kind, robust_result):
+    fig = robust_result.plot(kind)
+    assert isinstance(fig, Figure)
+    if kind == "all":
+        assert len(fig.axes) >= 9
+
+
+def test_save_figures_adds_the_estimates(tmp_path, robust_result):
+    paths = plotting.save_figures(robust_result, tmp_path)
+    assert [p.name for p in paths][-3:] == ["p_hat.png", "q_hat.png", "d_hat.png"]
+    assert len(paths) == 8 and all(p.stat().st_size > 1000 for p in paths)
+    assert not plt.get_fignums()

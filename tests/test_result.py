@@ -277,3 +277,27 @@ def test_simulate_config_error():
     with pytest.raises(auvpath.ConfigError) as info:
         auvpath.simulate("ls07_fig3_6", **{"controller.k5": -1.0})
     assert info.value.key == "controller.k5"
+
+
+def test_total_variation_and_rms_u_error():
+    n = 1001
+    sc = auvpath.load_scenario("lj08_fig3_6_a")  # u_d = 2
+    square = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)  # alternating +-1: |step| = 2
+    r = Result(
+        series(n, F=lambda t: 3.0 * t, Gamma=square, u=lambda t: np.where(t < 5.0, 0.0, 2.0 + 0.1 * (-1) ** (t > 7.5))),
+        scenario=sc,
+    )
+    m = r.metrics()
+    assert m["tv_F"] == pytest.approx(30.0)  # monotone: the total rise
+    assert m["tv_Gamma"] == pytest.approx(2.0 * (n - 1))
+    assert m["tv_F_last_half"] == pytest.approx(15.0)
+    assert m["tv_Gamma_last_half"] == pytest.approx(2.0 * 500)  # samples 500..1000
+    assert m["rms_u_error_last_half"] == pytest.approx(0.1)  # |u - u_d| = 0.1 over t >= 5
+    assert m["switches"] is None
+    assert Result(series(n, F=lambda t: 3.0 * t)).metrics()["rms_u_error_last_half"] is None  # no u_d
+
+
+def test_switches_from_info():
+    r = Result(series(3), info={"switches": [4, 1, 2]})
+    assert r.switches == (4, 1, 2) and r.metrics()["switches"] == 7
+    assert Result(series(3)).switches is None

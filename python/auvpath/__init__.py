@@ -13,6 +13,12 @@ Example
 >>> sorted(auvpath.bundled_scenarios())[:2]
 ['circle_centre', 'lawnmower']
 
+Several runs side by side (metrics table, overlaid plots):
+
+>>> cmp = auvpath.compare(["lj08_fig7_14_misestimated", "lj08_fig7_14_robust"], **{"simulation.duration": 5.0})
+>>> [row["controller"] for row in cmp.table()]
+['dynamic', 'robust']
+
 ``import auvpath`` does not import matplotlib; :mod:`auvpath.plotting` (or
 :meth:`Result.plot`) does.
 """
@@ -25,14 +31,24 @@ from auvpath._core import (
     Circle,
     DynamicController,
     Infante,
+    InfanteRich,
     KinematicController,
     Line,
     Polynomial,
+    RobustController,
     Waypoints,
 )
-from auvpath.errors import AuvPathError, ConfigError, SimulationError
+from auvpath.comparison import Comparison, compare
+from auvpath.errors import AuvPathError, AuvPathWarning, ConfigError, SimulationError
 from auvpath.result import Result
-from auvpath.scenario import DEFAULT_SCENARIO, Scenario, bundled_scenarios, load_scenario, scenario_path
+from auvpath.scenario import (
+    DEFAULT_SCENARIO,
+    PARAMETER_GROUPS,
+    Scenario,
+    bundled_scenarios,
+    load_scenario,
+    scenario_path,
+)
 from auvpath.sim import simulate
 
 try:
@@ -42,20 +58,26 @@ except _metadata.PackageNotFoundError:  # running from a source tree
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "PARAMETER_GROUPS",
     "AuvPathError",
+    "AuvPathWarning",
     "Circle",
+    "Comparison",
     "ConfigError",
     "DynamicController",
     "Infante",
+    "InfanteRich",
     "KinematicController",
     "Line",
     "Polynomial",
     "Result",
+    "RobustController",
     "Scenario",
     "SimulationError",
     "Waypoints",
     "__version__",
     "bundled_scenarios",
+    "compare",
     "load_scenario",
     "scenario_path",
     "simulate",

@@ -21,10 +21,12 @@ __all__ = [
     "Circle",
     "DynamicController",
     "Infante",
+    "InfanteRich",
     "KinematicController",
     "Line",
     "Path",
     "Polynomial",
+    "RobustController",
     "Waypoints",
     "simulate_2d",
 ]
@@ -75,6 +77,22 @@ class Infante:
     @property
     def masses(self) -> tuple[float, float, float, float]:
         """Derived masses (m_u, m_v, m_r, m_ur)."""
+    def derivative(self, state: Sequence[float], command: Sequence[float]) -> _State:
+        """State derivative for state (x, y, psi, u, v, r) and command (F, Gamma)."""
+    def step(self, state: Sequence[float], command: Sequence[float], dt: float, substeps: int = 1) -> _State:
+        """One control period: ``substeps`` RK4 steps over ``dt``, command held."""
+
+@final
+class InfanteRich:
+    """The Infante model plus unmodelled terms (LJ08 section III-D): a Munk yaw
+    moment ``munk``·u·v (kg), quadratic yaw damping ``N_rr``·r|r| (kg m²), the
+    surge Coriolis term m_v v r and sign-correct surge drag. The defaults
+    (munk = 150, N_rr = -500) are placeholders (PARAMETERS.md [G])."""
+
+    def __new__(cls, base: Infante, *, munk: float = ..., N_rr: float = ..., surge_coriolis: bool = True) -> Self: ...
+    @property
+    def params(self) -> dict[str, Any]:
+        """The base model's 13 parameters plus munk, N_rr (float) and surge_coriolis (bool)."""
     def derivative(self, state: Sequence[float], command: Sequence[float]) -> _State:
         """State derivative for state (x, y, psi, u, v, r) and command (F, Gamma)."""
     def step(self, state: Sequence[float], command: Sequence[float], dt: float, substeps: int = 1) -> _State:
@@ -173,9 +191,79 @@ class DynamicController:
     def reset(self) -> None:
         """Restore mu0."""
 
+@final
+class RobustController:
+    """LJ08 robust hybrid adaptive/switching controller (SPEC section 6):
+    ``step(state, dt) -> (F, Gamma)``.
+
+    The initial p-hat, d-hat come from ``model``; ``q1``, ``q2``, ``q3`` are
+    the switching bounds [lo, hi] (q3 hi < 1); ``lambda_p`` (7), ``lambda_d``
+    (3) the adaptation gains (>= 0); ``variant`` "paper" or "lyapunov";
+    ``q3_rule`` "derived" or "lj08_printed"; ``switching = False`` holds q-hat
+    at the model's q; ``dwell_time`` (s) and ``hysteresis`` (one value or
+    three) limit the switching; ``p_bounds`` (7 x [lo, hi]) and ``d_bounds``
+    (3 x [lo, hi]), given together, project the estimates.
+    """
+
+    def __new__(
+        cls,
+        model: Infante,
+        path: Path,
+        *,
+        u_d: float = 1.0,
+        k1: float = 1.0,
+        k2: float = 1.0,
+        k3: float = 1.0,
+        k4: float = 1.0,
+        k5: float = 1.0,
+        k_delta: float = 1.0,
+        psi_a: float = ...,
+        mu0: float = 0.0,
+        q1: Sequence[float] = ...,
+        q2: Sequence[float] = ...,
+        q3: Sequence[float] = ...,
+        lambda_p: Sequence[float] = ...,
+        lambda_d: Sequence[float] = ...,
+        variant: str = "paper",
+        q3_rule: str = "derived",
+        switching: bool = True,
+        dwell_time: float = 0.0,
+        hysteresis: float | Sequence[float] | None = None,
+        p_bounds: Sequence[Sequence[float]] | None = None,
+        d_bounds: Sequence[Sequence[float]] | None = None,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """Of the last tick: the keys of DynamicController.diagnostics plus
+        q_hat, p_hat, d_hat (lists) and switches (list of 3 ints)."""
+    @property
+    def q_hat(self) -> list[float]:
+        """Current (q-hat1, q-hat2, q-hat3)."""
+    @property
+    def p_hat(self) -> list[float]:
+        """Current estimates of [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r]."""
+    @property
+    def d_hat(self) -> list[float]:
+        """Current estimates of [m_u, X_uu, X_vv]."""
+    @property
+    def switches(self) -> list[int]:
+        """Switches of each q-hat_i so far."""
+    @property
+    def mu(self) -> float:
+        """The current virtual-target parameter."""
+    def reset(self) -> None:
+        """Restore the initial state (mu0, estimates from the model)."""
+    @staticmethod
+    def p_of(model: Infante) -> list[float]:
+        """p = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] of a model."""
+    @staticmethod
+    def d_of(model: Infante) -> list[float]:
+        """d = [m_u, X_uu, X_vv] of a model."""
+
 def simulate_2d(
-    plant: Infante,
-    controller: KinematicController | DynamicController,
+    plant: Infante | InfanteRich,
+    controller: KinematicController | DynamicController | RobustController,
     initial: Sequence[float],
     dt: float,
     duration: float,
@@ -184,7 +272,9 @@ def simulate_2d(
     """Whole run with the GIL released.
 
     Keys: the float64 arrays of :data:`COLUMNS_2D` (t, x, y, psi, u, v, r, mu,
-    s1, y1, psi_e, delta, F, Gamma, eps, V, vt, denominator), plus ``status``
-    (str), ``message`` (str) and ``fail_step`` (int or None). A failed run
-    never raises.
+    s1, y1, psi_e, delta, F, Gamma, eps, V, vt, denominator), ``psi_wraps``
+    (int), plus ``status`` (str), ``message`` (str) and ``fail_step`` (int or
+    None). With a RobustController also ``q_hat`` (N, 3), ``p_hat`` (N, 7),
+    ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
+    controller needs the Infante plant. A failed run never raises.
     """

@@ -1,4 +1,4 @@
-"""Command line: ``auvpath run | list | validate``.
+"""Command line: ``auvpath run | compare | list | validate``.
 
 Exit codes: 0 success; 1 the run failed (its outputs are still written) or an
 output could not be written; 2 an invalid scenario or command line (message on
@@ -65,6 +65,41 @@ def _parser() -> argparse.ArgumentParser:
         "--threshold", type=float, default=0.1, metavar="M", help="error band for the settling time, m (default: 0.1)"
     )
 
+    cmp = sub.add_parser(
+        "compare",
+        help="run several scenarios (or one with several controller kinds); write overlaid plots and a metrics table",
+        description="Run each SCENARIO (once per kind of --controllers, if given) and write one figure per "
+        "quantity with all runs overlaid (trajectory, y1, s1, u, F, Gamma and the robust controller's "
+        "estimates) plus metrics.md and metrics.json.",
+    )
+    cmp.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="TOML files or bundled scenario names")
+    cmp.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="output directory (default: ./auvpath-out/compare)",
+    )
+    cmp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="override a value in every scenario (as for 'run'); repeatable",
+    )
+    cmp.add_argument(
+        "--controllers",
+        default=None,
+        metavar="KIND[,KIND...]",
+        help="run each scenario once per controller kind, e.g. dynamic,robust (keys a kind does not use are "
+        "dropped; the controller's model and model errors are kept)",
+    )
+    cmp.add_argument("--no-plots", action="store_true", help="write only metrics.md and metrics.json")
+    cmp.add_argument(
+        "--threshold", type=float, default=0.1, metavar="M", help="error band for the settling time, m (default: 0.1)"
+    )
+
     sub.add_parser("list", help="list the bundled scenarios")
 
     validate = sub.add_parser("validate", help="check a scenario without running it")
@@ -116,6 +151,8 @@ def _summary(result: Any, metrics: dict[str, Any], threshold: float) -> str:
         ("min v_t", f"{_fmt(m['min_vt'], 'm/s')} (positive: {_fmt(m['vt_positive'])})"),
         ("min denominator", f"{_fmt(m['min_denominator'])} (positive: {_fmt(m['denominators_positive'])})"),
     ]
+    if result.switches is not None:
+        rows.append(("q-hat switches", f"{m['switches']} ({', '.join(str(n) for n in result.switches)})"))
     return "\n".join(f"{label:<18} {value}" for label, value in rows)
 
 
@@ -144,6 +181,7 @@ def _run(args: argparse.Namespace) -> int:
         "fail_step": result.fail_step,
         "threshold": args.threshold,
         "metrics": _json_safe(metrics),
+        "estimate_errors": _json_safe(result.estimate_errors()),
         "config": scenario.to_dict(),
     }
     (out / "metrics.json").write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
@@ -162,6 +200,33 @@ def _run(args: argparse.Namespace) -> int:
         print(f"auvpath: run failed: {result.status}: {result.message}", file=sys.stderr)
         return EXIT_RUN_FAILED
     return EXIT_OK
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from auvpath import compare
+
+    overrides = dict(_parse_override(text) for text in args.overrides)
+    if not args.threshold > 0:
+        raise ConfigError(f"--threshold = {args.threshold}: out of range, allowed (0, inf) m", key=None)
+    controllers = None
+    if args.controllers is not None:
+        controllers = [k.strip() for k in args.controllers.split(",") if k.strip()]
+        if not controllers:
+            raise ConfigError(f"--controllers {args.controllers!r}: expected kinds such as dynamic,robust", key=None)
+    comparison = compare(args.scenarios, controllers=controllers, threshold=args.threshold, **overrides)
+    out = args.out if args.out is not None else Path("auvpath-out") / "compare"
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+    written = comparison.save(out, plots=not args.no_plots)
+
+    print(comparison.to_markdown(), end="")
+    print(f"\nwrote {', '.join(str(p) for p in written)}")
+    failed = [(label, r) for label, r in zip(comparison.labels, comparison.results, strict=True) if not r.ok]
+    for label, r in failed:
+        print(f"auvpath: run {label!r} failed: {r.status}: {r.message}", file=sys.stderr)
+    return EXIT_RUN_FAILED if failed else EXIT_OK
 
 
 def _list(_args: argparse.Namespace) -> int:
@@ -194,7 +259,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version, usage errors
         return e.code if isinstance(e.code, int) else EXIT_CONFIG
-    command = {"run": _run, "list": _list, "validate": _validate}[args.command]
+    command = {"run": _run, "compare": _compare, "list": _list, "validate": _validate}[args.command]
     try:
         return command(args)
     except ConfigError as e:

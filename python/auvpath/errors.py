@@ -7,7 +7,7 @@ catches ``ValueError`` keeps working.
 
 from __future__ import annotations
 
-__all__ = ["AuvPathError", "ConfigError", "SimulationError"]
+__all__ = ["AuvPathError", "AuvPathWarning", "ConfigError", "SimulationError"]
 
 
 class AuvPathError(Exception):
@@ -50,3 +50,13 @@ class SimulationError(AuvPathError):
 
     def __str__(self) -> str:
         return self.message
+
+
+class AuvPathWarning(UserWarning):
+    """A scenario that is valid but probably not what was meant.
+
+    For example switching bounds of the robust controller that do not contain
+    the controller model's own value (``controller.q1`` not bracketing
+    ``Y_v/m_v`` of ``[controller.model]``): allowed, because the user may know
+    better, but usually a typo. Silence it with :mod:`warnings` filters.
+    """

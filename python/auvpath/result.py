@@ -49,12 +49,25 @@ class Result:
     V              --      Lyapunov value (V1 kinematic, V2 dynamic)
     vt             m/s     total speed
     denominator    --      1 - q3 cos^2(beta) of the solved yaw law
+                           (1 - q-hat3 g3 for the robust controller)
     =============  ======  =====================================================
+
+    The robust controller adds its estimates, time-major (columns named in
+    :data:`auvpath.scenario.PARAMETER_GROUPS`), the value after each tick's update:
+
+    =============  ======  =====================================================
+    q_hat          --      (N, 3) switched q-hat = (Y_v/m_v, Y_v|v|/m_v, m_ur/m_v)
+    p_hat          mixed   (N, 7) p-hat = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r]
+    d_hat          mixed   (N, 3) d-hat = [m_u, X_uu, X_vv]
+    =============  ======  =====================================================
+
+    and the number of switches of each q-hat_i (:attr:`switches`).
 
     A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
     the last sample computed; :attr:`status` and :attr:`message` say why.
     Whatever else the simulator reports that is not a time series (such as
-    ``psi_wraps``, the number of times psi crossed +-pi) is in :attr:`info`.
+    ``psi_wraps``, the number of times psi crossed +-pi, or ``switches``) is
+    in :attr:`info`.
 
     Parameters
     ----------
@@ -73,7 +86,7 @@ class Result:
         Other results of the run (JSON-compatible values).
     """
 
-    __slots__ = ("_arrays", "status", "message", "scenario", "fail_step", "info")
+    __slots__ = ("_arrays", "fail_step", "info", "message", "scenario", "status")
 
     def __init__(
         self,
@@ -125,6 +138,16 @@ class Result:
     def ok(self) -> bool:
         """``True`` when the run completed (``status == "ok"``)."""
         return self.status == "ok"
+
+    @property
+    def switches(self) -> tuple[int, int, int] | None:
+        """Switches of (q-hat1, q-hat2, q-hat3) over the run (robust controller),
+        else ``None``. The total is ``metrics()["switches"]``."""
+        value = self.info.get("switches")
+        if value is None:
+            return None
+        a, b, c = (int(n) for n in value)
+        return (a, b, c)
 
     @property
     def arrays(self) -> dict[str, NDArray[np.float64]]:
@@ -182,8 +205,18 @@ class Result:
                 ``None`` without a scenario).
             ``rms_y1_last_half`` (m)
                 RMS of y1 over the samples with ``t >= (t_0 + t_end)/2``.
+            ``rms_u_error_last_half`` (m/s)
+                RMS of ``u - u_d`` over the same samples (``None`` without a scenario).
             ``peak_F`` (N), ``peak_Gamma`` (N m)
                 Largest ``|F|``, ``|Gamma|``.
+            ``tv_F`` (N), ``tv_Gamma`` (N m)
+                Total variation ``sum |F[k+1] - F[k]|`` (and of Gamma) over the
+                run: a measure of control activity and chattering.
+            ``tv_F_last_half``, ``tv_Gamma_last_half``
+                The same over the last half (steady state: the chattering
+                without the transient).
+            ``switches``
+                Total switches of the three q-hat (robust controller), else ``None``.
             ``min_vt`` (m/s), ``min_denominator``
                 Smallest total speed and smallest yaw-law denominator.
             ``vt_positive``, ``denominators_positive``
@@ -219,15 +252,24 @@ class Result:
                 first = int(outside[-1]) + 1 if outside.size else 0
                 settling = float(a["t"][first])
 
-        rms = None
-        if n and "y1" in a and "t" in a:
-            t = a["t"]
-            half = a["y1"][t >= 0.5 * (t[0] + t[-1])]
-            rms = float(np.sqrt(np.mean(np.square(half))))
+        half = a["t"] >= 0.5 * (a["t"][0] + a["t"][-1]) if n and "t" in a else None
 
-        u_error = None
+        def rms_last_half(values: NDArray[np.float64]) -> float | None:
+            return float(np.sqrt(np.mean(np.square(values[half])))) if half is not None else None
+
+        def total_variation(name: str, last_half: bool = False) -> float | None:
+            if name not in a or not n or (last_half and half is None):
+                return None
+            values = a[name][half] if last_half else a[name]
+            return float(np.sum(np.abs(np.diff(values))))
+
+        rms = rms_last_half(a["y1"]) if "y1" in a else None
+        u_error = rms_u = None
         if self.scenario is not None and n and "u" in a:
-            u_error = float(abs(a["u"][-1] - self.scenario["controller.u_d"]))
+            u_d = self.scenario["controller.u_d"]
+            u_error = float(abs(a["u"][-1] - u_d))
+            rms_u = rms_last_half(a["u"] - u_d)
+        switches = self.switches
 
         min_vt = minimum("vt")
         min_den = minimum("denominator")
@@ -239,14 +281,56 @@ class Result:
             "final_y1": last("y1"),
             "final_u_error": u_error,
             "rms_y1_last_half": rms,
+            "rms_u_error_last_half": rms_u,
             "peak_F": peak_abs("F"),
             "peak_Gamma": peak_abs("Gamma"),
+            "tv_F": total_variation("F"),
+            "tv_Gamma": total_variation("Gamma"),
+            "tv_F_last_half": total_variation("F", last_half=True),
+            "tv_Gamma_last_half": total_variation("Gamma", last_half=True),
+            "switches": None if switches is None else sum(switches),
             "min_vt": min_vt,
             "min_denominator": min_den,
             "vt_positive": min_vt is not None and min_vt > 0,
             "denominators_positive": min_den is not None and min_den > 0,
             "psi_wraps": self.info.get("psi_wraps"),
         }
+
+    def estimate_errors(self) -> dict[str, dict[str, float | None]] | None:
+        """Relative errors of the final estimates against the true values.
+
+        For each group of :data:`auvpath.scenario.PARAMETER_GROUPS` (``"q"``,
+        ``"p"``, ``"d"``) and each of its entries, ``estimate / true - 1``
+        (``None`` where the true value is 0): the ``e`` of
+        ``[controller.model_error]`` for a parameter that is its own group
+        entry (X_uu, X_vv, N_v, N_vv, N_r), whatever its sign. The estimate is the last row of
+        ``q_hat``, ``p_hat``, ``d_hat`` for the robust controller; for a
+        controller without adaptation it is its model's (constant) value, so
+        the misestimation itself shows. The true values are the plant's
+        (:meth:`Scenario.parameter_groups`; for the richer plant, its
+        modelled part, which the estimates need not approach).
+
+        Returns ``None`` without a scenario or samples.
+        """
+        if self.scenario is None or not len(self):
+            return None
+        from auvpath.scenario import PARAMETER_GROUPS
+
+        true = self.scenario.parameter_groups("vehicle")
+        fixed = None
+        out: dict[str, dict[str, float | None]] = {}
+        for group, names in PARAMETER_GROUPS.items():
+            array = self._arrays.get(f"{group}_hat")
+            if array is not None:
+                final = [float(v) for v in array[-1]]
+            else:
+                fixed = fixed or self.scenario.parameter_groups("controller")
+                final = fixed[group]
+            out[group] = {
+                name: est / ref - 1.0 if ref != 0 else None
+                for name, est, ref in zip(names, final, true[group], strict=True)
+            }
+        return out
 
     # ------------------------------------------------------------------- I/O
 
@@ -292,7 +376,8 @@ class Result:
         """Plot with :mod:`auvpath.plotting` (imports matplotlib).
 
         ``kind`` is ``"all"``, ``"trajectory"``, ``"errors"``, ``"heading"``,
-        ``"velocities"`` or ``"controls"``; returns the figure.
+        ``"velocities"``, ``"controls"`` or, for the robust controller,
+        ``"q_hat"``, ``"p_hat"``, ``"d_hat"``; returns the figure.
         """
         from auvpath import plotting
 
@@ -302,6 +387,9 @@ class Result:
             "heading": plotting.plot_heading,
             "velocities": plotting.plot_velocities,
             "controls": plotting.plot_controls,
+            "q_hat": plotting.plot_q_hat,
+            "p_hat": plotting.plot_p_hat,
+            "d_hat": plotting.plot_d_hat,
         }
         if kind == "all":
             if ax is not None:

@@ -18,11 +18,15 @@ All quantities are SI; **angles are radians** (``psi_a``, ``heading``, ``psi``).
     description = "..."          # optional
 
     [vehicle]                    # optional
-    model = "infante"            # the only 2-D model (default)
+    model = "infante"            # "infante" (SPEC section 1, default) or "infante_rich"
     # any parameter override (default: the Infante preset of PARAMETERS.md,
     # see auvpath.Infante.defaults()):
     # m, Iz, X_udot, Y_vdot, N_rdot, X_uu, X_vv, Y_v, Y_vv, Y_r, N_v, N_vv, N_r
     # (Y_vv is Y_v|v|, N_vv is N_v|v|)
+    # model = "infante_rich" only: the unmodelled terms of auvpath.InfanteRich
+    # munk = 150.0               # Munk yaw moment munk*u*v, kg (placeholder)
+    # N_rr = -500.0              # quadratic yaw damping N_rr*r|r|, kg m^2 (placeholder)
+    # surge_coriolis = true      # surge Coriolis term m_v v r on/off
 
     [path]                       # required; one of
     kind = "line"                #   start = [x, y] (m), heading (rad)
@@ -31,7 +35,8 @@ All quantities are SI; **angles are radians** (``psi_a``, ``heading``, ``psi``).
     # kind = "waypoints"         #   points = [[x, y], ...] (m), quintic C4 spline
 
     [controller]                 # optional
-    kind = "dynamic"             # "dynamic" (LS07 Prop. 2) or "kinematic" (LS07 Prop. 1)
+    kind = "dynamic"             # "dynamic" (LS07 Prop. 2), "kinematic" (LS07 Prop. 1)
+                                 # or "robust" (LJ08, SPEC section 6; options below)
     u_d = 1.0                    # desired surge speed, m/s
     k1 = 1.0                     # heading-error gain, 1/s
     k2 = 1.0                     # virtual-target gain, 1/s
@@ -42,7 +47,31 @@ All quantities are SI; **angles are radians** (``psi_a``, ``heading``, ``psi``).
     psi_a = 0.7853981633974483   # approach angle, rad, in (0, pi/2)
 
     [controller.model]           # optional: the controller's own model parameters,
-    # m = 2000.0                 # same keys as [vehicle], applied on top of the plant's
+    # m = 2000.0                 # the 13 Infante keys of [vehicle], applied on top of the
+                                 # plant's (a plain Infante set, also for "infante_rich")
+
+    [controller.model_error]     # optional: the controller's parameters as relative
+    # m = 0.3                    # errors of the plant's: m_controller = vehicle.m*(1 + 0.3);
+                                 # same keys, each e > -1; a key may not be in both tables
+
+    # kind = "robust" only (defaults: the binding's, see "Robust controller" below)
+    # q1 = [-0.1051, -0.0526]    # switching bounds [lo, hi] of q1 = Y_v/m_v
+    # q2 = [-0.2534, -0.0676]    #                              q2 = Y_v|v|/m_v
+    # q3 = [0.5, 0.7]            #                              q3 = m_ur/m_v (hi < 1)
+    # q1_rel = [-0.3, 0.3]       # instead of q1: [q1_model*(1 + a), q1_model*(1 + b)] sorted,
+                                 # q1_model of the controller's model (likewise q2_rel, q3_rel)
+    # lambda_p = 30.0            # adaptation gains of p-hat: one number or 7 (>= 0)
+    # lambda_d = 100.0           # adaptation gains of d-hat: one number or 3 (>= 0)
+    # variant = "paper"          # "paper" (LJ08) or "lyapunov" (cancels the cross term)
+    # q3_rule = "derived"        # "derived" or "lj08_printed" (eq. 28 as printed)
+    # switching = true           # false: q-hat fixed at the controller model's q
+    # dwell_time = 0.0           # shortest time between two switches of one q-hat, s
+    # hysteresis = 0.0           # band on the switching functions: one number or 3
+    # projection = false         # true: clamp p-hat, d-hat to intervals:
+    # p_bounds = [[lo, hi], ...] #   7 intervals for p-hat, each containing its initial value
+    # d_bounds = [[lo, hi], ...] #   3 intervals for d-hat
+    # projection_margin = 2.0    #   or x > 0: [v/(1+x), v*(1+x)] around each initial
+                                 #   estimate v for the bounds not given
 
     [initial]                    # optional
     x = 0.0                      # m
@@ -60,12 +89,32 @@ All quantities are SI; **angles are radians** (``psi_a``, ``heading``, ``psi``).
 
 Defaults
 --------
-- ``[vehicle]``: ``model = "infante"`` with the PARAMETERS.md preset.
+- ``[vehicle]``: ``model = "infante"`` with the PARAMETERS.md preset; for
+  ``"infante_rich"`` also ``munk``, ``N_rr``, ``surge_coriolis`` from
+  :class:`auvpath.InfanteRich` (placeholder values, PARAMETERS.md [G]).
 - ``[path]``: required, no default. ``clockwise = false`` for a circle.
 - ``[controller]``: ``kind = "dynamic"``, ``u_d = 1`` m/s, ``k1 = ... = k5 = 1``,
   ``k_delta = 1``, ``psi_a = pi/4`` (LS07 Table III). The kinematic controller
   uses only ``u_d, k1, k2, k_delta, psi_a``; giving it ``k3``, ``k4`` or ``k5``
-  is an error. ``[controller.model]`` defaults to the plant's parameters.
+  is an error. ``[controller.model]`` defaults to the plant's parameters
+  (the 13 Infante ones), ``[controller.model_error]`` to none. In the
+  normalised configuration (:meth:`Scenario.to_dict`) ``controller.model``
+  holds the parameters *not* stated as errors and ``controller.model_error``
+  the errors, so it round-trips; the controller's effective model is
+  ``Scenario.build().model``.
+- ``kind = "robust"``: the gains as for ``"dynamic"``; ``q1``, ``q2``, ``q3``
+  the LJ08 bounds ``[-0.1051, -0.0526]``, ``[-0.2534, -0.0676]``,
+  ``[0.5, 0.7]``; ``lambda_p = 30`` (x7), ``lambda_d = 100`` (x3) (chosen in
+  auv-core, LJ08 Table V not recovered); ``variant = "paper"``,
+  ``q3_rule = "derived"``, ``switching = true``, ``dwell_time = 0``,
+  ``hysteresis = 0`` (x3), ``projection = false``. Bounds ``q_i`` that do
+  not contain the controller model's own ``q_i`` raise an
+  :class:`~auvpath.errors.AuvPathWarning` (allowed, usually a typo). With
+  ``projection = true`` give ``p_bounds`` and ``d_bounds``, or
+  ``projection_margin = x`` for the ones not given: the interval
+  ``[v/(1+x), v(1+x)]`` (sorted) around each initial estimate ``v`` (the
+  controller model's p and d, :meth:`auvpath.RobustController.p_of`).
+  Bounds and margin are rejected when ``projection = false``.
 - ``[initial]``: ``x = y = psi = v = r = mu = 0``, ``u = controller.u_d``.
   The vehicle must move at the start (``u`` and ``v`` not both 0).
 - ``[simulation]``: ``dt = 0.01`` s, ``duration = 100`` s, ``substeps = 1``.
@@ -79,18 +128,22 @@ from __future__ import annotations
 import copy
 import math
 import numbers
+import os
 import re
+import sys
 import tomllib
+import warnings
 from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from auvpath import _core
-from auvpath.errors import ConfigError
+from auvpath.errors import AuvPathWarning, ConfigError
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "PARAMETER_GROUPS",
     "Built",
     "Scenario",
     "bundled_scenarios",
@@ -103,14 +156,65 @@ DEFAULT_SCENARIO = "ls07_fig3_6"
 
 _SECTIONS = ("vehicle", "path", "controller", "initial", "simulation")
 _TOP_KEYS = ("name", "description")
-_VEHICLE_MODELS = ("infante",)
-_CONTROLLER_KINDS = ("dynamic", "kinematic")
+_VEHICLE_MODELS = ("infante", "infante_rich")
+#: Keys of the richer plant (auvpath.InfanteRich) besides the Infante parameters.
+_RICH_KEYS = ("munk", "N_rr", "surge_coriolis")
+_CONTROLLER_KINDS = ("dynamic", "kinematic", "robust")
 
 #: Gains each controller kind uses.
 _CONTROLLER_GAINS: dict[str, tuple[str, ...]] = {
     "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a"),
     "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
 }
+#: Tables of the controller's model, accepted by every kind.
+_MODEL_TABLES = ("model", "model_error")
+_Q_NAMES = ("q1", "q2", "q3")
+#: Defaults of the robust controller's options: the binding's
+#: (auvpath.RobustController). q bounds: LJ08 section IV (PARAMETERS.md);
+#: lambda: auv-core DEFAULT_LAMBDA_P / DEFAULT_LAMBDA_D (LJ08 Table V is not
+#: recovered; chosen on the LJ08 Fig. 7-14 scenario). A test pins these to the binding.
+_ROBUST_DEFAULTS: dict[str, Any] = {
+    "q1": [-0.1051, -0.0526],
+    "q2": [-0.2534, -0.0676],
+    "q3": [0.5, 0.7],
+    "lambda_p": [30.0] * 7,
+    "lambda_d": [100.0] * 3,
+    "variant": "paper",
+    "q3_rule": "derived",
+    "switching": True,
+    "dwell_time": 0.0,
+    "hysteresis": [0.0] * 3,
+    "projection": False,
+}
+#: Options of the robust controller, in the order of the normalised configuration.
+_ROBUST_OPTIONS = (
+    "q1",
+    "q1_rel",
+    "q2",
+    "q2_rel",
+    "q3",
+    "q3_rel",
+    "lambda_p",
+    "lambda_d",
+    "variant",
+    "q3_rule",
+    "switching",
+    "dwell_time",
+    "hysteresis",
+    "projection",
+    "p_bounds",
+    "d_bounds",
+    "projection_margin",
+)
+
+
+def _controller_keys(kind: str) -> tuple[str, ...]:
+    """Every key a controller kind accepts (besides ``kind``)."""
+    options = _ROBUST_OPTIONS if kind == "robust" else ()
+    return (*_CONTROLLER_GAINS[kind], *options, *_MODEL_TABLES)
+
+
 #: LS07 Table III.
 _GAIN_DEFAULTS: dict[str, float] = {
     "u_d": 1.0,
@@ -123,6 +227,16 @@ _GAIN_DEFAULTS: dict[str, float] = {
     "psi_a": math.pi / 4,
 }
 _INITIAL_KEYS = ("x", "y", "psi", "u", "v", "r", "mu")
+
+#: Names of the entries of the robust controller's parameter groups (SPEC section 6):
+#: q = (Y_v/m_v, Y_v|v|/m_v, m_ur/m_v); p = [m_r, m_r q3, m_r q1, m_r q2, N_v,
+#: N_v|v|, N_r]; d = [m_u, X_uu, X_vv]. The arrays q_hat, p_hat, d_hat of a
+#: robust run have these columns.
+PARAMETER_GROUPS: dict[str, tuple[str, ...]] = {
+    "q": ("q1", "q2", "q3"),
+    "p": ("m_r", "m_r_q3", "m_r_q1", "m_r_q2", "N_v", "N_vv", "N_r"),
+    "d": ("m_u", "X_uu", "X_vv"),
+}
 _SIMULATION_DEFAULTS: dict[str, Any] = {"dt": 0.01, "duration": 100.0, "substeps": 1}
 
 
@@ -201,6 +315,49 @@ def _points(key: str, value: Any) -> list[list[float]]:
     return [_point(f"{key}[{i}]", p) for i, p in enumerate(items)]
 
 
+def _interval(key: str, value: Any) -> list[float]:
+    expected = "an interval [lo, hi] of two numbers"
+    items = _sequence(key, value, expected)
+    if len(items) != 2:
+        raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
+    return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
+
+
+def _vector(n: int) -> Callable[[str, Any], list[float]]:
+    """One number (used for all ``n`` entries) or a list of ``n`` numbers."""
+
+    def check(key: str, value: Any) -> list[float]:
+        if isinstance(value, numbers.Real) and not isinstance(value, bool):
+            return [_number(key, value)] * n
+        expected = f"a number or a list of {n} numbers"
+        items = _sequence(key, value, expected)
+        if len(items) != n:
+            raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
+        return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
+
+    return check
+
+
+def _intervals(n: int) -> Callable[[str, Any], list[list[float]]]:
+    """A list of ``n`` intervals [lo, hi]."""
+
+    def check(key: str, value: Any) -> list[list[float]]:
+        expected = f"a list of {n} intervals [[lo, hi], ...]"
+        items = _sequence(key, value, expected)
+        if len(items) != n:
+            raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
+        return [_interval(f"{key}[{i}]", v) for i, v in enumerate(items)]
+
+    return check
+
+
+def _positive(key: str, value: Any) -> float:
+    number = _number(key, value)
+    if not number > 0:
+        raise ConfigError(f"{key} = {_show(value)}: out of range, allowed (0, inf)", key=key)
+    return number
+
+
 def _choice(allowed: tuple[str, ...]) -> Callable[[str, Any], str]:
     def check(key: str, value: Any) -> str:
         text = _string(key, value)
@@ -223,6 +380,28 @@ _PATH_KEYS: dict[str, dict[str, _Checker]] = {
 }
 _PATH_DEFAULTS: dict[str, dict[str, Any]] = {"circle": {"clockwise": False}}
 
+#: Checkers of the robust controller's options. Ranges (lo < hi, q3 < 1,
+#: lambda >= 0, bounds containing the initial estimates) are the core's.
+_ROBUST_CHECKERS: dict[str, _Checker] = {
+    "q1": _interval,
+    "q2": _interval,
+    "q3": _interval,
+    "q1_rel": _interval,
+    "q2_rel": _interval,
+    "q3_rel": _interval,
+    "lambda_p": _vector(7),
+    "lambda_d": _vector(3),
+    "variant": _choice(("paper", "lyapunov")),
+    "q3_rule": _choice(("derived", "lj08_printed")),
+    "switching": _boolean,
+    "dwell_time": _number,
+    "hysteresis": _vector(3),
+    "projection": _boolean,
+    "p_bounds": _intervals(7),
+    "d_bounds": _intervals(3),
+    "projection_margin": _positive,
+}
+
 
 # --------------------------------------------------------------------------
 # section validation
@@ -244,15 +423,76 @@ def _reject_unknown(prefix: str, table: Mapping[str, Any], allowed: tuple[str, .
             )
 
 
-def _model_params(prefix: str, table: Mapping[str, Any], base: Mapping[str, float]) -> dict[str, Any]:
-    """``[vehicle]`` or ``[controller.model]``: model name and parameter overrides."""
+def _rich_defaults() -> dict[str, Any]:
+    """The binding's defaults of the richer plant's extra terms."""
+    params = _core.InfanteRich(_core.Infante()).params
+    return {key: params[key] for key in _RICH_KEYS}
+
+
+def _vehicle(table: Mapping[str, Any]) -> dict[str, Any]:
+    """``[vehicle]``: model name, the Infante parameters and, for the richer
+    plant, its extra terms."""
     names = tuple(_core.Infante.PARAMETER_NAMES)
-    _reject_unknown(prefix, table, ("model", *names))
-    model = _choice(_VEHICLE_MODELS)(f"{prefix}.model", table.get("model", "infante"))
+    model = _choice(_VEHICLE_MODELS)("vehicle.model", table.get("model", "infante"))
+    rich = model == "infante_rich"
+    if not rich:
+        for key in _RICH_KEYS:
+            if key in table:
+                raise ConfigError(
+                    f"vehicle.{key}: only for the richer plant (model = 'infante_rich'), "
+                    f"not model = {model!r}; set vehicle.model or remove it",
+                    key=f"vehicle.{key}",
+                )
+    _reject_unknown("vehicle", table, ("model", *names, *(_RICH_KEYS if rich else ())))
+    base = _core.Infante.defaults()
     out: dict[str, Any] = {"model": model}
     for name in names:
-        out[name] = _number(f"{prefix}.{name}", table[name]) if name in table else float(base[name])
+        out[name] = _number(f"vehicle.{name}", table[name]) if name in table else float(base[name])
+    if rich:
+        defaults = _rich_defaults()
+        out["munk"] = _number("vehicle.munk", table.get("munk", defaults["munk"]))
+        out["N_rr"] = _number("vehicle.N_rr", table.get("N_rr", defaults["N_rr"]))
+        out["surge_coriolis"] = _boolean(
+            "vehicle.surge_coriolis", table.get("surge_coriolis", defaults["surge_coriolis"])
+        )
     return out
+
+
+def _controller_model(
+    model: Mapping[str, Any], errors: Mapping[str, Any], vehicle: Mapping[str, Any]
+) -> tuple[dict[str, Any], dict[str, float]]:
+    """``[controller.model]`` and ``[controller.model_error]``: the parameters
+    given or defaulted from the plant (without those stated as errors), and
+    the relative errors."""
+    names = tuple(_core.Infante.PARAMETER_NAMES)
+    _reject_unknown("controller.model", model, ("model", *names))
+    _reject_unknown("controller.model_error", errors, names)
+    kind = _choice(("infante",))("controller.model.model", model.get("model", "infante"))
+    out_errors: dict[str, float] = {}
+    for name in names:
+        if name not in errors:
+            continue
+        key = f"controller.model_error.{name}"
+        if name in model:
+            raise ConfigError(
+                f"{key}: controller.model.{name} is given as well; state the controller's {name} "
+                f"either as a value ([controller.model]) or as a relative error of the plant's "
+                f"([controller.model_error]), not both",
+                key=key,
+            )
+        e = _number(key, errors[name])
+        if not e > -1.0:
+            raise ConfigError(
+                f"{key} = {_show(errors[name])}: out of range, allowed (-1, inf) "
+                f"(the controller's value is vehicle.{name} * (1 + e))",
+                key=key,
+            )
+        out_errors[name] = e
+    out: dict[str, Any] = {"model": kind}
+    for name in names:
+        if name not in out_errors:
+            out[name] = _number(f"controller.model.{name}", model[name]) if name in model else float(vehicle[name])
+    return out, out_errors
 
 
 def _path(table: Mapping[str, Any] | None) -> dict[str, Any]:
@@ -282,21 +522,72 @@ def _path(table: Mapping[str, Any] | None) -> dict[str, Any]:
     return out
 
 
+def _robust_options(table: Mapping[str, Any]) -> dict[str, Any]:
+    """The options of ``kind = "robust"``, checked for type and shape, defaults filled."""
+    out: dict[str, Any] = {}
+    for q in _Q_NAMES:
+        if q in table and f"{q}_rel" in table:
+            raise ConfigError(
+                f"controller.{q}_rel: controller.{q} is given as well; give the bounds of {q} either "
+                f"explicitly ({q} = [lo, hi]) or relative to the controller model ({q}_rel = [a, b]), not both",
+                key=f"controller.{q}_rel",
+            )
+        name = f"{q}_rel" if f"{q}_rel" in table else q
+        out[name] = _interval(f"controller.{name}", table[name]) if name in table else list(_ROBUST_DEFAULTS[q])
+    for key in ("lambda_p", "lambda_d", "variant", "q3_rule", "switching", "dwell_time", "hysteresis", "projection"):
+        default = copy.deepcopy(_ROBUST_DEFAULTS[key])
+        out[key] = _ROBUST_CHECKERS[key](f"controller.{key}", table[key]) if key in table else default
+    given = [key for key in ("p_bounds", "d_bounds", "projection_margin") if key in table]
+    if not out["projection"]:
+        if given:
+            raise ConfigError(
+                f"controller.{given[0]}: used only with projection = true (projection is off); "
+                f"set controller.projection = true or remove it",
+                key=f"controller.{given[0]}",
+            )
+        return out
+    for key in given:
+        out[key] = _ROBUST_CHECKERS[key](f"controller.{key}", table[key])
+    missing = [key for key in ("p_bounds", "d_bounds") if key not in out]
+    if missing and "projection_margin" not in out:
+        raise ConfigError(
+            f"controller.projection_margin: missing; projection = true needs {' and '.join(missing)} "
+            f"or projection_margin = x (the intervals [v/(1+x), v(1+x)] around the initial estimates)",
+            key="controller.projection_margin",
+        )
+    if not missing and "projection_margin" in out:
+        raise ConfigError(
+            "controller.projection_margin: unused, p_bounds and d_bounds are both given; remove it",
+            key="controller.projection_margin",
+        )
+    return out
+
+
 def _controller(table: Mapping[str, Any], vehicle: Mapping[str, Any]) -> dict[str, Any]:
     kind = _choice(_CONTROLLER_KINDS)("controller.kind", table.get("kind", "dynamic"))
     gains = _CONTROLLER_GAINS[kind]
+    accepted = _controller_keys(kind)
     for key in table:
         if key in _GAIN_DEFAULTS and key not in gains:
             raise ConfigError(
                 f"controller.{key}: not used by the {kind} controller (it uses {', '.join(gains)}); remove it",
                 key=f"controller.{key}",
             )
-    _reject_unknown("controller", table, ("kind", *gains, "model"))
+        if key in _ROBUST_OPTIONS and key not in accepted:
+            raise ConfigError(
+                f"controller.{key}: an option of the robust controller, not used by the {kind} controller; "
+                f"set controller.kind = 'robust' or remove it",
+                key=f"controller.{key}",
+            )
+    _reject_unknown("controller", table, ("kind", *accepted))
     out: dict[str, Any] = {"kind": kind}
     for key in gains:
         out[key] = _number(f"controller.{key}", table[key]) if key in table else _GAIN_DEFAULTS[key]
+    if kind == "robust":
+        out.update(_robust_options(table))
     model = _table("controller.model", table.get("model", {}))
-    out["model"] = _model_params("controller.model", model, vehicle)
+    errors = _table("controller.model_error", table.get("model_error", {}))
+    out["model"], out["model_error"] = _controller_model(model, errors, vehicle)
     return out
 
 
@@ -354,9 +645,15 @@ def _validate(config: Mapping[str, Any], default_name: str) -> dict[str, Any]:
                 key=str(key),
             )
     sections = {s: _table(s, config[s]) for s in _SECTIONS if s in config}
-    vehicle = _model_params("vehicle", sections.get("vehicle", {}), _core.Infante.defaults())
+    vehicle = _vehicle(sections.get("vehicle", {}))
     path = _path(sections.get("path"))
     controller = _controller(sections.get("controller", {}), vehicle)
+    if controller["kind"] == "kinematic" and vehicle["model"] != "infante":
+        raise ConfigError(
+            f"controller.kind = 'kinematic': the kinematic controller commands u and r directly and "
+            f"drives vehicle.model = 'infante' only, not {vehicle['model']!r}; use kind = 'dynamic' or 'robust'",
+            key="controller.kind",
+        )
     return {
         "name": _string("name", config.get("name", default_name)),
         "description": _string("description", config.get("description", "")),
@@ -387,19 +684,130 @@ def _requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None
 class Built(NamedTuple):
     """The :mod:`auvpath._core` objects of a scenario (fresh on every build)."""
 
-    plant: _core.Infante
+    #: The simulated vehicle (``Infante``, or ``InfanteRich`` for ``vehicle.model = "infante_rich"``).
+    plant: _core.Infante | _core.InfanteRich
     path: _core.Path
-    controller: _core.KinematicController | _core.DynamicController
+    controller: _core.KinematicController | _core.DynamicController | _core.RobustController
     #: (x, y, psi, u, v, r)
     initial: tuple[float, float, float, float, float, float]
+    #: The controller's own model ([controller.model] and [controller.model_error]
+    #: applied to the plant's Infante parameters).
+    model: _core.Infante
 
 
-def _model(section: Mapping[str, Any], prefix: str) -> _core.Infante:
-    params = {name: section[name] for name in _core.Infante.PARAMETER_NAMES}
+def _model(params: Mapping[str, Any], prefix: str, rename: Mapping[str, str] | None = None) -> _core.Infante:
     try:
-        return _core.Infante(**params)
+        return _core.Infante(**{name: params[name] for name in _core.Infante.PARAMETER_NAMES})
     except ConfigError as e:
-        raise _requalify(e, prefix) from None
+        raise _requalify(e, prefix, rename) from None
+
+
+def _controller_params(data: Mapping[str, Any]) -> dict[str, float]:
+    """The controller model's 13 parameters: given, defaulted from the plant,
+    or the plant's times (1 + e) for those in ``[controller.model_error]``."""
+    ctrl, vehicle = data["controller"], data["vehicle"]
+    errors = ctrl["model_error"]
+    return {
+        name: vehicle[name] * (1.0 + errors[name]) if name in errors else ctrl["model"][name]
+        for name in _core.Infante.PARAMETER_NAMES
+    }
+
+
+def _plant(section: Mapping[str, Any]) -> _core.Infante | _core.InfanteRich:
+    base = _model(section, "vehicle")
+    if section["model"] != "infante_rich":
+        return base
+    try:
+        return _core.InfanteRich(
+            base, munk=section["munk"], N_rr=section["N_rr"], surge_coriolis=section["surge_coriolis"]
+        )
+    except ConfigError as e:
+        raise _requalify(e, "vehicle") from None
+
+
+def _q_bounds(ctrl: Mapping[str, Any], model: _core.Infante) -> dict[str, tuple[str, list[float]]]:
+    """q name -> (the key that gave its bounds, [lo, hi]); ``qi_rel = [a, b]``
+    is [q_model (1 + a), q_model (1 + b)] sorted."""
+    values = {"q1": model.q1, "q2": model.q2, "q3": model.q3}
+    out = {}
+    for q in _Q_NAMES:
+        if f"{q}_rel" in ctrl:
+            a, b = ctrl[f"{q}_rel"]
+            lo, hi = sorted((values[q] * (1.0 + a), values[q] * (1.0 + b)))
+            out[q] = (f"{q}_rel", [lo, hi])
+        else:
+            out[q] = (q, list(ctrl[q]))
+    return out
+
+
+def _margin_bounds(values: list[float], margin: float) -> list[list[float]]:
+    """[v/(1+x), v(1+x)] sorted, around each initial estimate v."""
+    return [sorted((v / (1.0 + margin), v * (1.0 + margin))) for v in values]
+
+
+def _robust_kwargs(ctrl: Mapping[str, Any], model: _core.Infante) -> tuple[dict[str, Any], dict[str, str]]:
+    """Keyword arguments of ``RobustController`` and the renames of the core's
+    bare field names to the scenario keys that produced them."""
+    rename = {}
+    kwargs: dict[str, Any] = {}
+    for q, (key, bounds) in _q_bounds(ctrl, model).items():
+        kwargs[q] = bounds
+        rename[q] = f"controller.{key}"
+    for key in ("lambda_p", "lambda_d", "variant", "q3_rule", "switching", "dwell_time", "hysteresis"):
+        kwargs[key] = ctrl[key]
+    if ctrl["projection"]:
+        initial = {"p_bounds": _core.RobustController.p_of(model), "d_bounds": _core.RobustController.d_of(model)}
+        for key, values in initial.items():
+            if key in ctrl:
+                kwargs[key] = ctrl[key]
+            else:
+                kwargs[key] = _margin_bounds(values, ctrl["projection_margin"])
+                rename[key] = "controller.projection_margin"
+    return kwargs, rename
+
+
+def _explain_bounds(error: ConfigError, kwargs: Mapping[str, Any], model: _core.Infante) -> ConfigError:
+    """Name the projection interval that does not contain its initial estimate
+    (the core reports the field only)."""
+    if error.key not in ("p_bounds", "d_bounds") or error.key not in kwargs:
+        return error
+    initial = (_core.RobustController.p_of if error.key == "p_bounds" else _core.RobustController.d_of)(model)
+    for i, ((lo, hi), v) in enumerate(zip(kwargs[error.key], initial, strict=True)):
+        if not lo <= v <= hi:
+            names = PARAMETER_GROUPS[error.key[0]]
+            return ConfigError(
+                f"{error.message} (entry {i}, {names[i]}: [{lo:g}, {hi:g}] does not contain "
+                f"the initial estimate {v:g} of the controller's model)",
+                key=error.key,
+            )
+    return error
+
+
+def _warn(message: str) -> None:
+    """An AuvPathWarning attributed to the first caller outside this package."""
+    package = os.path.dirname(os.path.abspath(__file__))
+    frame = sys._getframe(0)
+    level = 1
+    while frame.f_back is not None and os.path.abspath(frame.f_code.co_filename).startswith(package):
+        frame = frame.f_back
+        level += 1
+    warnings.warn(message, AuvPathWarning, stacklevel=level)
+
+
+def _warn_unbracketed(ctrl: Mapping[str, Any], model: _core.Infante) -> None:
+    """Warn for switching bounds that do not contain the controller model's own q."""
+    if ctrl["kind"] != "robust":
+        return
+    values = {"q1": model.q1, "q2": model.q2, "q3": model.q3}
+    meaning = {"q1": "Y_v/m_v", "q2": "Y_v|v|/m_v", "q3": "m_ur/m_v"}
+    for q, (key, (lo, hi)) in _q_bounds(ctrl, model).items():
+        if not lo <= values[q] <= hi:
+            given = f"{ctrl[key]} -> [{lo:.6g}, {hi:.6g}]" if key.endswith("_rel") else f"[{lo:g}, {hi:g}]"
+            _warn(
+                f"controller.{key} = {given} does not contain the controller model's {q} = "
+                f"{values[q]:.6g} ({meaning[q]}); the switching law assumes bounds that bracket the "
+                f"true {q} (a typo?)"
+            )
 
 
 def _build_path(section: Mapping[str, Any]) -> _core.Path:
@@ -416,20 +824,32 @@ def _build_path(section: Mapping[str, Any]) -> _core.Path:
         raise _requalify(e, "path") from None
 
 
+_CONTROLLER_CLASSES: dict[str, Callable[..., Any]] = {
+    "kinematic": _core.KinematicController,
+    "dynamic": _core.DynamicController,
+    "robust": _core.RobustController,
+}
+
+
 def _build(data: Mapping[str, Any]) -> Built:
-    plant = _model(data["vehicle"], "vehicle")
+    plant = _plant(data["vehicle"])
     ctrl = data["controller"]
-    model = _model(ctrl["model"], "controller.model")
+    stated = {name: f"controller.model_error.{name}" for name in ctrl["model_error"]}
+    model = _model(_controller_params(data), "controller.model", stated)
     path = _build_path(data["path"])
     init = data["initial"]
-    gains = {k: ctrl[k] for k in _CONTROLLER_GAINS[ctrl["kind"]]}
-    cls = _core.DynamicController if ctrl["kind"] == "dynamic" else _core.KinematicController
+    kwargs: dict[str, Any] = {k: ctrl[k] for k in _CONTROLLER_GAINS[ctrl["kind"]]}
+    rename = {"mu0": "initial.mu"}
+    if ctrl["kind"] == "robust":
+        options, more = _robust_kwargs(ctrl, model)
+        kwargs.update(options)
+        rename.update(more)
     try:
-        controller = cls(model, path, mu0=init["mu"], **gains)
+        controller = _CONTROLLER_CLASSES[ctrl["kind"]](model, path, mu0=init["mu"], **kwargs)
     except ConfigError as e:
-        raise _requalify(e, "controller", {"mu0": "initial.mu"}) from None
+        raise _requalify(_explain_bounds(e, kwargs, model), "controller", rename) from None
     state = (init["x"], init["y"], init["psi"], init["u"], init["v"], init["r"])
-    return Built(plant, path, controller, state)
+    return Built(plant, path, controller, state, model)
 
 
 # --------------------------------------------------------------------------
@@ -460,26 +880,43 @@ def _nest(overrides: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+#: Controller keys that replace each other in overrides.
+_ALTERNATIVES = {**{q: f"{q}_rel" for q in _Q_NAMES}, **{f"{q}_rel": q for q in _Q_NAMES}}
+#: The key of a section that selects which other keys it accepts.
+_DISCRIMINATORS = {"path": "kind", "controller": "kind", "vehicle": "model"}
+
+
 def _kind_keys(section: str, kind: Any) -> tuple[str, ...] | None:
     if section == "path" and kind in _PATH_KEYS:
         return ("kind", *_PATH_KEYS[kind])
     if section == "controller" and kind in _CONTROLLER_GAINS:
-        return ("kind", *_CONTROLLER_GAINS[kind], "model")
+        return ("kind", *_controller_keys(kind))
+    if section == "vehicle" and kind in _VEHICLE_MODELS:
+        rich = _RICH_KEYS if kind == "infante_rich" else ()
+        return ("model", *_core.Infante.PARAMETER_NAMES, *rich)
     return None
 
 
 def _merge(base: Mapping[str, Any], over: Mapping[str, Any], section: str = "") -> dict[str, Any]:
     """``base`` updated by ``over``: tables merge, other values replace.
 
-    When ``over`` changes the ``kind`` of ``path`` or ``controller``, the keys
-    of ``base`` the new kind does not accept are dropped (keys given in
-    ``over`` itself are kept, and rejected by validation if wrong).
+    When ``over`` changes the ``kind`` of ``path`` or ``controller`` (or the
+    ``model`` of ``vehicle``), the keys of ``base`` the new kind does not
+    accept are dropped (keys given in ``over`` itself are kept, and rejected
+    by validation if wrong).
     """
     out = copy.deepcopy(dict(base))
-    if "kind" in over and over["kind"] != out.get("kind"):
-        keep = _kind_keys(section, over["kind"])
+    selector = _DISCRIMINATORS.get(section)
+    if selector is not None and selector in over and over[selector] != out.get(selector):
+        keep = _kind_keys(section, over[selector])
         if keep is not None:
             out = {k: v for k, v in out.items() if k in keep}
+    if section == "controller":
+        # q_i and q_i_rel are alternatives: the one given in `over` replaces the other
+        for key in over:
+            other = _ALTERNATIVES.get(key)
+            if other is not None and other not in over:
+                out.pop(other, None)
     for key, value in over.items():
         if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
             out[key] = _merge(out[key], value, section=key if not section else f"{section}.{key}")
@@ -520,8 +957,9 @@ class Scenario:
     def __init__(self, config: Mapping[str, Any], *, source: str | None = None, default_name: str = "scenario") -> None:
         raw = copy.deepcopy(dict(_table("scenario", config)))
         data = _validate(raw, default_name)
-        _build(data)  # the Rust constructors validate the ranges
+        built = _build(data)  # the Rust constructors validate the ranges
         _check_moving(data["initial"])
+        _warn_unbracketed(data["controller"], built.model)
         if "name" not in raw:
             raw["name"] = data["name"]
         self._raw = raw
@@ -567,8 +1005,10 @@ class Scenario:
         be mixed. Overrides apply to the scenario as it was given (so a
         changed ``vehicle`` parameter still reaches a defaulted
         ``[controller.model]``, and a defaulted ``initial.u`` follows a new
-        ``controller.u_d``). Changing ``path.kind`` or ``controller.kind``
-        drops the given keys the new kind does not use.
+        ``controller.u_d``). Changing ``path.kind``, ``controller.kind`` or
+        ``vehicle.model`` drops the given keys the new kind does not use;
+        giving ``controller.q1_rel`` drops a given ``controller.q1`` (and
+        vice versa, likewise for q2, q3).
 
         Raises
         ------
@@ -578,8 +1018,38 @@ class Scenario:
         changes = _nest({**(overrides or {}), **dotted})
         return Scenario(_merge(self._raw, changes), source=self._source)
 
+    def parameter_groups(self, of: str = "vehicle") -> dict[str, list[float]]:
+        """The parameter groups q, p, d (see :data:`PARAMETER_GROUPS`) of a model.
+
+        Parameters
+        ----------
+        of:
+            ``"vehicle"``: the plant's Infante parameters (the true values the
+            robust controller's estimates are compared with; for the richer
+            plant, those of its modelled part); ``"controller"``: the
+            controller's own model (the initial estimates p-hat(0), d-hat(0)).
+
+        Returns
+        -------
+        dict
+            ``{"q": [q1, q2, q3], "p": [7 values], "d": [m_u, X_uu, X_vv]}``,
+            computed by the core (:meth:`auvpath.RobustController.p_of`, ``d_of``).
+        """
+        if of == "vehicle":
+            model = _model(self._data["vehicle"], "vehicle")
+        elif of == "controller":
+            model = _build(self._data).model
+        else:
+            raise ValueError(f"of = {of!r}: expected 'vehicle' or 'controller'")
+        return {
+            "q": [model.q1, model.q2, model.q3],
+            "p": list(_core.RobustController.p_of(model)),
+            "d": list(_core.RobustController.d_of(model)),
+        }
+
     def build(self) -> Built:
-        """Fresh :mod:`auvpath._core` objects: plant, path, controller, initial state.
+        """Fresh :mod:`auvpath._core` objects: plant, path, controller, initial
+        state and the controller's model.
 
         The controller is stateful (its virtual-target parameter starts at
         ``initial.mu``); each call returns new objects.

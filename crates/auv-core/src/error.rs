@@ -86,6 +86,8 @@ impl std::error::Error for Error {}
 pub enum RunError {
     /// The measurement (or the integrated state) holds a NaN or infinity.
     NonFiniteState,
+    /// The control period given to a tick is not a finite positive number.
+    InvalidTimeStep { dt: f64 },
     /// The controller produced a non-finite command or internal state.
     NonFiniteCommand,
     /// An adaptive estimate (p̂, d̂, …) went non-finite.
@@ -107,6 +109,9 @@ impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             RunError::NonFiniteState => write!(f, "non-finite state"),
+            RunError::InvalidTimeStep { dt } => {
+                write!(f, "time step dt = {dt} is not a finite positive number")
+            }
             RunError::NonFiniteCommand => write!(f, "non-finite command or controller state"),
             RunError::NonFiniteEstimate => write!(f, "an adaptive estimate went non-finite"),
             RunError::SpeedTooLow { vt } => write!(f, "total speed v_t = {vt:e} m/s too low"),

@@ -985,7 +985,7 @@ fn undamped_model_conserves_u_and_r_but_not_kinetic_energy() {
 // ---------------------------------------------------------------------------
 
 /// SPEC §0 / error.rs: a control tick never panics; a non-finite measurement
-/// or time step is `NonFiniteState`, v_t = 0 is `SpeedTooLow`, and a failed
+/// is `NonFiniteState`, a bad time step `InvalidTimeStep`, v_t = 0 is `SpeedTooLow`, and a failed
 /// tick does not advance the controller's target.
 #[test]
 fn controller_step_rejects_bad_measurements() {
@@ -1010,14 +1010,18 @@ fn controller_step_rejects_bad_measurements() {
         }
     }
     for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
-        assert_eq!(
-            dynamic.step(&good, dt).unwrap_err(),
-            RunError::NonFiniteState,
+        assert!(
+            matches!(
+                dynamic.step(&good, dt).unwrap_err(),
+                RunError::InvalidTimeStep { .. }
+            ),
             "dt = {dt}"
         );
-        assert_eq!(
-            kinematic.step(&good, dt).unwrap_err(),
-            RunError::NonFiniteState,
+        assert!(
+            matches!(
+                kinematic.step(&good, dt).unwrap_err(),
+                RunError::InvalidTimeStep { .. }
+            ),
             "dt = {dt}"
         );
     }

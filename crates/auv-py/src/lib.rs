@@ -36,6 +36,7 @@ fn config_err(e: Error) -> PyErr {
 fn status_name(e: &RunError) -> &'static str {
     match e {
         RunError::NonFiniteState => "non_finite_state",
+        RunError::InvalidTimeStep { .. } => "invalid_time_step",
         RunError::NonFiniteCommand => "non_finite_command",
         RunError::NonFiniteEstimate => "non_finite_estimate",
         RunError::SpeedTooLow { .. } => "speed_too_low",

@@ -284,7 +284,10 @@ impl<P: Path<3>> Kinematic3<P> {
     /// One tick of the kinematic layer: q_d, r_d and diagnostics; advances
     /// ϖ and the rate filters by `dt`.
     pub fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<Kinematic3Out, RunError> {
-        if !(x.iter().all(|v| v.is_finite()) && dt > 0.0 && dt.is_finite()) {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(RunError::InvalidTimeStep { dt });
+        }
+        if !x.iter().all(|v| v.is_finite()) {
             return Err(RunError::NonFiniteState);
         }
         let theta = x[3];

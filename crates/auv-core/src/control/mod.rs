@@ -142,7 +142,10 @@ pub struct Diagnostics2 {
 /// Reject a non-finite measurement or a non-positive time step.
 #[inline]
 pub(crate) fn check_input<const N: usize>(x: &SVector<f64, N>, dt: f64) -> Result<(), RunError> {
-    if !(x.iter().all(|v| v.is_finite()) && dt > 0.0 && dt.is_finite()) {
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(RunError::InvalidTimeStep { dt });
+    }
+    if !x.iter().all(|v| v.is_finite()) {
         return Err(RunError::NonFiniteState);
     }
     Ok(())

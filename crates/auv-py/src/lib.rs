@@ -27,6 +27,20 @@ mod three;
 pyo3::import_exception!(auvpath.errors, ConfigError);
 pyo3::import_exception!(auvpath.errors, SimulationError);
 
+/// One tick of a step-level controller: checks `dt`, maps a run-time error
+/// to `SimulationError`, keeps the diagnostics for the `diagnostics` getter.
+pub(crate) fn tick<const N: usize, C: Controller<N>>(
+    c: &mut C,
+    last: &mut C::Diagnostics,
+    x: &nalgebra::SVector<f64, N>,
+    dt: f64,
+) -> PyResult<C::Command> {
+    check_dt(dt)?;
+    let (cmd, d) = c.step(x, dt).map_err(run_err)?;
+    *last = d;
+    Ok(cmd)
+}
+
 /// A construction error as `ConfigError(message, key)`.
 fn config_err(e: Error) -> PyErr {
     ConfigError::new_err((e.to_string(), e.field()))
@@ -109,22 +123,11 @@ impl PyInfante {
     #[new]
     #[pyo3(signature = (**overrides))]
     fn new(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut values = InfanteParams::INFANTE.to_array();
-        if let Some(d) = overrides {
-            for (k, v) in d.iter() {
-                let key: String = k.extract()?;
-                let Some(i) = InfanteParams::NAMES.iter().position(|n| *n == key) else {
-                    return Err(ConfigError::new_err((
-                        format!(
-                            "{key}: unknown vehicle parameter, allowed: {}",
-                            InfanteParams::NAMES.join(", ")
-                        ),
-                        key,
-                    )));
-                };
-                values[i] = float_arg(&v, &key)?;
-            }
-        }
+        let values = with_overrides(
+            &InfanteParams::NAMES,
+            InfanteParams::INFANTE.to_array(),
+            overrides,
+        )?;
         let inner = Infante::new(InfanteParams::from_array(values)).map_err(config_err)?;
         Ok(PyInfante { inner })
     }
@@ -223,8 +226,42 @@ impl PyInfante {
 }
 
 fn params_dict<'py>(py: Python<'py>, p: &InfanteParams) -> PyResult<Bound<'py, PyDict>> {
+    named_dict(py, &InfanteParams::NAMES, &p.to_array())
+}
+
+/// `defaults` with the keyword `overrides` applied; an unknown name or a
+/// non-number is a ConfigError naming the key.
+pub(crate) fn with_overrides<const N: usize>(
+    names: &[&str; N],
+    mut values: [f64; N],
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<[f64; N]> {
+    if let Some(d) = overrides {
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            let Some(i) = names.iter().position(|n| *n == key) else {
+                return Err(ConfigError::new_err((
+                    format!(
+                        "{key}: unknown vehicle parameter, allowed: {}",
+                        names.join(", ")
+                    ),
+                    key,
+                )));
+            };
+            values[i] = float_arg(&v, &key)?;
+        }
+    }
+    Ok(values)
+}
+
+/// A dict of named values.
+pub(crate) fn named_dict<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    values: &[f64],
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for (k, v) in InfanteParams::NAMES.iter().zip(p.to_array()) {
+    for (k, v) in names.iter().zip(values) {
         d.set_item(k, v)?;
     }
     Ok(d)
@@ -415,12 +452,7 @@ impl PyKinematic {
 
     /// One tick: the command (u, r) at `state`; advances μ by `dt`.
     fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        check_dt(dt)?;
-        let (c, d) = self
-            .inner
-            .step(&Vector6::from(state), dt)
-            .map_err(run_err)?;
-        self.last = d;
+        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
         Ok((c.u, c.r))
     }
 
@@ -480,12 +512,7 @@ impl PyDynamic {
 
     /// One tick: the command (F, Gamma) at `state`; advances μ by `dt`.
     fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        check_dt(dt)?;
-        let (c, d) = self
-            .inner
-            .step(&Vector6::from(state), dt)
-            .map_err(run_err)?;
-        self.last = d;
+        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
         Ok((c.f, c.gamma))
     }
 
@@ -618,12 +645,7 @@ impl PyRobust {
     /// One tick: the command (F, Gamma) at `state`; switches q̂, adapts p̂ and
     /// d̂ and advances μ by `dt`.
     fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        check_dt(dt)?;
-        let (c, d) = self
-            .inner
-            .step(&Vector6::from(state), dt)
-            .map_err(run_err)?;
-        self.last = d;
+        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
         Ok((c.f, c.gamma))
     }
 

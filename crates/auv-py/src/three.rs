@@ -2,7 +2,7 @@
 //! disturbances, 3-D paths, the Z21 controllers and `simulate_3d`.
 //! Conversion only.
 
-use crate::{config_err, float_arg, run_err, status_name, type_name, ConfigError};
+use crate::{config_err, named_dict, run_err, status_name, type_name, with_overrides, ConfigError};
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
     FuzzySmc, Kinematic3Config,
@@ -52,22 +52,11 @@ impl PyDoPan {
     #[new]
     #[pyo3(signature = (**overrides))]
     fn new(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut values = DoPanParams::DO_PAN.to_array();
-        if let Some(d) = overrides {
-            for (k, v) in d.iter() {
-                let key: String = k.extract()?;
-                let Some(i) = DoPanParams::NAMES.iter().position(|n| *n == key) else {
-                    return Err(ConfigError::new_err((
-                        format!(
-                            "{key}: unknown vehicle parameter, allowed: {}",
-                            DoPanParams::NAMES.join(", ")
-                        ),
-                        key,
-                    )));
-                };
-                values[i] = float_arg(&v, &key)?;
-            }
-        }
+        let values = with_overrides(
+            &DoPanParams::NAMES,
+            DoPanParams::DO_PAN.to_array(),
+            overrides,
+        )?;
         let inner = DoPan::new(DoPanParams::from_array(values)).map_err(config_err)?;
         Ok(PyDoPan { inner })
     }
@@ -106,11 +95,7 @@ impl PyDoPan {
 }
 
 fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (k, v) in DoPanParams::NAMES.iter().zip(p.to_array()) {
-        d.set_item(k, v)?;
-    }
-    Ok(d)
+    named_dict(py, &DoPanParams::NAMES, &p.to_array())
 }
 
 /// A disturbance model of the 5-DOF plant. Build with the static methods
@@ -583,9 +568,7 @@ impl PyFuzzy {
 
     /// One tick: the commanded forces at `state`; adapts and advances ϖ by `dt`.
     fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
-        crate::check_dt(dt)?;
-        let (c, d) = self.inner.step(&State::from(state), dt).map_err(run_err)?;
-        self.last = d;
+        let c = crate::tick(&mut self.inner, &mut self.last, &State::from(state), dt)?;
         Ok((c.tau_u, c.tau_q, c.tau_r))
     }
 
@@ -724,9 +707,7 @@ impl PyFsmc {
 
     /// One tick: the commanded forces at `state`; advances ϖ by `dt`.
     fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
-        crate::check_dt(dt)?;
-        let (c, d) = self.inner.step(&State::from(state), dt).map_err(run_err)?;
-        self.last = d;
+        let c = crate::tick(&mut self.inner, &mut self.last, &State::from(state), dt)?;
         Ok((c.tau_u, c.tau_q, c.tau_r))
     }
 

@@ -31,6 +31,13 @@ def test_core_classes_reexported():
         assert getattr(auvpath, name) is getattr(_core, name)
 
 
+def test_core_3d_classes_reexported():
+    names = ["DoPan", "DoPanPlant", "Disturbance", "Line3", "Helix", "Waypoints3", "FuzzyController", "FsmcController"]
+    for name in names:
+        assert getattr(auvpath, name) is getattr(_core, name)
+        assert name in auvpath.__all__
+
+
 def test_error_hierarchy():
     assert issubclass(auvpath.ConfigError, auvpath.AuvPathError)
     assert issubclass(auvpath.ConfigError, ValueError)

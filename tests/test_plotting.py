@@ -7,12 +7,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import auvpath  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from auvpath import Result, plotting  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+import auvpath
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from auvpath import Result, plotting
+from matplotlib.figure import Figure
 
 FUNCTIONS = [
     plotting.plot_trajectory,
@@ -223,3 +223,141 @@ def test_save_figures_adds_the_estimates(tmp_path, robust_result):
     assert [p.name for p in paths][-3:] == ["p_hat.png", "q_hat.png", "d_hat.png"]
     assert len(paths) == 8 and all(p.stat().st_size > 1000 for p in paths)
     assert not plt.get_fignums()
+
+
+# ----------------------------------------------------------------------- 3-D
+
+FUNCTIONS_3D = [
+    plotting.plot_trajectory3d,
+    plotting.plot_projections,
+    plotting.plot_errors3d,
+    plotting.plot_velocities3d,
+    plotting.plot_controls3d,
+    plotting.plot_adaptive,
+]
+
+
+@pytest.fixture(scope="module")
+def case2():
+    """Z21 Case 2 through the sudden disturbance (100-105 s)."""
+    return auvpath.simulate("z21_case2_practical", **{"simulation.duration": 110.0})
+
+
+@pytest.fixture(scope="module")
+def fsmc():
+    return auvpath.simulate("z21_case2_fsmc", **{"simulation.duration": 10.0})
+
+
+@pytest.mark.parametrize("function", FUNCTIONS_3D, ids=lambda f: f.__name__)
+def test_3d_plots_return_labelled_figures(function, case2):
+    fig = function(case2)
+    assert isinstance(fig, Figure)
+    assert "z21_case2_practical" in fig.axes[0].get_title()
+    for ax in fig.axes:
+        assert "[" in ax.get_ylabel()  # every panel is labelled with a unit
+
+
+@pytest.mark.parametrize("function", FUNCTIONS_3D, ids=lambda f: f.__name__)
+def test_3d_plots_without_scenario_and_reject_2d(function, case2, result):
+    assert isinstance(function(Result(case2.arrays)), Figure)
+    with pytest.raises(ValueError, match="3-D"):
+        function(result)
+
+
+def test_trajectory3d_draws_the_path_with_depth_down(case2):
+    fig = plotting.plot_trajectory3d(case2)
+    (ax,) = fig.axes
+    assert ax.name == "3d" and ax.zaxis_inverted()
+    labels = [line.get_label() for line in ax.lines]
+    assert {"path", "vehicle", "start", "end"} <= set(labels)
+    x, y, z = ax.lines[labels.index("path")].get_data_3d()
+    expected = case2.scenario.build().path.sample(np.array([case2.varpi[-1]]))[0]
+    assert np.min(np.linalg.norm(np.column_stack([x, y, z]) - expected, axis=1)) < 0.5
+    np.testing.assert_array_equal(ax.lines[labels.index("vehicle")].get_data_3d()[2], case2.z)
+    _, ax2 = plt.subplots()
+    with pytest.raises(ValueError, match="3-D Axes"):
+        plotting.plot_trajectory3d(case2, ax=ax2)
+
+
+def test_projections_plan_and_elevation(case2):
+    fig = plotting.plot_projections(case2)
+    plan, elevation = fig.axes
+    assert plan.get_ylabel() == "y [m]" and not plan.yaxis_inverted()
+    assert elevation.get_ylabel().startswith("z [m]") and elevation.yaxis_inverted()
+    assert plan.get_aspect() == 1.0  # the helix's plan is a circle
+
+
+def test_errors3d_marks_threshold_and_sudden_window(case2):
+    fig = plotting.plot_errors3d(case2)
+    lin, log = fig.axes
+    assert log.get_yscale() == "log"
+    assert any(line.get_label() == "0.5 m" for line in log.lines)
+    assert "sudden disturbance" in [p.get_label() for p in lin.patches]
+
+
+def test_controls3d_draw_the_limits_and_both_signals(case2):
+    fig = plotting.plot_controls3d(case2)
+    limits = [case2.scenario[f"vehicle.{k}"] for k in ("tau_u_max", "tau_q_max", "tau_r_max")]
+    for ax, lim, name in zip(fig.axes, limits, ("tau_u", "tau_q", "tau_r"), strict=True):
+        levels = sorted(float(line.get_ydata()[0]) for line in ax.lines if line.get_linestyle() == "--")
+        assert levels == [-lim, lim]
+        commanded, applied = ax.lines[0], ax.lines[1]
+        np.testing.assert_array_equal(commanded.get_ydata(), getattr(case2, name))
+        np.testing.assert_array_equal(applied.get_ydata(), getattr(case2, f"{name}_applied"))
+        assert commanded.get_linewidth() <= 1.0
+    # tau_r is commanded beyond 1.6 x the limit in the transient: clipped from view, peak in the legend
+    assert fig.axes[2].get_ylim() == pytest.approx((-1.6 * limits[2], 1.6 * limits[2]))
+    assert "peak" in fig.axes[2].lines[0].get_label()
+
+
+def test_adaptive_fuzzy_grid_and_fsmc_rho(case2, fsmc):
+    fig = plotting.plot_adaptive(case2)
+    assert len(fig.axes) == 9
+    g_panel = fig.axes[6]
+    assert any("projection" in line.get_label() for line in g_panel.lines)
+    np.testing.assert_array_equal(g_panel.lines[0].get_ydata(), case2.g_hat[:, 0])
+    fig = plotting.plot_adaptive(fsmc)
+    assert len(fig.axes) == 3
+    np.testing.assert_array_equal(fig.axes[1].lines[0].get_ydata(), fsmc.rho[:, 1])
+
+
+def test_adaptive_escaping_g_hat_on_a_log_scale():
+    paper = auvpath.simulate("z21_case1_a_paper")
+    fig = plotting.plot_adaptive(paper)
+    assert fig.axes[7].get_yscale() == "log"  # g-hat of the pitch channel reaches ~1e118
+    assert any("non_finite_estimate" in t.get_text() for t in plotting.plot_controls3d(paper).axes[0].texts)
+
+
+def test_3d_plots_draw_into_given_axes(case2):
+    fig, axes = plt.subplots(2, 2)
+    assert plotting.plot_velocities3d(case2, ax=list(axes.ravel())) is fig
+    assert all(ax.lines for ax in axes.ravel())
+    fig, ax = plt.subplots()
+    assert plotting.plot_controls3d(case2, ax=ax) is fig and len(ax.lines) == 4
+
+
+@pytest.mark.parametrize(
+    "kind", ["all", "trajectory3d", "projections", "errors3d", "velocities", "controls", "adaptive"]
+)
+def test_result_plot_3d(kind, case2):
+    assert isinstance(case2.plot(kind), Figure)
+
+
+def test_save_figures_3d(tmp_path, case2):
+    paths = plotting.save_figures(case2, tmp_path / "figs")
+    assert [p.name for p in paths] == [
+        "trajectory3d.png",
+        "projections.png",
+        "errors3d.png",
+        "velocities.png",
+        "controls.png",
+        "adaptive.png",
+    ]
+    assert all(p.stat().st_size > 1000 for p in paths)
+    assert not plt.get_fignums()
+
+
+def test_empty_failed_3d_result_still_plots(tmp_path):
+    failed = auvpath.simulate("z21_case1_a_practical", initial={"theta": 1.55})  # beyond the 1.5 rad pitch limit
+    assert failed.status == "pitch_beyond_limit" and len(failed) == 0
+    assert len(plotting.save_figures(failed, tmp_path)) == 6

@@ -3,6 +3,7 @@ section-qualified key and a message naming the key and what is allowed."""
 
 from __future__ import annotations
 
+import itertools
 import math
 import tomllib
 from pathlib import Path
@@ -12,6 +13,7 @@ import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
 BUNDLED = sorted(auvpath.bundled_scenarios())
+BUNDLED_2D = [name for name in BUNDLED if not name.startswith("z21_")]  # the 3-D ones: tests/test_z21.py
 LINE = {"kind": "line", "start": [0.0, 0.0], "heading": 0.0}
 TABLE_I = {"x": [0.0, 0.866, -0.02, 1e-5, 1.5e-6], "y": [0.0, 0.5, -5e-4, 1e-5, 1e-7]}
 
@@ -97,7 +99,7 @@ def test_lawnmower_waypoints():
     legs = {y: sorted(p[0] for p in points if p[1] == y) for y in (0.0, 30.0, 60.0, 90.0)}
     for xs in legs.values():
         assert xs[0] == 0.0 and xs[-1] == 150.0  # four 150 m legs, 30 m apart
-        assert max(b - a for a, b in zip(xs, xs[1:], strict=False)) <= 30.0
+        assert max(b - a for a, b in itertools.pairwise(xs)) <= 30.0
     path = sc.build().path
     assert len(path.knots) == len(points)
     assert path.knots[-1] > 700.0
@@ -456,7 +458,7 @@ def test_repr():
 # ---------------------------------------------- the bundled runs converge
 
 
-@pytest.mark.parametrize("name", BUNDLED)
+@pytest.mark.parametrize("name", BUNDLED_2D)
 def test_bundled_scenarios_run_and_converge(name):
     """End to end through the core: each bundled run completes and the
     path-following errors settle (the papers' qualitative claims)."""

@@ -1,5 +1,10 @@
 """auvpath: nonlinear path-following control of autonomous underwater vehicles.
 
+2-D: the Infante AUV (LS07 kinematic and backstepping, LJ08 robust
+controllers). 3-D: the 5-DOF Do & Pan AUV with saturation and disturbances
+(Z21 adaptive fuzzy controller, fuzzy sliding-mode baseline); a scenario is
+3-D when ``vehicle.model = "do_pan"``.
+
 The mathematics (vehicle models, paths, guidance, controllers, the fixed-rate
 simulator) lives in the compiled core :mod:`auvpath._core` (Rust); this package
 adds scenarios, results, plots and a command line.
@@ -29,14 +34,22 @@ from importlib import metadata as _metadata
 
 from auvpath._core import (
     Circle,
+    Disturbance,
+    DoPan,
+    DoPanPlant,
     DynamicController,
+    FsmcController,
+    FuzzyController,
+    Helix,
     Infante,
     InfanteRich,
     KinematicController,
     Line,
+    Line3,
     Polynomial,
     RobustController,
     Waypoints,
+    Waypoints3,
 )
 from auvpath.comparison import Comparison, compare
 from auvpath.errors import AuvPathError, AuvPathWarning, ConfigError, SimulationError
@@ -64,17 +77,25 @@ __all__ = [
     "Circle",
     "Comparison",
     "ConfigError",
+    "Disturbance",
+    "DoPan",
+    "DoPanPlant",
     "DynamicController",
+    "FsmcController",
+    "FuzzyController",
+    "Helix",
     "Infante",
     "InfanteRich",
     "KinematicController",
     "Line",
+    "Line3",
     "Polynomial",
     "Result",
     "RobustController",
     "Scenario",
     "SimulationError",
     "Waypoints",
+    "Waypoints3",
     "__version__",
     "bundled_scenarios",
     "compare",

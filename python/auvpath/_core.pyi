@@ -1,4 +1,4 @@
-"""Type stubs of the compiled core ``auvpath._core`` (binding contract: 2-D).
+"""Type stubs of the compiled core ``auvpath._core`` (binding contract: 2-D and 3-D).
 
 All numbers are SI floats, angles in radians. Sequences may be tuples, lists
 or numpy arrays. Bad values raise :class:`auvpath.errors.ConfigError` whose
@@ -18,21 +18,34 @@ _State: TypeAlias = tuple[float, float, float, float, float, float]
 
 __all__ = [
     "COLUMNS_2D",
+    "COLUMNS_3D",
     "Circle",
+    "Disturbance",
+    "DoPan",
+    "DoPanPlant",
     "DynamicController",
+    "FsmcController",
+    "FuzzyController",
+    "Helix",
     "Infante",
     "InfanteRich",
     "KinematicController",
     "Line",
+    "Line3",
     "Path",
+    "Path3",
     "Polynomial",
     "RobustController",
     "Waypoints",
+    "Waypoints3",
     "simulate_2d",
+    "simulate_3d",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
 COLUMNS_2D: list[str]
+#: Names of the 1-D arrays ``simulate_3d`` returns, in order.
+COLUMNS_3D: list[str]
 
 @final
 class Infante:
@@ -277,4 +290,271 @@ def simulate_2d(
     None). With a RobustController also ``q_hat`` (N, 3), ``p_hat`` (N, 7),
     ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
     controller needs the Infante plant. A failed run never raises.
+    """
+
+# ---------------------------------------------------------------------- 3-D
+
+_Vec3: TypeAlias = tuple[float, float, float]
+
+@final
+class DoPan:
+    """The 5-DOF Do & Pan AUV of Z21 (SPEC section 7; PARAMETERS.md).
+
+    Keyword arguments override the preset (kg, kg m², kg/s, kg/m, kg s/m², N,
+    m, N, N m). GM_L = 0.1 m is a documented placeholder. Rejected: non-finite
+    values, masses <= 0, damping < 0, W <= 0, saturation limits <= 0.
+    """
+
+    PARAMETER_NAMES: ClassVar[list[str]]
+    def __new__(
+        cls,
+        *,
+        m11: float = ...,
+        m22: float = ...,
+        m33: float = ...,
+        m55: float = ...,
+        m66: float = ...,
+        d11: float = ...,
+        d22: float = ...,
+        d33: float = ...,
+        d55: float = ...,
+        d66: float = ...,
+        d_u2: float = ...,
+        d_v2: float = ...,
+        d_v3: float = ...,
+        d_w2: float = ...,
+        d_w3: float = ...,
+        W: float = ...,
+        GM_L: float = ...,
+        tau_u_max: float = ...,
+        tau_q_max: float = ...,
+        tau_r_max: float = ...,
+    ) -> Self: ...
+    @staticmethod
+    def defaults() -> dict[str, float]:
+        """The preset parameters."""
+    @property
+    def params(self) -> dict[str, float]:
+        """All parameters of this vehicle."""
+    @property
+    def limits(self) -> _Vec3:
+        """Saturation limits (tau_u_max, tau_q_max, tau_r_max): N, N m, N m."""
+    def saturate(self, command: Sequence[float]) -> _Vec3:
+        """The saturated (applied) forces for a command (tau_u, tau_q, tau_r)."""
+
+@final
+class Disturbance:
+    """A disturbance of the 5-DOF plant (plant-side; controllers never read
+    it). Build with the static methods."""
+
+    @staticmethod
+    def none() -> Disturbance:
+        """No disturbance."""
+    @staticmethod
+    def z21(sudden: bool = False) -> Disturbance:
+        """Z21 eq. 42, with the 100-105 s sudden extra if ``sudden``."""
+    @staticmethod
+    def current(velocity: Sequence[float]) -> Disturbance:
+        """A constant ocean current, inertial NED velocity (m/s)."""
+    @staticmethod
+    def series(t: Sequence[float], values: Sequence[Sequence[float]]) -> Disturbance:
+        """Generalized forces (tau_du, tau_dv, tau_dw, tau_dq, tau_dr) at the
+        times ``t`` (increasing), linearly interpolated, held outside."""
+    @property
+    def kind(self) -> str:
+        """The kind: "none", "z21", "current" or "series"."""
+    def forces(self, t: float, vehicle: DoPan) -> list[float]:
+        """The five generalized disturbance forces at time ``t`` on ``vehicle``."""
+
+@final
+class DoPanPlant:
+    """The plant a 3-D simulation integrates: vehicle + disturbance, saturating the commands."""
+
+    def __new__(cls, vehicle: DoPan, disturbance: Disturbance | None = None) -> Self: ...
+    def derivative(self, state: Sequence[float], command: Sequence[float], t: float = 0.0) -> list[float]:
+        """State derivative for state (x, y, z, theta, psi, u, v, w, q, r),
+        commanded (tau_u, tau_q, tau_r) and time ``t`` (the disturbance's)."""
+    def step(
+        self, state: Sequence[float], command: Sequence[float], dt: float, t: float = 0.0, substeps: int = 1
+    ) -> list[float]:
+        """One control period from time ``t``: ``substeps`` RK4 steps over ``dt``, command held."""
+    def applied(self, command: Sequence[float]) -> _Vec3:
+        """The forces that act for a command (saturated)."""
+
+@disjoint_base
+class Path3:
+    """Base class of the 3-D paths (not constructible). ``varpi`` is the path's own parameter."""
+
+    def point(self, varpi: float) -> tuple[list[float], list[float], list[float], list[float]]:
+        """(P, P', P'', P''') at ``varpi``, each [x, y, z]."""
+    def frame(self, varpi: float) -> dict[str, float]:
+        """Path frame at ``varpi``: keys x, y, z, psi_p, theta_p, c1, c2, speed."""
+    def sample(self, varpi: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Positions P(varpi) at every varpi of a 1-D float64 array: shape (N, 3)."""
+
+@final
+class Line3(Path3):
+    """Straight line from ``start`` along ``direction`` (non-zero); varpi = arc length from ``start``."""
+
+    def __new__(cls, start: Sequence[float], direction: Sequence[float]) -> Self: ...
+
+@final
+class Helix(Path3):
+    """x = cx + R cos(c varpi), y = cy + R sin(c varpi), z = z0 + dz varpi (R > 0, c != 0)."""
+
+    def __new__(cls, radius: float, c: float, z0: float, dz: float, center: Sequence[float] = ...) -> Self: ...
+
+@final
+class Waypoints3(Path3):
+    """Quintic C4 spline through 3-D waypoints; varpi = cumulative chord length."""
+
+    def __new__(cls, points: Sequence[Sequence[float]]) -> Self: ...
+    @property
+    def knots(self) -> list[float]:
+        """Varpi at each waypoint."""
+
+@final
+class FuzzyController:
+    """Z21 indirect adaptive fuzzy controller with input saturation (SPEC
+    sections 8-9): ``step(state, dt) -> (tau_u, tau_q, tau_r)`` (commanded,
+    before saturation). ``config = "practical"`` (the working design) or
+    ``"paper"`` (Z21 as printed); every keyword left ``None`` takes the
+    preset's value. ``rate_limit`` 0 or inf: no limit. ``boundary`` and
+    ``g_max`` belong to the practical law. ``model`` gives the inertia scale of
+    ``units = "acceleration"`` (default: the Do & Pan preset)."""
+
+    def __new__(
+        cls,
+        path: Path3,
+        *,
+        config: str = "practical",
+        varpi0: float = 0.0,
+        flow_rates: str | None = None,
+        u_d: float | None = None,
+        k1: float | None = None,
+        k2: float | None = None,
+        k3: float | None = None,
+        psi_a: float | None = None,
+        theta_a: float | None = None,
+        k_psi: float | None = None,
+        k_theta: float | None = None,
+        gamma: float | None = None,
+        rate_limit: float | None = None,
+        cos_theta_e: bool | None = None,
+        t_f: float | None = None,
+        pitch_limit: float | None = None,
+        k4: float | None = None,
+        k5: float | None = None,
+        k6: float | None = None,
+        zeta_xiu: float | None = None,
+        zeta_Du: float | None = None,
+        zeta_gu: float | None = None,
+        zeta_xiq: float | None = None,
+        zeta_Dq: float | None = None,
+        zeta_gq: float | None = None,
+        zeta_xir: float | None = None,
+        zeta_Dr: float | None = None,
+        zeta_gr: float | None = None,
+        boundary: Sequence[float] | None = None,
+        g_max: float | None = None,
+        g0: Sequence[float] | None = None,
+        D0: Sequence[float] | None = None,
+        span: Sequence[float] | None = None,
+        units: str = "si",
+        model: DoPan | None = None,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> _Vec3:
+        """One tick: the commanded forces at ``state``; adapts and advances varpi by ``dt``."""
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """Of the last tick: varpi, xe, ye, ze, psi_e, theta_e, psi_app,
+        theta_app, alpha, beta, alphadot, betadot, vt, sdot, u_d, q_d, r_d, V,
+        u_e, q_e, r_e (floats) and D_hat, g_hat, fuzzy (3 per channel), xi_hat
+        (3 lists of 7 weights)."""
+    @property
+    def varpi(self) -> float:
+        """The current path parameter of the virtual target."""
+    @property
+    def uses_rates(self) -> bool:
+        """Whether the controller reads the IMU (``flow_rates = "imu"``): then
+        call ``observe_rates(plant.derivative(state, last_command, t))`` before each step."""
+    def observe_rates(self, xdot: Sequence[float]) -> None:
+        """Feed the plant's state derivative (IMU reading) for the next step."""
+    def reset(self) -> None:
+        """Back to the initial state."""
+
+@final
+class FsmcController:
+    """Fuzzy sliding-mode baseline (Z21 eq. 43-44, SPEC section 10) with the
+    nominal ``model``: ``step(state, dt) -> (tau_u, tau_q, tau_r)``.
+    ``config`` picks the kinematic layer ("practical" or "paper"); other
+    keywords override (``None``: the preset's value); ``t_fd`` is the time
+    constant of its filtered derivatives of q_d, r_d."""
+
+    def __new__(
+        cls,
+        model: DoPan,
+        path: Path3,
+        *,
+        config: str = "practical",
+        varpi0: float = 0.0,
+        flow_rates: str | None = None,
+        u_d: float | None = None,
+        k1: float | None = None,
+        k2: float | None = None,
+        k3: float | None = None,
+        psi_a: float | None = None,
+        theta_a: float | None = None,
+        k_psi: float | None = None,
+        k_theta: float | None = None,
+        gamma: float | None = None,
+        rate_limit: float | None = None,
+        cos_theta_e: bool | None = None,
+        t_f: float | None = None,
+        pitch_limit: float | None = None,
+        k1f: float | None = None,
+        k2f: float | None = None,
+        k3f: float | None = None,
+        k4f: float | None = None,
+        k5f: float | None = None,
+        k6f: float | None = None,
+        zeta_uf: float | None = None,
+        zeta_qf: float | None = None,
+        zeta_rf: float | None = None,
+        span: Sequence[float] | None = None,
+        t_fd: float | None = None,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> _Vec3:
+        """One tick: the commanded forces at ``state``; advances varpi by ``dt``."""
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """Of the last tick: the kinematic keys of FuzzyController.diagnostics
+        and rho (rho-hat = xi-hat^T S, 3 per channel)."""
+    @property
+    def varpi(self) -> float:
+        """The current path parameter of the virtual target."""
+    @property
+    def uses_rates(self) -> bool:
+        """Whether the controller reads the IMU (see FuzzyController.uses_rates)."""
+    def observe_rates(self, xdot: Sequence[float]) -> None:
+        """Feed the plant's state derivative (IMU reading) for the next step."""
+    def reset(self) -> None:
+        """Back to the initial state."""
+
+def simulate_3d(
+    plant: DoPanPlant,
+    controller: FuzzyController | FsmcController,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+) -> dict[str, Any]:
+    """Whole 3-D run with the GIL released; the plant and controller are not modified.
+
+    ``initial`` = (x, y, z, theta, psi, u, v, w, q, r), ``|theta| < pi/2``
+    (else ConfigError with key "initial.theta"). Keys: the float64 arrays of
+    :data:`COLUMNS_3D`, plus (N, 3) arrays D_hat, g_hat, fuzzy (fuzzy
+    controller) or rho (FSMC), and ``status`` ("ok", "pitch_beyond_limit",
+    "non_finite_estimate", ...), ``message``, ``fail_step``. A failed run
+    never raises; it returns what it computed.
     """

@@ -31,7 +31,8 @@ def _parser() -> argparse.ArgumentParser:
 
     parser = argparse.ArgumentParser(
         prog="auvpath",
-        description="Path-following control of autonomous underwater vehicles (2-D, Infante AUV).",
+        description="Path-following control of autonomous underwater vehicles: 2-D (Infante AUV; LS07, LJ08) "
+        "and 3-D (5-DOF Do & Pan AUV with saturation and disturbances; Z21).",
     )
     parser.add_argument("--version", action="version", version=f"auvpath {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -62,15 +63,20 @@ def _parser() -> argparse.ArgumentParser:
         '(VALUE is TOML: 2, 0.5, true, "kinematic", [0, 1]); repeatable',
     )
     run.add_argument(
-        "--threshold", type=float, default=0.1, metavar="M", help="error band for the settling time, m (default: 0.1)"
+        "--threshold",
+        type=float,
+        default=None,
+        metavar="M",
+        help="error band for the settling time, m (default: 0.1 for 2-D scenarios, 0.5 for 3-D)",
     )
 
     cmp = sub.add_parser(
         "compare",
         help="run several scenarios (or one with several controller kinds); write overlaid plots and a metrics table",
         description="Run each SCENARIO (once per kind of --controllers, if given) and write one figure per "
-        "quantity with all runs overlaid (trajectory, y1, s1, u, F, Gamma and the robust controller's "
-        "estimates) plus metrics.md and metrics.json.",
+        "quantity with all runs overlaid (2-D: trajectory, y1, s1, u, F, Gamma and the robust controller's "
+        "estimates; 3-D: trajectory3d, projections, cross_track, xe, u, theta, tau_u, tau_q, tau_r) plus "
+        "metrics.md and metrics.json. The scenarios must be all 2-D or all 3-D.",
     )
     cmp.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="TOML files or bundled scenario names")
     cmp.add_argument(
@@ -92,12 +98,16 @@ def _parser() -> argparse.ArgumentParser:
         "--controllers",
         default=None,
         metavar="KIND[,KIND...]",
-        help="run each scenario once per controller kind, e.g. dynamic,robust (keys a kind does not use are "
-        "dropped; the controller's model and model errors are kept)",
+        help="run each scenario once per controller kind, e.g. dynamic,robust or fuzzy,fsmc (keys a kind does "
+        "not use are dropped; the controller's model and model errors are kept)",
     )
     cmp.add_argument("--no-plots", action="store_true", help="write only metrics.md and metrics.json")
     cmp.add_argument(
-        "--threshold", type=float, default=0.1, metavar="M", help="error band for the settling time, m (default: 0.1)"
+        "--threshold",
+        type=float,
+        default=None,
+        metavar="M",
+        help="error band for the settling time, m (default: 0.1 for 2-D scenarios, 0.5 for 3-D)",
     )
 
     sub.add_parser("list", help="list the bundled scenarios")
@@ -136,7 +146,40 @@ def _fmt(value: Any, unit: str = "", spec: str = ".4g") -> str:
     return f"{value:{spec}}{' ' + unit if unit else ''}"
 
 
+def _summary3(result: Any, m: dict[str, Any], threshold: float) -> str:
+    sc = result.scenario
+    saturation = ", ".join(
+        f"{100 * m[f'saturation_{c}']:.2f} %" if m[f"saturation_{c}"] is not None else "n/a"
+        for c in ("tau_u", "tau_q", "tau_r")
+    )
+    rows = [
+        (
+            "scenario",
+            (
+                f"{sc.name} ({sc['controller.kind']} controller, {sc['controller.config']} configuration, "
+                f"{sc['path.kind']} path)"
+            ),
+        ),
+        ("status", result.status + (f": {result.message}" if result.message else "")),
+        ("samples", f"{len(result)}" + (f" (t = 0 .. {result.t[-1]:g} s)" if len(result) else "")),
+        ("settling time", f"{_fmt(m['settling_time'], 's')} (cross-track and |x_e| < {threshold:g} m)"),
+        ("final x_e/y_e/z_e", ", ".join(_fmt(m[k], "m", ".3e") for k in ("final_xe", "final_ye", "final_ze"))),
+        ("rms cross-track", f"{_fmt(m['rms_cross_track_last_40'], 'm', '.3e')} (last 40 %)"),
+        ("final |u - u_d|", _fmt(m["final_u_error"], "m/s", ".3e")),
+        ("max |theta|", _fmt(m["max_abs_theta"], "rad", ".3f")),
+        ("disturbance", f"peak {_fmt(m['disturbance_peak'], 'm', '.3f')}, recovery {_fmt(m['recovery_time'], 's')}"),
+        ("saturated", f"{saturation} (tau_u, tau_q, tau_r commanded beyond the limit)"),
+        (
+            "peak commanded",
+            ", ".join(_fmt(m[f"peak_{c}"], u) for c, u in (("tau_u", "N"), ("tau_q", "N m"), ("tau_r", "N m"))),
+        ),
+    ]
+    return "\n".join(f"{label:<18} {value}" for label, value in rows)
+
+
 def _summary(result: Any, metrics: dict[str, Any], threshold: float) -> str:
+    if result.dimension == 3:
+        return _summary3(result, metrics, threshold)
     sc = result.scenario
     m = metrics
     rows = [
@@ -156,21 +199,27 @@ def _summary(result: Any, metrics: dict[str, Any], threshold: float) -> str:
     return "\n".join(f"{label:<18} {value}" for label, value in rows)
 
 
+def _check_threshold(threshold: float | None) -> None:
+    if threshold is not None and not threshold > 0:
+        raise ConfigError(f"--threshold = {threshold}: out of range, allowed (0, inf) m", key=None)
+
+
 def _safe_dirname(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
 
 
 def _run(args: argparse.Namespace) -> int:
     from auvpath import load_scenario, simulate
+    from auvpath.result import DEFAULT_THRESHOLD
 
     overrides = dict(_parse_override(text) for text in args.overrides)
     scenario = load_scenario(args.scenario, **overrides)
-    if not args.threshold > 0:
-        raise ConfigError(f"--threshold = {args.threshold}: out of range, allowed (0, inf) m", key=None)
+    _check_threshold(args.threshold)
+    threshold = DEFAULT_THRESHOLD[scenario.dimension] if args.threshold is None else args.threshold
     out = args.out if args.out is not None else Path("auvpath-out") / _safe_dirname(scenario.name)
 
     result = simulate(scenario)
-    metrics = result.metrics(threshold=args.threshold)
+    metrics = result.metrics(threshold=threshold)
 
     out.mkdir(parents=True, exist_ok=True)
     result.to_npz(out / "result.npz")
@@ -179,7 +228,7 @@ def _run(args: argparse.Namespace) -> int:
         "status": result.status,
         "message": result.message,
         "fail_step": result.fail_step,
-        "threshold": args.threshold,
+        "threshold": threshold,
         "metrics": _json_safe(metrics),
         "estimate_errors": _json_safe(result.estimate_errors()),
         "config": scenario.to_dict(),
@@ -194,7 +243,7 @@ def _run(args: argparse.Namespace) -> int:
 
         written += save_figures(result, out)
 
-    print(_summary(result, metrics, args.threshold))
+    print(_summary(result, metrics, threshold))
     print(f"{'wrote':<18} {', '.join(str(p) for p in written)}")
     if not result.ok:
         print(f"auvpath: run failed: {result.status}: {result.message}", file=sys.stderr)
@@ -206,13 +255,14 @@ def _compare(args: argparse.Namespace) -> int:
     from auvpath import compare
 
     overrides = dict(_parse_override(text) for text in args.overrides)
-    if not args.threshold > 0:
-        raise ConfigError(f"--threshold = {args.threshold}: out of range, allowed (0, inf) m", key=None)
+    _check_threshold(args.threshold)
     controllers = None
     if args.controllers is not None:
         controllers = [k.strip() for k in args.controllers.split(",") if k.strip()]
         if not controllers:
-            raise ConfigError(f"--controllers {args.controllers!r}: expected kinds such as dynamic,robust", key=None)
+            raise ConfigError(
+                f"--controllers {args.controllers!r}: expected kinds such as dynamic,robust or fuzzy,fsmc", key=None
+            )
     comparison = compare(args.scenarios, controllers=controllers, threshold=args.threshold, **overrides)
     out = args.out if args.out is not None else Path("auvpath-out") / "compare"
     if not args.no_plots:
@@ -245,9 +295,9 @@ def _validate(args: argparse.Namespace) -> int:
 
     sc = load_scenario(args.scenario)
     sim = sc["simulation"]
+    kind = sc["controller.kind"] + (f" ({sc['controller.config']})" if sc.dimension == 3 else "")
     print(
-        f"ok: {sc.name}: {sc['controller.kind']} controller on a {sc['path.kind']} path, "
-        f"{sim['duration']:g} s at dt = {sim['dt']:g} s"
+        f"ok: {sc.name}: {kind} controller on a {sc['path.kind']} path, {sim['duration']:g} s at dt = {sim['dt']:g} s"
     )
     return EXIT_OK
 

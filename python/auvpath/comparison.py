@@ -1,5 +1,9 @@
 """Compare runs: several scenarios, or one scenario with several controller kinds.
 
+2-D and 3-D runs have their own metrics and plots (:data:`COLUMNS`,
+:data:`QUANTITIES`; :data:`COLUMNS_3D`, :data:`QUANTITIES_3D`); one
+comparison holds runs of one dimension.
+
 :func:`compare` simulates each run and returns a :class:`Comparison`: the
 results, a metrics table (:meth:`Comparison.table`, Markdown and JSON) and
 overlaid plots of each quantity (:meth:`Comparison.plot`). The metrics are
@@ -20,18 +24,19 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from auvpath.result import Result
+from auvpath.errors import ConfigError
+from auvpath.result import DEFAULT_THRESHOLD, Result
 from auvpath.scenario import PARAMETER_GROUPS, Scenario, load_scenario
 from auvpath.sim import simulate
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["COLUMNS", "QUANTITIES", "Comparison", "compare"]
+__all__ = ["COLUMNS", "COLUMNS_3D", "QUANTITIES", "QUANTITIES_3D", "Comparison", "compare"]
 
 #: Quantities :meth:`Comparison.plot` draws (the estimates only when a run has them).
 QUANTITIES = ("trajectory", "y1", "s1", "u", "F", "Gamma", "q_hat", "p_hat", "d_hat")
@@ -71,6 +76,32 @@ _FROM_METRICS = {
 }
 _GROUP_HEADERS = {"q": "q̂", "p": "p̂", "d": "d̂"}
 
+#: Quantities :meth:`Comparison.plot` draws for 3-D runs.
+QUANTITIES_3D = ("trajectory3d", "projections", "cross_track", "xe", "u", "theta", "tau_u", "tau_q", "tau_r")
+#: Columns of :meth:`Comparison.table` for 3-D runs: key -> (Markdown header,
+#: number format). Definitions in :meth:`Result.metrics_3d`; the key of
+#: Result.metrics_3d() is the column's unless :data:`_FROM_METRICS_3D` says otherwise.
+COLUMNS_3D: dict[str, tuple[str, str]] = {
+    "run": ("run", ""),
+    "controller": ("controller", ""),
+    "config": ("config", ""),
+    "dt": ("dt [s]", "g"),
+    "status": ("status", ""),
+    "settling_time": ("settling time [s]", ".2f"),
+    "rms_cross_track": ("RMS cross-track, last 40 % [m]", ".3e"),
+    "final_u_error": ("final abs(u − u_d) [m/s]", ".3f"),
+    "max_abs_theta": ("max abs(θ) [rad]", ".3f"),
+    "disturbance_peak": ("disturbance peak [m]", ".3f"),
+    "recovery_time": ("recovery [s]", ".2f"),
+    "saturation_tau_u": ("saturated τ_u", ".2%"),
+    "saturation_tau_q": ("saturated τ_q", ".2%"),
+    "saturation_tau_r": ("saturated τ_r", ".2%"),
+    "tv_tau_u": ("TV τ_u [N]", ".4g"),
+    "tv_tau_q": ("TV τ_q [N·m]", ".4g"),
+    "tv_tau_r": ("TV τ_r [N·m]", ".4g"),
+}
+_FROM_METRICS_3D = {"rms_cross_track": "rms_cross_track_last_40"}
+
 
 def _estimate_columns() -> list[str]:
     """``"d_hat.X_uu"`` etc.: the relative error of each final estimate."""
@@ -87,21 +118,33 @@ class Comparison:
     labels:
         One unique label per run (default: the scenario names, made unique).
     threshold:
-        Error band for the settling time, m.
+        Error band for the settling time, m (default 0.1 for 2-D runs, 0.5 for 3-D).
 
     Attributes
     ----------
     results : list of Result
     labels : list of str
     threshold : float
+    dimension : int
+        2 or 3 (every run has the same).
     """
 
-    __slots__ = ("labels", "results", "threshold")
+    __slots__ = ("dimension", "labels", "results", "threshold")
 
-    def __init__(self, results: Sequence[Result], labels: Sequence[str] | None = None, *, threshold: float = 0.1):
+    def __init__(
+        self, results: Sequence[Result], labels: Sequence[str] | None = None, *, threshold: float | None = None
+    ):
         self.results = list(results)
         if not self.results:
             raise ValueError("a comparison needs at least one run")
+        dimensions = {r.dimension for r in self.results}
+        if len(dimensions) > 1:
+            raise ValueError(
+                "a comparison holds runs of one dimension: these mix 2-D and 3-D runs (their metrics differ)"
+            )
+        self.dimension = dimensions.pop()
+        if threshold is None:
+            threshold = DEFAULT_THRESHOLD[self.dimension]
         if labels is None:
             labels = [r.scenario.name if r.scenario is not None else f"run {i}" for i, r in enumerate(self.results)]
         if len(labels) != len(self.results):
@@ -125,7 +168,11 @@ class Comparison:
         error ``final/true - 1`` of each final estimate, keyed
         ``"d_hat.m_u"``, ``"q_hat.q1"``, ``"p_hat.N_r"`` … (for a controller
         without adaptation: of its model's constant value; see
-        :meth:`Result.estimate_errors`). Values are plain Python types."""
+        :meth:`Result.estimate_errors`). Values are plain Python types.
+
+        3-D runs: the keys of :data:`COLUMNS_3D` and ``message`` (no estimate errors)."""
+        if self.dimension == 3:
+            return self._table3()
         rows = []
         for label, result in zip(self.labels, self.results, strict=True):
             metrics = result.metrics(threshold=self.threshold)
@@ -144,8 +191,52 @@ class Comparison:
             rows.append(row)
         return rows
 
+    def _table3(self) -> list[dict[str, Any]]:
+        rows = []
+        for label, result in zip(self.labels, self.results, strict=True):
+            metrics = result.metrics_3d(threshold=self.threshold)
+            sc = result.scenario
+            row: dict[str, Any] = {
+                "run": label,
+                "controller": sc["controller.kind"] if sc is not None else None,
+                "config": sc["controller.config"] if sc is not None else None,
+                "dt": sc["simulation.dt"] if sc is not None else None,
+                "status": result.status,
+            }
+            for column in list(COLUMNS_3D)[5:]:
+                row[column] = metrics[_FROM_METRICS_3D.get(column, column)]
+            row["message"] = result.message
+            rows.append(row)
+        return rows
+
+    def _markdown3(self) -> str:
+        rows = self.table()
+        lines = [
+            (
+                f"## Performance (settling: cross-track sqrt(y_e² + z_e²) and abs(x_e) < {self.threshold:g} m; "
+                f"TV = Σ|τ[k+1] − τ[k]| of the commanded τ)"
+            ),
+            "",
+            *_markdown_table([header for header, _ in COLUMNS_3D.values()], rows, list(COLUMNS_3D), _format_metric_3d),
+            "",
+            (
+                "Settling time: before the onset of the Z21 sudden disturbance (100 s) when it is on; disturbance "
+                f"peak: the largest cross-track error from 100 s on; recovery: from 100 s until it is below "
+                f"{self.threshold:g} m for good. Saturated: share of samples whose commanded value is beyond the "
+                "limit (the applied value is clipped)."
+            ),
+        ]
+        failed = [row for row in rows if row["status"] != "ok"]
+        if failed:
+            lines += ["", "Failed runs (their metrics cover the samples before the failure):", ""]
+            lines += [f"- {row['run']}: {row['status']}: {row['message']}" for row in failed]
+        return "\n".join(lines) + "\n"
+
     def to_markdown(self) -> str:
-        """The table as Markdown: performance, then the final estimates' relative errors."""
+        """The table as Markdown: performance, then the final estimates' relative errors
+        (3-D runs: performance and the failures' messages)."""
+        if self.dimension == 3:
+            return self._markdown3()
         rows = self.table()
         lines = [
             f"## Performance (settling: abs(y1), abs(s1) < {self.threshold:g} m; TV = Σ|x[k+1] − x[k]|)",
@@ -183,7 +274,9 @@ class Comparison:
     # ------------------------------------------------------------------ plots
 
     def quantities(self) -> list[str]:
-        """The quantities of :data:`QUANTITIES` this comparison can plot."""
+        """The quantities of :data:`QUANTITIES` (:data:`QUANTITIES_3D`) this comparison can plot."""
+        if self.dimension == 3:
+            return list(QUANTITIES_3D)
         return [q for q in QUANTITIES if not q.endswith("_hat") or any(q in r.arrays and len(r) for r in self.results)]
 
     def plot(self, quantity: str, ax: Any = None) -> Figure:
@@ -197,7 +290,8 @@ class Comparison:
         """Write ``metrics.md``, ``metrics.json`` and (``plots``) one PNG per
         quantity (``trajectory.png``, ``y1.png``, ``s1.png``, ``u.png``,
         ``F.png``, ``Gamma.png`` and, when present, ``q_hat.png``,
-        ``p_hat.png``, ``d_hat.png``) into ``out_dir``; returns the paths."""
+        ``p_hat.png``, ``d_hat.png``; 3-D: ``<quantity>.png`` for each of
+        :data:`QUANTITIES_3D`) into ``out_dir``; returns the paths."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = [out / "metrics.md", out / "metrics.json"]
@@ -227,13 +321,22 @@ def _unique(labels: list[str]) -> list[str]:
     return out
 
 
-def _format_metric(key: str, value: Any) -> str:
-    if value is None:
-        return "n/a"
-    spec = COLUMNS[key][1]
-    if not spec or isinstance(value, str):
-        return str(value)
-    return format(value, spec)
+def _formatter(columns: Mapping[str, tuple[str, str]]) -> Callable[[str, Any], str]:
+    """A cell formatter using the number formats of ``columns``."""
+
+    def fmt(key: str, value: Any) -> str:
+        if value is None:
+            return "n/a"
+        spec = columns[key][1]
+        if not spec or isinstance(value, str):
+            return str(value)
+        return format(value, spec)
+
+    return fmt
+
+
+_format_metric = _formatter(COLUMNS)
+_format_metric_3d = _formatter(COLUMNS_3D)
 
 
 def _format_error(key: str, value: Any) -> str:
@@ -271,7 +374,7 @@ def compare(
     *,
     controllers: str | Sequence[str] | None = None,
     labels: Sequence[str] | None = None,
-    threshold: float = 0.1,
+    threshold: float | None = None,
     **overrides: Any,
 ) -> Comparison:
     """Simulate several runs and compare them.
@@ -282,7 +385,8 @@ def compare(
         One scenario or a sequence of them (bundled names, TOML paths, dicts
         or :class:`Scenario` objects, as for :func:`auvpath.simulate`).
     controllers:
-        Controller kinds (``["dynamic", "robust"]`` or ``"dynamic,robust"``):
+        Controller kinds (``["dynamic", "robust"]`` or ``"dynamic,robust"``;
+        3-D: ``"fuzzy,fsmc"``):
         each scenario is run once per kind (``controller.kind`` overridden;
         the keys the kind does not use are dropped, the controller's model
         and model errors are kept). Default: each scenario as it is.
@@ -290,7 +394,7 @@ def compare(
         One label per run (default: the scenario name, with ``[kind]`` when
         ``controllers`` is given).
     threshold:
-        Error band for the settling time, m.
+        Error band for the settling time, m (default 0.1 for 2-D runs, 0.5 for 3-D).
     **overrides:
         Changes applied to every scenario, dotted or nested as in
         :func:`auvpath.simulate` (``**{"simulation.duration": 50.0}``).
@@ -321,5 +425,11 @@ def compare(
         for kind in kinds:
             runs.append(base if kind is None else base.with_overrides(controller={"kind": kind}))
             names.append(base.name if kind is None else f"{base.name} [{kind}]")
+    dimensions = {sc.dimension for sc in runs}
+    if len(dimensions) > 1:
+        described = ", ".join(f"{sc.name} ({sc.dimension}-D)" for sc in runs)
+        raise ConfigError(
+            f"compare: the runs mix 2-D and 3-D scenarios ({described}); compare runs of one dimension", key=None
+        )
     results = [simulate(sc) for sc in runs]
     return Comparison(results, labels if labels is not None else names, threshold=threshold)

@@ -19,6 +19,15 @@ __all__ = ["Result"]
 
 #: Keys of the simulator's output that are not time series.
 _META_KEYS = ("status", "message", "fail_step")
+#: The Z21 sudden disturbance acts on 100 s <= t <= 105 s (Z21 Case 2; auv-core
+#: ``model::disturbance::Z21_SUDDEN_WINDOW``, not exposed by the binding).
+Z21_SUDDEN_WINDOW = (100.0, 105.0)
+#: Default error bands of the settling time, m: 2-D (LS07/LJ08) and 3-D (Z21 issue numbers).
+DEFAULT_THRESHOLD = {2: 0.1, 3: 0.5}
+#: Share of the run (its end) over which the 3-D steady-state RMS is taken.
+TAIL_3D = 0.4
+#: The three actuated channels of the 3-D vehicle.
+CHANNELS_3D = ("tau_u", "tau_q", "tau_r")
 #: Name of the JSON metadata entry in an ``.npz`` file.
 _NPZ_META = "__meta__"
 _NPZ_FORMAT = 1
@@ -62,6 +71,33 @@ class Result:
     =============  ======  =====================================================
 
     and the number of switches of each q-hat_i (:attr:`switches`).
+
+    A 3-D run (``vehicle.model = "do_pan"``, :attr:`dimension` 3) has instead
+    the arrays of ``_core.COLUMNS_3D``:
+
+    ==================  ======  ================================================
+    t                   s       sample time
+    x, y, z             m       position (NED: z is depth, positive down)
+    theta, psi          rad     pitch, yaw
+    u, v, w             m/s     surge, sway, heave
+    q, r                rad/s   pitch rate, yaw rate
+    varpi               --      path parameter of the virtual target
+    xe, ye, ze          m       errors in the path frame (along, cross, vertical)
+    psi_e, theta_e      rad     velocity direction relative to the path
+    psi_app, theta_app  rad     approach angles
+    alpha, beta         rad     flow angles; alphadot, betadot their rate estimates
+    sdot                m/s     virtual-target speed along the path
+    u_d, q_d, r_d       SI      virtual inputs (desired u, q, r)
+    V                   --      Lyapunov value V1 of the kinematic layer
+    tau_u               N       surge force as commanded (before saturation)
+    tau_q, tau_r        N m     pitch, yaw moment as commanded
+    tau_*_applied       N, N m  after the plant's saturation (what acts)
+    vt                  m/s     total speed
+    ==================  ======  ================================================
+
+    plus, time-major (N, 3) over the channels (u, q, r), ``D_hat``, ``g_hat``
+    and ``fuzzy`` (the approximation xi-hat^T S) of the adaptive fuzzy
+    controller, or ``rho`` (rho-hat = xi-hat^T S) of the fuzzy SMC.
 
     A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
     the last sample computed; :attr:`status` and :attr:`message` say why.
@@ -140,6 +176,19 @@ class Result:
         return self.status == "ok"
 
     @property
+    def dimension(self) -> int:
+        """3 for a 3-D run (it has the path-frame errors ``ze``), else 2."""
+        return 3 if "ze" in self._arrays else 2
+
+    @property
+    def cross_track(self) -> NDArray[np.float64]:
+        """3-D runs: the cross-track error sqrt(ye² + ze²), m (distance from
+        the path's tangent line at the virtual target, normal part)."""
+        if self.dimension != 3:
+            raise AttributeError("cross_track: a 3-D quantity (sqrt(ye^2 + ze^2)); a 2-D run has y1")
+        return np.hypot(self._arrays["ye"], self._arrays["ze"])
+
+    @property
     def switches(self) -> tuple[int, int, int] | None:
         """Switches of (q-hat1, q-hat2, q-hat3) over the run (robust controller),
         else ``None``. The total is ``metrics()["switches"]``."""
@@ -178,17 +227,21 @@ class Result:
         y1 = self._arrays.get("y1")
         if y1 is not None and y1.size:
             parts.append(f"final y1 = {y1[-1]:.3g} m")
+        if self.dimension == 3 and len(self):
+            parts.append(f"final cross-track = {self.cross_track[-1]:.3g} m")
         return ", ".join(parts) + ">"
 
     # --------------------------------------------------------------- metrics
 
-    def metrics(self, threshold: float = 0.1) -> dict[str, Any]:
+    def metrics(self, threshold: float | None = None) -> dict[str, Any]:
         """Summary statistics of the run (statistics of the arrays, no model).
+
+        A 3-D run has its own set, see :meth:`metrics_3d`; the 2-D set follows.
 
         Parameters
         ----------
         threshold:
-            Error band for the settling time, m.
+            Error band for the settling time, m (default 0.1; 0.5 for a 3-D run).
 
         Returns
         -------
@@ -230,8 +283,9 @@ class Result:
             Values are plain Python floats/bools, ``None`` where undefined
             (empty run, missing array).
         """
-        if not threshold > 0:
-            raise ValueError(f"threshold = {threshold}: must be > 0")
+        if self.dimension == 3:
+            return self.metrics_3d(threshold)
+        threshold = _threshold(threshold, 2)
         n = len(self)
         a = self._arrays
 
@@ -246,11 +300,7 @@ class Result:
 
         settling = None
         if self.ok and n and "s1" in a and "y1" in a and "t" in a:
-            inside = (np.abs(a["y1"]) < threshold) & (np.abs(a["s1"]) < threshold)
-            if inside[-1]:
-                outside = np.flatnonzero(~inside)
-                first = int(outside[-1]) + 1 if outside.size else 0
-                settling = float(a["t"][first])
+            settling = _settled_from(a["t"], (np.abs(a["y1"]) < threshold) & (np.abs(a["s1"]) < threshold))
 
         half = a["t"] >= 0.5 * (a["t"][0] + a["t"][-1]) if n and "t" in a else None
 
@@ -296,6 +346,118 @@ class Result:
             "psi_wraps": self.info.get("psi_wraps"),
         }
 
+    def metrics_3d(self, threshold: float | None = None) -> dict[str, Any]:
+        """Summary statistics of a 3-D run (statistics of the arrays, no model).
+
+        Parameters
+        ----------
+        threshold:
+            Error band, m (default 0.5): for the settling time and the
+            disturbance recovery.
+
+        Returns
+        -------
+        dict
+            ``settling_time`` (s)
+                The first sample time after which the cross-track error
+                sqrt(ye² + ze²) and ``|xe|`` stay below ``threshold``;
+                ``None`` if the last sample is outside or the run failed.
+                With the Z21 sudden disturbance: up to its onset (100 s;
+                what follows is ``disturbance_peak`` and ``recovery_time``).
+            ``final_xe``, ``final_ye``, ``final_ze``, ``final_cross_track`` (m)
+                At the last sample.
+            ``rms_cross_track_last_40`` (m)
+                RMS of the cross-track error over the samples with
+                ``t >= t_0 + 0.6 (t_end - t_0)`` (the last 40 %).
+            ``final_u_error`` (m/s)
+                ``|u - u_d|`` at the last sample.
+            ``max_abs_theta`` (rad)
+                Largest ``|theta|``.
+            ``disturbance_peak`` (m), ``recovery_time`` (s)
+                When the scenario has the Z21 sudden disturbance
+                (``disturbance.kind = "z21"``, ``sudden = true``): the peak
+                cross-track error from its onset (100 s) on, and the time
+                from the onset until the cross-track error is below
+                ``threshold`` for good (0 if it never leaves the band;
+                ``None`` if it never comes back or the run failed). ``None``
+                otherwise.
+            ``saturation_tau_u``, ``saturation_tau_q``, ``saturation_tau_r``
+                Fraction of samples whose commanded value is beyond the
+                limit (commanded != applied).
+            ``peak_tau_u``, ``peak_tau_q``, ``peak_tau_r`` (N, N m)
+                Largest commanded ``|tau|`` (the applied ones never exceed the limits).
+            ``tv_tau_u``, ``tv_tau_q``, ``tv_tau_r`` (N, N m)
+                Total variation ``sum |tau[k+1] - tau[k]|`` of the commanded
+                values (chattering), and ``tv_tau_*_applied`` of the applied ones.
+            ``min_vt`` (m/s), ``vt_positive``
+                Smallest total speed and whether it is > 0.
+            ``status``, ``samples``
+                The run's status and number of samples.
+
+            Values are plain Python floats/bools, ``None`` where undefined.
+        """
+        threshold = _threshold(threshold, 3)
+        if self.dimension != 3:
+            raise ValueError("metrics_3d: not a 3-D run (no ze array); use metrics()")
+        n = len(self)
+        a = self._arrays
+        t = a["t"]
+        cross = self.cross_track
+
+        def last(values: NDArray[np.float64]) -> float | None:
+            return float(values[-1]) if n else None
+
+        def peak_abs(values: NDArray[np.float64]) -> float | None:
+            return float(np.max(np.abs(values))) if n else None
+
+        sudden = self._sudden_disturbance()
+        inside = (cross < threshold) & (np.abs(a["xe"]) < threshold)
+        if sudden:  # settling before the onset; what follows it is the disturbance's
+            inside = inside[t < Z21_SUDDEN_WINDOW[0]]
+        settling = _settled_from(t, inside) if self.ok else None
+
+        tail = t >= t[0] + (1.0 - TAIL_3D) * (t[-1] - t[0]) if n else None
+        rms = float(np.sqrt(np.mean(np.square(cross[tail])))) if tail is not None else None
+
+        peak = recovery = None
+        if sudden:
+            after = t >= Z21_SUDDEN_WINDOW[0]
+            if np.any(after):
+                peak = float(np.max(cross[after]))
+                back = _settled_from(t[after], cross[after] < threshold) if self.ok else None
+                if back is not None:
+                    recovery = max(back - Z21_SUDDEN_WINDOW[0], 0.0)
+        out: dict[str, Any] = {
+            "status": self.status,
+            "samples": n,
+            "settling_time": settling,
+            "final_xe": last(a["xe"]),
+            "final_ye": last(a["ye"]),
+            "final_ze": last(a["ze"]),
+            "final_cross_track": last(cross),
+            "rms_cross_track_last_40": rms,
+            "final_u_error": float(abs(a["u"][-1] - a["u_d"][-1])) if n else None,
+            "max_abs_theta": peak_abs(a["theta"]),
+            "disturbance_peak": peak,
+            "recovery_time": recovery,
+        }
+        for name in CHANNELS_3D:
+            out[f"saturation_{name}"] = float(np.mean(a[name] != a[f"{name}_applied"])) if n else None
+        for name in CHANNELS_3D:
+            out[f"peak_{name}"] = peak_abs(a[name])
+        for name in CHANNELS_3D:
+            out[f"tv_{name}"] = float(np.sum(np.abs(np.diff(a[name])))) if n else None
+        for name in CHANNELS_3D:
+            out[f"tv_{name}_applied"] = float(np.sum(np.abs(np.diff(a[f"{name}_applied"])))) if n else None
+        min_vt = float(np.min(a["vt"])) if n else None
+        out["min_vt"] = min_vt
+        out["vt_positive"] = min_vt is not None and min_vt > 0
+        return out
+
+    def _sudden_disturbance(self) -> bool:
+        sc = self.scenario
+        return sc is not None and sc.dimension == 3 and sc["disturbance"] == {"kind": "z21", "sudden": True}
+
     def estimate_errors(self) -> dict[str, dict[str, float | None]] | None:
         """Relative errors of the final estimates against the true values.
 
@@ -310,9 +472,9 @@ class Result:
         (:meth:`Scenario.parameter_groups`; for the richer plant, its
         modelled part, which the estimates need not approach).
 
-        Returns ``None`` without a scenario or samples.
+        Returns ``None`` without a scenario or samples, and for a 3-D run.
         """
-        if self.scenario is None or not len(self):
+        if self.scenario is None or not len(self) or self.dimension == 3:
             return None
         from auvpath.scenario import PARAMETER_GROUPS
 
@@ -377,20 +539,27 @@ class Result:
 
         ``kind`` is ``"all"``, ``"trajectory"``, ``"errors"``, ``"heading"``,
         ``"velocities"``, ``"controls"`` or, for the robust controller,
-        ``"q_hat"``, ``"p_hat"``, ``"d_hat"``; returns the figure.
+        ``"q_hat"``, ``"p_hat"``, ``"d_hat"``; for a 3-D run ``"all"``,
+        ``"trajectory3d"``, ``"projections"``, ``"errors3d"``,
+        ``"velocities"``, ``"controls"``, ``"adaptive"``
+        (:data:`auvpath.plotting.FIGURES_3D`). Returns the figure.
         """
         from auvpath import plotting
 
-        functions: dict[str, Callable[..., Figure]] = {
-            "trajectory": plotting.plot_trajectory,
-            "errors": plotting.plot_errors,
-            "heading": plotting.plot_heading,
-            "velocities": plotting.plot_velocities,
-            "controls": plotting.plot_controls,
-            "q_hat": plotting.plot_q_hat,
-            "p_hat": plotting.plot_p_hat,
-            "d_hat": plotting.plot_d_hat,
-        }
+        functions: dict[str, Callable[..., Figure]]
+        if self.dimension == 3:
+            functions = dict(plotting.FIGURES_3D)
+        else:
+            functions = {
+                "trajectory": plotting.plot_trajectory,
+                "errors": plotting.plot_errors,
+                "heading": plotting.plot_heading,
+                "velocities": plotting.plot_velocities,
+                "controls": plotting.plot_controls,
+                "q_hat": plotting.plot_q_hat,
+                "p_hat": plotting.plot_p_hat,
+                "d_hat": plotting.plot_d_hat,
+            }
         if kind == "all":
             if ax is not None:
                 raise ValueError('kind="all" makes its own figure; do not pass ax')
@@ -398,6 +567,22 @@ class Result:
         if kind not in functions:
             raise ValueError(f"unknown plot kind {kind!r}; allowed: all, {', '.join(functions)}")
         return functions[kind](self, ax=ax)
+
+
+def _threshold(threshold: float | None, dimension: int) -> float:
+    value = DEFAULT_THRESHOLD[dimension] if threshold is None else threshold
+    if not value > 0:
+        raise ValueError(f"threshold = {value}: must be > 0")
+    return float(value)
+
+
+def _settled_from(t: NDArray[np.float64], inside: NDArray[np.bool_]) -> float | None:
+    """The first time from which ``inside`` holds at every later sample
+    (``None`` if it does not hold at the last)."""
+    if not inside.size or not inside[-1]:
+        return None
+    outside = np.flatnonzero(~inside)
+    return float(t[int(outside[-1]) + 1 if outside.size else 0])
 
 
 def _to_json(value: Any) -> Any:

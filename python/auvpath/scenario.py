@@ -1,4 +1,4 @@
-"""Scenarios: load, validate and build a 2-D path-following run.
+"""Scenarios: load, validate and build a 2-D or 3-D path-following run.
 
 A scenario is a TOML file (read with :mod:`tomllib`), the name of a bundled
 scenario, or an equivalent ``dict``. It is validated on load: unknown sections
@@ -119,6 +119,60 @@ Defaults
   The vehicle must move at the start (``u`` and ``v`` not both 0).
 - ``[simulation]``: ``dt = 0.01`` s, ``duration = 100`` s, ``substeps = 1``.
 
+3-D scenarios (Z21)
+-------------------
+A scenario is 3-D when ``vehicle.model = "do_pan"`` (the 5-DOF Do & Pan AUV,
+SPEC section 7); it then takes the 3-D paths, controllers, ``[disturbance]``
+and initial state below, and rejects the 2-D ones (and a 2-D scenario rejects
+these) with a ConfigError naming the key.
+
+.. code-block:: toml
+
+    [vehicle]
+    model = "do_pan"             # any override of auvpath.DoPan.defaults():
+    # m11, m22, m33, m55, m66 (kg, kg m^2), d11, d22, d33, d55, d66 (kg/s, kg m^2/s),
+    # d_u2, d_v2, d_w2 (kg/m, |v|v terms), d_v3, d_w3 (kg s/m^2, v^3 terms),
+    # W (N), GM_L (m; 0.1 is a placeholder), tau_u_max (N), tau_q_max, tau_r_max (N m)
+
+    [path]                       # required; one of
+    kind = "line3d"              #   start = [x, y, z], direction = [dx, dy, dz] (non-zero);
+                                 #   varpi = arc length from start
+    # kind = "helix"             #   radius (> 0), c (!= 0), z0, dz, center = [x, y] ([0, 0]):
+                                 #   x = cx + R cos(c varpi), y = cy + R sin(c varpi), z = z0 + dz varpi
+    # kind = "waypoints3d"       #   points = [[x, y, z], ...], quintic C4 spline, varpi = chord length
+
+    [controller]
+    kind = "fuzzy"               # "fuzzy" (Z21 adaptive fuzzy, SPEC section 9, default) or
+                                 # "fsmc" (fuzzy sliding-mode baseline, SPEC section 10)
+    config = "practical"         # "practical" (the working design) or "paper" (Z21 as printed)
+    # kinematic layer (both kinds; SPEC section 8), defaults of the config:
+    # u_d = 4.0 (m/s), k1 = 0.5, k2 = 1.0, k3 = 1.5 (1/s), psi_a = pi/2, theta_a = pi/3
+    # (rad, in (0, pi/2]), k_psi = 0.8, k_theta = 0.5 (1/m), gamma (m^2: 20 practical, 1 paper),
+    # rate_limit (rad/s: 0.4 practical, 0 = none paper), cos_theta_e (true practical),
+    # flow_rates = "filtered" | "imu", t_f = 0.1 (s, filtered only), pitch_limit = 1.5 (rad)
+    # kind = "fuzzy": k4 = 2000, k5 = k6 = 5e4, zeta_xiu, zeta_Du, zeta_gu, zeta_xiq, zeta_Dq,
+    # zeta_gq, zeta_xir, zeta_Dr, zeta_gr (Z21 section 4), g0 = 0.1, D0 = 0, span = [2, 0.5, 0.5]
+    # (one number or 3, per channel u, q, r), units = "si" | "acceleration";
+    # config = "practical" only: boundary = 0.05 (tanh layer, one number or 3), g_max = 1.0
+    # kind = "fsmc": k1f = 0.5, k2f = 0.1, k3f = 0.5, k4f = 0.1, k5f = 0.8, k6f = 0.5,
+    # zeta_uf = 1.0, zeta_qf = 0.5, zeta_rf = 0.2, span = [2, 0.5, 0.5], t_fd = 0.1 (s)
+    # [controller.model] / [controller.model_error]: as in 2-D, the DoPan keys (the FSMC's
+    # nominal model; the fuzzy controller's inertia scale with units = "acceleration")
+
+    [disturbance]                # optional; default kind = "none"
+    kind = "z21"                 # Z21 eq. 42; sudden = true adds the 100-105 s extra
+    # kind = "current"           #   velocity = [vx, vy, vz], inertial NED, m/s
+    # kind = "series"            #   t = [t0, t1, ...] (s, increasing),
+                                 #   values = [[tau_du, tau_dv, tau_dw, tau_dq, tau_dr], ...]
+
+    [initial]                    # x, y, z (m), theta, psi (rad), u, v, w (m/s), q, r (rad/s),
+    x = 10.0                     # varpi; all 0 but u = controller.u_d; |theta| < pi/2;
+    varpi = 10.0                 # u, v, w not all 0
+
+The 3-D defaults are the Rust core's presets (written out in
+``auvpath._scenario3d`` so that :meth:`Scenario.to_dict` shows every
+effective value; a test pins them to the binding).
+
 The validated, defaults-filled configuration (:meth:`Scenario.to_dict`) is
 itself a valid scenario: loading it again gives an equal :class:`Scenario`.
 """
@@ -127,7 +181,6 @@ from __future__ import annotations
 
 import copy
 import math
-import numbers
 import os
 import re
 import sys
@@ -138,7 +191,27 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from auvpath import _core
+from auvpath import _core, _scenario3d
+from auvpath._checks import (
+    _boolean,
+    _Checker,
+    _choice,
+    _coefficients,
+    _controller_model,
+    _integer,
+    _interval,
+    _intervals,
+    _kind_section,
+    _number,
+    _point,
+    _points,
+    _positive,
+    _reject_unknown,
+    _requalify,
+    _string,
+    _table,
+    _vector,
+)
 from auvpath.errors import AuvPathWarning, ConfigError
 
 __all__ = [
@@ -154,9 +227,9 @@ __all__ = [
 #: The scenario run when none is named: LS07 Fig. 3-6.
 DEFAULT_SCENARIO = "ls07_fig3_6"
 
-_SECTIONS = ("vehicle", "path", "controller", "initial", "simulation")
+_SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation")
 _TOP_KEYS = ("name", "description")
-_VEHICLE_MODELS = ("infante", "infante_rich")
+_VEHICLE_MODELS = ("infante", "infante_rich", _scenario3d.VEHICLE_MODEL)
 #: Keys of the richer plant (auvpath.InfanteRich) besides the Infante parameters.
 _RICH_KEYS = ("munk", "N_rr", "surge_coriolis")
 _CONTROLLER_KINDS = ("dynamic", "kinematic", "robust")
@@ -240,137 +313,6 @@ PARAMETER_GROUPS: dict[str, tuple[str, ...]] = {
 _SIMULATION_DEFAULTS: dict[str, Any] = {"dt": 0.01, "duration": 100.0, "substeps": 1}
 
 
-# --------------------------------------------------------------------------
-# value checkers: (qualified key, value) -> normalised value, or ConfigError
-
-
-def _show(value: Any) -> str:
-    """A value as the user wrote it (TOML spelling for booleans)."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return repr(value)
-    return str(value)
-
-
-def _wrong_type(key: str, value: Any, expected: str) -> ConfigError:
-    note = " (a boolean is not a number)" if isinstance(value, bool) and "number" in expected else ""
-    return ConfigError(
-        f"{key} = {_show(value)}: wrong type {type(value).__name__}{note}, expected {expected}",
-        key=key,
-    )
-
-
-def _number(key: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise _wrong_type(key, value, "a finite number")
-    result = float(value)
-    if not math.isfinite(result):
-        raise ConfigError(f"{key} = {_show(value)}: not finite, expected a finite number", key=key)
-    return result
-
-
-def _integer(key: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise _wrong_type(key, value, "an integer")
-    return int(value)
-
-
-def _string(key: str, value: Any) -> str:
-    if not isinstance(value, str):
-        raise _wrong_type(key, value, "a string")
-    return value
-
-
-def _boolean(key: str, value: Any) -> bool:
-    if not isinstance(value, bool):
-        raise _wrong_type(key, value, "a boolean (true or false)")
-    return value
-
-
-def _sequence(key: str, value: Any, expected: str) -> list[Any]:
-    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__iter__"):
-        raise _wrong_type(key, value, expected)
-    return list(value)
-
-
-def _point(key: str, value: Any) -> list[float]:
-    expected = "a point [x, y] of two numbers"
-    items = _sequence(key, value, expected)
-    if len(items) != 2:
-        raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
-    return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
-
-
-def _coefficients(key: str, value: Any) -> list[float]:
-    expected = "a non-empty list of coefficients [c0, c1, ...]"
-    items = _sequence(key, value, expected)
-    if not items:
-        raise ConfigError(f"{key}: empty, expected {expected}", key=key)
-    return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
-
-
-def _points(key: str, value: Any) -> list[list[float]]:
-    items = _sequence(key, value, "a list of points [[x, y], ...]")
-    return [_point(f"{key}[{i}]", p) for i, p in enumerate(items)]
-
-
-def _interval(key: str, value: Any) -> list[float]:
-    expected = "an interval [lo, hi] of two numbers"
-    items = _sequence(key, value, expected)
-    if len(items) != 2:
-        raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
-    return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
-
-
-def _vector(n: int) -> Callable[[str, Any], list[float]]:
-    """One number (used for all ``n`` entries) or a list of ``n`` numbers."""
-
-    def check(key: str, value: Any) -> list[float]:
-        if isinstance(value, numbers.Real) and not isinstance(value, bool):
-            return [_number(key, value)] * n
-        expected = f"a number or a list of {n} numbers"
-        items = _sequence(key, value, expected)
-        if len(items) != n:
-            raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
-        return [_number(f"{key}[{i}]", v) for i, v in enumerate(items)]
-
-    return check
-
-
-def _intervals(n: int) -> Callable[[str, Any], list[list[float]]]:
-    """A list of ``n`` intervals [lo, hi]."""
-
-    def check(key: str, value: Any) -> list[list[float]]:
-        expected = f"a list of {n} intervals [[lo, hi], ...]"
-        items = _sequence(key, value, expected)
-        if len(items) != n:
-            raise ConfigError(f"{key}: has {len(items)} entries, expected {expected}", key=key)
-        return [_interval(f"{key}[{i}]", v) for i, v in enumerate(items)]
-
-    return check
-
-
-def _positive(key: str, value: Any) -> float:
-    number = _number(key, value)
-    if not number > 0:
-        raise ConfigError(f"{key} = {_show(value)}: out of range, allowed (0, inf)", key=key)
-    return number
-
-
-def _choice(allowed: tuple[str, ...]) -> Callable[[str, Any], str]:
-    def check(key: str, value: Any) -> str:
-        text = _string(key, value)
-        if text not in allowed:
-            names = ", ".join(repr(a) for a in allowed)
-            raise ConfigError(f"{key} = {text!r}: unknown, allowed {names}", key=key)
-        return text
-
-    return check
-
-
-_Checker = Callable[[str, Any], Any]
-
 #: Keys of each path kind (all required unless in _PATH_DEFAULTS).
 _PATH_KEYS: dict[str, dict[str, _Checker]] = {
     "line": {"start": _point, "heading": _number},
@@ -407,22 +349,6 @@ _ROBUST_CHECKERS: dict[str, _Checker] = {
 # section validation
 
 
-def _table(key: str, value: Any) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise _wrong_type(key, value, "a table")
-    return value
-
-
-def _reject_unknown(prefix: str, table: Mapping[str, Any], allowed: tuple[str, ...], what: str = "") -> None:
-    for key in table:
-        if key not in allowed:
-            qualified = f"{prefix}.{key}" if prefix else str(key)
-            raise ConfigError(
-                f"{qualified}: unknown key{what}; allowed keys: {', '.join(allowed)}",
-                key=qualified,
-            )
-
-
 def _rich_defaults() -> dict[str, Any]:
     """The binding's defaults of the richer plant's extra terms."""
     params = _core.InfanteRich(_core.Infante()).params
@@ -431,9 +357,11 @@ def _rich_defaults() -> dict[str, Any]:
 
 def _vehicle(table: Mapping[str, Any]) -> dict[str, Any]:
     """``[vehicle]``: model name, the Infante parameters and, for the richer
-    plant, its extra terms."""
+    plant, its extra terms; or the Do & Pan parameters of the 3-D vehicle."""
     names = tuple(_core.Infante.PARAMETER_NAMES)
     model = _choice(_VEHICLE_MODELS)("vehicle.model", table.get("model", "infante"))
+    if model == _scenario3d.VEHICLE_MODEL:
+        return _scenario3d.vehicle(table)
     rich = model == "infante_rich"
     if not rich:
         for key in _RICH_KEYS:
@@ -458,68 +386,27 @@ def _vehicle(table: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _controller_model(
-    model: Mapping[str, Any], errors: Mapping[str, Any], vehicle: Mapping[str, Any]
-) -> tuple[dict[str, Any], dict[str, float]]:
-    """``[controller.model]`` and ``[controller.model_error]``: the parameters
-    given or defaulted from the plant (without those stated as errors), and
-    the relative errors."""
-    names = tuple(_core.Infante.PARAMETER_NAMES)
-    _reject_unknown("controller.model", model, ("model", *names))
-    _reject_unknown("controller.model_error", errors, names)
-    kind = _choice(("infante",))("controller.model.model", model.get("model", "infante"))
-    out_errors: dict[str, float] = {}
-    for name in names:
-        if name not in errors:
-            continue
-        key = f"controller.model_error.{name}"
-        if name in model:
-            raise ConfigError(
-                f"{key}: controller.model.{name} is given as well; state the controller's {name} "
-                f"either as a value ([controller.model]) or as a relative error of the plant's "
-                f"([controller.model_error]), not both",
-                key=key,
-            )
-        e = _number(key, errors[name])
-        if not e > -1.0:
-            raise ConfigError(
-                f"{key} = {_show(errors[name])}: out of range, allowed (-1, inf) "
-                f"(the controller's value is vehicle.{name} * (1 + e))",
-                key=key,
-            )
-        out_errors[name] = e
-    out: dict[str, Any] = {"model": kind}
-    for name in names:
-        if name not in out_errors:
-            out[name] = _number(f"controller.model.{name}", model[name]) if name in model else float(vehicle[name])
-    return out, out_errors
-
-
-def _path(table: Mapping[str, Any] | None) -> dict[str, Any]:
+def _path(table: Mapping[str, Any] | None, dimension: int) -> dict[str, Any]:
     if table is None:
+        kinds = ", ".join(repr(k) for k in (_PATH_KEYS if dimension == 2 else _scenario3d.PATH_KEYS))
+        raise ConfigError(f"path: missing section [path]; required, with kind = {kinds}", key="path")
+    kind = table.get("kind")
+    if dimension == 2 and kind in _scenario3d.PATH_KEYS:
         raise ConfigError(
-            "path: missing section [path]; required, with kind = " + ", ".join(repr(k) for k in _PATH_KEYS),
-            key="path",
+            f"path.kind = {kind!r}: a 3-D path, for the 3-D vehicle (vehicle.model = 'do_pan'); "
+            f"the 2-D paths are {', '.join(repr(k) for k in _PATH_KEYS)}",
+            key="path.kind",
         )
-    if "kind" not in table:
-        kinds = ", ".join(repr(k) for k in _PATH_KEYS)
-        raise ConfigError(f"path.kind: missing; required, allowed {kinds}", key="path.kind")
-    kind = _choice(tuple(_PATH_KEYS))("path.kind", table["kind"])
-    checkers = _PATH_KEYS[kind]
-    _reject_unknown("path", table, ("kind", *checkers), what=f" for a {kind} path")
-    out: dict[str, Any] = {"kind": kind}
-    defaults = _PATH_DEFAULTS.get(kind, {})
-    for key, check in checkers.items():
-        if key in table:
-            out[key] = check(f"path.{key}", table[key])
-        elif key in defaults:
-            out[key] = defaults[key]
-        else:
-            raise ConfigError(
-                f"path.{key}: missing; required for a {kind} path (keys: {', '.join(checkers)})",
-                key=f"path.{key}",
-            )
-    return out
+    if dimension == 3 and kind in _PATH_KEYS:
+        raise ConfigError(
+            f"path.kind = {kind!r}: a 2-D path, but vehicle.model = 'do_pan' is the 3-D vehicle; "
+            f"the 3-D paths are {', '.join(repr(k) for k in _scenario3d.PATH_KEYS)}",
+            key="path.kind",
+        )
+    keys, defaults = (
+        (_PATH_KEYS, _PATH_DEFAULTS) if dimension == 2 else (_scenario3d.PATH_KEYS, _scenario3d.PATH_DEFAULTS)
+    )
+    return _kind_section("path", table, keys, defaults, "path")
 
 
 def _robust_options(table: Mapping[str, Any]) -> dict[str, Any]:
@@ -564,6 +451,22 @@ def _robust_options(table: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def _controller(table: Mapping[str, Any], vehicle: Mapping[str, Any]) -> dict[str, Any]:
+    three_d = vehicle["model"] == _scenario3d.VEHICLE_MODEL
+    kind = table.get("kind")
+    if three_d and kind in _CONTROLLER_KINDS:
+        raise ConfigError(
+            f"controller.kind = {kind!r}: a 2-D controller, but vehicle.model = 'do_pan' is the 3-D vehicle; "
+            f"the 3-D controllers are {', '.join(repr(k) for k in _scenario3d.CONTROLLER_KINDS)}",
+            key="controller.kind",
+        )
+    if not three_d and kind in _scenario3d.CONTROLLER_KINDS:
+        raise ConfigError(
+            f"controller.kind = {kind!r}: a 3-D controller (Z21), for vehicle.model = 'do_pan', not "
+            f"{vehicle['model']!r}; the 2-D controllers are {', '.join(repr(k) for k in _CONTROLLER_KINDS)}",
+            key="controller.kind",
+        )
+    if three_d:
+        return _scenario3d.controller(table, vehicle)
     kind = _choice(_CONTROLLER_KINDS)("controller.kind", table.get("kind", "dynamic"))
     gains = _CONTROLLER_GAINS[kind]
     accepted = _controller_keys(kind)
@@ -587,12 +490,16 @@ def _controller(table: Mapping[str, Any], vehicle: Mapping[str, Any]) -> dict[st
         out.update(_robust_options(table))
     model = _table("controller.model", table.get("model", {}))
     errors = _table("controller.model_error", table.get("model_error", {}))
-    out["model"], out["model_error"] = _controller_model(model, errors, vehicle)
+    out["model"], out["model_error"] = _controller_model(
+        model, errors, vehicle, tuple(_core.Infante.PARAMETER_NAMES), "infante"
+    )
     return out
 
 
 def _initial(table: Mapping[str, Any], u_d: float) -> dict[str, float]:
-    _reject_unknown("initial", table, _INITIAL_KEYS)
+    _reject_unknown(
+        "initial", table, _INITIAL_KEYS, what=" for a 2-D scenario (3-D keys need vehicle.model = 'do_pan')"
+    )
     defaults = dict.fromkeys(_INITIAL_KEYS, 0.0)
     defaults["u"] = u_d
     return {k: _number(f"initial.{k}", table[k]) if k in table else defaults[k] for k in _INITIAL_KEYS}
@@ -646,8 +553,26 @@ def _validate(config: Mapping[str, Any], default_name: str) -> dict[str, Any]:
             )
     sections = {s: _table(s, config[s]) for s in _SECTIONS if s in config}
     vehicle = _vehicle(sections.get("vehicle", {}))
-    path = _path(sections.get("path"))
+    dimension = 3 if vehicle["model"] == _scenario3d.VEHICLE_MODEL else 2
+    path = _path(sections.get("path"), dimension)
     controller = _controller(sections.get("controller", {}), vehicle)
+    if dimension == 3:
+        return {
+            "name": _string("name", config.get("name", default_name)),
+            "description": _string("description", config.get("description", "")),
+            "vehicle": vehicle,
+            "path": path,
+            "controller": controller,
+            "disturbance": _scenario3d.disturbance(sections.get("disturbance")),
+            "initial": _scenario3d.initial(sections.get("initial", {}), controller["u_d"]),
+            "simulation": _simulation(sections.get("simulation", {})),
+        }
+    if "disturbance" in sections:
+        raise ConfigError(
+            f"disturbance: a section of 3-D scenarios (vehicle.model = 'do_pan'); the 2-D plant "
+            f"{vehicle['model']!r} has no disturbance model; remove it",
+            key="disturbance",
+        )
     if controller["kind"] == "kinematic" and vehicle["model"] != "infante":
         raise ConfigError(
             f"controller.kind = 'kinematic': the kinematic controller commands u and r directly and "
@@ -669,30 +594,28 @@ def _validate(config: Mapping[str, Any], default_name: str) -> dict[str, Any]:
 # building the _core objects
 
 
-def _requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
-    """A ConfigError from a Rust constructor (bare field name) with the section prefix."""
-    bare = error.key or ""
-    qualified = (rename or {}).get(bare) or (f"{prefix}.{bare}" if bare else prefix)
-    message = error.message
-    if bare and message.startswith(bare):
-        message = qualified + message[len(bare) :]
-    else:
-        message = f"{qualified}: {message}"
-    return ConfigError(message, key=qualified)
-
-
 class Built(NamedTuple):
     """The :mod:`auvpath._core` objects of a scenario (fresh on every build)."""
 
-    #: The simulated vehicle (``Infante``, or ``InfanteRich`` for ``vehicle.model = "infante_rich"``).
-    plant: _core.Infante | _core.InfanteRich
-    path: _core.Path
-    controller: _core.KinematicController | _core.DynamicController | _core.RobustController
-    #: (x, y, psi, u, v, r)
-    initial: tuple[float, float, float, float, float, float]
+    #: The simulated plant: ``Infante``, ``InfanteRich`` (``vehicle.model =
+    #: "infante_rich"``) or, in 3-D, ``DoPanPlant`` (the vehicle with its
+    #: saturation and ``[disturbance]``).
+    plant: _core.Infante | _core.InfanteRich | _core.DoPanPlant
+    path: _core.Path | _core.Path3
+    controller: (
+        _core.KinematicController
+        | _core.DynamicController
+        | _core.RobustController
+        | _core.FuzzyController
+        | _core.FsmcController
+    )
+    #: (x, y, psi, u, v, r); in 3-D (x, y, z, theta, psi, u, v, w, q, r)
+    initial: tuple[float, ...]
     #: The controller's own model ([controller.model] and [controller.model_error]
-    #: applied to the plant's Infante parameters).
-    model: _core.Infante
+    #: applied to the plant's parameters): an ``Infante``, or a ``DoPan`` in 3-D
+    #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
+    #: ``units = "acceleration"``).
+    model: _core.Infante | _core.DoPan
 
 
 def _model(params: Mapping[str, Any], prefix: str, rename: Mapping[str, str] | None = None) -> _core.Infante:
@@ -831,7 +754,19 @@ _CONTROLLER_CLASSES: dict[str, Callable[..., Any]] = {
 }
 
 
+def _build3(data: Mapping[str, Any]) -> Built:
+    vehicle = _scenario3d.build_vehicle(data["vehicle"])
+    disturbance = _scenario3d.build_disturbance(data["disturbance"])
+    plant = _core.DoPanPlant(vehicle, disturbance)
+    model = _scenario3d.build_model(data)
+    path = _scenario3d.build_path(data["path"])
+    controller = _scenario3d.build_controller(data, path, model)
+    return Built(plant, path, controller, _scenario3d.build_initial(data["initial"]), model)
+
+
 def _build(data: Mapping[str, Any]) -> Built:
+    if data["vehicle"]["model"] == _scenario3d.VEHICLE_MODEL:
+        return _build3(data)
     plant = _plant(data["vehicle"])
     ctrl = data["controller"]
     stated = {name: f"controller.model_error.{name}" for name in ctrl["model_error"]}
@@ -883,14 +818,22 @@ def _nest(overrides: Mapping[str, Any]) -> dict[str, Any]:
 #: Controller keys that replace each other in overrides.
 _ALTERNATIVES = {**{q: f"{q}_rel" for q in _Q_NAMES}, **{f"{q}_rel": q for q in _Q_NAMES}}
 #: The key of a section that selects which other keys it accepts.
-_DISCRIMINATORS = {"path": "kind", "controller": "kind", "vehicle": "model"}
+_DISCRIMINATORS = {"path": "kind", "controller": "kind", "vehicle": "model", "disturbance": "kind"}
 
 
 def _kind_keys(section: str, kind: Any) -> tuple[str, ...] | None:
     if section == "path" and kind in _PATH_KEYS:
         return ("kind", *_PATH_KEYS[kind])
+    if section == "path" and kind in _scenario3d.PATH_KEYS:
+        return ("kind", *_scenario3d.PATH_KEYS[kind])
     if section == "controller" and kind in _CONTROLLER_GAINS:
         return ("kind", *_controller_keys(kind))
+    if section == "controller" and kind in _scenario3d.CONTROLLER_KINDS:
+        return ("kind", *_scenario3d.controller_keys(kind))
+    if section == "disturbance" and kind in _scenario3d.DISTURBANCE_KEYS:
+        return ("kind", *_scenario3d.DISTURBANCE_KEYS[kind])
+    if section == "vehicle" and kind == _scenario3d.VEHICLE_MODEL:
+        return ("model", *_core.DoPan.PARAMETER_NAMES)
     if section == "vehicle" and kind in _VEHICLE_MODELS:
         rich = _RICH_KEYS if kind == "infante_rich" else ()
         return ("model", *_core.Infante.PARAMETER_NAMES, *rich)
@@ -958,8 +901,9 @@ class Scenario:
         raw = copy.deepcopy(dict(_table("scenario", config)))
         data = _validate(raw, default_name)
         built = _build(data)  # the Rust constructors validate the ranges
-        _check_moving(data["initial"])
-        _warn_unbracketed(data["controller"], built.model)
+        if data["vehicle"]["model"] != _scenario3d.VEHICLE_MODEL:
+            _check_moving(data["initial"])
+            _warn_unbracketed(data["controller"], built.model)  # type: ignore[arg-type]
         if "name" not in raw:
             raw["name"] = data["name"]
         self._raw = raw
@@ -975,6 +919,11 @@ class Scenario:
     def description(self) -> str:
         """Free-text description ("" if none)."""
         return str(self._data["description"])
+
+    @property
+    def dimension(self) -> int:
+        """3 for the 3-D vehicle (``vehicle.model = "do_pan"``), else 2."""
+        return 3 if self._data["vehicle"]["model"] == _scenario3d.VEHICLE_MODEL else 2
 
     @property
     def source(self) -> str | None:
@@ -1035,10 +984,14 @@ class Scenario:
             ``{"q": [q1, q2, q3], "p": [7 values], "d": [m_u, X_uu, X_vv]}``,
             computed by the core (:meth:`auvpath.RobustController.p_of`, ``d_of``).
         """
+        if self.dimension == 3:
+            raise ValueError("parameter_groups: the q, p, d groups belong to the 2-D Infante model")
         if of == "vehicle":
             model = _model(self._data["vehicle"], "vehicle")
         elif of == "controller":
-            model = _build(self._data).model
+            built = _build(self._data).model
+            assert isinstance(built, _core.Infante)  # a 2-D scenario
+            model = built
         else:
             raise ValueError(f"of = {of!r}: expected 'vehicle' or 'controller'")
         return {
@@ -1066,8 +1019,9 @@ class Scenario:
     def __repr__(self) -> str:
         d = self._data
         sim = d["simulation"]
+        kind = d["controller"]["kind"] + (f" ({d['controller']['config']})" if self.dimension == 3 else "")
         return (
-            f"<Scenario {self.name!r}: {d['controller']['kind']} controller, {d['path']['kind']} path, "
+            f"<Scenario {self.name!r}: {kind} controller, {d['path']['kind']} path, "
             f"{sim['duration']:g} s at dt = {sim['dt']:g} s>"
         )
 

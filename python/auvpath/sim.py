@@ -1,4 +1,4 @@
-"""Run a scenario: validate, build the core objects, simulate in Rust."""
+"""Run a scenario: validate, build the core objects, simulate in Rust (2-D or 3-D)."""
 
 from __future__ import annotations
 
@@ -31,8 +31,10 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     -------
     Result
         The time series (``round(duration/dt) + 1`` samples for a complete
-        run). A run that fails (non-finite state, vanishing speed or
-        denominator, irregular path) is **not** an exception: ``result.ok``
+        run): those of ``_core.simulate_2d``, or for a 3-D scenario
+        (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``. A run that
+        fails (non-finite state or estimate, vanishing speed or denominator,
+        irregular path, pitch beyond the limit) is **not** an exception: ``result.ok``
         is ``False`` and ``result.status`` / ``result.message`` say why; the
         samples up to the failure are kept.
 
@@ -44,9 +46,15 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sc = load_scenario(scenario, **overrides)
     built = sc.build()
     sim = sc["simulation"]
+    run = _core.simulate_3d if sc.dimension == 3 else _core.simulate_2d
     try:
-        output = _core.simulate_2d(
-            built.plant, built.controller, built.initial, sim["dt"], sim["duration"], sim["substeps"]
+        output = run(
+            built.plant,  # type: ignore[arg-type]
+            built.controller,  # type: ignore[arg-type]
+            built.initial,
+            sim["dt"],
+            sim["duration"],
+            sim["substeps"],
         )
     except ConfigError as e:
         raise _requalify(e, "simulation") from None

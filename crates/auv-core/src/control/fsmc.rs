@@ -51,13 +51,15 @@ impl FsmcConfig {
     };
 
     fn validate(&self) -> Result<(), Error> {
-        for k in self.kf {
-            non_negative("kf", k)?;
+        const KF: [&str; 6] = ["k1f", "k2f", "k3f", "k4f", "k5f", "k6f"];
+        const ZETA: [&str; 3] = ["zeta_uf", "zeta_qf", "zeta_rf"];
+        for (k, name) in self.kf.iter().zip(KF) {
+            non_negative(name, *k)?;
         }
-        for z in self.zeta {
-            positive("zeta_f", z)?;
+        for (z, name) in self.zeta.iter().zip(ZETA) {
+            positive(name, *z)?;
         }
-        positive("t_f", self.t_f)?;
+        positive("t_fd", self.t_f)?;
         Ok(())
     }
 }

@@ -141,13 +141,19 @@ impl FuzzyConfig {
     };
 
     fn validate(&self) -> Result<(), Error> {
+        // Field names are the scenario keys of each channel (u, q, r).
+        const K: [&str; 3] = ["k4", "k5", "k6"];
+        const XI: [&str; 3] = ["zeta_xiu", "zeta_xiq", "zeta_xir"];
+        const D: [&str; 3] = ["zeta_Du", "zeta_Dq", "zeta_Dr"];
+        const G: [&str; 3] = ["zeta_gu", "zeta_gq", "zeta_gr"];
         for i in 0..3 {
-            positive("k", self.k[i])?;
-            non_negative("zeta_xi", self.zeta_xi[i])?;
-            non_negative("zeta_D", self.zeta_d[i])?;
-            non_negative("zeta_g", self.zeta_g[i])?;
+            positive(K[i], self.k[i])?;
+            non_negative(XI[i], self.zeta_xi[i])?;
+            non_negative(D[i], self.zeta_d[i])?;
+            non_negative(G[i], self.zeta_g[i])?;
             non_negative("g0", self.g0[i])?;
             non_negative("D0", self.d0[i])?;
+            positive("span", self.span[i])?;
             positive("scale", self.scale[i])?;
         }
         if let FuzzyLaw::Practical { boundary, g_max } = self.law {

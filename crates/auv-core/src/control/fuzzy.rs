@@ -57,6 +57,15 @@ impl FuzzyBasis {
         })
     }
 
+    /// One basis per channel [u, q, r] from the channels' spans.
+    pub fn channels(span: [f64; 3]) -> Result<[FuzzyBasis; 3], Error> {
+        Ok([
+            FuzzyBasis::new(span[0])?,
+            FuzzyBasis::new(span[1])?,
+            FuzzyBasis::new(span[2])?,
+        ])
+    }
+
     /// S(x) (sums to 1).
     #[inline]
     pub fn eval(&self, x: f64) -> SVector<f64, NODES> {

@@ -92,11 +92,7 @@ impl<P: Path<3>> FuzzySmc<P> {
     pub fn new(model: DoPan, path: P, cfg: FsmcConfig, varpi0: f64) -> Result<Self, Error> {
         cfg.validate()?;
         let kin = Kinematic3::new(path, cfg.kinematic, varpi0)?;
-        let basis = [
-            FuzzyBasis::new(cfg.span[0])?,
-            FuzzyBasis::new(cfg.span[1])?,
-            FuzzyBasis::new(cfg.span[2])?,
-        ];
+        let basis = FuzzyBasis::channels(cfg.span)?;
         Ok(FuzzySmc {
             kin,
             cfg,

@@ -219,11 +219,7 @@ impl<P: Path<3>> AdaptiveFuzzy<P> {
     pub fn new(path: P, cfg: FuzzyConfig, varpi0: f64) -> Result<Self, Error> {
         cfg.validate()?;
         let kin = Kinematic3::new(path, cfg.kinematic, varpi0)?;
-        let basis = [
-            FuzzyBasis::new(cfg.span[0])?,
-            FuzzyBasis::new(cfg.span[1])?,
-            FuzzyBasis::new(cfg.span[2])?,
-        ];
+        let basis = FuzzyBasis::channels(cfg.span)?;
         Ok(AdaptiveFuzzy {
             kin,
             cfg,

@@ -18,6 +18,7 @@ import auvpath
 import numpy as np
 import pytest
 from auvpath import AuvPathWarning, ConfigError, Scenario, _core, load_scenario
+from helpers import rejects
 
 #: The misestimation of every bundled LJ08 Fig. 7-14 scenario (the factors
 #: of the core's tests and of the lambda tuning).
@@ -72,17 +73,6 @@ def robust(**controller):
         "initial": {"x": -20.0, "y": 30.0, "u": 0.5},
         "simulation": {"duration": 2.0},
     }
-
-
-def rejects(config, key, *fragments):
-    with pytest.raises(ConfigError) as info:
-        Scenario(config)
-    err = info.value
-    assert err.key == key, f"key {err.key!r} != {key!r}: {err.message}"
-    assert key in err.message, err.message
-    for fragment in fragments:
-        assert fragment in err.message, f"{fragment!r} not in {err.message!r}"
-    return err
 
 
 # ------------------------------------------------------- bundled scenarios

@@ -9,6 +9,7 @@ import tomllib
 from pathlib import Path
 
 import auvpath
+import helpers
 import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
@@ -27,13 +28,7 @@ def minimal(**sections):
 
 def rejects(config, key, *fragments):
     """Assert that ``config`` is rejected naming ``key`` and every fragment."""
-    with pytest.raises(ConfigError) as info:
-        Scenario(config)
-    err = info.value
-    assert err.key == key, f"key {err.key!r} != {key!r}: {err.message}"
-    assert key in err.message, err.message
-    for fragment in fragments:
-        assert fragment in err.message, f"{fragment!r} not in {err.message!r}"
+    err = helpers.rejects(config, key, *fragments)
     assert isinstance(err, ValueError)  # ConfigError is also a ValueError
     return err
 

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from auvpath import ConfigError, Result, Scenario, _core, load_scenario
 from auvpath.cli import main
+from helpers import rejects, rejects_override
 
 CASE1 = [f"z21_case1_{s}_practical" for s in "abcd"]
 PRACTICAL = [*CASE1, "z21_case2_practical"]
@@ -32,29 +33,6 @@ def run(name: str, dt: float | None = None) -> Result:
     if key not in _CACHE:
         _CACHE[key] = auvpath.simulate(name, **({} if dt is None else {"simulation.dt": dt}))
     return _CACHE[key]
-
-
-def rejects(config, key, *fragments):
-    with pytest.raises(ConfigError) as info:
-        Scenario(config)
-    err = info.value
-    assert err.key == key, f"key {err.key!r} != {key!r}: {err.message}"
-    assert key in err.message, err.message
-    for fragment in fragments:
-        assert fragment in err.message, f"{fragment!r} not in {err.message!r}"
-    return err
-
-
-def rejects_override(name, overrides, key, *fragments):
-    """Assert that the bundled scenario ``name`` with ``overrides`` is rejected naming ``key``."""
-    with pytest.raises(ConfigError) as info:
-        load_scenario(name).with_overrides(overrides)
-    err = info.value
-    assert err.key == key, f"key {err.key!r} != {key!r}: {err.message}"
-    assert key in err.message, err.message
-    for fragment in fragments:
-        assert fragment in err.message, f"{fragment!r} not in {err.message!r}"
-    return err
 
 
 # ------------------------------------------------------------------ bundled

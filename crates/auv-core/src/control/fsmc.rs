@@ -129,10 +129,7 @@ impl<P: Path<3>> Controller<10> for FuzzySmc<P> {
         let g = [1.0 / p.m11, 1.0 / p.m55, 1.0 / p.m66];
         let e = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
         let kf = &self.cfg.kf;
-        let (spe, cpe) = math::sin_cos(k.psi_e);
-        let cte = math::cos(k.theta_e);
-        let _ = spe;
-        let couple_u = k.xe * cte * cpe / math::cos(k.alpha);
+        let couple_u = k.xe * math::cos(k.theta_e) * math::cos(k.psi_e) / math::cos(k.alpha);
         let v = [
             0.0 - f[0] - kf[0] * e[0] - couple_u - kf[1] * sgn(e[0]),
             qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * sgn(e[1]),

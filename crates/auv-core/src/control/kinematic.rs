@@ -32,8 +32,10 @@ pub struct Layer1 {
     pub gc: f64,
     pub s1: f64,
     pub y1: f64,
-    /// ψ (wrapped).
+    /// ψ (wrapped), and its sine and cosine.
     pub psi: f64,
+    pub sin_psi: f64,
+    pub cos_psi: f64,
     pub beta: f64,
     pub vt: f64,
     /// cos²β = u²/v_t².
@@ -102,6 +104,8 @@ pub(crate) fn layer1<P: Path<2> + ?Sized>(
         s1: e.s1,
         y1: e.y1,
         psi: e.psi,
+        sin_psi: sp,
+        cos_psi: cp,
         beta: e.beta,
         vt,
         cos2b,
@@ -141,7 +145,7 @@ impl Layer1 {
     /// ```
     #[inline]
     pub(crate) fn second_order(&self, k2: f64) -> (f64, f64, f64) {
-        let (sp, cp) = crate::math::sin_cos(self.psi);
+        let (sp, cp) = (self.sin_psi, self.cos_psi);
         let sddot = self.vtdot * cp - self.vt * sp * self.psidot + k2 * self.s1dot;
         let y1ddot = -self.gc * self.sdot * self.sdot * self.s1
             - self.cc * sddot * self.s1

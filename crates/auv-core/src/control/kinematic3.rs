@@ -301,8 +301,8 @@ impl<P: Path<3>> Kinematic3<P> {
         }
         let c = &self.cfg;
         let (xe, ye, ze) = (e.d_e[0], e.d_e[1], e.d_e[2]);
-        let (spe, cpe) = math::sin_cos(e.psi_e);
-        let (_ste, cte) = math::sin_cos(e.theta_e);
+        let cpe = math::cos(e.psi_e);
+        let cte = math::cos(e.theta_e);
         let sdot = vt * cpe * cte + c.k1 * xe;
         let de_dot = errors3_rate(&e, &frame, sdot);
         let (psi_app, dpsi_app) = self.approach.psi_app(ye);
@@ -340,7 +340,6 @@ impl<P: Path<3>> Kinematic3<P> {
         self.varpi = advance_target(&self.path, varpi, sdot, dt)?;
         let dth = e.theta_e - theta_app;
         let dps = e.psi_e - psi_app;
-        let _ = spe;
         Ok(Kinematic3Out {
             varpi,
             xe,

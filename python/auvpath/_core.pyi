@@ -38,6 +38,7 @@ __all__ = [
     "RobustController",
     "Waypoints",
     "Waypoints3",
+    "presets",
     "simulate_2d",
     "simulate_3d",
 ]
@@ -46,6 +47,14 @@ __all__ = [
 COLUMNS_2D: list[str]
 #: Names of the 1-D arrays ``simulate_3d`` returns, in order.
 COLUMNS_3D: list[str]
+
+def presets() -> dict[str, dict[str, dict[str, Any]]]:
+    """Every default and preset of the core, keyed by scenario section and key.
+
+    ``{"vehicle": {"infante", "infante_rich", "do_pan"}, "controller": {"ls07",
+    "robust", "fuzzy": {config: ...}, "fsmc": {config: ...}}}``; the scenario
+    schema builds its defaults from it.
+    """
 
 @final
 class Infante:
@@ -158,10 +167,10 @@ class KinematicController:
         model: Infante,
         path: Path,
         *,
-        u_d: float = 1.0,
-        k1: float = 1.0,
-        k2: float = 1.0,
-        k_delta: float = 1.0,
+        u_d: float = ...,
+        k1: float = ...,
+        k2: float = ...,
+        k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
     ) -> Self: ...
@@ -184,13 +193,13 @@ class DynamicController:
         model: Infante,
         path: Path,
         *,
-        u_d: float = 1.0,
-        k1: float = 1.0,
-        k2: float = 1.0,
-        k3: float = 1.0,
-        k4: float = 1.0,
-        k5: float = 1.0,
-        k_delta: float = 1.0,
+        u_d: float = ...,
+        k1: float = ...,
+        k2: float = ...,
+        k3: float = ...,
+        k4: float = ...,
+        k5: float = ...,
+        k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
     ) -> Self: ...
@@ -223,13 +232,13 @@ class RobustController:
         model: Infante,
         path: Path,
         *,
-        u_d: float = 1.0,
-        k1: float = 1.0,
-        k2: float = 1.0,
-        k3: float = 1.0,
-        k4: float = 1.0,
-        k5: float = 1.0,
-        k_delta: float = 1.0,
+        u_d: float = ...,
+        k1: float = ...,
+        k2: float = ...,
+        k3: float = ...,
+        k4: float = ...,
+        k5: float = ...,
+        k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
         q1: Sequence[float] = ...,

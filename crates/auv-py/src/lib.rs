@@ -5,6 +5,7 @@
 //! `auvpath.errors`, and `simulate_2d` runs the whole fixed-rate loop in Rust
 //! with the GIL released, writing into buffers allocated once.
 
+use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
     Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Projection, Q3Rule, Robust,
     RobustConfig, Variant,
@@ -16,12 +17,13 @@ use auv_core::model::{
 use auv_core::path::{Circle, Frame2, Line, Path, Path2, Polynomial, Spline2};
 use auv_core::sim::{run, Outcome, SimConfig};
 use auv_core::{Error, RunError};
-use nalgebra::Vector6;
+use nalgebra::{SVector, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
+mod presets;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -99,12 +101,161 @@ fn check_dt(dt: f64) -> PyResult<()> {
     }
 }
 
-fn finite_state(x: &[f64; 6]) -> PyResult<()> {
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(run_err(RunError::NonFiniteState))
+fn forces2(command: [f64; 2]) -> Forces2 {
+    Forces2 {
+        f: command[0],
+        gamma: command[1],
     }
+}
+
+fn check_substeps(substeps: u32) -> PyResult<()> {
+    if substeps == 0 {
+        return Err(ConfigError::new_err((
+            "substeps = 0: out of range, allowed integer >= 1",
+            "substeps",
+        )));
+    }
+    Ok(())
+}
+
+/// `plant.derivative` of every plant class: a finite state in, ẋ out.
+pub(crate) fn plant_derivative<const N: usize, P: Plant<N>>(
+    plant: &P,
+    t: f64,
+    state: [f64; N],
+    input: &P::Input,
+) -> PyResult<[f64; N]> {
+    if !state.iter().all(|v| v.is_finite()) {
+        return Err(run_err(RunError::NonFiniteState));
+    }
+    Ok(plant.derivative(t, &SVector::from(state), input).into())
+}
+
+/// `plant.step` of every plant class: one control period from `t`,
+/// `substeps` RK4 steps over `dt` with the input held; a non-finite result
+/// is a `SimulationError`.
+pub(crate) fn plant_step<const N: usize, P: Plant<N>>(
+    plant: &P,
+    t: f64,
+    state: [f64; N],
+    input: &P::Input,
+    dt: f64,
+    substeps: u32,
+) -> PyResult<[f64; N]> {
+    check_dt(dt)?;
+    check_substeps(substeps)?;
+    if !state.iter().all(|v| v.is_finite()) {
+        return Err(run_err(RunError::NonFiniteState));
+    }
+    let out: [f64; N] = plant
+        .step(t, &SVector::from(state), input, dt, substeps)
+        .into();
+    if !out.iter().all(|v| v.is_finite()) {
+        return Err(run_err(RunError::NonFiniteState));
+    }
+    Ok(out)
+}
+
+/// Declares a step-level controller class of `auvpath._core`: the struct
+/// wrapping the core controller and the last tick's diagnostics, a `wrap`
+/// constructor, and the methods every controller has (`step`, `reset`);
+/// the body adds `#[new]` and the class's own getters.
+macro_rules! controller_class {
+    (
+        $(#[$doc:meta])*
+        $rust:ident($name:literal, $inner:ty, $diag:ty, state = $n:literal)
+        step -> $cmd_ty:ty = |$c:ident| $cmd:expr;
+        { $($body:tt)* }
+    ) => {
+        $(#[$doc])*
+        #[pyclass(name = $name, module = "auvpath._core")]
+        #[derive(Clone)]
+        pub struct $rust {
+            pub inner: $inner,
+            last: $diag,
+        }
+
+        impl $rust {
+            fn wrap(inner: $inner) -> Self {
+                $rust { inner, last: <$diag>::default() }
+            }
+        }
+
+        #[pymethods]
+        impl $rust {
+            /// One tick: the command at `state`; advances the controller's
+            /// own states (virtual target, estimates, filters) by `dt`.
+            fn step(&mut self, state: [f64; $n], dt: f64) -> PyResult<$cmd_ty> {
+                let $c = $crate::tick(&mut self.inner, &mut self.last, &SVector::from(state), dt)?;
+                Ok($cmd)
+            }
+
+            /// Back to the initial state.
+            fn reset(&mut self) {
+                self.inner.reset();
+                self.last = <$diag>::default();
+            }
+
+            $($body)*
+        }
+    };
+}
+pub(crate) use controller_class;
+
+/// Fill a run's dict: the columns, then `status`, `message`, `fail_step`.
+pub(crate) fn run_dict<'py, const K: usize>(
+    py: Python<'py>,
+    names: &[&str; K],
+    cols: [Vec<f64>; K],
+    outcome: &Outcome,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, col) in names.iter().zip(cols) {
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    match &outcome.failure {
+        None => {
+            d.set_item("status", "ok")?;
+            d.set_item("message", "")?;
+            d.set_item("fail_step", py.None())?;
+        }
+        Some(f) => {
+            d.set_item("status", status_name(&f.error))?;
+            d.set_item(
+                "message",
+                format!("step {} (t = {} s): {}", f.step, f.t, f.error),
+            )?;
+            d.set_item("fail_step", f.step)?;
+        }
+    }
+    Ok(d)
+}
+
+/// A row-major history of `k` values per sample as an (rows, k) array.
+pub(crate) fn matrix<'py>(
+    py: Python<'py>,
+    values: Vec<f64>,
+    rows: usize,
+    k: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    PyArray1::from_vec(py, values).reshape([rows, k])
+}
+
+/// Check a run's initial state (finite) and build its `SimConfig`.
+pub(crate) fn run_config<const N: usize>(
+    initial: &[f64; N],
+    dt: f64,
+    duration: f64,
+    substeps: u32,
+) -> PyResult<SimConfig> {
+    let cfg = SimConfig::new(dt, duration, substeps).map_err(config_err)?;
+    if !initial.iter().all(|v| v.is_finite()) {
+        return Err(ConfigError::new_err((
+            "initial: state must be finite",
+            "initial",
+        )));
+    }
+    Ok(cfg)
 }
 
 // ---------------------------------------------------------------- plant
@@ -179,16 +330,7 @@ impl PyInfante {
 
     /// ẋ for state (x, y, psi, u, v, r) and command (F, Gamma).
     fn derivative(&self, state: [f64; 6], command: [f64; 2]) -> PyResult<[f64; 6]> {
-        finite_state(&state)?;
-        let d = self.inner.derivative(
-            0.0,
-            &Vector6::from(state),
-            &Forces2 {
-                f: command[0],
-                gamma: command[1],
-            },
-        );
-        Ok(d.into())
+        plant_derivative(&self.inner, 0.0, state, &forces2(command))
     }
 
     /// One control period: `substeps` RK4 steps over `dt` with the command held.
@@ -200,24 +342,7 @@ impl PyInfante {
         dt: f64,
         substeps: u32,
     ) -> PyResult<[f64; 6]> {
-        check_dt(dt)?;
-        finite_state(&state)?;
-        if substeps == 0 {
-            return Err(ConfigError::new_err((
-                "substeps = 0: out of range, allowed integer >= 1",
-                "substeps",
-            )));
-        }
-        let cmd = Forces2 {
-            f: command[0],
-            gamma: command[1],
-        };
-        let x = self
-            .inner
-            .step(0.0, &Vector6::from(state), &cmd, dt, substeps);
-        let out: [f64; 6] = x.into();
-        finite_state(&out)?;
-        Ok(out)
+        plant_step(&self.inner, 0.0, state, &forces2(command), dt, substeps)
     }
 
     fn __repr__(&self) -> String {
@@ -380,29 +505,6 @@ impl PyWaypoints {
 
 // ---------------------------------------------------------------- controllers
 
-#[allow(clippy::too_many_arguments)]
-fn gains(
-    u_d: f64,
-    k1: f64,
-    k2: f64,
-    k3: f64,
-    k4: f64,
-    k5: f64,
-    k_delta: f64,
-    psi_a: f64,
-) -> Gains2 {
-    Gains2 {
-        u_d,
-        k1,
-        k2,
-        k3,
-        k4,
-        k5,
-        k_delta,
-        psi_a,
-    }
-}
-
 fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("mu", d.mu)?;
@@ -419,129 +521,83 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'p
     Ok(out)
 }
 
-/// Kinematic controller (LS07 Prop. 1): `step(state, dt) -> (u_cmd, r_cmd)`.
-#[pyclass(name = "KinematicController", module = "auvpath._core")]
-#[derive(Clone)]
-struct PyKinematic {
-    inner: Kinematic<Path2>,
-    last: Diagnostics2,
-}
+controller_class! {
+    /// Kinematic controller (LS07 Prop. 1): `step(state, dt) -> (u_cmd, r_cmd)`.
+    PyKinematic("KinematicController", Kinematic<Path2>, Diagnostics2, state = 6)
+    step -> (f64, f64) = |c| (c.u, c.r);
+    {
+        #[new]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            model: PyRef<'_, PyInfante>,
+            path: PyRef<'_, PyPath>,
+            u_d: f64,
+            k1: f64,
+            k2: f64,
+            k_delta: f64,
+            psi_a: f64,
+            mu0: f64,
+        ) -> PyResult<Self> {
+            let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
+            Kinematic::new(model.inner, path.inner.clone(), g, mu0)
+                .map(Self::wrap)
+                .map_err(config_err)
+        }
 
-#[pymethods]
-impl PyKinematic {
-    #[new]
-    #[pyo3(signature = (model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k_delta = 1.0, psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        model: PyRef<'_, PyInfante>,
-        path: PyRef<'_, PyPath>,
-        u_d: f64,
-        k1: f64,
-        k2: f64,
-        k_delta: f64,
-        psi_a: f64,
-        mu0: f64,
-    ) -> PyResult<Self> {
-        let g = gains(u_d, k1, k2, 1.0, 1.0, 1.0, k_delta, psi_a);
-        let inner = Kinematic::new(model.inner, path.inner.clone(), g, mu0).map_err(config_err)?;
-        Ok(PyKinematic {
-            inner,
-            last: Diagnostics2::default(),
-        })
-    }
+        /// Diagnostics of the last tick.
+        #[getter]
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            diagnostics_dict(py, &self.last)
+        }
 
-    /// One tick: the command (u, r) at `state`; advances μ by `dt`.
-    fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
-        Ok((c.u, c.r))
-    }
-
-    /// Diagnostics of the last tick.
-    #[getter]
-    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        diagnostics_dict(py, &self.last)
-    }
-
-    /// The current virtual-target parameter μ.
-    #[getter]
-    fn mu(&self) -> f64 {
-        self.inner.mu()
-    }
-
-    /// Restore μ0.
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = Diagnostics2::default();
+        /// The current virtual-target parameter μ.
+        #[getter]
+        fn mu(&self) -> f64 {
+            self.inner.mu()
+        }
     }
 }
 
-/// Dynamic backstepping controller (LS07 Prop. 2): `step(state, dt) -> (F, Gamma)`.
-#[pyclass(name = "DynamicController", module = "auvpath._core")]
-#[derive(Clone)]
-struct PyDynamic {
-    inner: Backstepping<Path2>,
-    last: Diagnostics2,
-}
+controller_class! {
+    /// Dynamic backstepping controller (LS07 Prop. 2): `step(state, dt) -> (F, Gamma)`.
+    PyDynamic("DynamicController", Backstepping<Path2>, Diagnostics2, state = 6)
+    step -> (f64, f64) = |c| (c.f, c.gamma);
+    {
+        #[new]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            model: PyRef<'_, PyInfante>,
+            path: PyRef<'_, PyPath>,
+            u_d: f64,
+            k1: f64,
+            k2: f64,
+            k3: f64,
+            k4: f64,
+            k5: f64,
+            k_delta: f64,
+            psi_a: f64,
+            mu0: f64,
+        ) -> PyResult<Self> {
+            let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
+            Backstepping::new(model.inner, path.inner.clone(), g, mu0)
+                .map(Self::wrap)
+                .map_err(config_err)
+        }
 
-#[pymethods]
-impl PyDynamic {
-    #[new]
-    #[pyo3(signature = (model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k3 = 1.0, k4 = 1.0, k5 = 1.0, k_delta = 1.0, psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        model: PyRef<'_, PyInfante>,
-        path: PyRef<'_, PyPath>,
-        u_d: f64,
-        k1: f64,
-        k2: f64,
-        k3: f64,
-        k4: f64,
-        k5: f64,
-        k_delta: f64,
-        psi_a: f64,
-        mu0: f64,
-    ) -> PyResult<Self> {
-        let g = gains(u_d, k1, k2, k3, k4, k5, k_delta, psi_a);
-        let inner =
-            Backstepping::new(model.inner, path.inner.clone(), g, mu0).map_err(config_err)?;
-        Ok(PyDynamic {
-            inner,
-            last: Diagnostics2::default(),
-        })
+        /// Diagnostics of the last tick.
+        #[getter]
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            diagnostics_dict(py, &self.last)
+        }
+
+        /// The current virtual-target parameter μ.
+        #[getter]
+        fn mu(&self) -> f64 {
+            self.inner.mu()
+        }
     }
-
-    /// One tick: the command (F, Gamma) at `state`; advances μ by `dt`.
-    fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
-        Ok((c.f, c.gamma))
-    }
-
-    /// Diagnostics of the last tick.
-    #[getter]
-    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        diagnostics_dict(py, &self.last)
-    }
-
-    /// The current virtual-target parameter μ.
-    #[getter]
-    fn mu(&self) -> f64 {
-        self.inner.mu()
-    }
-
-    /// Restore μ0.
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = Diagnostics2::default();
-    }
-}
-
-/// Robust hybrid adaptive/switching controller (LJ08; SPEC §6):
-/// `step(state, dt) -> (F, Gamma)`. The initial p̂, d̂ come from `model`.
-#[pyclass(name = "RobustController", module = "auvpath._core")]
-#[derive(Clone)]
-struct PyRobust {
-    inner: Robust<Path2>,
-    last: Diagnostics2,
 }
 
 fn parse_variant(s: &str) -> PyResult<Variant> {
@@ -575,14 +631,20 @@ fn three(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<[f64; 3]> {
     Ok([v; 3])
 }
 
-#[pymethods]
-impl PyRobust {
+controller_class! {
+    /// Robust hybrid adaptive/switching controller (LJ08; SPEC §6):
+    /// `step(state, dt) -> (F, Gamma)`. The initial p̂, d̂ come from `model`.
+    PyRobust("RobustController", Robust<Path2>, Diagnostics2, state = 6)
+    step -> (f64, f64) = |c| (c.f, c.gamma);
+    {
+
     #[new]
     #[pyo3(signature = (
-        model, path, *, u_d = 1.0, k1 = 1.0, k2 = 1.0, k3 = 1.0, k4 = 1.0, k5 = 1.0, k_delta = 1.0,
-        psi_a = std::f64::consts::FRAC_PI_4, mu0 = 0.0,
-        q1 = [-0.1051, -0.0526], q2 = [-0.2534, -0.0676], q3 = [0.5, 0.7],
-        lambda_p = auv_core::control::robust::DEFAULT_LAMBDA_P, lambda_d = auv_core::control::robust::DEFAULT_LAMBDA_D,
+        model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2,
+        k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta,
+        psi_a = Gains2::LS07.psi_a, mu0 = 0.0,
+        q1 = LJ08_Q_BOUNDS[0], q2 = LJ08_Q_BOUNDS[1], q3 = LJ08_Q_BOUNDS[2],
+        lambda_p = DEFAULT_LAMBDA_P, lambda_d = DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
         hysteresis = None, p_bounds = None, d_bounds = None
     ))]
@@ -612,7 +674,7 @@ impl PyRobust {
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
     ) -> PyResult<Self> {
-        let g = gains(u_d, k1, k2, k3, k4, k5, k_delta, psi_a);
+        let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
         cfg.variant = parse_variant(variant)?;
         cfg.q3_rule = parse_q3_rule(q3_rule)?;
@@ -635,18 +697,9 @@ impl PyRobust {
                 )))
             }
         };
-        let inner = Robust::new(model.inner, path.inner.clone(), cfg, mu0).map_err(config_err)?;
-        Ok(PyRobust {
-            inner,
-            last: Diagnostics2::default(),
-        })
-    }
-
-    /// One tick: the command (F, Gamma) at `state`; switches q̂, adapts p̂ and
-    /// d̂ and advances μ by `dt`.
-    fn step(&mut self, state: [f64; 6], dt: f64) -> PyResult<(f64, f64)> {
-        let c = tick(&mut self.inner, &mut self.last, &Vector6::from(state), dt)?;
-        Ok((c.f, c.gamma))
+        Robust::new(model.inner, path.inner.clone(), cfg, mu0)
+            .map(Self::wrap)
+            .map_err(config_err)
     }
 
     /// Diagnostics of the last tick (with q_hat, p_hat, d_hat, switches).
@@ -685,11 +738,6 @@ impl PyRobust {
     fn mu(&self) -> f64 {
         self.inner.mu()
     }
-    /// Restore the initial state (μ0, estimates from the model).
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = Diagnostics2::default();
-    }
     /// p of a model, [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] (to compare estimates with).
     #[staticmethod]
     fn p_of(model: PyRef<'_, PyInfante>) -> Vec<f64> {
@@ -699,6 +747,7 @@ impl PyRobust {
     #[staticmethod]
     fn d_of(model: PyRef<'_, PyInfante>) -> Vec<f64> {
         Robust::<Path2>::d_of(&model.inner).to_vec()
+    }
     }
 }
 
@@ -748,16 +797,7 @@ impl PyInfanteRich {
 
     /// ẋ for state (x, y, psi, u, v, r) and command (F, Gamma).
     fn derivative(&self, state: [f64; 6], command: [f64; 2]) -> PyResult<[f64; 6]> {
-        finite_state(&state)?;
-        let d = self.inner.derivative(
-            0.0,
-            &Vector6::from(state),
-            &Forces2 {
-                f: command[0],
-                gamma: command[1],
-            },
-        );
-        Ok(d.into())
+        plant_derivative(&self.inner, 0.0, state, &forces2(command))
     }
 
     /// One control period: `substeps` RK4 steps over `dt` with the command held.
@@ -769,24 +809,7 @@ impl PyInfanteRich {
         dt: f64,
         substeps: u32,
     ) -> PyResult<[f64; 6]> {
-        check_dt(dt)?;
-        finite_state(&state)?;
-        if substeps == 0 {
-            return Err(ConfigError::new_err((
-                "substeps = 0: out of range, allowed integer >= 1",
-                "substeps",
-            )));
-        }
-        let cmd = Forces2 {
-            f: command[0],
-            gamma: command[1],
-        };
-        let out: [f64; 6] = self
-            .inner
-            .step(0.0, &Vector6::from(state), &cmd, dt, substeps)
-            .into();
-        finite_state(&out)?;
-        Ok(out)
+        plant_step(&self.inner, 0.0, state, &forces2(command), dt, substeps)
     }
 }
 
@@ -930,13 +953,7 @@ fn simulate_2d<'py>(
     duration: f64,
     substeps: u32,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = SimConfig::new(dt, duration, substeps).map_err(config_err)?;
-    if !initial.iter().all(|v| v.is_finite()) {
-        return Err(ConfigError::new_err((
-            "initial: state must be finite",
-            "initial",
-        )));
-    }
+    let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
     let plant = plant_arg(plant)?;
@@ -989,41 +1006,14 @@ fn simulate_2d<'py>(
             type_name(controller)
         )));
     };
-    let d = PyDict::new(py);
     let rows = rec.cols[0].len();
-    for (name, col) in COLUMNS_2D.iter().zip(rec.cols) {
-        d.set_item(name, PyArray1::from_vec(py, col))?;
-    }
+    let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
     d.set_item("psi_wraps", rec.psi_wraps)?;
     if adaptive {
-        d.set_item(
-            "q_hat",
-            PyArray1::from_vec(py, rec.q_hat).reshape([rows, 3])?,
-        )?;
-        d.set_item(
-            "p_hat",
-            PyArray1::from_vec(py, rec.p_hat).reshape([rows, 7])?,
-        )?;
-        d.set_item(
-            "d_hat",
-            PyArray1::from_vec(py, rec.d_hat).reshape([rows, 3])?,
-        )?;
+        d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
+        d.set_item("p_hat", matrix(py, rec.p_hat, rows, 7)?)?;
+        d.set_item("d_hat", matrix(py, rec.d_hat, rows, 3)?)?;
         d.set_item("switches", rec.switches.to_vec())?;
-    }
-    match outcome.failure {
-        None => {
-            d.set_item("status", "ok")?;
-            d.set_item("message", "")?;
-            d.set_item("fail_step", py.None())?;
-        }
-        Some(f) => {
-            d.set_item("status", status_name(&f.error))?;
-            d.set_item(
-                "message",
-                format!("step {} (t = {} s): {}", f.step, f.t, f.error),
-            )?;
-            d.set_item("fail_step", f.step)?;
-        }
     }
     Ok(d)
 }
@@ -1041,6 +1031,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRobust>()?;
     m.add_class::<PyInfanteRich>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
     Ok(())

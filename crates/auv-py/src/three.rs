@@ -2,12 +2,16 @@
 //! disturbances, 3-D paths, the Z21 controllers and `simulate_3d`.
 //! Conversion only.
 
-use crate::{config_err, named_dict, run_err, status_name, type_name, with_overrides, ConfigError};
+use crate::presets::CONFIGS_3D;
+use crate::{
+    config_err, controller_class, matrix, named_dict, plant_derivative, plant_step, run_config,
+    run_dict, run_err, type_name, with_overrides, ConfigError,
+};
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
     FuzzySmc, Kinematic3Config,
 };
-use auv_core::model::{Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Plant, Series};
+use auv_core::model::{Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series};
 use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Spline3};
 use auv_core::sim::{run, Outcome, SimConfig};
 use auv_core::RunError;
@@ -18,14 +22,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 type State = SVector<f64, 10>;
-
-fn finite10(x: &[f64; 10]) -> PyResult<()> {
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(run_err(RunError::NonFiniteState))
-    }
-}
 
 fn forces(c: [f64; 3]) -> Forces3 {
     Forces3 {
@@ -183,11 +179,7 @@ impl PyDoPanPlant {
     /// ẋ for state (x, y, z, theta, psi, u, v, w, q, r), commanded (tau_u, tau_q, tau_r), time t.
     #[pyo3(signature = (state, command, t = 0.0))]
     fn derivative(&self, state: [f64; 10], command: [f64; 3], t: f64) -> PyResult<[f64; 10]> {
-        finite10(&state)?;
-        Ok(self
-            .inner
-            .derivative(t, &State::from(state), &forces(command))
-            .into())
+        plant_derivative(&self.inner, t, state, &forces(command))
     }
 
     /// One control period from time `t`: `substeps` RK4 steps over `dt`, command held.
@@ -200,20 +192,7 @@ impl PyDoPanPlant {
         t: f64,
         substeps: u32,
     ) -> PyResult<[f64; 10]> {
-        crate::check_dt(dt)?;
-        finite10(&state)?;
-        if substeps == 0 {
-            return Err(ConfigError::new_err((
-                "substeps = 0: out of range, allowed integer >= 1",
-                "substeps",
-            )));
-        }
-        let out: [f64; 10] = self
-            .inner
-            .step(t, &State::from(state), &forces(command), dt, substeps)
-            .into();
-        finite10(&out)?;
-        Ok(out)
+        plant_step(&self.inner, t, state, &forces(command), dt, substeps)
     }
 
     /// The forces that act for a command (saturated).
@@ -422,30 +401,30 @@ fn diagnostics3<'py>(py: Python<'py>, d: &Diagnostics3) -> PyResult<Bound<'py, P
     Ok(out)
 }
 
-fn config_name(s: &str) -> PyResult<bool> {
-    match s {
-        "practical" => Ok(true),
-        "paper" => Ok(false),
-        _ => Err(ConfigError::new_err((
-            format!("config = {s:?}: allowed \"paper\" or \"practical\""),
-            "config",
-        ))),
-    }
+/// The presets of a `config` name (`presets::CONFIGS_3D`).
+fn config_presets(s: &str) -> PyResult<(FuzzyConfig, Kinematic3Config)> {
+    CONFIGS_3D
+        .iter()
+        .find(|(name, _, _)| *name == s)
+        .map(|(_, f, k)| (*f, *k))
+        .ok_or_else(|| {
+            let names: Vec<String> = CONFIGS_3D.iter().map(|c| format!("{:?}", c.0)).collect();
+            ConfigError::new_err((
+                format!("config = {s:?}: allowed {}", names.join(", ")),
+                "config",
+            ))
+        })
 }
 
-/// Z21 indirect adaptive fuzzy controller with input saturation:
-/// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
-/// `config = "practical"` (the working design) or `"paper"` (Z21 as printed);
-/// every other keyword overrides that preset.
-#[pyclass(name = "FuzzyController", module = "auvpath._core")]
-#[derive(Clone)]
-pub struct PyFuzzy {
-    pub inner: AdaptiveFuzzy<Path3>,
-    last: Diagnostics3,
-}
+controller_class! {
+    /// Z21 indirect adaptive fuzzy controller with input saturation:
+    /// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
+    /// `config = "practical"` (the working design) or `"paper"` (Z21 as printed);
+    /// every other keyword overrides that preset.
+    PyFuzzy("FuzzyController", AdaptiveFuzzy<Path3>, Diagnostics3, state = 10)
+    step -> (f64, f64, f64) = |c| (c.tau_u, c.tau_q, c.tau_r);
+    {
 
-#[pymethods]
-impl PyFuzzy {
     #[new]
     #[pyo3(signature = (
         path, *, config = "practical", varpi0 = 0.0, flow_rates = None,
@@ -495,12 +474,7 @@ impl PyFuzzy {
         units: &str,
         model: Option<PyRef<'_, PyDoPan>>,
     ) -> PyResult<Self> {
-        let practical = config_name(config)?;
-        let mut c = if practical {
-            FuzzyConfig::PRACTICAL
-        } else {
-            FuzzyConfig::Z21
-        };
+        let (mut c, _) = config_presets(config)?;
         let ka = KinArgs {
             u_d,
             k1,
@@ -559,17 +533,9 @@ impl PyFuzzy {
                 )))
             }
         };
-        let inner = AdaptiveFuzzy::new(path.inner.clone(), c, varpi0).map_err(config_err)?;
-        Ok(PyFuzzy {
-            inner,
-            last: Diagnostics3::default(),
-        })
-    }
-
-    /// One tick: the commanded forces at `state`; adapts and advances ϖ by `dt`.
-    fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
-        let c = crate::tick(&mut self.inner, &mut self.last, &State::from(state), dt)?;
-        Ok((c.tau_u, c.tau_q, c.tau_r))
+        AdaptiveFuzzy::new(path.inner.clone(), c, varpi0)
+            .map(Self::wrap)
+            .map_err(config_err)
     }
 
     /// Diagnostics of the last tick, with the adaptive states.
@@ -606,26 +572,17 @@ impl PyFuzzy {
     fn observe_rates(&mut self, xdot: [f64; 10]) {
         self.inner.observe_rates(&State::from(xdot));
     }
-
-    /// Back to the initial state.
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = Diagnostics3::default();
     }
 }
 
-/// Fuzzy sliding-mode baseline (Z21 eq. 43–44) with nominal `model`:
-/// `step(state, dt) -> (tau_u, tau_q, tau_r)`. `config` picks the kinematic
-/// layer ("practical" or "paper"); other keywords override.
-#[pyclass(name = "FsmcController", module = "auvpath._core")]
-#[derive(Clone)]
-pub struct PyFsmc {
-    pub inner: FuzzySmc<Path3>,
-    last: Diagnostics3,
-}
+controller_class! {
+    /// Fuzzy sliding-mode baseline (Z21 eq. 43–44) with nominal `model`:
+    /// `step(state, dt) -> (tau_u, tau_q, tau_r)`. `config` picks the kinematic
+    /// layer ("practical" or "paper"); other keywords override.
+    PyFsmc("FsmcController", FuzzySmc<Path3>, Diagnostics3, state = 10)
+    step -> (f64, f64, f64) = |c| (c.tau_u, c.tau_q, c.tau_r);
+    {
 
-#[pymethods]
-impl PyFsmc {
     #[new]
     #[pyo3(signature = (
         model, path, *, config = "practical", varpi0 = 0.0, flow_rates = None,
@@ -666,13 +623,8 @@ impl PyFsmc {
         span: Option<[f64; 3]>,
         t_fd: Option<f64>,
     ) -> PyResult<Self> {
-        let practical = config_name(config)?;
+        let (_, base) = config_presets(config)?;
         let mut c = FsmcConfig::Z21;
-        let base = if practical {
-            Kinematic3Config::PRACTICAL
-        } else {
-            Kinematic3Config::Z21
-        };
         let ka = KinArgs {
             u_d,
             k1,
@@ -697,18 +649,9 @@ impl PyFsmc {
         set(&mut c.zeta[2], zeta_rf);
         set(&mut c.span, span);
         set(&mut c.t_f, t_fd);
-        let inner =
-            FuzzySmc::new(model.inner, path.inner.clone(), c, varpi0).map_err(config_err)?;
-        Ok(PyFsmc {
-            inner,
-            last: Diagnostics3::default(),
-        })
-    }
-
-    /// One tick: the commanded forces at `state`; advances ϖ by `dt`.
-    fn step(&mut self, state: [f64; 10], dt: f64) -> PyResult<(f64, f64, f64)> {
-        let c = crate::tick(&mut self.inner, &mut self.last, &State::from(state), dt)?;
-        Ok((c.tau_u, c.tau_q, c.tau_r))
+        FuzzySmc::new(model.inner, path.inner.clone(), c, varpi0)
+            .map(Self::wrap)
+            .map_err(config_err)
     }
 
     /// Diagnostics of the last tick (with rho = ξ̂ᵀS per channel).
@@ -735,11 +678,6 @@ impl PyFsmc {
     fn observe_rates(&mut self, xdot: [f64; 10]) {
         self.inner.observe_rates(&State::from(xdot));
     }
-
-    /// Back to the initial state.
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = Diagnostics3::default();
     }
 }
 
@@ -881,13 +819,7 @@ pub fn simulate_3d<'py>(
     duration: f64,
     substeps: u32,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = SimConfig::new(dt, duration, substeps).map_err(config_err)?;
-    if !initial.iter().all(|v| v.is_finite()) {
-        return Err(ConfigError::new_err((
-            "initial: state must be finite",
-            "initial",
-        )));
-    }
+    let cfg = run_config(&initial, dt, duration, substeps)?;
     if initial[3].abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
         return Err(ConfigError::new_err((
             format!("initial.theta = {}: out of range, allowed (-pi/2, pi/2) (the Euler kinematics are singular at ±pi/2)", initial[3]),
@@ -930,41 +862,14 @@ pub fn simulate_3d<'py>(
             type_name(controller)
         )));
     };
-    let d = PyDict::new(py);
     let rows = rec.cols[0].len();
-    for (name, col) in COLUMNS_3D.iter().zip(rec.cols) {
-        d.set_item(name, PyArray1::from_vec(py, col))?;
-    }
+    let d = run_dict(py, &COLUMNS_3D, rec.cols, &outcome)?;
     if kind == "fuzzy" {
-        d.set_item(
-            "D_hat",
-            PyArray1::from_vec(py, rec.d_hat).reshape([rows, 3])?,
-        )?;
-        d.set_item(
-            "g_hat",
-            PyArray1::from_vec(py, rec.g_hat).reshape([rows, 3])?,
-        )?;
-        d.set_item(
-            "fuzzy",
-            PyArray1::from_vec(py, rec.fuzzy).reshape([rows, 3])?,
-        )?;
+        d.set_item("D_hat", matrix(py, rec.d_hat, rows, 3)?)?;
+        d.set_item("g_hat", matrix(py, rec.g_hat, rows, 3)?)?;
+        d.set_item("fuzzy", matrix(py, rec.fuzzy, rows, 3)?)?;
     } else {
-        d.set_item("rho", PyArray1::from_vec(py, rec.fuzzy).reshape([rows, 3])?)?;
-    }
-    match outcome.failure {
-        None => {
-            d.set_item("status", "ok")?;
-            d.set_item("message", "")?;
-            d.set_item("fail_step", py.None())?;
-        }
-        Some(f) => {
-            d.set_item("status", status_name(&f.error))?;
-            d.set_item(
-                "message",
-                format!("step {} (t = {} s): {}", f.step, f.t, f.error),
-            )?;
-            d.set_item("fail_step", f.step)?;
-        }
+        d.set_item("rho", matrix(py, rec.fuzzy, rows, 3)?)?;
     }
     Ok(d)
 }

@@ -120,6 +120,9 @@ pub struct RobustConfig {
 pub const DEFAULT_LAMBDA_P: [f64; 7] = [30.0; 7];
 /// Default adaptation gains of d̂: fast enough to identify X_uu within the run.
 pub const DEFAULT_LAMBDA_D: [f64; 3] = [100.0; 3];
+/// Default switching bounds [lo, hi] of q1 = Y_v/m_v, q2 = Y_v|v|/m_v,
+/// q3 = m_ur/m_v: LJ08 §IV (PARAMETERS.md).
+pub const LJ08_Q_BOUNDS: [[f64; 2]; 3] = [[-0.1051, -0.0526], [-0.2534, -0.0676], [0.5, 0.7]];
 
 /// Field names used in errors.
 const Q_FIELDS: [&str; 3] = ["q1", "q2", "q3"];

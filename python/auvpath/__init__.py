@@ -61,6 +61,7 @@ from auvpath.scenario import (
     bundled_scenarios,
     load_scenario,
     scenario_path,
+    scenario_schema,
 )
 from auvpath.sim import simulate
 
@@ -101,5 +102,6 @@ __all__ = [
     "compare",
     "load_scenario",
     "scenario_path",
+    "scenario_schema",
     "simulate",
 ]

@@ -1,4 +1,4 @@
-"""Command line: ``auvpath run | compare | list | validate``.
+"""Command line: ``auvpath run | compare | list | validate | schema``.
 
 Exit codes: 0 success; 1 the run failed (its outputs are still written) or an
 output could not be written; 2 an invalid scenario or command line (message on
@@ -114,6 +114,13 @@ def _parser() -> argparse.ArgumentParser:
 
     validate = sub.add_parser("validate", help="check a scenario without running it")
     validate.add_argument("scenario", metavar="SCENARIO", help="a TOML file or a bundled scenario name")
+    schema = sub.add_parser(
+        "schema", help="write the JSON Schema of the scenario format (editors validate TOML with it)"
+    )
+    schema.add_argument(
+        "--out", type=Path, default=None, metavar="FILE", help="write it to FILE (default: standard output)"
+    )
+
     return parser
 
 
@@ -302,6 +309,19 @@ def _validate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _schema(args: argparse.Namespace) -> int:
+    from auvpath.scenario.jsonschema import scenario_schema_text
+
+    text = scenario_schema_text()
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}")
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
     parser = _parser()
@@ -309,7 +329,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version, usage errors
         return e.code if isinstance(e.code, int) else EXIT_CONFIG
-    command = {"run": _run, "compare": _compare, "list": _list, "validate": _validate}[args.command]
+    command = {"run": _run, "compare": _compare, "list": _list, "validate": _validate, "schema": _schema}[args.command]
     try:
         return command(args)
     except ConfigError as e:

@@ -23,13 +23,17 @@ class ConfigError(AuvPathError, ValueError):
         Human-readable explanation naming the key and the allowed range.
     key:
         The offending key, section-qualified where known (``"controller.k1"``),
-        or ``None``.
+        or ``None``; for a scenario with several problems, the first one's.
+    errors:
+        Every problem of a scenario, each a ``ConfigError`` with its own
+        ``key`` and ``message`` (``[self]`` when there is one).
     """
 
-    def __init__(self, message: str, key: str | None = None) -> None:
+    def __init__(self, message: str, key: str | None = None, errors: list[ConfigError] | None = None) -> None:
         super().__init__(message)
         self.message = message
         self.key = key
+        self.errors: list[ConfigError] = list(errors) if errors else [self]
 
     def __str__(self) -> str:
         return self.message

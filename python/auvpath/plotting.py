@@ -333,11 +333,11 @@ def plot_q_hat(result: Result, ax: _AxesArg = None) -> Figure:
     true = _true_groups(result)
     bounds = None
     if result.scenario is not None and result.scenario["controller.kind"] == "robust":
-        from auvpath.scenario import _q_bounds
+        from auvpath.scenario.build import q_bounds
 
         model = result.scenario.build().model
         assert isinstance(model, _core.Infante)  # a robust controller is 2-D
-        bounds = _q_bounds(result.scenario["controller"], model)
+        bounds = q_bounds(result.scenario["controller"], model)
     for i, axis in enumerate(axes):
         name = f"q{i + 1}"
         switches = result.switches

@@ -9,7 +9,8 @@ from typing import Any
 from auvpath import _core
 from auvpath.errors import ConfigError
 from auvpath.result import Result
-from auvpath.scenario import DEFAULT_SCENARIO, Scenario, _requalify, load_scenario
+from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
+from auvpath.scenario.build import requalify
 
 __all__ = ["simulate"]
 
@@ -57,5 +58,5 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
             sim["substeps"],
         )
     except ConfigError as e:
-        raise _requalify(e, "simulation") from None
+        raise requalify(e, "simulation") from None
     return Result.from_core(output, scenario=sc)

@@ -1,0 +1,400 @@
+"""The :mod:`auvpath._core` objects of a validated scenario.
+
+The Rust constructors check the ranges of the physics; their errors name the
+core's bare field (``"k1"``) and are re-raised under the scenario key
+(``"controller.k1"``). Each object is built on its own, so a scenario with a
+bad vehicle parameter and a bad gain reports both (one error per
+constructor: the core stops at the first bad field of an object).
+
+The rules that need the core's model are checked here too: q bounds that do
+not bracket the controller model's q (an :class:`~auvpath.errors.AuvPathWarning`),
+projection intervals that miss the initial estimates (the core's error, with
+the entry named), and a vehicle that does not move at the start.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from collections.abc import Callable, Mapping
+from typing import Any, NamedTuple, TypeVar
+
+from auvpath import _core
+from auvpath.errors import AuvPathWarning, ConfigError
+from auvpath.scenario.issues import combine
+from auvpath.scenario.schema import DO_PAN_KEYS, INFANTE_KEYS, Q_NAMES, VEHICLE_3D
+
+__all__ = ["PARAMETER_GROUPS", "Built", "build", "q_bounds", "requalify"]
+
+#: Names of the entries of the robust controller's parameter groups (SPEC section 6):
+#: q = (Y_v/m_v, Y_v|v|/m_v, m_ur/m_v); p = [m_r, m_r q3, m_r q1, m_r q2, N_v,
+#: N_v|v|, N_r]; d = [m_u, X_uu, X_vv]. The arrays q_hat, p_hat, d_hat of a
+#: robust run have these columns.
+PARAMETER_GROUPS: dict[str, tuple[str, ...]] = {
+    "q": ("q1", "q2", "q3"),
+    "p": ("m_r", "m_r_q3", "m_r_q1", "m_r_q2", "N_v", "N_vv", "N_r"),
+    "d": ("m_u", "X_uu", "X_vv"),
+}
+
+
+class Built(NamedTuple):
+    """The :mod:`auvpath._core` objects of a scenario (fresh on every build)."""
+
+    #: The simulated plant: ``Infante``, ``InfanteRich`` (``vehicle.model =
+    #: "infante_rich"``) or, in 3-D, ``DoPanPlant`` (the vehicle with its
+    #: saturation and ``[disturbance]``).
+    plant: _core.Infante | _core.InfanteRich | _core.DoPanPlant
+    path: _core.Path | _core.Path3
+    controller: (
+        _core.KinematicController
+        | _core.DynamicController
+        | _core.RobustController
+        | _core.FuzzyController
+        | _core.FsmcController
+    )
+    #: (x, y, psi, u, v, r); in 3-D (x, y, z, theta, psi, u, v, w, q, r)
+    initial: tuple[float, ...]
+    #: The controller's own model ([controller.model] and [controller.model_error]
+    #: applied to the plant's parameters): an ``Infante``, or a ``DoPan`` in 3-D
+    #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
+    #: ``units = "acceleration"``).
+    model: _core.Infante | _core.DoPan
+
+
+def requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
+    """A ConfigError from a Rust constructor (bare field name) with the section
+    prefix (or the scenario key ``rename`` maps it to). A key the core already
+    qualified (``"disturbance.t"``, ``"initial.theta"``) is kept."""
+    bare = error.key or ""
+    if "." in bare and bare not in (rename or {}):
+        return ConfigError(error.message, key=bare)
+    qualified = (rename or {}).get(bare) or (f"{prefix}.{bare}" if bare else prefix)
+    message = error.message
+    if bare and message.startswith(bare):
+        message = qualified + message[len(bare) :]
+    else:
+        message = f"{qualified}: {message}"
+    return ConfigError(message, key=qualified)
+
+
+T = TypeVar("T")
+
+
+class _Errors:
+    """The problems found while building, each under its scenario key."""
+
+    def __init__(self) -> None:
+        self.found: list[tuple[str | None, str]] = []
+
+    def attempt(self, make: Callable[[], T]) -> T | None:
+        try:
+            return make()
+        except ConfigError as e:
+            self.found.extend((err.key, err.message) for err in e.errors)
+            return None
+
+    def raise_any(self) -> None:
+        if self.found:
+            raise combine(self.found)
+
+
+def _qualified(make: Callable[[], T], prefix: str, rename: Mapping[str, str] | None = None) -> T:
+    try:
+        return make()
+    except ConfigError as e:
+        raise requalify(e, prefix, rename) from None
+
+
+# ------------------------------------------------------------------ 2-D
+
+
+def _infante(params: Mapping[str, Any], prefix: str, rename: Mapping[str, str] | None = None) -> _core.Infante:
+    return _qualified(lambda: _core.Infante(**{k: params[k] for k in INFANTE_KEYS}), prefix, rename)
+
+
+def _controller_params(data: Mapping[str, Any], names: tuple[str, ...]) -> dict[str, float]:
+    """The controller model's parameters: given, defaulted from the plant, or
+    the plant's times (1 + e) for those in ``[controller.model_error]``."""
+    ctrl, vehicle = data["controller"], data["vehicle"]
+    errors = ctrl["model_error"]
+    return {name: vehicle[name] * (1.0 + errors[name]) if name in errors else ctrl["model"][name] for name in names}
+
+
+def _plant2(section: Mapping[str, Any]) -> _core.Infante | _core.InfanteRich:
+    base = _infante(section, "vehicle")
+    if section["model"] != "infante_rich":
+        return base
+    return _qualified(
+        lambda: _core.InfanteRich(
+            base, munk=section["munk"], N_rr=section["N_rr"], surge_coriolis=section["surge_coriolis"]
+        ),
+        "vehicle",
+    )
+
+
+def q_bounds(ctrl: Mapping[str, Any], model: _core.Infante) -> dict[str, tuple[str, list[float]]]:
+    """q name -> (the key that gave its bounds, [lo, hi]); ``qi_rel = [a, b]``
+    is [q_model (1 + a), q_model (1 + b)] sorted."""
+    values = {"q1": model.q1, "q2": model.q2, "q3": model.q3}
+    out = {}
+    for q in Q_NAMES:
+        if f"{q}_rel" in ctrl:
+            a, b = ctrl[f"{q}_rel"]
+            lo, hi = sorted((values[q] * (1.0 + a), values[q] * (1.0 + b)))
+            out[q] = (f"{q}_rel", [lo, hi])
+        else:
+            out[q] = (q, list(ctrl[q]))
+    return out
+
+
+def _margin_bounds(values: list[float], margin: float) -> list[list[float]]:
+    """[v/(1+x), v(1+x)] sorted, around each initial estimate v."""
+    return [sorted((v / (1.0 + margin), v * (1.0 + margin))) for v in values]
+
+
+_ROBUST_PASSED = ("lambda_p", "lambda_d", "variant", "q3_rule", "switching", "dwell_time", "hysteresis")
+
+
+def _robust_kwargs(ctrl: Mapping[str, Any], model: _core.Infante) -> tuple[dict[str, Any], dict[str, str]]:
+    """Keyword arguments of ``RobustController`` and the renames of the core's
+    bare field names to the scenario keys that produced them."""
+    rename = {}
+    kwargs: dict[str, Any] = {}
+    for q, (key, bounds) in q_bounds(ctrl, model).items():
+        kwargs[q] = bounds
+        rename[q] = f"controller.{key}"
+    for key in _ROBUST_PASSED:
+        kwargs[key] = ctrl[key]
+    if ctrl["projection"]:
+        initial = {"p_bounds": _core.RobustController.p_of(model), "d_bounds": _core.RobustController.d_of(model)}
+        for key, values in initial.items():
+            if key in ctrl:
+                kwargs[key] = ctrl[key]
+            else:
+                kwargs[key] = _margin_bounds(values, ctrl["projection_margin"])
+                rename[key] = "controller.projection_margin"
+    return kwargs, rename
+
+
+def _explain_bounds(error: ConfigError, kwargs: Mapping[str, Any], model: _core.Infante) -> ConfigError:
+    """Name the projection interval that does not contain its initial estimate
+    (the core reports the field only)."""
+    if error.key not in ("p_bounds", "d_bounds") or error.key not in kwargs:
+        return error
+    initial = (_core.RobustController.p_of if error.key == "p_bounds" else _core.RobustController.d_of)(model)
+    for i, ((lo, hi), v) in enumerate(zip(kwargs[error.key], initial, strict=True)):
+        if not lo <= v <= hi:
+            names = PARAMETER_GROUPS[error.key[0]]
+            return ConfigError(
+                f"{error.message} (entry {i}, {names[i]}: [{lo:g}, {hi:g}] does not contain "
+                f"the initial estimate {v:g} of the controller's model)",
+                key=error.key,
+            )
+    return error
+
+
+def _path2(section: Mapping[str, Any]) -> _core.Path:
+    kind = section["kind"]
+
+    def make() -> _core.Path:
+        if kind == "line":
+            return _core.Line(section["start"], section["heading"])
+        if kind == "circle":
+            return _core.Circle(section["center"], section["radius"], section["clockwise"])
+        if kind == "polynomial":
+            return _core.Polynomial(section["x"], section["y"])
+        return _core.Waypoints(section["points"])
+
+    return _qualified(make, "path")
+
+
+_CONTROLLERS_2D: dict[str, Callable[..., Any]] = {
+    "kinematic": _core.KinematicController,
+    "dynamic": _core.DynamicController,
+    "robust": _core.RobustController,
+}
+#: The gains each 2-D kind passes to its class.
+_GAINS_2D = {
+    "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a"),
+    "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+}
+
+
+def _controller2(data: Mapping[str, Any], model: _core.Infante, path: _core.Path) -> Any:
+    ctrl = data["controller"]
+    kwargs: dict[str, Any] = {k: ctrl[k] for k in _GAINS_2D[ctrl["kind"]]}
+    rename = {"mu0": "initial.mu"}
+    if ctrl["kind"] == "robust":
+        options, more = _robust_kwargs(ctrl, model)
+        kwargs.update(options)
+        rename.update(more)
+    try:
+        return _CONTROLLERS_2D[ctrl["kind"]](model, path, mu0=data["initial"]["mu"], **kwargs)
+    except ConfigError as e:
+        raise requalify(_explain_bounds(e, kwargs, model), "controller", rename) from None
+
+
+def _model2(data: Mapping[str, Any]) -> _core.Infante:
+    stated = {name: f"controller.model_error.{name}" for name in data["controller"]["model_error"]}
+    return _infante(_controller_params(data, INFANTE_KEYS), "controller.model", stated)
+
+
+def _moving(initial: Mapping[str, float], three_d: bool) -> None:
+    if three_d and initial["u"] == 0.0 and initial["v"] == 0.0 and initial["w"] == 0.0:
+        raise ConfigError(
+            "initial.u = 0 with initial.v = initial.w = 0: the vehicle must move at the start "
+            "(total speed v_t > 0; the flow and path angles are undefined at v_t = 0); "
+            "set initial.u != 0 (default: controller.u_d)",
+            key="initial.u",
+        )
+    if not three_d and initial["u"] == 0.0 and initial["v"] == 0.0:
+        raise ConfigError(
+            "initial.u = 0 with initial.v = 0: the vehicle must move at the start "
+            "(total speed v_t > 0; the sideslip and the path angle are undefined at v_t = 0); "
+            "set initial.u != 0 (default: controller.u_d)",
+            key="initial.u",
+        )
+
+
+def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    plant = errors.attempt(lambda: _plant2(data["vehicle"]))
+    model = errors.attempt(lambda: _model2(data))
+    path = errors.attempt(lambda: _path2(data["path"]))
+    controller = None
+    if model is not None and path is not None:
+        controller = errors.attempt(lambda: _controller2(data, model, path))
+    if controller is not None:
+        errors.attempt(lambda: _moving(data["initial"], three_d=False))
+    if plant is None or model is None or path is None or controller is None:
+        return None
+    init = data["initial"]
+    state = (init["x"], init["y"], init["psi"], init["u"], init["v"], init["r"])
+    return Built(plant, path, controller, state, model)
+
+
+# ------------------------------------------------------------------ 3-D
+
+#: The state of simulate_3d, in its order.
+STATE_KEYS_3D = ("x", "y", "z", "theta", "psi", "u", "v", "w", "q", "r")
+
+
+def _dopan(params: Mapping[str, Any], prefix: str, rename: Mapping[str, str] | None = None) -> _core.DoPan:
+    return _qualified(lambda: _core.DoPan(**{k: params[k] for k in DO_PAN_KEYS}), prefix, rename)
+
+
+def _disturbance(section: Mapping[str, Any]) -> _core.Disturbance:
+    kind = section["kind"]
+
+    def make() -> _core.Disturbance:
+        if kind == "z21":
+            return _core.Disturbance.z21(section["sudden"])
+        if kind == "current":
+            return _core.Disturbance.current(section["velocity"])
+        if kind == "series":
+            return _core.Disturbance.series(section["t"], section["values"])
+        return _core.Disturbance.none()
+
+    return _qualified(make, "disturbance")
+
+
+def _path3(section: Mapping[str, Any]) -> _core.Path3:
+    kind = section["kind"]
+
+    def make() -> _core.Path3:
+        if kind == "line3d":
+            return _core.Line3(section["start"], section["direction"])
+        if kind == "helix":
+            s = section
+            return _core.Helix(s["radius"], s["c"], s["z0"], s["dz"], center=s["center"])
+        return _core.Waypoints3(section["points"])
+
+    return _qualified(make, "path")
+
+
+#: The keys of a 3-D controller section that are not keyword arguments of its class.
+_NOT_PASSED_3D = ("kind", "config", "model", "model_error")
+
+
+def _controller3(data: Mapping[str, Any], path: _core.Path3, model: _core.DoPan) -> Any:
+    ctrl = data["controller"]
+    kwargs: dict[str, Any] = {k: v for k, v in ctrl.items() if k not in _NOT_PASSED_3D}
+    varpi0 = data["initial"]["varpi"]
+    try:
+        if ctrl["kind"] == "fuzzy":
+            return _core.FuzzyController(path, config=ctrl["config"], varpi0=varpi0, model=model, **kwargs)
+        return _core.FsmcController(model, path, config=ctrl["config"], varpi0=varpi0, **kwargs)
+    except ConfigError as e:
+        error = requalify(e, "controller", {"varpi0": "initial.varpi"})
+        if error.key == "controller.rate_limit":  # the binding reads 0 as "no limit"
+            error = ConfigError(f"{error.message} (or 0: no limit)", key=error.key)
+        raise error from None
+
+
+def _model3(data: Mapping[str, Any]) -> _core.DoPan:
+    stated = {name: f"controller.model_error.{name}" for name in data["controller"]["model_error"]}
+    return _dopan(_controller_params(data, DO_PAN_KEYS), "controller.model", stated)
+
+
+def _build3(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    vehicle = errors.attempt(lambda: _dopan(data["vehicle"], "vehicle"))
+    disturbance = errors.attempt(lambda: _disturbance(data["disturbance"]))
+    plant = None
+    if vehicle is not None and disturbance is not None:
+        plant = errors.attempt(lambda: _qualified(lambda: _core.DoPanPlant(vehicle, disturbance), "vehicle"))
+    model = errors.attempt(lambda: _model3(data))
+    path = errors.attempt(lambda: _path3(data["path"]))
+    controller = None
+    if model is not None and path is not None:
+        controller = errors.attempt(lambda: _controller3(data, path, model))
+    errors.attempt(lambda: _moving(data["initial"], three_d=True))
+    if plant is None or model is None or path is None or controller is None:
+        return None
+    return Built(plant, path, controller, tuple(data["initial"][k] for k in STATE_KEYS_3D), model)
+
+
+def build(data: Mapping[str, Any]) -> Built:
+    """The core objects of a validated scenario (its normalised dict).
+
+    Raises
+    ------
+    ConfigError
+        Every constructor's rejection, under the scenario keys.
+    """
+    errors = _Errors()
+    three_d = data["vehicle"]["model"] == VEHICLE_3D
+    built = (_build3 if three_d else _build2)(data, errors)
+    errors.raise_any()
+    assert built is not None
+    return built
+
+
+# ------------------------------------------------------------------ warnings
+
+
+def _warn(message: str) -> None:
+    """An AuvPathWarning attributed to the first caller outside this package."""
+    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    frame = sys._getframe(0)
+    level = 1
+    while frame.f_back is not None and os.path.abspath(frame.f_code.co_filename).startswith(package):
+        frame = frame.f_back
+        level += 1
+    warnings.warn(message, AuvPathWarning, stacklevel=level)
+
+
+def warn_unbracketed(ctrl: Mapping[str, Any], model: _core.Infante) -> None:
+    """Warn for switching bounds that do not contain the controller model's own q."""
+    if ctrl["kind"] != "robust":
+        return
+    values = {"q1": model.q1, "q2": model.q2, "q3": model.q3}
+    meaning = {"q1": "Y_v/m_v", "q2": "Y_v|v|/m_v", "q3": "m_ur/m_v"}
+    for q, (key, (lo, hi)) in q_bounds(ctrl, model).items():
+        if not lo <= values[q] <= hi:
+            given = f"{ctrl[key]} -> [{lo:.6g}, {hi:.6g}]" if key.endswith("_rel") else f"[{lo:g}, {hi:g}]"
+            _warn(
+                f"controller.{key} = {given} does not contain the controller model's {q} = "
+                f"{values[q]:.6g} ({meaning[q]}); the switching law assumes bounds that bracket the "
+                f"true {q} (a typo?)"
+            )

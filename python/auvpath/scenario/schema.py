@@ -1,0 +1,925 @@
+"""The scenario format, declared once: pydantic v2 models, one per section.
+
+Every key, its type, its default and the ranges only the format has are
+declared here; every default and preset comes from the core
+(:func:`auvpath._core.presets`), so no number is written twice. The Rust
+constructors check the ranges of the physics (gains > 0, ψ_a ∈ (0, π/2),
+q3 < 1, projection intervals containing the initial estimates, …): one source
+of truth, for firmware as for Python (:mod:`auvpath.scenario.build` reports
+their errors under the scenario keys).
+
+Sections are selected by a discriminator: the whole scenario by
+``vehicle.model`` (``"do_pan"``: 3-D, else 2-D), ``[vehicle]`` by ``model``,
+``[path]``, ``[controller]`` and ``[disturbance]`` by ``kind`` (a 3-D
+controller by ``kind`` and ``config``). A new controller, path or
+disturbance is one model and one entry in its union (:func:`tagged`); a new
+section is one field of :class:`Scenario2D` / :class:`Scenario3D`.
+
+Cross-field rules are validators of the section they belong to (``q_i`` or
+``q_i_rel``, the projection keys, ``t_f`` only with filtered rates, a
+parameter in ``[controller.model]`` or ``[controller.model_error]``, the
+kinematic controller only on the Infante plant, ``duration >= dt``); the
+cross-section defaults (``[controller.model]`` from ``[vehicle]``,
+``initial.u`` from ``controller.u_d``) are filled by the scenario's validator.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from typing import Annotated, Any, ClassVar, Literal, Union, get_args
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PlainValidator,
+    Tag,
+    WithJsonSchema,
+    create_model,
+    model_validator,
+)
+from pydantic.json_schema import SkipJsonSchema
+
+from auvpath import _core
+from auvpath.scenario.fields import (
+    Boolean,
+    Coefficients,
+    Interval,
+    Number,
+    Numbers,
+    Point2,
+    Point3,
+    Points2,
+    Points3,
+    String,
+    choice,
+    fail,
+    finite,
+    integer,
+    intervals,
+    number,
+    rows,
+    show,
+    vector,
+)
+
+#: The core's defaults and presets (see :func:`auvpath._core.presets`).
+PRESETS: dict[str, dict[str, Any]] = _core.presets()
+_VEHICLES = PRESETS["vehicle"]
+_CONTROLLERS = PRESETS["controller"]
+_LS07 = _CONTROLLERS["ls07"]
+_ROBUST = _CONTROLLERS["robust"]
+
+#: The vehicle model of the 3-D scenarios.
+VEHICLE_3D = "do_pan"
+INFANTE_KEYS: tuple[str, ...] = tuple(_core.Infante.PARAMETER_NAMES)
+DO_PAN_KEYS: tuple[str, ...] = tuple(_core.DoPan.PARAMETER_NAMES)
+#: The terms of the richer plant besides the Infante parameters.
+RICH_KEYS = ("munk", "N_rr", "surge_coriolis")
+Q_NAMES = ("q1", "q2", "q3")
+
+
+class Section(BaseModel):
+    """A table of the scenario: unknown keys rejected, values normalised."""
+
+    model_config = ConfigDict(extra="forbid", protected_namespaces=(), validate_default=False)
+
+    #: Appended to "unknown key" ("for a line path").
+    what: ClassVar[str] = ""
+    #: The section's name in "missing; required for a {noun}" messages.
+    noun: ClassVar[str] = ""
+
+    @classmethod
+    def allowed_keys(cls) -> tuple[str, ...]:
+        return tuple(cls.model_fields)
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        """The message (after the key) for a key this section does not have."""
+        return f": unknown key{cls.what}; allowed keys: {', '.join(cls.allowed_keys())}"
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        """The message (after the key) for a required key that is absent."""
+        keys = [k for k in cls.allowed_keys() if k != "kind"]
+        return f": missing; required for a {cls.noun} (keys: {', '.join(keys)})"
+
+
+def selected(model: type[BaseModel], selector: str) -> str:
+    """The value of the selector (``kind``, ``config``) a union member is for."""
+    return str(get_args(model.model_fields[selector].annotation)[0])
+
+
+def _field(default: Any, description: str) -> Any:
+    return Field(default, description=description)
+
+
+# ------------------------------------------------------------------ tagged unions
+
+
+def tagged(
+    section: str,
+    selector: str,
+    members: Mapping[str, Any],
+    *,
+    default: str | None = None,
+    elsewhere: Callable[[str], str | None] = lambda kind: None,
+    tag: Callable[[Mapping[str, Any], str], str | None] | None = None,
+) -> Any:
+    """A union of section models chosen by the key ``selector`` (``kind``,
+    ``model``), ``default`` when it is absent.
+
+    The members are tagged ``"=section:kind"`` (the error converter recognises
+    the tags in error locations and drops them from the dotted key). A value
+    that selects no member goes to a member that only rejects it, with the
+    message naming the selector: missing, wrong type, unknown (``elsewhere``
+    gives the message for a kind of the other dimension), or what ``tag``
+    says for a member chosen by more than the selector.
+    """
+    allowed = ", ".join(repr(k) for k in dict.fromkeys(m.split("/")[0] for m in members))
+
+    def choose(value: Any) -> str:
+        if not isinstance(value, Mapping):
+            return f"={section}:!"
+        kind = value.get(selector, default)
+        if not isinstance(kind, str):
+            return f"={section}:!"
+        if tag is not None:
+            found = tag(value, kind)
+            return f"={section}:{found}" if found is not None else f"={section}:!"
+        return f"={section}:{kind}" if kind in members else f"={section}:!"
+
+    def reject(value: Any) -> Any:
+        if not isinstance(value, Mapping):
+            raise fail(f" = {show(value)}: wrong type {type(value).__name__}, expected a table")
+        if selector not in value and default is None:
+            raise fail(f": missing; required, allowed {allowed}", at=f".{selector}")
+        kind = value.get(selector, default)
+        if not isinstance(kind, str):
+            raise fail(f" = {show(kind)}: wrong type {type(kind).__name__}, expected a string", at=f".{selector}")
+        message = elsewhere(kind)
+        if message is not None:
+            raise fail(f" = {kind!r}: {message}", at=f".{selector}")
+        if tag is not None and kind in {m.split("/")[0] for m in members}:
+            raise tag_error(value, kind)
+        raise fail(f" = {kind!r}: unknown, allowed {allowed}", at=f".{selector}")
+
+    tag_error: Callable[[Mapping[str, Any], str], Exception] = getattr(tag, "error", None)  # type: ignore[assignment]
+    options = [Annotated[model, Tag(f"={section}:{name}")] for name, model in members.items()]
+    options.append(SkipJsonSchema[Annotated[Any, PlainValidator(reject), Tag(f"={section}:!")]])  # type: ignore[misc]
+    for name, model in members.items():
+        TAGGED[f"={section}:{name}"] = model
+    return Annotated[Union[tuple(options)], Discriminator(choose)]  # noqa: UP007
+
+
+#: Tag -> section model (for the error converter).
+TAGGED: dict[str, type[Section]] = {}
+
+
+# ------------------------------------------------------------------ vehicle
+
+_INFANTE_DOC = {
+    "m": "mass, kg",
+    "Iz": "yaw moment of inertia, kg m^2",
+    "X_udot": "added mass in surge, kg",
+    "Y_vdot": "added mass in sway, kg",
+    "N_rdot": "added inertia in yaw, kg m^2",
+    "X_uu": "quadratic surge drag X_u|u|, kg/m",
+    "X_vv": "surge drag from sway X_vv, kg/m",
+    "Y_v": "linear sway damping, kg/s",
+    "Y_vv": "quadratic sway damping Y_v|v|, kg/m",
+    "Y_r": "sway force from yaw rate, kg m/s",
+    "N_v": "yaw moment from sway, kg m/s",
+    "N_vv": "yaw moment N_v|v|, kg",
+    "N_r": "yaw damping, kg m^2/s",
+}
+_DO_PAN_DOC = {
+    "GM_L": "longitudinal metacentric height, m (0.1 is a placeholder)",
+    "W": "weight, N",
+    "tau_u_max": "surge force limit, N",
+    "tau_q_max": "pitch moment limit, N m",
+    "tau_r_max": "yaw moment limit, N m",
+}
+
+
+def _params(preset: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any]:
+    return {
+        key: (Boolean if isinstance(value, bool) else Number, _field(value, docs.get(key, "")))
+        for key, value in preset.items()
+    }
+
+
+class _Vehicle2(Section):
+    what = ""
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in RICH_KEYS and key not in cls.model_fields:
+            return (
+                ": only for the richer plant (model = 'infante_rich'), not model = 'infante'; "
+                "set vehicle.model or remove it"
+            )
+        return super().unknown_key(key, value)
+
+
+InfanteVehicle = create_model(
+    "InfanteVehicle",
+    __base__=_Vehicle2,
+    __doc__="The Infante AUV (SPEC section 1), the PARAMETERS.md preset; any parameter overridden.",
+    model=(Literal["infante"], _field("infante", "vehicle model")),
+    **_params(_VEHICLES["infante"], _INFANTE_DOC),
+)
+_RICH_DOC = {
+    "munk": "Munk yaw moment munk*u*v, kg (placeholder)",
+    "N_rr": "quadratic yaw damping N_rr*r|r|, kg m^2 (placeholder)",
+    "surge_coriolis": "surge Coriolis term m_v v r on/off",
+}
+InfanteRichVehicle = create_model(
+    "InfanteRichVehicle",
+    __base__=_Vehicle2,
+    __doc__="The Infante model plus unmodelled terms that no controller models (LJ08 section III-D).",
+    model=(Literal["infante_rich"], _field(..., "vehicle model")),
+    **_params(_VEHICLES["infante_rich"], {**_INFANTE_DOC, **_RICH_DOC}),
+)
+
+
+class _Vehicle3(Section):
+    what = " for model = 'do_pan'"
+
+
+DoPanVehicle = create_model(
+    "DoPanVehicle",
+    __base__=_Vehicle3,
+    __doc__="The 5-DOF Do & Pan AUV of Z21 (SPEC section 7) with its actuator limits; any parameter overridden.",
+    model=(Literal["do_pan"], _field(..., "vehicle model: the 3-D vehicle")),
+    **_params(_VEHICLES["do_pan"], _DO_PAN_DOC),
+)
+TAGGED["=vehicle:do_pan"] = DoPanVehicle
+
+Vehicle2 = tagged(
+    "vehicle",
+    "model",
+    {"infante": InfanteVehicle, "infante_rich": InfanteRichVehicle},
+    default="infante",
+    elsewhere=lambda m: None,
+)
+
+# ------------------------------------------------------------------ paths
+
+
+class _Path(Section):
+    noun_kind: ClassVar[str] = ""
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        return f": unknown key for a {cls.noun_kind} path; allowed keys: {', '.join(cls.allowed_keys())}"
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        keys = [k for k in cls.allowed_keys() if k != "kind"]
+        return f": missing; required for a {cls.noun_kind} path (keys: {', '.join(keys)})"
+
+
+class LinePath(_Path):
+    """Straight line through ``start`` with ``heading``; mu = arc length from ``start``."""
+
+    noun_kind = "line"
+    kind: Literal["line"]
+    start: Point2 = Field(description="a point [x, y] on the line, m")
+    heading: Number = Field(description="direction of travel, rad")
+
+
+class CirclePath(_Path):
+    """Circle; mu = arc length from center + radius (1, 0), counter-clockwise unless ``clockwise``."""
+
+    noun_kind = "circle"
+    kind: Literal["circle"]
+    center: Point2 = Field(description="[x, y], m")
+    radius: Number = Field(description="m (> 0)")
+    clockwise: Boolean = _field(False, "direction of travel")
+
+
+class PolynomialPath(_Path):
+    """x(mu) = sum x[i] mu^i, y(mu) = sum y[i] mu^i."""
+
+    noun_kind = "polynomial"
+    kind: Literal["polynomial"]
+    x: Coefficients = Field(description="coefficients [a0, ..., an] of x(mu)")
+    y: Coefficients = Field(description="coefficients [b0, ..., bn] of y(mu)")
+
+
+class WaypointsPath(_Path):
+    """Quintic C4 spline through the waypoints; mu = cumulative chord length."""
+
+    noun_kind = "waypoints"
+    kind: Literal["waypoints"]
+    points: Points2 = Field(description="waypoints [[x, y], ...], m")
+
+
+class Line3Path(_Path):
+    """3-D straight line; varpi = arc length from ``start``."""
+
+    noun_kind = "line3d"
+    kind: Literal["line3d"]
+    start: Point3 = Field(description="[x, y, z], m")
+    direction: Point3 = Field(description="[dx, dy, dz] (non-zero)")
+
+
+class HelixPath(_Path):
+    """x = cx + R cos(c varpi), y = cy + R sin(c varpi), z = z0 + dz varpi."""
+
+    noun_kind = "helix"
+    kind: Literal["helix"]
+    radius: Number = Field(description="R, m (> 0)")
+    c: Number = Field(description="angular rate per unit varpi (!= 0)")
+    z0: Number = Field(description="depth at varpi = 0, m")
+    dz: Number = Field(description="depth per unit varpi")
+    center: Point2 = _field([0.0, 0.0], "[cx, cy], m")
+
+
+class Waypoints3Path(_Path):
+    """Quintic C4 spline through 3-D waypoints; varpi = cumulative chord length."""
+
+    noun_kind = "waypoints3d"
+    kind: Literal["waypoints3d"]
+    points: Points3 = Field(description="waypoints [[x, y, z], ...], m")
+
+
+PATHS_2D: dict[str, type[_Path]] = {
+    "line": LinePath,
+    "circle": CirclePath,
+    "polynomial": PolynomialPath,
+    "waypoints": WaypointsPath,
+}
+PATHS_3D: dict[str, type[_Path]] = {"line3d": Line3Path, "helix": HelixPath, "waypoints3d": Waypoints3Path}
+
+
+def _kinds(kinds: Mapping[str, Any]) -> str:
+    return ", ".join(repr(k) for k in kinds)
+
+
+Path2 = tagged(
+    "path",
+    "kind",
+    PATHS_2D,
+    elsewhere=lambda k: (
+        f"a 3-D path, for the 3-D vehicle (vehicle.model = 'do_pan'); the 2-D paths are {_kinds(PATHS_2D)}"
+        if k in PATHS_3D
+        else None
+    ),
+)
+Path3 = tagged(
+    "path",
+    "kind",
+    PATHS_3D,
+    elsewhere=lambda k: (
+        f"a 2-D path, but vehicle.model = 'do_pan' is the 3-D vehicle; the 3-D paths are {_kinds(PATHS_3D)}"
+        if k in PATHS_2D
+        else None
+    ),
+)
+
+# ------------------------------------------------------------------ controller model tables
+
+
+def _model_tables(name: str, keys: tuple[str, ...], model: str) -> tuple[type[Section], type[Section]]:
+    """``[controller.model]`` (the parameters, default: the plant's) and
+    ``[controller.model_error]`` (relative errors e > -1 of the plant's)."""
+    table = create_model(
+        f"{name}Model",
+        __base__=Section,
+        __doc__="The controller's own model parameters (default: the plant's).",
+        model=(choice(model), _field(model, "model of the parameters")),
+        **{k: (Number | None, _field(None, "default: the plant's value")) for k in keys},
+    )
+    errors = create_model(
+        f"{name}ModelError",
+        __base__=Section,
+        __doc__="The controller's parameters as relative errors e of the plant's: value = vehicle value * (1 + e).",
+        **{
+            k: (
+                number(gt=-1.0, note=f" (the controller's value is vehicle.{k} * (1 + e))") | None,
+                _field(None, "relative error, > -1"),
+            )
+            for k in keys
+        },
+    )
+    return table, errors
+
+
+InfanteModel, InfanteModelError = _model_tables("Infante", INFANTE_KEYS, "infante")
+DoPanModel, DoPanModelError = _model_tables("DoPan", DO_PAN_KEYS, "do_pan")
+
+
+class _Controller(Section):
+    """The parts every controller has: its own model, given or as errors."""
+
+    @model_validator(mode="after")
+    def _model_or_error(self) -> Any:
+        model, errors = self.model, self.model_error  # type: ignore[attr-defined]
+        for key in errors.model_fields_set:
+            if key in model.model_fields_set:
+                raise fail(
+                    f": controller.model.{key} is given as well; state the controller's {key} either as a value "
+                    f"([controller.model]) or as a relative error of the plant's ([controller.model_error]), not both",
+                    at=f".model_error.{key}",
+                )
+        return self
+
+    def fill_model(self, vehicle: Mapping[str, Any]) -> None:
+        """``[controller.model]``: the plant's values where neither a value nor an error is given."""
+        model, errors = self.model, self.model_error  # type: ignore[attr-defined]
+        for key in type(model).model_fields:
+            if key != "model" and getattr(model, key) is None and getattr(errors, key) is None:
+                setattr(model, key, vehicle[key])
+
+
+# ------------------------------------------------------------------ 2-D controllers
+
+_GAIN_DOC = {
+    "u_d": "desired surge speed, m/s",
+    "k1": "heading-error gain, 1/s",
+    "k2": "virtual-target gain, 1/s",
+    "k3": "yaw-rate error gain, 1/s",
+    "k4": "surge-speed error gain, 1/s",
+    "k5": "backstepping coupling, 1/s^2",
+    "k_delta": "approach-angle gain, 1/m",
+    "psi_a": "approach angle, rad, in (0, pi/2)",
+}
+
+
+def _gain(key: str) -> Any:
+    return _field(_LS07[key], f"{_GAIN_DOC[key]} (LS07 Table III)")
+
+
+class _Controller2(_Controller):
+    model: InfanteModel = Field(default_factory=InfanteModel, description="the controller's own model")  # type: ignore[valid-type]
+    model_error: InfanteModelError = Field(  # type: ignore[valid-type]
+        default_factory=InfanteModelError, description="relative errors of the plant's parameters"
+    )
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        kind = selected(cls, "kind")
+        gains = [k for k in cls.allowed_keys() if k in _GAIN_DOC]
+        if key in _GAIN_DOC:
+            return f": not used by the {kind} controller (it uses {', '.join(gains)}); remove it"
+        if key in RobustController.model_fields and key not in cls.model_fields:
+            return (
+                f": an option of the robust controller, not used by the {kind} controller; "
+                f"set controller.kind = 'robust' or remove it"
+            )
+        return super().unknown_key(key, value)
+
+
+class KinematicController(_Controller2):
+    """LS07 Prop. 1: the kinematic (yaw-rate) law; u and r commanded directly."""
+
+    kind: Literal["kinematic"]
+    u_d: Number = _gain("u_d")
+    k1: Number = _gain("k1")
+    k2: Number = _gain("k2")
+    k_delta: Number = _gain("k_delta")
+    psi_a: Number = _gain("psi_a")
+
+
+class DynamicController(_Controller2):
+    """LS07 Prop. 2: dynamic backstepping, forces (F, Gamma)."""
+
+    kind: Literal["dynamic"] = "dynamic"
+    u_d: Number = _gain("u_d")
+    k1: Number = _gain("k1")
+    k2: Number = _gain("k2")
+    k3: Number = _gain("k3")
+    k4: Number = _gain("k4")
+    k5: Number = _gain("k5")
+    k_delta: Number = _gain("k_delta")
+    psi_a: Number = _gain("psi_a")
+
+
+def _q_doc(q: str) -> str:
+    return f"switching bounds [lo, hi] of {q} (default {_ROBUST[q]}, LJ08 section IV)"
+
+
+class RobustController(DynamicController):
+    """LJ08 section III-D: the hybrid adaptive/switching controller (SPEC section 6)."""
+
+    kind: Literal["robust"]  # type: ignore[assignment]
+    q1: Interval | None = Field(None, description=_q_doc("q1"), json_schema_extra={"default": _ROBUST["q1"]})
+    q1_rel: Interval | None = _field(None, "instead of q1: [q1_model (1 + a), q1_model (1 + b)], sorted")
+    q2: Interval | None = Field(None, description=_q_doc("q2"), json_schema_extra={"default": _ROBUST["q2"]})
+    q2_rel: Interval | None = _field(None, "instead of q2: relative to the controller model's q2")
+    q3: Interval | None = Field(None, description=_q_doc("q3"), json_schema_extra={"default": _ROBUST["q3"]})
+    q3_rel: Interval | None = _field(None, "instead of q3: relative to the controller model's q3")
+    lambda_p: vector(7) = _field(_ROBUST["lambda_p"], "adaptation gains of p-hat: one number or 7 (>= 0)")
+    lambda_d: vector(3) = _field(_ROBUST["lambda_d"], "adaptation gains of d-hat: one number or 3 (>= 0)")
+    variant: choice("paper", "lyapunov") = _field(_ROBUST["variant"], "'lyapunov' cancels the cross term")
+    q3_rule: choice("derived", "lj08_printed") = _field(_ROBUST["q3_rule"], "'lj08_printed': eq. 28 as printed")
+    switching: Boolean = _field(_ROBUST["switching"], "false: q-hat fixed at the controller model's q")
+    dwell_time: Number = _field(_ROBUST["dwell_time"], "shortest time between two switches of one q-hat, s")
+    hysteresis: vector(3) = _field(_ROBUST["hysteresis"], "band on the switching functions: one number or 3")
+    projection: Boolean = _field(_ROBUST["projection"], "clamp p-hat, d-hat to intervals")
+    p_bounds: intervals(7) | None = _field(None, "7 intervals for p-hat, each containing its initial value")
+    d_bounds: intervals(3) | None = _field(None, "3 intervals for d-hat")
+    projection_margin: number(gt=0.0) | None = _field(
+        None, "x > 0: [v/(1+x), v(1+x)] around each initial estimate v, for the bounds not given"
+    )
+
+    @model_validator(mode="after")
+    def _options(self) -> RobustController:
+        for q in Q_NAMES:
+            rel = f"{q}_rel"
+            if getattr(self, q) is not None and getattr(self, rel) is not None:
+                raise fail(
+                    f": controller.{q} is given as well; give the bounds of {q} either explicitly ({q} = [lo, hi]) "
+                    f"or relative to the controller model ({rel} = [a, b]), not both",
+                    at=f".{rel}",
+                )
+            if getattr(self, rel) is None and getattr(self, q) is None:
+                setattr(self, q, list(_ROBUST[q]))
+        given = [k for k in ("p_bounds", "d_bounds", "projection_margin") if getattr(self, k) is not None]
+        if not self.projection:
+            if given:
+                raise fail(
+                    ": used only with projection = true (projection is off); "
+                    "set controller.projection = true or remove it",
+                    at=f".{given[0]}",
+                )
+            return self
+        missing = [k for k in ("p_bounds", "d_bounds") if getattr(self, k) is None]
+        if missing and self.projection_margin is None:
+            raise fail(
+                f": missing; projection = true needs {' and '.join(missing)} or projection_margin = x "
+                f"(the intervals [v/(1+x), v(1+x)] around the initial estimates)",
+                at=".projection_margin",
+            )
+        if not missing and self.projection_margin is not None:
+            raise fail(": unused, p_bounds and d_bounds are both given; remove it", at=".projection_margin")
+        return self
+
+
+CONTROLLERS_2D: dict[str, type[_Controller2]] = {
+    "dynamic": DynamicController,
+    "kinematic": KinematicController,
+    "robust": RobustController,
+}
+
+# ------------------------------------------------------------------ 3-D controllers
+
+#: The type and meaning of every 3-D controller key; the defaults are the
+#: presets of each configuration (``_core.presets()["controller"]["fuzzy"]``).
+_KEYS_3D: dict[str, tuple[Any, str]] = {
+    "u_d": (Number, "desired surge speed, m/s"),
+    "k1": (Number, "along-track gain, 1/s"),
+    "k2": (Number, "pitch-channel gain, 1/s"),
+    "k3": (Number, "yaw-channel gain, 1/s"),
+    "psi_a": (Number, "approach angle in yaw, rad, in (0, pi/2]"),
+    "theta_a": (Number, "approach angle in pitch, rad, in (0, pi/2]"),
+    "k_psi": (Number, "approach-angle gain in yaw, 1/m"),
+    "k_theta": (Number, "approach-angle gain in pitch, 1/m"),
+    "gamma": (Number, "position weight in V1, m^2"),
+    "rate_limit": (Number, "bound on the flight-path-rate part of q_d, r_d, rad/s (0: none)"),
+    "cos_theta_e": (Boolean, "cos(theta_e) on the y_e cross term (exact cancellation in V1-dot)"),
+    "flow_rates": (choice("filtered", "imu"), "alpha-dot, beta-dot filtered or from the IMU"),
+    "t_f": (Number, "time constant of the filtered flow-angle rates, s (filtered only)"),
+    "pitch_limit": (Number, "|theta| at which the run stops, rad, in (0, pi/2)"),
+    **{f"k{i}": (Number, f"kinetic gain of channel {c}") for i, c in zip((4, 5, 6), "uqr", strict=True)},
+    **{f"zeta_{a}{c}": (Number, f"adaptation gain zeta_{a} of channel {c}") for c in "uqr" for a in ("xi", "D", "g")},
+    "boundary": (vector(3), "tanh boundary layer per channel u, q, r: one number or 3"),
+    "g_max": (Number, "upper bound of the projected g-hat"),
+    "g0": (vector(3), "initial g-hat per channel: one number or 3"),
+    "D0": (vector(3), "initial D-hat per channel: one number or 3"),
+    "span": (vector(3), "fuzzy input span per channel: one number or 3"),
+    "units": (choice("si", "acceleration"), "units of the kinetic gains"),
+    **{f"k{i}f": (Number, f"FSMC gain k{i}f") for i in range(1, 7)},
+    **{f"zeta_{c}f": (Number, f"FSMC switching gain of channel {c}") for c in "uqr"},
+    "t_fd": (Number, "time constant of the FSMC's filtered derivatives, s"),
+}
+CONFIGS_3D: tuple[str, ...] = tuple(_CONTROLLERS["fuzzy"])
+#: The configuration of a 3-D controller without ``config``.
+DEFAULT_CONFIG_3D = "practical"
+
+
+class _Controller3(_Controller):
+    model: DoPanModel = Field(default_factory=DoPanModel, description="the controller's own (nominal) model")  # type: ignore[valid-type]
+    model_error: DoPanModelError = Field(  # type: ignore[valid-type]
+        default_factory=DoPanModelError, description="relative errors of the plant's parameters"
+    )
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        kind = selected(cls, "kind")
+        config = selected(cls, "config")
+        other = "fsmc" if kind == "fuzzy" else "fuzzy"
+        if key in _CONTROLLERS[other][config] and key not in cls.model_fields:
+            return (
+                f": a gain of the {other} controller, not used by the {kind} controller; "
+                f"set controller.kind = {other!r} or remove it"
+            )
+        if any(key in _CONTROLLERS[kind][c] for c in CONFIGS_3D) and key not in cls.model_fields:
+            users = [c for c in CONFIGS_3D if key in _CONTROLLERS[kind][c]]
+            return (
+                f": an option of the {' and '.join(repr(c) for c in users)} configuration (config = {users[0]!r}), "
+                f"not of config = {config!r} (the paper law uses sign() and an unbounded g-hat); remove it"
+            )
+        return f": unknown key for the {kind} controller; allowed keys: {', '.join(cls.allowed_keys())}"
+
+    @model_validator(mode="after")
+    def _flow_rates(self) -> Any:
+        if self.flow_rates == "imu":  # type: ignore[attr-defined]
+            if "t_f" in self.model_fields_set:
+                raise fail(
+                    ": the time constant of the filtered flow-angle rates, unused with flow_rates = 'imu' "
+                    "(exact rates from the IMU); remove it",
+                    at=".t_f",
+                )
+            self.t_f = None  # type: ignore[attr-defined]
+        return self
+
+
+def _controller3(kind: str, config: str) -> type[_Controller3]:
+    preset = _CONTROLLERS[kind][config]
+    law = "Z21's adaptive fuzzy controller (SPEC section 9)" if kind == "fuzzy" else "the fuzzy SMC baseline"
+    fields: dict[str, Any] = {
+        # a selector has a default only where the discriminator has one (so that
+        # exactly one member of the JSON Schema's oneOf matches a document)
+        "kind": (Literal[kind], _field(kind if kind == "fuzzy" else ..., "controller kind (default 'fuzzy')")),
+        "config": (
+            Literal[config],
+            _field(
+                config if config == DEFAULT_CONFIG_3D else ..., f"the core's preset (default {DEFAULT_CONFIG_3D!r})"
+            ),
+        ),
+    }
+    for key, value in preset.items():
+        kind_of, doc = _KEYS_3D[key]
+        optional = key == "t_f"  # dropped with flow_rates = "imu"
+        fields[key] = (kind_of | None if optional else kind_of, _field(value, doc))
+    return create_model(  # type: ignore[no-any-return]
+        f"{kind.capitalize()}{config.capitalize()}Controller",
+        __base__=_Controller3,
+        __doc__=f"{law}, config = {config!r}: defaults are the core's preset.",
+        **fields,
+    )
+
+
+CONTROLLERS_3D: dict[str, type[_Controller3]] = {
+    f"{kind}/{config}": _controller3(kind, config) for kind in ("fuzzy", "fsmc") for config in CONFIGS_3D
+}
+KINDS_3D = ("fuzzy", "fsmc")
+
+
+def _config_tag(value: Mapping[str, Any], kind: str) -> str | None:
+    config = value.get("config", DEFAULT_CONFIG_3D)
+    key = f"{kind}/{config}"
+    return key if key in CONTROLLERS_3D else None
+
+
+def _config_error(value: Mapping[str, Any], kind: str) -> Exception:
+    config = value.get("config")
+    if not isinstance(config, str):
+        return fail(f" = {show(config)}: wrong type {type(config).__name__}, expected a string", at=".config")
+    return fail(f" = {config!r}: unknown, allowed {', '.join(repr(c) for c in CONFIGS_3D)}", at=".config")
+
+
+_config_tag.error = _config_error  # type: ignore[attr-defined]
+
+Controller2 = tagged(
+    "controller",
+    "kind",
+    CONTROLLERS_2D,
+    default="dynamic",
+    elsewhere=lambda k: (
+        f"a 3-D controller (Z21), for vehicle.model = 'do_pan'; the 2-D controllers are {_kinds(CONTROLLERS_2D)}"
+        if k in KINDS_3D
+        else None
+    ),
+)
+Controller3 = tagged(
+    "controller",
+    "kind",
+    CONTROLLERS_3D,
+    default="fuzzy",
+    elsewhere=lambda k: (
+        f"a 2-D controller, but vehicle.model = 'do_pan' is the 3-D vehicle; the 3-D controllers are "
+        f"{', '.join(repr(k) for k in KINDS_3D)}"
+        if k in CONTROLLERS_2D
+        else None
+    ),
+    tag=_config_tag,
+)
+
+# ------------------------------------------------------------------ disturbance
+
+
+class _Disturbance(Section):
+    noun_kind: ClassVar[str] = ""
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        return f": unknown key for a {cls.noun_kind} disturbance; allowed keys: {', '.join(cls.allowed_keys())}"
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        keys = [k for k in cls.allowed_keys() if k != "kind"]
+        return f": missing; required for a {cls.noun_kind} disturbance (keys: {', '.join(keys)})"
+
+
+class NoDisturbance(_Disturbance):
+    """No disturbance."""
+
+    noun_kind = "none"
+    kind: Literal["none"] = "none"
+
+
+class Z21Disturbance(_Disturbance):
+    """Z21 eq. 42, applied by the plant."""
+
+    noun_kind = "z21"
+    kind: Literal["z21"]
+    sudden: Boolean = _field(False, "add the 100-105 s sudden extra")
+
+
+class CurrentDisturbance(_Disturbance):
+    """A constant ocean current."""
+
+    noun_kind = "current"
+    kind: Literal["current"]
+    velocity: Point3 = Field(description="[vx, vy, vz], inertial NED, m/s")
+
+
+class SeriesDisturbance(_Disturbance):
+    """A time series of the five generalised disturbance forces, linearly interpolated."""
+
+    noun_kind = "series"
+    kind: Literal["series"]
+    t: Numbers = Field(description="times, s (increasing)")
+    values: rows(5) = Field(description="[[tau_du, tau_dv, tau_dw, tau_dq, tau_dr], ...] at each time")
+
+
+DISTURBANCES: dict[str, type[_Disturbance]] = {
+    "none": NoDisturbance,
+    "z21": Z21Disturbance,
+    "current": CurrentDisturbance,
+    "series": SeriesDisturbance,
+}
+Disturbance = tagged("disturbance", "kind", DISTURBANCES)
+
+# ------------------------------------------------------------------ initial state, simulation
+
+
+class Initial2(Section):
+    """The initial state of a 2-D run."""
+
+    what = " for a 2-D scenario (3-D keys need vehicle.model = 'do_pan')"
+    x: Number = _field(0.0, "m")
+    y: Number = _field(0.0, "m")
+    psi: Number = _field(0.0, "yaw psi_B, rad")
+    u: Number | None = Field(None, description="surge, m/s (default: controller.u_d)")
+    v: Number = _field(0.0, "sway, m/s")
+    r: Number = _field(0.0, "yaw rate, rad/s")
+    mu: Number = _field(0.0, "initial virtual-target parameter")
+
+
+def _pitch(value: Any) -> float:
+    theta = finite(value)
+    if not abs(theta) < math.pi / 2 - 1e-9:
+        raise fail(f" = {theta}: out of range, allowed (-pi/2, pi/2) (the Euler kinematics are singular at +-pi/2)")
+    return theta
+
+
+def _substeps(value: Any) -> int:
+    n = integer(value)
+    if n < 1:
+        raise fail(f" = {n}: out of range, allowed integer >= 1")
+    return n
+
+
+class Initial3(Section):
+    """The initial state of a 3-D run."""
+
+    what = " for a 3-D scenario (vehicle.model = 'do_pan')"
+    x: Number = _field(0.0, "m")
+    y: Number = _field(0.0, "m")
+    z: Number = _field(0.0, "depth, m")
+    theta: Annotated[
+        Any,
+        PlainValidator(_pitch),
+        WithJsonSchema({"type": "number", "exclusiveMinimum": -math.pi / 2, "exclusiveMaximum": math.pi / 2}),
+    ] = _field(0.0, "pitch, rad, in (-pi/2, pi/2)")
+    psi: Number = _field(0.0, "yaw, rad")
+    u: Number | None = Field(None, description="surge, m/s (default: controller.u_d)")
+    v: Number = _field(0.0, "sway, m/s")
+    w: Number = _field(0.0, "heave, m/s")
+    q: Number = _field(0.0, "pitch rate, rad/s")
+    r: Number = _field(0.0, "yaw rate, rad/s")
+    varpi: Number = _field(0.0, "initial path parameter")
+
+
+class Simulation(Section):
+    """The fixed-rate loop."""
+
+    dt: number(gt=0.0, unit=" s") = _field(0.01, "control period, s")
+    duration: Number = _field(100.0, "s (>= dt; rounded to whole periods)")
+    substeps: Annotated[Any, PlainValidator(_substeps), WithJsonSchema({"type": "integer", "minimum": 1})] = _field(
+        1, "RK4 steps per control period (integer >= 1)"
+    )
+
+    @model_validator(mode="after")
+    def _duration(self) -> Simulation:
+        if not self.duration >= self.dt:
+            raise fail(f" = {self.duration}: out of range, allowed [dt, inf) s with dt = {self.dt} s", at=".duration")
+        return self
+
+
+# ------------------------------------------------------------------ scenarios
+
+TOP_KEYS = ("name", "description")
+SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation")
+
+
+class _Scenario(Section):
+    name: String = Field(description="scenario name (default: the file or bundled name)")
+    description: String = _field("", "free text")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        what = "section" if isinstance(value, Mapping) else "key"
+        return f": unknown {what}; allowed sections: {', '.join(SECTIONS)}; top-level keys: {', '.join(TOP_KEYS)}"
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        kinds = PATHS_2D if cls is Scenario2D else PATHS_3D
+        return f": missing section [path]; required, with kind = {_kinds(kinds)}"
+
+    def _fill(self) -> None:
+        vehicle = self.vehicle.model_dump()  # type: ignore[attr-defined]
+        self.controller.fill_model(vehicle)  # type: ignore[attr-defined]
+        if self.initial.u is None:  # type: ignore[attr-defined]
+            self.initial.u = self.controller.u_d  # type: ignore[attr-defined]
+
+
+class Scenario2D(_Scenario):
+    """A 2-D scenario: the Infante AUV (LS07, LJ08)."""
+
+    vehicle: Vehicle2 = Field(default_factory=InfanteVehicle, description="the plant")
+    path: Path2 = Field(description="the path to follow")
+    controller: Controller2 = Field(default_factory=DynamicController, description="the controller")
+    initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key == "disturbance":
+            return (
+                ": a section of 3-D scenarios (vehicle.model = 'do_pan'); the 2-D plants have no "
+                "disturbance model; remove it"
+            )
+        return super().unknown_key(key, value)
+
+    @model_validator(mode="after")
+    def _cross(self) -> Scenario2D:
+        if self.controller.kind == "kinematic" and self.vehicle.model != "infante":
+            raise fail(
+                f" = 'kinematic': the kinematic controller commands u and r directly and drives "
+                f"vehicle.model = 'infante' only, not {self.vehicle.model!r}; use kind = 'dynamic' or 'robust'",
+                at="controller.kind",
+            )
+        self._fill()
+        return self
+
+
+class Scenario3D(_Scenario):
+    """A 3-D scenario: the 5-DOF Do & Pan AUV (Z21)."""
+
+    vehicle: DoPanVehicle = Field(description="the plant: vehicle.model = 'do_pan'")  # type: ignore[valid-type]
+    path: Path3 = Field(description="the path to follow")
+    controller: Controller3 = Field(
+        default_factory=CONTROLLERS_3D[f"fuzzy/{DEFAULT_CONFIG_3D}"], description="the controller"
+    )
+    disturbance: Disturbance = Field(default_factory=NoDisturbance, description="applied by the plant")
+    initial: Initial3 = Field(default_factory=Initial3, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @model_validator(mode="after")
+    def _cross(self) -> Scenario3D:
+        self._fill()
+        return self
+
+
+TAGGED["=2d"] = Scenario2D
+TAGGED["=3d"] = Scenario3D
+
+
+def _dimension(value: Any) -> str:
+    vehicle = value.get("vehicle") if isinstance(value, Mapping) else None
+    return "=3d" if isinstance(vehicle, Mapping) and vehicle.get("model") == VEHICLE_3D else "=2d"
+
+
+#: The whole scenario format.
+Scenario = Annotated[
+    Union[Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")]],  # noqa: UP007
+    Discriminator(_dimension),
+]

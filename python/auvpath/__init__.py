@@ -24,7 +24,7 @@ Several runs side by side (metrics table, overlaid plots):
 >>> [row["controller"] for row in cmp.table()]
 ['dynamic', 'robust']
 
-``import auvpath`` does not import matplotlib; :mod:`auvpath.plotting` (or
+``import auvpath`` does not import matplotlib; a figure (:mod:`auvpath.plots`,
 :meth:`Result.plot`) does.
 """
 
@@ -51,9 +51,8 @@ from auvpath._core import (
     Waypoints,
     Waypoints3,
 )
-from auvpath.comparison import Comparison, compare
 from auvpath.errors import AuvPathError, AuvPathWarning, ConfigError, SimulationError
-from auvpath.result import Result
+from auvpath.results import Result
 from auvpath.scenario import (
     DEFAULT_SCENARIO,
     PARAMETER_GROUPS,
@@ -64,6 +63,7 @@ from auvpath.scenario import (
     scenario_schema,
 )
 from auvpath.sim import simulate
+from auvpath.study import Comparison, compare
 
 try:
     __version__ = _metadata.version("auvpath")

@@ -17,6 +17,7 @@ _Vec2: TypeAlias = tuple[float, float]
 _State: TypeAlias = tuple[float, float, float, float, float, float]
 
 __all__ = [
+    "CHANNELS_3D",
     "COLUMNS_2D",
     "COLUMNS_3D",
     "Circle",
@@ -47,6 +48,8 @@ __all__ = [
 COLUMNS_2D: list[str]
 #: Names of the 1-D arrays ``simulate_3d`` returns, in order.
 COLUMNS_3D: list[str]
+#: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
+CHANNELS_3D: list[str]
 
 def presets() -> dict[str, dict[str, dict[str, Any]]]:
     """Every default and preset of the core, keyed by scenario section and key.

@@ -217,7 +217,7 @@ def _safe_dirname(name: str) -> str:
 
 def _run(args: argparse.Namespace) -> int:
     from auvpath import load_scenario, simulate
-    from auvpath.result import DEFAULT_THRESHOLD
+    from auvpath.results import DEFAULT_THRESHOLD
 
     overrides = dict(_parse_override(text) for text in args.overrides)
     scenario = load_scenario(args.scenario, **overrides)
@@ -246,7 +246,7 @@ def _run(args: argparse.Namespace) -> int:
         import matplotlib
 
         matplotlib.use("Agg")
-        from auvpath.plotting import save_figures
+        from auvpath.plots import save_figures
 
         written += save_figures(result, out)
 

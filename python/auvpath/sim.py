@@ -8,7 +8,7 @@ from typing import Any
 
 from auvpath import _core
 from auvpath.errors import ConfigError
-from auvpath.result import Result
+from auvpath.results import Result
 from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from auvpath.scenario.build import requalify
 

@@ -11,6 +11,7 @@ use auv_core::control::{
     FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, Q3Rule, RobustConfig,
     Variant,
 };
+use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -138,7 +139,8 @@ pub(crate) const CONFIGS_3D: [(&str, FuzzyConfig, Kinematic3Config); 2] = [
 ///   placeholder unmodelled terms), `do_pan`;
 /// - `controller`: `ls07` (the 2-D gains, LS07 Table III), `robust` (the
 ///   gains plus the LJ08 options), `fuzzy` and `fsmc` each by `config`
-///   (`practical`, `paper`).
+///   (`practical`, `paper`);
+/// - `disturbance`: `z21_sudden_window`, the [t0, t1] s of Z21's sudden extra.
 #[pyfunction]
 pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let infante = crate::named_dict(
@@ -165,5 +167,6 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "fuzzy" => fuzzy_configs,
             "fsmc" => fsmc_configs,
         }),
+        "disturbance" => dict!(py, { "z21_sudden_window" => Z21_SUDDEN_WINDOW }),
     }))
 }

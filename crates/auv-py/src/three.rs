@@ -721,6 +721,9 @@ pub const COLUMNS_3D: [&str; 35] = [
     "vt",
 ];
 
+/// The three actuated channels (commanded columns; `<name>_applied` after saturation).
+pub const CHANNELS_3D: [&str; 3] = ["tau_u", "tau_q", "tau_r"];
+
 struct Record3 {
     cols: [Vec<f64>; 35],
     /// Per-channel histories (N×3): D̂, ĝ, ξ̂ᵀS (fuzzy) or ρ̂ (FSMC).
@@ -887,5 +890,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFsmc>()?;
     m.add_function(wrap_pyfunction!(simulate_3d, m)?)?;
     m.add("COLUMNS_3D", COLUMNS_3D.to_vec())?;
+    m.add("CHANNELS_3D", CHANNELS_3D.to_vec())?;
     Ok(())
 }

@@ -1,0 +1,43 @@
+"""Every figure of a run as PNG files."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import matplotlib.pyplot as plt
+
+from auvpath.plots.three_d import FIGURES_3D
+from auvpath.plots.two_d import ESTIMATE_FIGURES, FIGURES, _has_estimates
+
+if TYPE_CHECKING:
+    from auvpath.results import Result
+
+
+def save_figures(result: Result, out_dir: str | os.PathLike[str], *, dpi: int = 120, **savefig: Any) -> list[Path]:
+    """Write one PNG per quantity into ``out_dir`` (created if needed); returns
+    the paths written. Each figure is closed after saving.
+
+    2-D runs: trajectory, errors, heading, velocities, controls, and p_hat,
+    q_hat, d_hat when the run has them (robust controller). 3-D runs
+    (:data:`FIGURES_3D`): trajectory3d, projections, errors3d, velocities,
+    controls, adaptive."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    if result.dimension == 3:
+        figures = dict(FIGURES_3D)
+    else:
+        figures = dict(FIGURES)
+        if _has_estimates(result):
+            figures.update(ESTIMATE_FIGURES)
+    for stem, function in figures.items():
+        fig = function(result)
+        try:
+            path = out / f"{stem}.png"
+            fig.savefig(path, dpi=dpi, **savefig)
+            written.append(path)
+        finally:
+            plt.close(fig)
+    return written

@@ -1,0 +1,591 @@
+"""The result of a run: named time series, the run's status and a metrics summary."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from auvpath import _core
+from auvpath.scenario import PARAMETER_GROUPS, Scenario
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+__all__ = ["Result"]
+
+#: Keys of the simulator's output that are not time series.
+_META_KEYS = ("status", "message", "fail_step")
+#: The Z21 sudden disturbance acts on t0 <= t <= t1 (Z21 Case 2: 100-105 s; the
+#: core's ``model::disturbance::Z21_SUDDEN_WINDOW``).
+Z21_SUDDEN_WINDOW: tuple[float, float] = tuple(_core.presets()["disturbance"]["z21_sudden_window"])  # type: ignore[assignment]
+#: Default error bands of the settling time, m: 2-D (LS07/LJ08) and 3-D (Z21 issue numbers).
+DEFAULT_THRESHOLD = {2: 0.1, 3: 0.5}
+#: Share of the run (its end) over which the 3-D steady-state RMS is taken.
+TAIL_3D = 0.4
+#: The three actuated channels of the 3-D vehicle (the binding's).
+CHANNELS_3D: tuple[str, ...] = tuple(_core.CHANNELS_3D)
+#: Name of the JSON metadata entry in an ``.npz`` file.
+_NPZ_META = "__meta__"
+_NPZ_FORMAT = 1
+
+
+class Result:
+    """A simulated run: float64 time series of equal length, plus status.
+
+    Each series is an attribute (``result.t``, ``result.y1``, ...) and an entry
+    of :attr:`arrays`; it is 1-D, or time-major 2-D ``(N, n)`` for vector
+    histories. The simulator (:func:`auvpath.simulate`) returns at least
+
+    =============  ======  =====================================================
+    name           unit    meaning
+    =============  ======  =====================================================
+    t              s       sample time t_k = k dt
+    x, y           m       position
+    psi            rad     yaw psi_B
+    u, v           m/s     surge, sway
+    r              rad/s   yaw rate
+    mu             --      virtual-target parameter
+    s1, y1         m       along-track, cross-track error
+    psi_e          rad     velocity-to-tangent angle psi (SPEC section 3)
+    delta          rad     approach angle delta(y1)
+    F              N       surge force (0 for the kinematic controller)
+    Gamma          N m     yaw torque (0 for the kinematic controller)
+    eps            rad/s   backstepping error r - zeta (0 for kinematic)
+    V              --      Lyapunov value (V1 kinematic, V2 dynamic)
+    vt             m/s     total speed
+    denominator    --      1 - q3 cos^2(beta) of the solved yaw law
+                           (1 - q-hat3 g3 for the robust controller)
+    =============  ======  =====================================================
+
+    The robust controller adds its estimates, time-major (columns named in
+    :data:`auvpath.scenario.PARAMETER_GROUPS`), the value after each tick's update:
+
+    =============  ======  =====================================================
+    q_hat          --      (N, 3) switched q-hat = (Y_v/m_v, Y_v|v|/m_v, m_ur/m_v)
+    p_hat          mixed   (N, 7) p-hat = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r]
+    d_hat          mixed   (N, 3) d-hat = [m_u, X_uu, X_vv]
+    =============  ======  =====================================================
+
+    and the number of switches of each q-hat_i (:attr:`switches`).
+
+    A 3-D run (``vehicle.model = "do_pan"``, :attr:`dimension` 3) has instead
+    the arrays of ``_core.COLUMNS_3D``:
+
+    ==================  ======  ================================================
+    t                   s       sample time
+    x, y, z             m       position (NED: z is depth, positive down)
+    theta, psi          rad     pitch, yaw
+    u, v, w             m/s     surge, sway, heave
+    q, r                rad/s   pitch rate, yaw rate
+    varpi               --      path parameter of the virtual target
+    xe, ye, ze          m       errors in the path frame (along, cross, vertical)
+    psi_e, theta_e      rad     velocity direction relative to the path
+    psi_app, theta_app  rad     approach angles
+    alpha, beta         rad     flow angles; alphadot, betadot their rate estimates
+    sdot                m/s     virtual-target speed along the path
+    u_d, q_d, r_d       SI      virtual inputs (desired u, q, r)
+    V                   --      Lyapunov value V1 of the kinematic layer
+    tau_u               N       surge force as commanded (before saturation)
+    tau_q, tau_r        N m     pitch, yaw moment as commanded
+    tau_*_applied       N, N m  after the plant's saturation (what acts)
+    vt                  m/s     total speed
+    ==================  ======  ================================================
+
+    plus, time-major (N, 3) over the channels (u, q, r), ``D_hat``, ``g_hat``
+    and ``fuzzy`` (the approximation xi-hat^T S) of the adaptive fuzzy
+    controller, or ``rho`` (rho-hat = xi-hat^T S) of the fuzzy SMC.
+
+    A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
+    the last sample computed; :attr:`status` and :attr:`message` say why.
+    Whatever else the simulator reports that is not a time series (such as
+    ``psi_wraps``, the number of times psi crossed +-pi, or ``switches``) is
+    in :attr:`info`.
+
+    Parameters
+    ----------
+    arrays:
+        Name -> 1-D array or time-major 2-D array, all with the same number
+        of samples (stored read-only, float64).
+    status:
+        ``"ok"`` or the failure cause (e.g. ``"speed_too_low"``).
+    message:
+        Human-readable failure description ("" when ok).
+    scenario:
+        The :class:`~auvpath.Scenario` that produced the run, if known.
+    fail_step:
+        Control step at which the run failed, or ``None``.
+    info:
+        Other results of the run (JSON-compatible values).
+    """
+
+    __slots__ = ("_arrays", "fail_step", "info", "message", "scenario", "status")
+
+    def __init__(
+        self,
+        arrays: Mapping[str, ArrayLike],
+        *,
+        status: str = "ok",
+        message: str = "",
+        scenario: Scenario | None = None,
+        fail_step: int | None = None,
+        info: Mapping[str, Any] | None = None,
+    ) -> None:
+        stored: dict[str, NDArray[np.float64]] = {}
+        length = None
+        for name, values in arrays.items():
+            a = np.array(values, dtype=np.float64, order="C")  # a copy: the Result owns its data
+            if a.ndim not in (1, 2):
+                raise ValueError(f"Result array {name!r} must be 1-D or time-major 2-D, got shape {a.shape}")
+            if length is not None and a.shape[0] != length:
+                raise ValueError(f"Result array {name!r} has {a.shape[0]} samples, expected {length}")
+            length = a.shape[0]
+            a.flags.writeable = False
+            stored[name] = a
+        self._arrays = stored
+        self.status = str(status)
+        self.message = str(message)
+        self.scenario = scenario
+        self.fail_step = None if fail_step is None else int(fail_step)
+        self.info = dict(info or {})
+
+    @classmethod
+    def from_core(cls, output: Mapping[str, Any], scenario: Scenario | None = None) -> Result:
+        """Wrap the dict returned by ``auvpath._core.simulate_2d``: its arrays
+        become the time series, its other entries (besides status, message and
+        fail_step) go to :attr:`info`."""
+        arrays = {k: v for k, v in output.items() if isinstance(v, np.ndarray)}
+        info = {k: v for k, v in output.items() if k not in arrays and k not in _META_KEYS}
+        return cls(
+            arrays,
+            status=output.get("status", "ok"),
+            message=output.get("message", ""),
+            scenario=scenario,
+            fail_step=output.get("fail_step"),
+            info=info,
+        )
+
+    # ---------------------------------------------------------------- access
+
+    @property
+    def ok(self) -> bool:
+        """``True`` when the run completed (``status == "ok"``)."""
+        return self.status == "ok"
+
+    @property
+    def dimension(self) -> int:
+        """3 for a 3-D run (it has the path-frame errors ``ze``), else 2."""
+        return 3 if "ze" in self._arrays else 2
+
+    @property
+    def cross_track(self) -> NDArray[np.float64]:
+        """3-D runs: the cross-track error sqrt(ye² + ze²), m (distance from
+        the path's tangent line at the virtual target, normal part)."""
+        if self.dimension != 3:
+            raise AttributeError("cross_track: a 3-D quantity (sqrt(ye^2 + ze^2)); a 2-D run has y1")
+        return np.hypot(self._arrays["ye"], self._arrays["ze"])
+
+    @property
+    def switches(self) -> tuple[int, int, int] | None:
+        """Switches of (q-hat1, q-hat2, q-hat3) over the run (robust controller),
+        else ``None``. The total is ``metrics()["switches"]``."""
+        value = self.info.get("switches")
+        if value is None:
+            return None
+        a, b, c = (int(n) for n in value)
+        return (a, b, c)
+
+    @property
+    def arrays(self) -> dict[str, NDArray[np.float64]]:
+        """Name -> read-only float64 array (a new dict; the arrays are shared)."""
+        return dict(self._arrays)
+
+    def __getattr__(self, name: str) -> NDArray[np.float64]:
+        if name.startswith("_"):  # not an array name; also keeps copy/pickle from recursing
+            raise AttributeError(name)
+        try:
+            return self._arrays[name]
+        except KeyError:
+            raise AttributeError(f"Result has no array {name!r}; arrays: {', '.join(self._arrays)}") from None
+
+    def __dir__(self) -> list[str]:
+        return sorted({*super().__dir__(), *self._arrays})
+
+    def __len__(self) -> int:
+        """Number of samples."""
+        return next(iter(self._arrays.values())).shape[0] if self._arrays else 0
+
+    def __repr__(self) -> str:
+        name = repr(self.scenario.name) if self.scenario is not None else "(no scenario)"
+        parts = [f"<Result {name} status={self.status}", f"{len(self)} samples"]
+        t = self._arrays.get("t")
+        if t is not None and t.size:
+            parts.append(f"t = {t[0]:g}..{t[-1]:g} s")
+        y1 = self._arrays.get("y1")
+        if y1 is not None and y1.size:
+            parts.append(f"final y1 = {y1[-1]:.3g} m")
+        if self.dimension == 3 and len(self):
+            parts.append(f"final cross-track = {self.cross_track[-1]:.3g} m")
+        return ", ".join(parts) + ">"
+
+    # --------------------------------------------------------------- metrics
+
+    def metrics(self, threshold: float | None = None) -> dict[str, Any]:
+        """Summary statistics of the run (statistics of the arrays, no model).
+
+        A 3-D run has its own set, see :meth:`metrics_3d`; the 2-D set follows.
+
+        Parameters
+        ----------
+        threshold:
+            Error band for the settling time, m (default 0.1; 0.5 for a 3-D run).
+
+        Returns
+        -------
+        dict
+            ``settling_time`` (s)
+                The first sample time t_k such that ``|y1| < threshold`` and
+                ``|s1| < threshold`` at t_k and at every later sample; ``None``
+                if the last sample is outside the band or the run failed
+                (a truncated run has no "every later sample").
+            ``final_s1``, ``final_y1`` (m)
+                Signed errors at the last sample.
+            ``final_u_error`` (m/s)
+                ``|u - u_d|`` at the last sample (``u_d`` from the scenario;
+                ``None`` without a scenario).
+            ``rms_y1_last_half`` (m)
+                RMS of y1 over the samples with ``t >= (t_0 + t_end)/2``.
+            ``rms_u_error_last_half`` (m/s)
+                RMS of ``u - u_d`` over the same samples (``None`` without a scenario).
+            ``peak_F`` (N), ``peak_Gamma`` (N m)
+                Largest ``|F|``, ``|Gamma|``.
+            ``tv_F`` (N), ``tv_Gamma`` (N m)
+                Total variation ``sum |F[k+1] - F[k]|`` (and of Gamma) over the
+                run: a measure of control activity and chattering.
+            ``tv_F_last_half``, ``tv_Gamma_last_half``
+                The same over the last half (steady state: the chattering
+                without the transient).
+            ``switches``
+                Total switches of the three q-hat (robust controller), else ``None``.
+            ``min_vt`` (m/s), ``min_denominator``
+                Smallest total speed and smallest yaw-law denominator.
+            ``vt_positive``, ``denominators_positive``
+                Whether those minima are > 0 (``False`` if any is NaN).
+            ``psi_wraps``
+                Times psi crossed +-pi during the run (then zeta and eps jump
+                by 2 pi k1, SPEC section 3); ``None`` if not reported.
+            ``status``, ``samples``
+                The run's status and number of samples.
+
+            Values are plain Python floats/bools, ``None`` where undefined
+            (empty run, missing array).
+        """
+        if self.dimension == 3:
+            return self.metrics_3d(threshold)
+        threshold = _threshold(threshold, 2)
+        n = len(self)
+        a = self._arrays
+
+        def last(name: str) -> float | None:
+            return float(a[name][-1]) if name in a and n else None
+
+        def peak_abs(name: str) -> float | None:
+            return float(np.max(np.abs(a[name]))) if name in a and n else None
+
+        def minimum(name: str) -> float | None:
+            return float(np.min(a[name])) if name in a and n else None
+
+        settling = None
+        if self.ok and n and "s1" in a and "y1" in a and "t" in a:
+            settling = _settled_from(a["t"], (np.abs(a["y1"]) < threshold) & (np.abs(a["s1"]) < threshold))
+
+        half = a["t"] >= 0.5 * (a["t"][0] + a["t"][-1]) if n and "t" in a else None
+
+        def rms_last_half(values: NDArray[np.float64]) -> float | None:
+            return float(np.sqrt(np.mean(np.square(values[half])))) if half is not None else None
+
+        def total_variation(name: str, last_half: bool = False) -> float | None:
+            if name not in a or not n or (last_half and half is None):
+                return None
+            values = a[name][half] if last_half else a[name]
+            return float(np.sum(np.abs(np.diff(values))))
+
+        rms = rms_last_half(a["y1"]) if "y1" in a else None
+        u_error = rms_u = None
+        if self.scenario is not None and n and "u" in a:
+            u_d = self.scenario["controller.u_d"]
+            u_error = float(abs(a["u"][-1] - u_d))
+            rms_u = rms_last_half(a["u"] - u_d)
+        switches = self.switches
+
+        min_vt = minimum("vt")
+        min_den = minimum("denominator")
+        return {
+            "status": self.status,
+            "samples": n,
+            "settling_time": settling,
+            "final_s1": last("s1"),
+            "final_y1": last("y1"),
+            "final_u_error": u_error,
+            "rms_y1_last_half": rms,
+            "rms_u_error_last_half": rms_u,
+            "peak_F": peak_abs("F"),
+            "peak_Gamma": peak_abs("Gamma"),
+            "tv_F": total_variation("F"),
+            "tv_Gamma": total_variation("Gamma"),
+            "tv_F_last_half": total_variation("F", last_half=True),
+            "tv_Gamma_last_half": total_variation("Gamma", last_half=True),
+            "switches": None if switches is None else sum(switches),
+            "min_vt": min_vt,
+            "min_denominator": min_den,
+            "vt_positive": min_vt is not None and min_vt > 0,
+            "denominators_positive": min_den is not None and min_den > 0,
+            "psi_wraps": self.info.get("psi_wraps"),
+        }
+
+    def metrics_3d(self, threshold: float | None = None) -> dict[str, Any]:
+        """Summary statistics of a 3-D run (statistics of the arrays, no model).
+
+        Parameters
+        ----------
+        threshold:
+            Error band, m (default 0.5): for the settling time and the
+            disturbance recovery.
+
+        Returns
+        -------
+        dict
+            ``settling_time`` (s)
+                The first sample time after which the cross-track error
+                sqrt(ye² + ze²) and ``|xe|`` stay below ``threshold``;
+                ``None`` if the last sample is outside or the run failed.
+                With the Z21 sudden disturbance: up to its onset (100 s;
+                what follows is ``disturbance_peak`` and ``recovery_time``).
+            ``final_xe``, ``final_ye``, ``final_ze``, ``final_cross_track`` (m)
+                At the last sample.
+            ``rms_cross_track_last_40`` (m)
+                RMS of the cross-track error over the samples with
+                ``t >= t_0 + 0.6 (t_end - t_0)`` (the last 40 %).
+            ``final_u_error`` (m/s)
+                ``|u - u_d|`` at the last sample.
+            ``max_abs_theta`` (rad)
+                Largest ``|theta|``.
+            ``disturbance_peak`` (m), ``recovery_time`` (s)
+                When the scenario has the Z21 sudden disturbance
+                (``disturbance.kind = "z21"``, ``sudden = true``): the peak
+                cross-track error from its onset (100 s) on, and the time
+                from the onset until the cross-track error is below
+                ``threshold`` for good (0 if it never leaves the band;
+                ``None`` if it never comes back or the run failed). ``None``
+                otherwise.
+            ``saturation_tau_u``, ``saturation_tau_q``, ``saturation_tau_r``
+                Fraction of samples whose commanded value is beyond the
+                limit (commanded != applied).
+            ``peak_tau_u``, ``peak_tau_q``, ``peak_tau_r`` (N, N m)
+                Largest commanded ``|tau|`` (the applied ones never exceed the limits).
+            ``tv_tau_u``, ``tv_tau_q``, ``tv_tau_r`` (N, N m)
+                Total variation ``sum |tau[k+1] - tau[k]|`` of the commanded
+                values (chattering), and ``tv_tau_*_applied`` of the applied ones.
+            ``min_vt`` (m/s), ``vt_positive``
+                Smallest total speed and whether it is > 0.
+            ``status``, ``samples``
+                The run's status and number of samples.
+
+            Values are plain Python floats/bools, ``None`` where undefined.
+        """
+        threshold = _threshold(threshold, 3)
+        if self.dimension != 3:
+            raise ValueError("metrics_3d: not a 3-D run (no ze array); use metrics()")
+        n = len(self)
+        a = self._arrays
+        t = a["t"]
+        cross = self.cross_track
+
+        def last(values: NDArray[np.float64]) -> float | None:
+            return float(values[-1]) if n else None
+
+        def peak_abs(values: NDArray[np.float64]) -> float | None:
+            return float(np.max(np.abs(values))) if n else None
+
+        sudden = self._sudden_disturbance()
+        inside = (cross < threshold) & (np.abs(a["xe"]) < threshold)
+        if sudden:  # settling before the onset; what follows it is the disturbance's
+            inside = inside[t < Z21_SUDDEN_WINDOW[0]]
+        settling = _settled_from(t, inside) if self.ok else None
+
+        tail = t >= t[0] + (1.0 - TAIL_3D) * (t[-1] - t[0]) if n else None
+        rms = float(np.sqrt(np.mean(np.square(cross[tail])))) if tail is not None else None
+
+        peak = recovery = None
+        if sudden:
+            after = t >= Z21_SUDDEN_WINDOW[0]
+            if np.any(after):
+                peak = float(np.max(cross[after]))
+                back = _settled_from(t[after], cross[after] < threshold) if self.ok else None
+                if back is not None:
+                    recovery = max(back - Z21_SUDDEN_WINDOW[0], 0.0)
+        out: dict[str, Any] = {
+            "status": self.status,
+            "samples": n,
+            "settling_time": settling,
+            "final_xe": last(a["xe"]),
+            "final_ye": last(a["ye"]),
+            "final_ze": last(a["ze"]),
+            "final_cross_track": last(cross),
+            "rms_cross_track_last_40": rms,
+            "final_u_error": float(abs(a["u"][-1] - a["u_d"][-1])) if n else None,
+            "max_abs_theta": peak_abs(a["theta"]),
+            "disturbance_peak": peak,
+            "recovery_time": recovery,
+        }
+        for name in CHANNELS_3D:
+            out[f"saturation_{name}"] = float(np.mean(a[name] != a[f"{name}_applied"])) if n else None
+        for name in CHANNELS_3D:
+            out[f"peak_{name}"] = peak_abs(a[name])
+        for name in CHANNELS_3D:
+            out[f"tv_{name}"] = float(np.sum(np.abs(np.diff(a[name])))) if n else None
+        for name in CHANNELS_3D:
+            out[f"tv_{name}_applied"] = float(np.sum(np.abs(np.diff(a[f"{name}_applied"])))) if n else None
+        min_vt = float(np.min(a["vt"])) if n else None
+        out["min_vt"] = min_vt
+        out["vt_positive"] = min_vt is not None and min_vt > 0
+        return out
+
+    def _sudden_disturbance(self) -> bool:
+        sc = self.scenario
+        return sc is not None and sc.dimension == 3 and sc["disturbance"] == {"kind": "z21", "sudden": True}
+
+    def estimate_errors(self) -> dict[str, dict[str, float | None]] | None:
+        """Relative errors of the final estimates against the true values.
+
+        For each group of :data:`auvpath.scenario.PARAMETER_GROUPS` (``"q"``,
+        ``"p"``, ``"d"``) and each of its entries, ``estimate / true - 1``
+        (``None`` where the true value is 0): the ``e`` of
+        ``[controller.model_error]`` for a parameter that is its own group
+        entry (X_uu, X_vv, N_v, N_vv, N_r), whatever its sign. The estimate is the last row of
+        ``q_hat``, ``p_hat``, ``d_hat`` for the robust controller; for a
+        controller without adaptation it is its model's (constant) value, so
+        the misestimation itself shows. The true values are the plant's
+        (:meth:`Scenario.parameter_groups`; for the richer plant, its
+        modelled part, which the estimates need not approach).
+
+        Returns ``None`` without a scenario or samples, and for a 3-D run.
+        """
+        if self.scenario is None or not len(self) or self.dimension == 3:
+            return None
+        true = self.scenario.parameter_groups("vehicle")
+        fixed = None
+        out: dict[str, dict[str, float | None]] = {}
+        for group, names in PARAMETER_GROUPS.items():
+            array = self._arrays.get(f"{group}_hat")
+            if array is not None:
+                final = [float(v) for v in array[-1]]
+            else:
+                fixed = fixed or self.scenario.parameter_groups("controller")
+                final = fixed[group]
+            out[group] = {
+                name: est / ref - 1.0 if ref != 0 else None
+                for name, est, ref in zip(names, final, true[group], strict=True)
+            }
+        return out
+
+    # ------------------------------------------------------------------- I/O
+
+    def to_npz(self, path: str | os.PathLike[str]) -> None:
+        """Save to a compressed ``.npz``: one entry per array plus JSON metadata
+        (status, message, fail_step and the scenario's :meth:`~auvpath.Scenario.to_dict`)."""
+        meta = {
+            "format": _NPZ_FORMAT,
+            "status": self.status,
+            "message": self.message,
+            "fail_step": self.fail_step,
+            "info": self.info,
+            "scenario": None if self.scenario is None else self.scenario.to_dict(),
+        }
+        if _NPZ_META in self._arrays:
+            raise ValueError(f"an array may not be named {_NPZ_META!r}")
+        entries: dict[str, Any] = {**self._arrays, _NPZ_META: np.array(json.dumps(meta, default=_to_json))}
+        np.savez_compressed(path, **entries)
+
+    @classmethod
+    def from_npz(cls, path: str | os.PathLike[str]) -> Result:
+        """Load a file written by :meth:`to_npz` (the scenario is re-validated)."""
+
+        with np.load(path, allow_pickle=False) as data:
+            if _NPZ_META not in data.files:
+                raise ValueError(f"{os.fspath(path)}: not an auvpath result (no {_NPZ_META} entry)")
+            meta = json.loads(str(data[_NPZ_META][()]))
+            arrays = {k: data[k] for k in data.files if k != _NPZ_META}
+        scenario = None if meta.get("scenario") is None else Scenario(meta["scenario"])
+        return cls(
+            arrays,
+            status=meta["status"],
+            message=meta["message"],
+            scenario=scenario,
+            fail_step=meta.get("fail_step"),
+            info=meta.get("info"),
+        )
+
+    # -------------------------------------------------------------- plotting
+
+    def plot(self, kind: str = "all", ax: Any = None) -> Figure:
+        """Plot with :mod:`auvpath.plots` (imports matplotlib).
+
+        ``kind`` is ``"all"``, ``"trajectory"``, ``"errors"``, ``"heading"``,
+        ``"velocities"``, ``"controls"`` or, for the robust controller,
+        ``"q_hat"``, ``"p_hat"``, ``"d_hat"``; for a 3-D run ``"all"``,
+        ``"trajectory3d"``, ``"projections"``, ``"errors3d"``,
+        ``"velocities"``, ``"controls"``, ``"adaptive"``
+        (:data:`auvpath.plots.FIGURES_3D`). Returns the figure.
+        """
+        from auvpath import plots as plotting  # matplotlib: only when a figure is made
+
+        functions: dict[str, Callable[..., Figure]]
+        if self.dimension == 3:
+            functions = dict(plotting.FIGURES_3D)
+        else:
+            functions = {
+                "trajectory": plotting.plot_trajectory,
+                "errors": plotting.plot_errors,
+                "heading": plotting.plot_heading,
+                "velocities": plotting.plot_velocities,
+                "controls": plotting.plot_controls,
+                "q_hat": plotting.plot_q_hat,
+                "p_hat": plotting.plot_p_hat,
+                "d_hat": plotting.plot_d_hat,
+            }
+        if kind == "all":
+            if ax is not None:
+                raise ValueError('kind="all" makes its own figure; do not pass ax')
+            return plotting.plot_all(self)
+        if kind not in functions:
+            raise ValueError(f"unknown plot kind {kind!r}; allowed: all, {', '.join(functions)}")
+        return functions[kind](self, ax=ax)
+
+
+def _threshold(threshold: float | None, dimension: int) -> float:
+    value = DEFAULT_THRESHOLD[dimension] if threshold is None else threshold
+    if not value > 0:
+        raise ValueError(f"threshold = {value}: must be > 0")
+    return float(value)
+
+
+def _settled_from(t: NDArray[np.float64], inside: NDArray[np.bool_]) -> float | None:
+    """The first time from which ``inside`` holds at every later sample
+    (``None`` if it does not hold at the last)."""
+    if not inside.size or not inside[-1]:
+        return None
+    outside = np.flatnonzero(~inside)
+    return float(t[int(outside[-1]) + 1 if outside.size else 0])
+
+
+def _to_json(value: Any) -> Any:
+    """numpy scalars and arrays in :attr:`Result.info` as plain Python values."""
+    if isinstance(value, (np.generic, np.ndarray)):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")

@@ -841,7 +841,8 @@ SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulati
 
 
 class _Scenario(Section):
-    name: String = Field(description="scenario name (default: the file or bundled name)")
+    # (the loader always sets it: the file or bundled name when the input has none)
+    name: String | None = Field(None, description="scenario name (default: the file or bundled name)")
     description: String = _field("", "free text")
 
     @classmethod

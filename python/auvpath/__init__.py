@@ -32,6 +32,8 @@ from __future__ import annotations
 
 from importlib import metadata as _metadata
 
+# the modules of the old flat layout stay attributes of the package (auvpath.comparison.COLUMNS, ...)
+from auvpath import comparison, result  # noqa: F401
 from auvpath._core import (
     Circle,
     Disturbance,

@@ -269,17 +269,26 @@ Vehicle2 = tagged(
 # ------------------------------------------------------------------ paths
 
 
-class _Path(Section):
+class _Kinded(Section):
+    """A section whose ``kind`` selects its keys (``[path]``, ``[disturbance]``)."""
+
+    #: The section's noun ("path") and the kind's name ("line") in messages.
+    section_noun: ClassVar[str] = ""
     noun_kind: ClassVar[str] = ""
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:
-        return f": unknown key for a {cls.noun_kind} path; allowed keys: {', '.join(cls.allowed_keys())}"
+        keys = ", ".join(cls.allowed_keys())
+        return f": unknown key for a {cls.noun_kind} {cls.section_noun}; allowed keys: {keys}"
 
     @classmethod
     def missing_key(cls, key: str) -> str:
         keys = [k for k in cls.allowed_keys() if k != "kind"]
-        return f": missing; required for a {cls.noun_kind} path (keys: {', '.join(keys)})"
+        return f": missing; required for a {cls.noun_kind} {cls.section_noun} (keys: {', '.join(keys)})"
+
+
+class _Path(_Kinded):
+    section_noun = "path"
 
 
 class LinePath(_Path):
@@ -714,17 +723,8 @@ Controller3 = tagged(
 # ------------------------------------------------------------------ disturbance
 
 
-class _Disturbance(Section):
-    noun_kind: ClassVar[str] = ""
-
-    @classmethod
-    def unknown_key(cls, key: str, value: Any) -> str:
-        return f": unknown key for a {cls.noun_kind} disturbance; allowed keys: {', '.join(cls.allowed_keys())}"
-
-    @classmethod
-    def missing_key(cls, key: str) -> str:
-        keys = [k for k in cls.allowed_keys() if k != "kind"]
-        return f": missing; required for a {cls.noun_kind} disturbance (keys: {', '.join(keys)})"
+class _Disturbance(_Kinded):
+    section_noun = "disturbance"
 
 
 class NoDisturbance(_Disturbance):

@@ -19,6 +19,7 @@ itself a valid scenario: loading it again gives an equal :class:`Scenario`.
 from __future__ import annotations
 
 import copy
+import functools
 import re
 import tomllib
 from collections.abc import Mapping
@@ -41,7 +42,10 @@ __all__ = ["DEFAULT_SCENARIO", "Scenario", "bundled_scenarios", "load_scenario",
 #: The scenario run when none is named: LS07 Fig. 3-6.
 DEFAULT_SCENARIO = "ls07_fig3_6"
 
-_ADAPTER: TypeAdapter[Any] = TypeAdapter(schema.Scenario)
+@functools.cache
+def _adapter() -> TypeAdapter[Any]:
+    """The validator of the whole format (built on first use, not at import)."""
+    return TypeAdapter(schema.Scenario)
 
 
 def validate(config: Any, default_name: str = "scenario") -> dict[str, Any]:
@@ -60,7 +64,7 @@ def validate(config: Any, default_name: str = "scenario") -> dict[str, Any]:
     raw = dict(config)
     raw.setdefault("name", default_name)
     try:
-        model = _ADAPTER.validate_python(raw)
+        model = _adapter().validate_python(raw)
     except ValidationError as e:
         raise combine(problems(e)) from None
     return model.model_dump(exclude_none=True)  # type: ignore[no-any-return]

@@ -84,7 +84,8 @@ Q_NAMES = ("q1", "q2", "q3")
 class Section(BaseModel):
     """A table of the scenario: unknown keys rejected, values normalised."""
 
-    model_config = ConfigDict(extra="forbid", protected_namespaces=(), validate_default=False)
+    # defer_build: the validators are built on the first validation, not at import
+    model_config = ConfigDict(extra="forbid", protected_namespaces=(), validate_default=False, defer_build=True)
 
     #: Appended to "unknown key" ("for a line path").
     what: ClassVar[str] = ""

@@ -77,7 +77,7 @@ def mutated(draw: Any) -> tuple[str, dict]:
             else:
                 parent.pop(path[-1])
         elif op == "type":
-            parent[path[-1]] = draw(WRONG_TYPES)
+            parent[path[-1]] = copy.deepcopy(draw(WRONG_TYPES))  # the samples are shared objects
         elif op == "number":
             parent[path[-1]] = draw(BAD_NUMBERS)
         else:
@@ -127,17 +127,28 @@ def _check_error(err: ConfigError, config: dict) -> None:
         assert parts[0] in config and parts[-1] in FORMAT_KEYS, (key, problem.message)
 
 
-@settings(max_examples=300, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomized: CI sees the same 300 examples every run (a failure is reproducible)
+@settings(
+    max_examples=300,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(mutated())
 def test_mutated_bundled_scenarios_give_a_result_or_a_config_error(case):
     _name, config = case
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", AuvPathWarning)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AuvPathWarning)  # a valid but suspicious scenario
+        try:
             sc = Scenario(config)
-    except ConfigError as err:
-        _check_error(err, config)
-        return
+        except ConfigError as err:
+            _check_error(err, config)
+            return
+        _run(sc)
+
+
+def _run(sc: Scenario) -> None:
     # a valid mutation runs: capped at 200 periods (the property is about the
     # outcome, not the length; a mutated duration or dt can ask for 1e9 periods)
     sim = sc["simulation"]

@@ -42,6 +42,7 @@ __all__ = ["DEFAULT_SCENARIO", "Scenario", "bundled_scenarios", "load_scenario",
 #: The scenario run when none is named: LS07 Fig. 3-6.
 DEFAULT_SCENARIO = "ls07_fig3_6"
 
+
 @functools.cache
 def _adapter() -> TypeAdapter[Any]:
     """The validator of the whole format (built on first use, not at import)."""

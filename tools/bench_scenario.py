@@ -7,9 +7,11 @@
    bundled scenario's median is reported. Budget: 1 ms.
 2. ``auvpath.simulate`` of a 30 000-tick scenario (``ls07_fig3_6`` at 300 s),
    here and, with ``--against PYTHON`` (the interpreter of another
-   environment, e.g. one with main's build installed), there, alternating the
-   two so that both see the same machine load; the ratio of the medians is
-   reported. Budget: this build not slower than the other by more than 5 %.
+   environment, e.g. one with main's build installed), there: each
+   measurement is the best of 5 calls in a fresh process, the processes of the
+   two builds alternate so that both see the same machine load, and the ratio
+   of the medians (and of the minima) is reported. Budget: this build not
+   slower than the other by more than 5 %.
 
 Run: ``python tools/bench_scenario.py [--against /path/to/venv/bin/python] [--repeat 15]``.
 """
@@ -29,11 +31,13 @@ SIMULATE = """
 import time, auvpath
 sc = auvpath.load_scenario("ls07_fig3_6", **{"simulation.duration": 300.0})
 auvpath.simulate(sc)
-t0 = time.perf_counter()
-res = auvpath.simulate("ls07_fig3_6", **{"simulation.duration": 300.0})
-t = time.perf_counter() - t0
+best = float("inf")
+for _ in range(5):
+    t0 = time.perf_counter()
+    res = auvpath.simulate("ls07_fig3_6", **{"simulation.duration": 300.0})
+    best = min(best, time.perf_counter() - t0)
 assert len(res) == 30001, len(res)
-print(t)
+print(best)
 """
 
 
@@ -71,12 +75,16 @@ def main(argv: list[str] | None = None) -> int:
         if args.against:
             there.append(simulate_time(args.against))
         time.sleep(0.05)
-    h = statistics.median(here)
-    print(f"auvpath.simulate, 30 000 ticks (this)   {h * 1e3:7.2f} ms (median of {args.repeat})")
+    h, hmin = statistics.median(here), min(here)
+    print(
+        f"auvpath.simulate, 30 000 ticks (this)   {h * 1e3:7.2f} ms median, {hmin * 1e3:7.2f} ms min of {args.repeat}"
+    )
     if there:
-        t = statistics.median(there)
-        print(f"auvpath.simulate, 30 000 ticks (other)  {t * 1e3:7.2f} ms (median of {args.repeat}, {args.against})")
-        print(f"ratio this/other                        {h / t:7.3f} (budget <= 1.05)")
+        t, tmin = statistics.median(there), min(there)
+        print(
+            f"auvpath.simulate, 30 000 ticks (other)  {t * 1e3:7.2f} ms median, {tmin * 1e3:7.2f} ms min ({args.against})"
+        )
+        print(f"ratio this/other                        {h / t:7.3f} median, {hmin / tmin:7.3f} min (budget <= 1.05)")
     return 0
 
 

@@ -128,6 +128,7 @@ def tagged(
     default: str | None = None,
     elsewhere: Callable[[str], str | None] = lambda kind: None,
     tag: Callable[[Mapping[str, Any], str], str | None] | None = None,
+    tag_error: Callable[[Mapping[str, Any], str], Exception] | None = None,
 ) -> Any:
     """A union of section models chosen by the key ``selector`` (``kind``,
     ``model``), ``default`` when it is absent.
@@ -136,8 +137,9 @@ def tagged(
     the tags in error locations and drops them from the dotted key). A value
     that selects no member goes to a member that only rejects it, with the
     message naming the selector: missing, wrong type, unknown (``elsewhere``
-    gives the message for a kind of the other dimension), or what ``tag``
-    says for a member chosen by more than the selector.
+    gives the message for a kind of the other dimension), or, for members
+    chosen by more than the selector (``tag`` maps the value to a member's
+    name, or None), what ``tag_error`` says.
     """
     allowed = ", ".join(repr(k) for k in dict.fromkeys(m.split("/")[0] for m in members))
 
@@ -163,11 +165,10 @@ def tagged(
         message = elsewhere(kind)
         if message is not None:
             raise fail(f" = {kind!r}: {message}", at=f".{selector}")
-        if tag is not None and kind in {m.split("/")[0] for m in members}:
+        if tag_error is not None and kind in {m.split("/")[0] for m in members}:
             raise tag_error(value, kind)
         raise fail(f" = {kind!r}: unknown, allowed {allowed}", at=f".{selector}")
 
-    tag_error: Callable[[Mapping[str, Any], str], Exception] = getattr(tag, "error", None)  # type: ignore[assignment]
     options = [Annotated[model, Tag(f"={section}:{name}")] for name, model in members.items()]
     options.append(SkipJsonSchema[Annotated[Any, PlainValidator(reject), Tag(f"={section}:!")]])  # type: ignore[misc]
     for name, model in members.items():
@@ -694,8 +695,6 @@ def _config_error(value: Mapping[str, Any], kind: str) -> Exception:
     return fail(f" = {config!r}: unknown, allowed {', '.join(repr(c) for c in CONFIGS_3D)}", at=".config")
 
 
-_config_tag.error = _config_error  # type: ignore[attr-defined]
-
 Controller2 = tagged(
     "controller",
     "kind",
@@ -719,6 +718,7 @@ Controller3 = tagged(
         else None
     ),
     tag=_config_tag,
+    tag_error=_config_error,
 )
 
 # ------------------------------------------------------------------ disturbance

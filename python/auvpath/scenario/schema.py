@@ -182,20 +182,23 @@ TAGGED: dict[str, type[Section]] = {}
 
 # ------------------------------------------------------------------ vehicle
 
+# Units and roles (SPEC section 1: d_u = -X_uu u^2 - X_vv v^2, d_v = -Y_v u v - Y_vv v|v|,
+# d_r = -N_v u v - N_vv v|v| - N_r u r; m_u = m - X_udot, m_v = m - Y_vdot,
+# m_r = Iz - N_rdot, m_ur = m - Y_r); values: PARAMETERS.md
 _INFANTE_DOC = {
     "m": "mass, kg",
     "Iz": "yaw moment of inertia, kg m^2",
-    "X_udot": "added mass in surge, kg",
-    "Y_vdot": "added mass in sway, kg",
-    "N_rdot": "added inertia in yaw, kg m^2",
-    "X_uu": "quadratic surge drag X_u|u|, kg/m",
-    "X_vv": "surge drag from sway X_vv, kg/m",
-    "Y_v": "linear sway damping, kg/s",
-    "Y_vv": "quadratic sway damping Y_v|v|, kg/m",
-    "Y_r": "sway force from yaw rate, kg m/s",
-    "N_v": "yaw moment from sway, kg m/s",
-    "N_vv": "yaw moment N_v|v|, kg",
-    "N_r": "yaw damping, kg m^2/s",
+    "X_udot": "added mass in surge, kg (m_u = m - X_udot)",
+    "Y_vdot": "added mass in sway, kg (m_v = m - Y_vdot)",
+    "N_rdot": "added inertia in yaw, kg m^2 (m_r = Iz - N_rdot)",
+    "X_uu": "surge drag coefficient of u^2, kg/m",
+    "X_vv": "surge drag coefficient of v^2, kg/m",
+    "Y_v": "sway damping coefficient of u v, kg/m",
+    "Y_vv": "sway damping coefficient of v|v| (Y_v|v|), kg/m",
+    "Y_r": "sway coupling to yaw rate, kg (m_ur = m - Y_r)",
+    "N_v": "yaw moment coefficient of u v, kg",
+    "N_vv": "yaw moment coefficient of v|v| (N_v|v|), kg",
+    "N_r": "yaw damping coefficient of u r, kg m",
 }
 _DO_PAN_DOC = {
     "GM_L": "longitudinal metacentric height, m (0.1 is a placeholder)",

@@ -164,3 +164,12 @@ def test_public_names_stay_importable():
     assert result.Result is Result is auvpath.Result and DEFAULT_THRESHOLD == {2: 0.1, 3: 0.5}
     assert plotting.plot_trajectory is plot_trajectory and callable(save_figures) and "adaptive" in FIGURES_3D
     assert "y1" in QUANTITIES and "run" in COLUMNS
+
+
+def test_every_core_class_lives_in_auvpath_core():
+    """The bindings declare every class with ``module = "auvpath._core"`` (pickling, reprs, stubs)."""
+    from auvpath import _core
+
+    classes = [obj for obj in vars(_core).values() if isinstance(obj, type)]
+    assert len(classes) >= 17
+    assert {c.__name__: c.__module__ for c in classes} == {c.__name__: "auvpath._core" for c in classes}

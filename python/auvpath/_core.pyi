@@ -417,10 +417,14 @@ class Waypoints3(Path3):
 class FuzzyController:
     """Z21 indirect adaptive fuzzy controller with input saturation (SPEC
     sections 8-9): ``step(state, dt) -> (tau_u, tau_q, tau_r)`` (commanded,
-    before saturation). ``config = "practical"`` (the working design) or
+    before saturation). ``config = "practical"`` (the working design: the
+    certainty-equivalent law in acceleration units), ``"practical_si"``
+    (issue 4's design: the boundary-layer bound law in SI units) or
     ``"paper"`` (Z21 as printed); every keyword left ``None`` takes the
-    preset's value. ``rate_limit`` 0 or inf: no limit. ``boundary`` and
-    ``g_max`` belong to the practical law. ``model`` gives the inertia scale of
+    preset's value (``units``: ``"acceleration"`` for ``"practical"``,
+    ``"si"`` otherwise). ``rate_limit`` 0 or inf: no limit. ``boundary`` and
+    ``g_max`` belong to the practical laws, ``dead_zone`` to
+    ``"practical"``. ``model`` gives the inertia scale of
     ``units = "acceleration"`` (default: the Do & Pan preset)."""
 
     def __new__(
@@ -457,10 +461,11 @@ class FuzzyController:
         zeta_gr: float | None = None,
         boundary: Sequence[float] | None = None,
         g_max: float | None = None,
+        dead_zone: Sequence[float] | None = None,
         g0: Sequence[float] | None = None,
         D0: Sequence[float] | None = None,
         span: Sequence[float] | None = None,
-        units: str = "si",
+        units: str | None = None,
         model: DoPan | None = None,
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> _Vec3:

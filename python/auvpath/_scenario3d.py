@@ -52,7 +52,10 @@ PATH_KEYS: dict[str, dict[str, _Checker]] = {
 PATH_DEFAULTS: dict[str, dict[str, Any]] = {"helix": {"center": [0.0, 0.0]}}
 
 CONTROLLER_KINDS = ("fuzzy", "fsmc")
-CONFIGS = ("practical", "paper")
+#: ``practical``: the certainty-equivalent fuzzy law in acceleration units;
+#: ``practical_si``: issue 4's boundary-layer bound law in SI units (fuzzy only);
+#: ``paper``: Z21 as printed.
+CONFIGS = ("practical", "practical_si", "paper")
 
 #: The kinematic (guidance) layer shared by both controllers (SPEC section 8).
 KINEMATIC_CHECKERS: dict[str, _Checker] = {
@@ -77,6 +80,7 @@ FUZZY_CHECKERS: dict[str, _Checker] = {
     **{f"zeta_{a}{c}": _number for c in "uqr" for a in ("xi", "D", "g")},
     "boundary": _vector(3),
     "g_max": _number,
+    "dead_zone": _vector(3),
     "g0": _vector(3),
     "D0": _vector(3),
     "span": _vector(3),
@@ -89,8 +93,10 @@ FSMC_CHECKERS: dict[str, _Checker] = {
     "span": _vector(3),
     "t_fd": _number,
 }
-#: Keys of the practical fuzzy law only (the paper law is sign() with g-hat unbounded).
+#: Keys of the practical fuzzy laws only (the paper law is sign() with g-hat unbounded).
 PRACTICAL_ONLY = ("boundary", "g_max")
+#: Keys of the certainty-equivalent law (config = "practical") only.
+CERTAINTY_EQUIVALENT_ONLY = ("dead_zone",)
 
 #: Z21 section 4 (SPEC section 8): the "paper" kinematic layer. rate_limit = 0: no limit.
 _KINEMATIC_Z21: dict[str, Any] = {
@@ -114,6 +120,7 @@ KINEMATIC_DEFAULTS: dict[str, dict[str, Any]] = {
     "paper": _KINEMATIC_Z21,
     "practical": {**_KINEMATIC_Z21, "gamma": 20.0, "rate_limit": 0.4, "cos_theta_e": True},
 }
+KINEMATIC_DEFAULTS["practical_si"] = KINEMATIC_DEFAULTS["practical"]
 #: Z21 section 4 adaptation gains; k4..k6, g0, D0, span are not printed by Z21
 #: (auv-core's documented choices, PARAMETERS.md [G]).
 _FUZZY_Z21: dict[str, Any] = {
@@ -134,9 +141,27 @@ _FUZZY_Z21: dict[str, Any] = {
     "span": [2.0, 0.5, 0.5],
     "units": "si",
 }
+#: practical (FuzzyConfig::PRACTICAL; why each value: its doc comment): the
+#: SI gains over the nominal inertias (k4 = 2000/m11, k5 = k6 = 5e4/m55, in
+#: 1/s), zeta_xi = 2, g0 = 1 (g-hat b = the nominal inertia), g_max = 1.5,
+#: boundary 0.1, dead zone [0.01 m/s, 0.005 rad/s, 0.005 rad/s].
 FUZZY_DEFAULTS: dict[str, dict[str, Any]] = {
     "paper": _FUZZY_Z21,
-    "practical": {**_FUZZY_Z21, "boundary": [0.05, 0.05, 0.05], "g_max": 1.0},
+    "practical_si": {**_FUZZY_Z21, "boundary": [0.05, 0.05, 0.05], "g_max": 1.0},
+    "practical": {
+        **_FUZZY_Z21,
+        "k4": 1.8,
+        "k5": 12.3,
+        "k6": 12.3,
+        "zeta_xiu": 2.0,
+        "zeta_xiq": 2.0,
+        "zeta_xir": 2.0,
+        "g0": [1.0, 1.0, 1.0],
+        "units": "acceleration",
+        "boundary": [0.1, 0.1, 0.1],
+        "g_max": 1.5,
+        "dead_zone": [0.01, 0.005, 0.005],
+    },
 }
 #: SPEC section 10 (Z21 section 4); span and t_fd are auv-core's choices.
 FSMC_DEFAULTS: dict[str, Any] = {
@@ -199,10 +224,22 @@ def controller(table: Mapping[str, Any], vehicle: Mapping[str, Any]) -> dict[str
             )
         if kind == "fuzzy" and config == "paper" and key in PRACTICAL_ONLY:
             raise ConfigError(
-                f"controller.{key}: an option of the practical law (config = 'practical'); the paper law "
-                f"(config = 'paper') uses sign() and an unbounded g-hat; remove it",
+                f"controller.{key}: an option of the practical laws (config = 'practical' or "
+                f"'practical_si'); the paper law (config = 'paper') uses sign() and an unbounded g-hat; remove it",
                 key=f"controller.{key}",
             )
+        if kind == "fuzzy" and config != "practical" and key in CERTAINTY_EQUIVALENT_ONLY:
+            raise ConfigError(
+                f"controller.{key}: an option of the certainty-equivalent law (config = 'practical'), "
+                f"not of config = {config!r}; remove it",
+                key=f"controller.{key}",
+            )
+    if kind == "fsmc" and config == "practical_si":
+        raise ConfigError(
+            "controller.config = 'practical_si': a configuration of the fuzzy controller (its SI law); "
+            "the fsmc's config selects only its kinematic layer: 'practical' or 'paper'",
+            key="controller.config",
+        )
     _reject_unknown("controller", table, ("kind", *controller_keys(kind)), what=f" for the {kind} controller")
     defaults = {**KINEMATIC_DEFAULTS[config], **(FUZZY_DEFAULTS[config] if kind == "fuzzy" else FSMC_DEFAULTS)}
     out: dict[str, Any] = {"kind": kind, "config": config}

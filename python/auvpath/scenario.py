@@ -144,16 +144,19 @@ these) with a ConfigError naming the key.
     [controller]
     kind = "fuzzy"               # "fuzzy" (Z21 adaptive fuzzy, SPEC section 9, default) or
                                  # "fsmc" (fuzzy sliding-mode baseline, SPEC section 10)
-    config = "practical"         # "practical" (the working design) or "paper" (Z21 as printed)
+    config = "practical"         # "practical" (the working design), "practical_si" (issue 4's
+                                 # SI design; fuzzy only) or "paper" (Z21 as printed)
     # kinematic layer (both kinds; SPEC section 8), defaults of the config:
     # u_d = 4.0 (m/s), k1 = 0.5, k2 = 1.0, k3 = 1.5 (1/s), psi_a = pi/2, theta_a = pi/3
     # (rad, in (0, pi/2]), k_psi = 0.8, k_theta = 0.5 (1/m), gamma (m^2: 20 practical, 1 paper),
     # rate_limit (rad/s: 0.4 practical, 0 = none paper), cos_theta_e (true practical),
     # flow_rates = "filtered" | "imu", t_f = 0.1 (s, filtered only), pitch_limit = 1.5 (rad)
-    # kind = "fuzzy": k4 = 2000, k5 = k6 = 5e4, zeta_xiu, zeta_Du, zeta_gu, zeta_xiq, zeta_Dq,
-    # zeta_gq, zeta_xir, zeta_Dr, zeta_gr (Z21 section 4), g0 = 0.1, D0 = 0, span = [2, 0.5, 0.5]
-    # (one number or 3, per channel u, q, r), units = "si" | "acceleration";
-    # config = "practical" only: boundary = 0.05 (tanh layer, one number or 3), g_max = 1.0
+    # kind = "fuzzy": k4, k5, k6 (practical: 1.8, 12.3, 12.3 1/s; practical_si and paper: 2000 N s/m,
+    # 5e4, 5e4 N m s), zeta_xiu, zeta_Du, zeta_gu, zeta_xiq, zeta_Dq, zeta_gq, zeta_xir, zeta_Dr,
+    # zeta_gr (Z21 section 4; practical: zeta_xi* = 2), g0 (1 practical, 0.1 otherwise), D0 = 0,
+    # span = [2, 0.5, 0.5] (one number or 3, per channel u, q, r), units = "si" | "acceleration"
+    # (acceleration practical, si otherwise); practical and practical_si: boundary (tanh layer, one
+    # number or 3: 0.1 / 0.05), g_max (1.5 / 1.0); practical only: dead_zone = [0.01, 0.005, 0.005]
     # kind = "fsmc": k1f = 0.5, k2f = 0.1, k3f = 0.5, k4f = 0.1, k5f = 0.8, k6f = 0.5,
     # zeta_uf = 1.0, zeta_qf = 0.5, zeta_rf = 0.2, span = [2, 0.5, 0.5], t_fd = 0.1 (s)
     # [controller.model] / [controller.model_error]: as in 2-D, the DoPan keys (the FSMC's

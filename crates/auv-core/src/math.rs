@@ -108,6 +108,18 @@ mod imp {
 
 pub use imp::*;
 
+/// sign(x) with sign(0) = 0 (the sign() of the sliding-mode and Z21 laws).
+#[inline]
+pub fn signum0(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
 /// Wrap an angle to (−π, π] (SPEC §0).
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {

@@ -263,16 +263,35 @@ fn case2_start() -> State3 {
     ])
 }
 
-/// A Case 1 run of the practical controller from start `i`.
-fn case1_practical(i: usize, dt: f64) -> Run {
+/// A Case 1 run of the adaptive fuzzy controller in `cfg` from start `i`.
+fn case1_with(cfg: FuzzyConfig, i: usize, dt: f64) -> Run {
     let s = CASE1_STARTS[i];
-    let mut c = AdaptiveFuzzy::new(line(), FuzzyConfig::PRACTICAL, s[0]).unwrap();
+    let mut c = AdaptiveFuzzy::new(line(), cfg, s[0]).unwrap();
     simulate(&plant(false), &mut c, &case1_start(s), dt, 100.0)
 }
 
-fn case2_practical(dt: f64) -> Run {
-    let mut c = AdaptiveFuzzy::new(helix(), FuzzyConfig::PRACTICAL, 0.0).unwrap();
+fn case2_with(cfg: FuzzyConfig, dt: f64) -> Run {
+    let mut c = AdaptiveFuzzy::new(helix(), cfg, 0.0).unwrap();
     simulate(&plant(true), &mut c, &case2_start(), dt, 200.0)
+}
+
+/// The acceptance configuration at dt = 0.05 and 0.01 s is `practical`; the
+/// boundedness claim at dt = 0.1 s is `practical_si`'s (the practical
+/// configuration fails there: `practical_fails_at_dt_0_1_with_a_status`).
+fn config_at(dt: f64) -> FuzzyConfig {
+    if dt == 0.1 {
+        FuzzyConfig::PRACTICAL_SI
+    } else {
+        FuzzyConfig::PRACTICAL
+    }
+}
+
+fn case1_practical(i: usize, dt: f64) -> Run {
+    case1_with(config_at(dt), i, dt)
+}
+
+fn case2_practical(dt: f64) -> Run {
+    case2_with(config_at(dt), dt)
 }
 
 fn case2_fsmc(dt: f64, flow_rates: FlowRates) -> Run {
@@ -295,8 +314,9 @@ fn fmt_opt(v: Option<f64>) -> String {
 /// 0.01 s: ct and |x_e| below 0.5 m within 30 s and staying there; steady
 /// RMS of ct over the last 40 s ≤ 0.1 m; |u − u_d| ≤ 0.2 m/s at the end;
 /// |θ| < 1.2 rad throughout; the run completes; applied forces within the
-/// limits. At dt = 0.1 s every run completes (no failure status, so |θ|
-/// stays below the 1.5 rad limit) and stays bounded: ct ≤ 10 m after 30 s.
+/// limits. At dt = 0.1 s every `practical_si` run completes (no failure
+/// status, so |θ| stays below the 1.5 rad limit) and stays bounded: ct ≤
+/// 10 m after 30 s.
 #[test]
 fn case1_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -339,7 +359,7 @@ fn case1_practical_meets_the_acceptance_numbers() {
 /// dt = 0.05 s and 0.01 s: settles (ct, |x_e| < 0.5 m) within 30 s and stays
 /// until the onset; peak ct on [100 s, 200 s] ≤ 1.5 m; back below 0.5 m
 /// within 10 s of the onset and staying; |θ| < 1.2 rad. At dt = 0.1 s the
-/// run completes and stays bounded (ct ≤ 10 m after 30 s).
+/// `practical_si` run completes and stays bounded (ct ≤ 10 m after 30 s).
 #[test]
 fn case2_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -375,6 +395,57 @@ fn case2_practical_meets_the_acceptance_numbers() {
     }
 }
 
+/// The practical configuration at dt = 0.1 s: k(1 + ĝ)·dt = 12.3·2·0.1 > 2,
+/// the pitch and yaw loops chatter at the control rate, the estimates
+/// integrate the chatter and every run ends with the pitch past its limit
+/// (reported as a status; the samples before it stand). Measured: failure at
+/// 62–89 s on Case 1 a, b, d and Case 2; start c never settles.
+#[test]
+fn practical_fails_at_dt_0_1_with_a_status() {
+    let runs: Vec<(String, Run)> = (0..4)
+        .map(|i| {
+            (
+                format!("case 1 start {i}"),
+                case1_with(FuzzyConfig::PRACTICAL, i, 0.1),
+            )
+        })
+        .chain([(
+            "case 2".to_string(),
+            case2_with(FuzzyConfig::PRACTICAL, 0.1),
+        )])
+        .collect();
+    let mut failed = 0;
+    for (label, r) in &runs {
+        r.check_invariants(label);
+        match r.failure {
+            Some(f) => {
+                eprintln!("practical dt 0.1 {label}: {} at {:.2} s", f.error, f.t);
+                assert!(
+                    matches!(f.error, auv_core::RunError::PitchLimit { .. }),
+                    "{label}"
+                );
+                assert_eq!(
+                    r.recs.len(),
+                    f.step,
+                    "{label}: samples before the failure stand"
+                );
+                failed += 1;
+            }
+            None => {
+                eprintln!(
+                    "practical dt 0.1 {label}: completed, settling {}",
+                    fmt_opt(r.settling(ONSET))
+                );
+                assert!(
+                    r.settling(ONSET).is_none_or(|t| t > 30.0),
+                    "{label} meets the numbers at 0.1 s"
+                );
+            }
+        }
+    }
+    assert!(failed >= 4, "{failed} of 5 failed");
+}
+
 /// The paper configuration (Z21's printed kinematic law, γ = 1, no limit,
 /// sign() law in SI units, ĝ unbounded) on Case 1 fails early — with a
 /// status, never a NaN in a recorded sample — at dt = 0.05 s and 0.01 s.
@@ -386,7 +457,7 @@ fn case2_practical_meets_the_acceptance_numbers() {
 fn paper_configuration_fails_early_with_a_status() {
     let printed_kinematics = FuzzyConfig {
         kinematic: Kinematic3Config::Z21,
-        ..FuzzyConfig::PRACTICAL
+        ..FuzzyConfig::PRACTICAL_SI
     };
     for (name, cfg) in [
         ("paper config", FuzzyConfig::Z21),

@@ -433,9 +433,23 @@ fn config_name(s: &str) -> PyResult<bool> {
     }
 }
 
+/// The fuzzy controller's preset of `config`.
+fn fuzzy_preset(s: &str) -> PyResult<FuzzyConfig> {
+    match s {
+        "practical" => Ok(FuzzyConfig::PRACTICAL),
+        "practical_si" => Ok(FuzzyConfig::PRACTICAL_SI),
+        "paper" => Ok(FuzzyConfig::Z21),
+        _ => Err(ConfigError::new_err((
+            format!("config = {s:?}: allowed \"practical\", \"practical_si\" or \"paper\""),
+            "config",
+        ))),
+    }
+}
+
 /// Z21 indirect adaptive fuzzy controller with input saturation:
 /// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
-/// `config = "practical"` (the working design) or `"paper"` (Z21 as printed);
+/// `config = "practical"` (the working design, acceleration units),
+/// `"practical_si"` (issue 4's design, SI) or `"paper"` (Z21 as printed);
 /// every other keyword overrides that preset.
 #[pyclass(name = "FuzzyController", module = "auvpath._core")]
 #[derive(Clone)]
@@ -454,7 +468,8 @@ impl PyFuzzy {
         k4 = None, k5 = None, k6 = None,
         zeta_xiu = None, zeta_Du = None, zeta_gu = None, zeta_xiq = None, zeta_Dq = None, zeta_gq = None,
         zeta_xir = None, zeta_Dr = None, zeta_gr = None,
-        boundary = None, g_max = None, g0 = None, D0 = None, span = None, units = "si", model = None
+        boundary = None, g_max = None, dead_zone = None, g0 = None, D0 = None, span = None, units = None,
+        model = None
     ))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
@@ -489,18 +504,14 @@ impl PyFuzzy {
         zeta_gr: Option<f64>,
         boundary: Option<[f64; 3]>,
         g_max: Option<f64>,
+        dead_zone: Option<[f64; 3]>,
         g0: Option<[f64; 3]>,
         D0: Option<[f64; 3]>,
         span: Option<[f64; 3]>,
-        units: &str,
+        units: Option<&str>,
         model: Option<PyRef<'_, PyDoPan>>,
     ) -> PyResult<Self> {
-        let practical = config_name(config)?;
-        let mut c = if practical {
-            FuzzyConfig::PRACTICAL
-        } else {
-            FuzzyConfig::Z21
-        };
+        let mut c = fuzzy_preset(config)?;
         let ka = KinArgs {
             u_d,
             k1,
@@ -532,20 +543,46 @@ impl PyFuzzy {
         set(&mut c.g0, g0);
         set(&mut c.d0, D0);
         set(&mut c.span, span);
-        match (&mut c.law, boundary, g_max) {
-            (FuzzyLaw::Practical { boundary: b, g_max: g }, nb, ng) => {
-                set(b, nb);
-                set(g, ng);
+        match &mut c.law {
+            FuzzyLaw::Practical {
+                boundary: b,
+                g_max: g,
             }
-            (FuzzyLaw::Paper, None, None) => {}
-            (FuzzyLaw::Paper, _, _) => {
+            | FuzzyLaw::CertaintyEquivalent {
+                boundary: b,
+                g_max: g,
+                ..
+            } => {
+                set(b, boundary);
+                set(g, g_max);
+            }
+            FuzzyLaw::Paper => {
+                if boundary.is_some() || g_max.is_some() {
+                    return Err(ConfigError::new_err((
+                        "boundary and g_max belong to the practical laws (config = \"practical\" or \"practical_si\"); the paper law uses sign() and an unbounded g",
+                        if boundary.is_some() { "boundary" } else { "g_max" },
+                    )));
+                }
+            }
+        }
+        match (&mut c.law, dead_zone) {
+            (FuzzyLaw::CertaintyEquivalent { dead_zone: d, .. }, nd) => set(d, nd),
+            (_, None) => {}
+            (_, Some(_)) => {
                 return Err(ConfigError::new_err((
-                    "boundary and g_max belong to the practical law (config = \"practical\"); the paper law uses sign() and an unbounded g",
-                    if boundary.is_some() { "boundary" } else { "g_max" },
+                    "dead_zone belongs to the certainty-equivalent law (config = \"practical\")",
+                    "dead_zone",
                 )))
             }
         }
         let vehicle = model.map(|m| m.inner).unwrap_or_else(DoPan::do_pan);
+        // Unset: the preset's units (acceleration for "practical", with the
+        // controller model's inertias; SI for the others).
+        let units = units.unwrap_or(if c.scale == [1.0; 3] {
+            "si"
+        } else {
+            "acceleration"
+        });
         c.scale = match units {
             "si" => [1.0; 3],
             "acceleration" => {

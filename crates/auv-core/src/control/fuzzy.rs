@@ -7,32 +7,61 @@
 //! ```text
 //! S(x) = [s_1 … s_N]/Σ s_i,   s_i(x) = exp(−(x − κ_i)²/η²)           N = 7 Gaussian nodes
 //! τ̄ = |ξ̂ᵀS| + D̂ + k|∇_e|
-//! τ  = −σ(∇_e) τ̄ (1 + ĝ) · b                                       (30–31)
+//! τ  = −sign(∇_e) τ̄ (1 + ĝ) · b                                     (30–31)
 //! ξ̂̇ = ζ_ξ ∇_e S,   D̂̇ = ζ_D |∇_e|,   ĝ̇ = ζ_g ĝ³ |∇_e| τ̄             (32)
 //! ```
-//! Z21 ("paper" law): σ = sign, b = 1 (τ̄ in N, N m), ĝ unbounded. ĝ
-//! estimates 1/g = the inertia (≈ 10³ in SI), and ĝ̇ ∝ ĝ³ can escape in
-//! finite time; sign() chatters at the control rate. The "practical" law
-//! keeps the continuous part −sign(∇_e)·k|∇_e| = −k ∇_e as it is, smooths the
-//! discontinuous part with a boundary layer, and projects ĝ onto [0, ĝ_max]:
+//! `b` selects the units the gains refer to: b = 1 (SI: τ̄, D̂, ξ̂ᵀS in N,
+//! N m) or b = the nominal inertia of the channel (m11, m55, m66), so that
+//! τ̄, D̂, ξ̂ᵀS are accelerations (m/s², rad/s²) and (1 + ĝ) b an inertia.
+//! Three forms of the law ([`FuzzyLaw`]):
+//!
+//! * **Paper** (Z21 as printed): sign(), ĝ unbounded, SI. ĝ must grow to
+//!   ≈ 1/g = the inertia (≈ 10³) and ĝ̇ ∝ ĝ³ escapes in finite time.
+//! * **Practical** (configuration `practical_si`): keeps the continuous part
+//!   −sign(∇_e)·k|∇_e| = −k ∇_e as it is, smooths the bound terms with a
+//!   boundary layer and projects ĝ onto [0, ĝ_max]:
+//!   `τ = −[k ∇_e + tanh(∇_e/ϵ)(|ξ̂ᵀS| + D̂)] (1 + ĝ) b` (→ Z21's law as ϵ → 0).
+//!   In SI units with Z21's ζ the estimates hardly move (D̂, ξ̂ᵀS of a few N
+//!   against loads of 10²–10³ N, N m): it is a proportional law whose gain ĝ
+//!   ramps to its bound.
+//! * **Certainty-equivalent** (configuration `practical`): the fuzzy system
+//!   approximates the unknown f′ (Z21 eq. 27) and the law cancels the
+//!   approximation instead of bounding it; D̂ keeps the boundary layer; the
+//!   adaptation runs on the distance of ∇_e to a dead zone [−δ, δ]:
 //!
 //! ```text
-//! τ = −[k ∇_e + tanh(∇_e/ϵ)(|ξ̂ᵀS| + D̂)] (1 + ĝ) · b      (→ Z21's law as ϵ → 0)
-//! ``` `b` selects the units the gains refer to: b = 1 (SI, Z21) or
-//! b = the nominal inertia of the channel (m11, m55, m66), so that τ̄, D̂, ξ̂ are
-//! accelerations and ĝ an O(1) correction of the inertia (SPEC §9).
+//! τ   = −[k ∇_e + ξ̂ᵀS + tanh(∇_e/ϵ) D̂] (1 + ĝ) b
+//! ∇_Δ = ∇_e − δ·sat(∇_e/δ)                     (0 inside the dead zone)
+//! ξ̂̇ = ζ_ξ ∇_Δ S,   D̂̇ = ζ_D |∇_Δ|,   ĝ̇ = ζ_g ĝ³ |∇_Δ| τ̄,   ĝ ∈ [0, ĝ_max]
+//! ```
+//!
+//! Why the certainty-equivalent form. With ė = g·τ + f′ (g = 1/m) and
+//! τ = −b(1+ĝ)(k e + ξ̂ᵀS + …), the cross term e·ξ̃ᵀS of ½e² + ½ξ̃ᵀξ̃/ζ_ξ
+//! (ξ̃ = ξ̂ − ξ*) cancels *exactly* against ξ̃ᵀξ̂̇/ζ_ξ, as in Z21's own
+//! eq. 38; in Z21's bound form −sign(e)|ξ̂ᵀS| it is only bounded. In
+//! practice the bound form inside a boundary layer supplies the load only
+//! as |ξ̂ᵀS|·|tanh(e/ϵ)|, i.e. with a standing error of the order of ϵ, and
+//! the estimates then integrate that error without end (drift, then
+//! chattering once the in-layer gain (|ξ̂ᵀS| + D̂)(1 + ĝ)/ϵ passes ≈ 2/dt);
+//! the cancelling form is an integral action on e (ξ̂ᵀS converges to the
+//! steady load) and adds no gain. The dead zone (Slotine & Li's adaptation
+//! on the distance to the boundary layer) stops D̂̇ ≥ 0 and ĝ̇ ≥ 0, which
+//! have no equilibrium for e ≠ 0, from integrating the residual error of
+//! the time-varying disturbance for ever.
 //!
 //! Fuzzy inputs (a documented design choice; Z21 does not print them): each
 //! channel's basis is evaluated at its own velocity error ∇_e, with N
 //! centres evenly spaced on [−span, span] and a common width η equal to the
 //! centre spacing (spans: 2 m/s for u, 0.5 rad/s for q and r). Estimates are
-//! advanced by forward Euler over the control period after the command.
+//! advanced by forward Euler over the control period after the command
+//! ([`FuzzyConfig::channel_law`] gives the law of one tick as a pure
+//! function: the command and the estimates' rates).
 
 use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config};
 use super::Controller;
 use crate::error::{finite, non_negative, positive, Error, RunError};
 use crate::math;
-use crate::model::Forces3;
+use crate::model::{DoPanParams, Forces3};
 use crate::path::Path;
 use nalgebra::SVector;
 
@@ -90,8 +119,31 @@ impl FuzzyBasis {
 pub enum FuzzyLaw {
     /// Z21 eq. 30–32 as printed: sign(∇_e), ĝ unbounded.
     Paper,
-    /// Boundary layer tanh(∇_e/ϵ) (ϵ per channel: m/s, rad/s, rad/s) and ĝ projected onto [0, g_max].
+    /// Z21's bound form −sign(∇_e)|ξ̂ᵀS| with the boundary layer
+    /// tanh(∇_e/ϵ) on the bound terms (ϵ per channel: m/s, rad/s, rad/s) and
+    /// ĝ projected onto [0, g_max] (configuration `practical_si`).
     Practical { boundary: [f64; 3], g_max: f64 },
+    /// The fuzzy approximation cancelled (−ξ̂ᵀS), the boundary layer on D̂
+    /// alone, ĝ projected onto [0, g_max], and the adaptation on the distance
+    /// of ∇_e to the dead zone [−δ, δ] (`dead_zone` = δ per channel: m/s,
+    /// rad/s, rad/s; 0 = none) (configuration `practical`).
+    CertaintyEquivalent {
+        boundary: [f64; 3],
+        g_max: f64,
+        dead_zone: [f64; 3],
+    },
+}
+
+impl FuzzyLaw {
+    /// The projection bound of ĝ (None: unbounded, the paper law).
+    pub fn g_max(&self) -> Option<f64> {
+        match *self {
+            FuzzyLaw::Paper => None,
+            FuzzyLaw::Practical { g_max, .. } | FuzzyLaw::CertaintyEquivalent { g_max, .. } => {
+                Some(g_max)
+            }
+        }
+    }
 }
 
 /// Gains and initial estimates of the three channels [u, q, r].
@@ -134,17 +186,58 @@ impl FuzzyConfig {
         law: FuzzyLaw::Paper,
     };
 
-    /// The practical design (SPEC §8–9): the kinematic layer with γ = 20 m²
-    /// and the 0.4 rad/s limit, the boundary-layer law (ϵ = 0.05 m/s, rad/s)
-    /// with ĝ ∈ [0, 1], SI units, the same k4..k6 and ζ as [`Self::Z21`].
-    /// k5 = k6 = 5·10⁴ N m s: at 2·10⁴ the yaw loop falls into a ±0.6 rad
-    /// limit cycle through the filtered β̇ feed-forward on two of the four
-    /// Case 1 starts; 10⁵ saturates half the time.
-    pub const PRACTICAL: FuzzyConfig = FuzzyConfig {
+    /// The practical design in SI units (SPEC §8–9; configuration
+    /// `practical_si`, the `practical` of issue 4): the kinematic layer with
+    /// γ = 20 m² and the 0.4 rad/s limit, the boundary-layer bound law
+    /// ([`FuzzyLaw::Practical`], ϵ = 0.05 m/s, rad/s) with ĝ ∈ [0, 1], SI
+    /// units, the same k4..k6 and ζ as [`Self::Z21`]. k5 = k6 = 5·10⁴ N m s:
+    /// at 2·10⁴ the yaw loop falls into a ±0.6 rad limit cycle through the
+    /// filtered β̇ feed-forward on two of the four Case 1 starts; 10⁵
+    /// saturates half the time. Its adaptation does next to nothing: D̂ and
+    /// ξ̂ᵀS stay of the order of 1 N (N m) against loads of 10²–10³, and ĝ
+    /// reaches its bound within 2 s.
+    pub const PRACTICAL_SI: FuzzyConfig = FuzzyConfig {
         kinematic: Kinematic3Config::PRACTICAL,
         law: FuzzyLaw::Practical {
             boundary: [0.05; 3],
             g_max: 1.0,
+        },
+        ..Self::Z21
+    };
+
+    /// The practical design (SPEC §8–9; configuration `practical`): the
+    /// kinematic layer of [`Self::PRACTICAL_SI`], the certainty-equivalent
+    /// law ([`FuzzyLaw::CertaintyEquivalent`]) in acceleration units with
+    /// b = the nominal inertias (m11, m55, m66) of [`DoPanParams::DO_PAN`].
+    /// auv-core's choices (documented, PARAMETERS.md \[G\]):
+    /// * ĝ(0) = 1, so (1 + ĝ) b = 2b: Z21's proof reads ĝ b as the estimate
+    ///   of the inertia (ĝ ≈ 1/g), the nominal inertia its natural start;
+    ///   ĝ ∈ [0, 1.5] (up to 1.5× the nominal inertia: at 2 the ramp of ĝ
+    ///   pushes the pitch and yaw loops past their discrete-time limit and
+    ///   they chatter on mismatched plants);
+    /// * k4 = 1.8 s⁻¹, k5 = k6 = 12.3 s⁻¹: the SI gains of `practical_si`
+    ///   (2000 N s/m, 5·10⁴ N m s) divided by b, i.e. the same proportional
+    ///   action at ĝ = 1;
+    /// * ζ_ξ = 2 for every channel (10–20× Z21's 0.2 / 0.1, which in these
+    ///   units let ξ̂ᵀS take ~600 s to learn the pitch load); ζ_D, ζ_g as Z21;
+    /// * ϵ = 0.1 (m/s, rad/s): at 0.05 the in-layer gain D̂(1 + ĝ)/ϵ of the yaw
+    ///   loop reaches ≈ 2/dt after Case 2's sudden disturbance and it chatters;
+    /// * δ = 0.01 m/s, 0.005 rad/s, 0.005 rad/s: below the errors the
+    ///   transients leave and above the residue of the Z21 disturbance.
+    pub const PRACTICAL: FuzzyConfig = FuzzyConfig {
+        kinematic: Kinematic3Config::PRACTICAL,
+        k: [1.8, 12.3, 12.3],
+        zeta_xi: [2.0; 3],
+        g0: [1.0; 3],
+        scale: [
+            DoPanParams::DO_PAN.m11,
+            DoPanParams::DO_PAN.m55,
+            DoPanParams::DO_PAN.m66,
+        ],
+        law: FuzzyLaw::CertaintyEquivalent {
+            boundary: [0.1; 3],
+            g_max: 1.5,
+            dead_zone: [0.01, 0.005, 0.005],
         },
         ..Self::Z21
     };
@@ -165,26 +258,39 @@ impl FuzzyConfig {
             positive("span", self.span[i])?;
             positive("scale", self.scale[i])?;
         }
-        if let FuzzyLaw::Practical { boundary, g_max } = self.law {
-            for b in boundary {
-                positive("boundary", b)?;
-            }
-            finite("g_max", g_max)?;
-            if !(g_max >= 0.0) {
-                return Err(Error::OutOfRange {
-                    field: "g_max",
-                    value: g_max,
-                    allowed: "[0, inf)",
-                });
-            }
-            for g in self.g0 {
-                if g > g_max {
-                    return Err(Error::OutOfRange {
-                        field: "g0",
-                        value: g,
-                        allowed: "[0, g_max]",
-                    });
+        let boundary = match self.law {
+            FuzzyLaw::Paper => return Ok(()),
+            FuzzyLaw::Practical { boundary, .. } => boundary,
+            FuzzyLaw::CertaintyEquivalent {
+                boundary,
+                dead_zone,
+                ..
+            } => {
+                for d in dead_zone {
+                    non_negative("dead_zone", d)?;
                 }
+                boundary
+            }
+        };
+        for b in boundary {
+            positive("boundary", b)?;
+        }
+        let g_max = self.law.g_max().unwrap_or(f64::INFINITY);
+        finite("g_max", g_max)?;
+        if !(g_max >= 0.0) {
+            return Err(Error::OutOfRange {
+                field: "g_max",
+                value: g_max,
+                allowed: "[0, inf)",
+            });
+        }
+        for g in self.g0 {
+            if g > g_max {
+                return Err(Error::OutOfRange {
+                    field: "g0",
+                    value: g,
+                    allowed: "[0, g_max]",
+                });
             }
         }
         Ok(())
@@ -202,6 +308,94 @@ pub struct Channel {
     pub g: f64,
     /// ξ̂ᵀS at the last tick (the fuzzy approximation).
     pub approx: f64,
+    /// The part of the last command supplied by ξ̂ᵀS and D̂ (N, N m).
+    pub adaptive: f64,
+}
+
+impl Channel {
+    /// The estimates advanced by forward Euler over `dt` with the rates of
+    /// `law` (ĝ then projected onto [0, g_max] when `g_max` is given);
+    /// `approx` and `adaptive` record the tick's values.
+    pub fn advanced(&self, law: &ChannelLaw, dt: f64, g_max: Option<f64>) -> Channel {
+        let g = self.g + law.g_rate * dt;
+        Channel {
+            xi: self.xi + law.xi_rate * dt,
+            d: self.d + law.d_rate * dt,
+            g: g_max.map_or(g, |m| g.clamp(0.0, m)),
+            approx: law.approx,
+            adaptive: law.adaptive,
+        }
+    }
+}
+
+/// One channel's law at one tick (SPEC §9), evaluated without advancing
+/// anything: the command and the continuous-time rates of the estimates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChannelLaw {
+    /// Commanded force or moment τ (N, N m).
+    pub tau: f64,
+    /// The part of τ supplied by ξ̂ᵀS and D̂ (N, N m): τ at k = 0.
+    pub adaptive: f64,
+    /// τ̄ = |ξ̂ᵀS| + D̂ + k|∇_e| (units of the gains).
+    pub tbar: f64,
+    /// ξ̂ᵀS.
+    pub approx: f64,
+    /// The error the estimates adapt on: ∇_e, or ∇_Δ outside the dead zone.
+    pub adapt_error: f64,
+    /// ξ̂̇ = ζ_ξ ∇ S, D̂̇ = ζ_D |∇|, ĝ̇ = ζ_g ĝ³ |∇| τ̄ with ∇ = `adapt_error`.
+    pub xi_rate: SVector<f64, NODES>,
+    pub d_rate: f64,
+    pub g_rate: f64,
+}
+
+impl FuzzyConfig {
+    /// The law of channel `i` (0 = u, 1 = q, 2 = r) at error `e` = ∇_e with
+    /// estimates `c` and basis values `s` = S(∇_e) (SPEC §9, Z21 eq. 30–32;
+    /// the forms of [`FuzzyLaw`]). Pure.
+    pub fn channel_law(
+        &self,
+        i: usize,
+        s: &SVector<f64, NODES>,
+        c: &Channel,
+        e: f64,
+    ) -> ChannelLaw {
+        let approx = c.xi.dot(s);
+        let tbar = approx.abs() + c.d + self.k[i] * e.abs();
+        // −sign(e)·k|e| = −k e is continuous: only the bound terms are
+        // discontinuous at e = 0, so the boundary layers smooth those alone
+        // (a tanh on k|e| as well would make the law quadratic, i.e.
+        // gainless, near e = 0).
+        let (adaptive, adapt_error) = match self.law {
+            FuzzyLaw::Paper => (math::signum0(e) * (approx.abs() + c.d), e),
+            FuzzyLaw::Practical { boundary, .. } => {
+                (math::tanh(e / boundary[i]) * (approx.abs() + c.d), e)
+            }
+            FuzzyLaw::CertaintyEquivalent {
+                boundary,
+                dead_zone,
+                ..
+            } => {
+                let dz = dead_zone[i];
+                let outside = if dz > 0.0 {
+                    e - dz * (e / dz).clamp(-1.0, 1.0)
+                } else {
+                    e
+                };
+                (approx + math::tanh(e / boundary[i]) * c.d, outside)
+            }
+        };
+        let gain = (1.0 + c.g) * self.scale[i];
+        ChannelLaw {
+            tau: -(self.k[i] * e + adaptive) * gain,
+            adaptive: -adaptive * gain,
+            tbar,
+            approx,
+            adapt_error,
+            xi_rate: s * (self.zeta_xi[i] * adapt_error),
+            d_rate: self.zeta_d[i] * adapt_error.abs(),
+            g_rate: self.zeta_g[i] * c.g * c.g * c.g * adapt_error.abs() * tbar,
+        }
+    }
 }
 
 /// The Z21 adaptive fuzzy controller. Output: commanded (τ_u, τ_q, τ_r)
@@ -234,6 +428,7 @@ impl<P: Path<3>> AdaptiveFuzzy<P> {
             d: cfg.d0[i],
             g: cfg.g0[i],
             approx: 0.0,
+            adaptive: 0.0,
         })
     }
 
@@ -260,40 +455,12 @@ impl<P: Path<3>> Controller<10> for AdaptiveFuzzy<P> {
         let errors = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
         let mut tau = [0.0; 3];
         let mut next = self.ch;
+        let g_max = self.cfg.law.g_max();
         for i in 0..3 {
-            let e = errors[i];
-            let c = &self.ch[i];
-            let s = self.basis[i].eval(e);
-            let approx = c.xi.dot(&s);
-            let tbar = approx.abs() + c.d + self.cfg.k[i] * e.abs();
-            // −sign(e)·k|e| = −k e is continuous: only the bound terms
-            // |ξ̂ᵀS| + D̂ are discontinuous at e = 0, so the boundary layer of the
-            // practical law smooths those alone (a tanh on k|e| as well would
-            // make the law quadratic, i.e. gainless, near e = 0).
-            let core = match self.cfg.law {
-                FuzzyLaw::Paper => {
-                    let sign = if e > 0.0 {
-                        1.0
-                    } else if e < 0.0 {
-                        -1.0
-                    } else {
-                        0.0
-                    };
-                    sign * tbar
-                }
-                FuzzyLaw::Practical { boundary, .. } => {
-                    self.cfg.k[i] * e + math::tanh(e / boundary[i]) * (approx.abs() + c.d)
-                }
-            };
-            tau[i] = -core * (1.0 + c.g) * self.cfg.scale[i];
-            let n = &mut next[i];
-            n.approx = approx;
-            n.xi = c.xi + s * (self.cfg.zeta_xi[i] * e * dt);
-            n.d = c.d + self.cfg.zeta_d[i] * e.abs() * dt;
-            n.g = c.g + self.cfg.zeta_g[i] * c.g * c.g * c.g * e.abs() * tbar * dt;
-            if let FuzzyLaw::Practical { g_max, .. } = self.cfg.law {
-                n.g = n.g.clamp(0.0, g_max);
-            }
+            let s = self.basis[i].eval(errors[i]);
+            let law = self.cfg.channel_law(i, &s, &self.ch[i], errors[i]);
+            tau[i] = law.tau;
+            next[i] = self.ch[i].advanced(&law, dt, g_max);
         }
         if !tau.iter().all(|t| t.is_finite()) {
             return Err(RunError::NonFiniteCommand);

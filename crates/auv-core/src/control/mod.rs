@@ -12,7 +12,7 @@ pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
-pub use fuzzy::{AdaptiveFuzzy, FuzzyBasis, FuzzyConfig, FuzzyLaw};
+pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
 pub use kinematic::{Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,

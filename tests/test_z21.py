@@ -16,6 +16,7 @@ from helpers import rejects, rejects_override
 
 CASE1 = [f"z21_case1_{s}_practical" for s in "abcd"]
 PRACTICAL = [*CASE1, "z21_case2_practical"]
+OTHER_FUZZY = ["z21_case2_practical_si", "z21_case2_mismatched_practical"]
 PAPER = ["z21_case1_a_paper", "z21_case2_paper"]
 FSMC = ["z21_case1_a_fsmc", "z21_case2_fsmc"]
 BUNDLED_3D = sorted(n for n in auvpath.bundled_scenarios() if n.startswith("z21_"))
@@ -39,7 +40,7 @@ def run(name: str, dt: float | None = None) -> Result:
 
 
 def test_bundled_3d_set():
-    assert set(BUNDLED_3D) == {*PRACTICAL, *PAPER, *FSMC}
+    assert set(BUNDLED_3D) == {*PRACTICAL, *OTHER_FUZZY, *PAPER, *FSMC}
     for name in BUNDLED_3D:
         assert load_scenario(name).dimension == 3
     assert load_scenario("ls07_fig3_6").dimension == 2
@@ -139,12 +140,64 @@ def test_case2_practical_meets_the_numbers(dt):
 
 
 @pytest.mark.parametrize("name", PRACTICAL)
-def test_practical_at_dt_0_1_stays_bounded(name):
-    result = run(name, 0.1)
+def test_practical_si_at_dt_0_1_stays_bounded(name):
+    result = auvpath.simulate(name, **{"simulation.dt": 0.1, "controller.config": "practical_si"})
     assert result.ok, result.message
     assert len(result) == round(result.scenario["simulation.duration"] / 0.1) + 1
     assert np.all(np.isfinite(result.cross_track)) and np.max(result.cross_track[result.t >= 50.0]) < 5.0
     assert np.max(np.abs(result.theta)) < result.scenario["controller.pitch_limit"]
+
+
+def test_practical_at_dt_0_1_fails_with_a_status():
+    """k (1 + g-hat) dt > 2 at dt = 0.1 s: the pitch and yaw loops chatter and
+    the run ends with the pitch past its limit, reported, samples kept."""
+    for name in ("z21_case1_a_practical", "z21_case2_practical"):
+        result = run(name, 0.1)
+        assert result.status == "pitch_beyond_limit", result.message
+        assert 50.0 < result.t[-1] < 90.0 and np.all(np.isfinite(result.cross_track))
+
+
+def _frozen(name: str, **overrides: object) -> Result:
+    """``name`` with xi-hat and D-hat frozen (zeta_xi = zeta_D = 0)."""
+    zeros = {f"controller.zeta_{a}{c}": 0.0 for a in ("xi", "D") for c in "uqr"}
+    return auvpath.simulate(name, **zeros, **overrides)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("dt", [None, 0.01], ids=["dt=0.05", "dt=0.01"])
+def test_mismatched_case2_settles_through_the_adaptation(dt):
+    """The plant's inertias 25-30 % and d22 50 % above the controller's: the
+    practical configuration settles and meets the disturbance numbers; with
+    xi-hat and D-hat frozen the steady cross-track and the surge error are
+    measurably larger (xi-hat^T S is the integral action that takes the
+    steady loads); issue 4's practical_si never settles (at dt = 0.05 s)."""
+    name = "z21_case2_mismatched_practical"
+    over = {} if dt is None else {"simulation.dt": dt}
+    sc = load_scenario(name)
+    assert sc["vehicle.m11"] == pytest.approx(1.3 * 1116.0) and sc["controller.model.m11"] == 1116.0
+    adaptive = run(name, dt)
+    _check_case2(adaptive)
+    a, f = adaptive.metrics(), _frozen(name, **over).metrics()
+    assert f["rms_cross_track_last_40"] >= 2.0 * a["rms_cross_track_last_40"]
+    assert f["final_u_error"] >= 5.0 * a["final_u_error"]
+    assert f["disturbance_peak"] > a["disturbance_peak"]
+    if dt is None:
+        si = auvpath.simulate(name, **{"controller.config": "practical_si"}).metrics()
+        assert si["settling_time"] is None and si["disturbance_peak"] > 4.0
+
+
+def test_the_adaptation_carries_the_steady_load():
+    """Nominal Case 2: over the last 40 % before the onset, the fuzzy term
+    xi-hat^T S (1 + g-hat) m11 supplies the mean surge command (the steady load,
+    ~330 N) and more (1.26: the surge error rests at the upper edge of the
+    0.01 m/s dead zone, where the proportional and D-hat terms take back the
+    excess); practical_si's stays of the order of 1 N against the same load."""
+    for name, lo, hi in (("z21_case2_practical", 0.9, 1.4), ("z21_case2_practical_si", 0.0, 0.02)):
+        r = run(name)
+        window = (r.t >= 60.0) & (r.t < ONSET)
+        tau_u = float(np.mean(r.tau_u[window]))
+        scale = 1116.0 * (1.0 + float(np.mean(r.g_hat[window, 0]))) if name.endswith("practical") else 1.0
+        supplied = -float(np.mean(r.fuzzy[window, 0])) * scale
+        assert lo <= supplied / tau_u <= hi, (name, supplied, tau_u)
 
 
 def test_fsmc_fails_at_dt_0_05_and_runs_at_0_01():
@@ -185,8 +238,9 @@ def test_commanded_and_applied_are_reported_separately():
     assert np.all(np.abs(result.tau_r_applied[beyond]) == lim)
     assert result.metrics()["peak_tau_r"] > lim
     # with a tighter limit the applied ones follow it, the commanded ones are the controller's
-    tight = auvpath.simulate("z21_case2_practical", **{"vehicle.tau_q_max": 5000.0, "simulation.duration": 20.0})
-    assert tight.ok and np.max(np.abs(tight.tau_q_applied)) == 5000.0 and np.max(np.abs(tight.tau_q)) > 5000.0
+    # (8000 N m: half the actuator; at 6000 N m neither practical configuration settles)
+    tight = auvpath.simulate("z21_case2_practical", **{"vehicle.tau_q_max": 8000.0, "simulation.duration": 20.0})
+    assert tight.ok and np.max(np.abs(tight.tau_q_applied)) == 8000.0 and np.max(np.abs(tight.tau_q)) > 8000.0
 
 
 # ------------------------------------------------- the paper configuration fails
@@ -280,8 +334,10 @@ def test_simulate_does_not_modify_the_built_objects():
 # ------------------------------------------------ the defaults are the binding's
 
 
-@pytest.mark.parametrize("config", ["practical", "paper"])
-@pytest.mark.parametrize("kind", ["fuzzy", "fsmc"])
+@pytest.mark.parametrize(
+    ("kind", "config"),
+    [("fuzzy", "practical"), ("fuzzy", "practical_si"), ("fuzzy", "paper"), ("fsmc", "practical"), ("fsmc", "paper")],
+)
 def test_scenario_defaults_are_the_binding_presets(kind, config):
     """The normalised configuration writes every gain out; a run with them is
     bit-identical to one with the binding's own presets."""
@@ -305,8 +361,14 @@ def test_config_selects_the_preset_and_keeps_given_values():
     paper = load_scenario("z21_case1_a_paper")["controller"]
     assert (practical["gamma"], practical["rate_limit"], practical["cos_theta_e"]) == (20.0, 0.4, True)
     assert (paper["gamma"], paper["rate_limit"], paper["cos_theta_e"]) == (1.0, 0.0, False)
-    assert practical["boundary"] == [0.05] * 3 and practical["g_max"] == 1.0
-    assert "boundary" not in paper and "g_max" not in paper
+    assert practical["boundary"] == [0.1] * 3 and practical["g_max"] == 1.5
+    assert practical["dead_zone"] == [0.01, 0.005, 0.005] and practical["units"] == "acceleration"
+    assert (practical["k4"], practical["k5"], practical["g0"]) == (1.8, 12.3, [1.0] * 3)
+    si = load_scenario("z21_case2_practical_si")["controller"]
+    assert si["boundary"] == [0.05] * 3 and si["g_max"] == 1.0 and si["units"] == "si" and "dead_zone" not in si
+    assert (si["k4"], si["k5"], si["g0"]) == (2000.0, 5e4, [0.1] * 3)
+    assert (si["gamma"], si["rate_limit"]) == (20.0, 0.4)
+    assert "boundary" not in paper and "g_max" not in paper and "dead_zone" not in paper
     mixed = load_scenario("z21_case1_a_paper", controller={"config": "practical", "gamma": 5.0})["controller"]
     assert mixed["gamma"] == 5.0 and mixed["rate_limit"] == 0.4
     assert load_scenario("z21_case1_a_practical", controller={"boundary": 0.1})["controller.boundary"] == [0.1] * 3
@@ -380,6 +442,10 @@ BAD = [
     ({"controller.config": "fancy"}, "controller.config", "'paper'"),
     ({"controller.config": "paper", "controller.boundary": 0.1}, "controller.boundary", "practical"),
     ({"controller.config": "paper", "controller.g_max": 1.0}, "controller.g_max", "practical"),
+    ({"controller.config": "paper", "controller.dead_zone": 0.01}, "controller.dead_zone", "'practical'"),
+    ({"controller.config": "practical_si", "controller.dead_zone": 0.01}, "controller.dead_zone", "'practical'"),
+    ({"controller.dead_zone": [0.01, -0.1, 0.0]}, "controller.dead_zone", "[0, inf)"),
+    ({"controller.kind": "fsmc", "controller.config": "practical_si"}, "controller.config", "fuzzy controller"),
     ({"controller.flow_rates": "imu", "controller.t_f": 0.1}, "controller.t_f", "imu"),
     ({"controller.flow_rates": "gps"}, "controller.flow_rates", "'filtered'"),
     ({"controller.cos_theta_e": 1}, "controller.cos_theta_e", "boolean"),

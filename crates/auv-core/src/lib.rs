@@ -50,7 +50,7 @@
 //! | [`control::Kinematic`] | yaw-rate law solved for r | LS07 Prop. 1 |
 //! | [`control::Backstepping`] | dynamic backstepping (F, Γ) | LS07 Prop. 2 |
 //! | [`control::Robust`] | hybrid adaptive/switching (F, Γ) | LJ08 §III-D |
-//! | [`control::AdaptiveFuzzy`] | 3-D guidance + indirect adaptive fuzzy kinetics with saturation | Z21 |
+//! | [`control::AdaptiveFuzzy`] | 3-D guidance + indirect adaptive fuzzy kinetics with saturation (as printed; boundary-layer SI; certainty-equivalent in acceleration units) | Z21 |
 //! | [`control::FuzzySmc`] | 3-D guidance + fuzzy sliding mode (baseline) | Z21 eq. 43–44 |
 //!
 //! Papers: LS07 (Lapierre & Soetanto, Ocean Eng. 2007), LJ08 (Lapierre &

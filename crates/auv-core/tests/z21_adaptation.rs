@@ -114,6 +114,10 @@ fn settled_from(t: &[f64], inside: &[bool]) -> Option<f64> {
 type Tick = (f64, f64, f64, f64, [f64; 3], [f64; 3], [f64; 3], [f64; 3]);
 
 fn simulate(case: usize, variant: Variant, plant: DoPanParams, dt: f64) -> Metrics {
+    simulate_with(case, variant.config(), plant, dt)
+}
+
+fn simulate_with(case: usize, config: FuzzyConfig, plant: DoPanParams, dt: f64) -> Metrics {
     let case2 = case == 4;
     let (path, x0, varpi0, duration): (Path3, State3, f64, f64) = if case2 {
         (
@@ -151,7 +155,7 @@ fn simulate(case: usize, variant: Variant, plant: DoPanParams, dt: f64) -> Metri
         Disturbance::Z21 { sudden: case2 },
     )
     .unwrap();
-    let mut ctrl = AdaptiveFuzzy::new(path, variant.config(), varpi0).unwrap();
+    let mut ctrl = AdaptiveFuzzy::new(path, config, varpi0).unwrap();
     let cfg = SimConfig::new(dt, duration, 1).unwrap();
     let mut rec: Vec<Tick> = Vec::new();
     let out = run(&plant, &mut ctrl, &x0, &cfg, |s| {
@@ -377,6 +381,27 @@ fn ablation_of_the_adaptation() {
             }
         }
     }
+    // ĝ: a ramp from ĝ(0) = 1 towards its bound, further on the heavier plant.
+    for dt in [0.05, 0.01] {
+        for case in 0..5 {
+            let (n, m) = (
+                find(&rows, dt, false, case, Adaptive),
+                find(&rows, dt, true, case, Adaptive),
+            );
+            let mean = |g: [f64; 3]| g.iter().sum::<f64>() / 3.0;
+            assert!(
+                n.g_end.iter().all(|&g| g > 1.0 && g <= 1.5),
+                "dt {dt} case {case}: {:?}",
+                n.g_end
+            );
+            assert!(
+                mean(m.g_end) > mean(n.g_end),
+                "dt {dt} case {case}: {:?} vs {:?}",
+                m.g_end,
+                n.g_end
+            );
+        }
+    }
     let g_frozen = find(&rows, 0.05, true, 0, GFrozen);
     assert!(
         g_frozen.settling.is_none_or(|t| t > 30.0),
@@ -389,4 +414,42 @@ fn ablation_of_the_adaptation() {
         "xi, D frozen, mismatched case 2, dt 0.05: settling {:?}, peak {:?}",
         f.settling, f.peak
     );
+}
+
+/// The retuned values of `FuzzyConfig::PRACTICAL` its doc comment justifies
+/// by what happens without them: at ĝ_max = 3 the ramp of ĝ raises the yaw
+/// gain of the mismatched Case 2 until it chatters (RMS cross-track over the
+/// last 40 % > 1.4× that at 1.5); at ϵ = 0.05 the yaw loop of the nominal
+/// Case 2 chatters after the sudden disturbance (> 2× that at ϵ = 0.1).
+#[test]
+fn the_retuned_values_are_needed() {
+    use auv_core::control::FuzzyLaw;
+    let with_law = |g_max: f64, boundary: f64| {
+        let mut c = FuzzyConfig::PRACTICAL;
+        if let FuzzyLaw::CertaintyEquivalent {
+            g_max: g,
+            boundary: b,
+            ..
+        } = &mut c.law
+        {
+            *g = g_max;
+            *b = [boundary; 3];
+        }
+        c
+    };
+    let rms = |cfg: FuzzyConfig, case: usize, plant: DoPanParams| {
+        simulate_with(case, cfg, plant, 0.05).rms
+    };
+    let (g15, g3) = (
+        rms(with_law(1.5, 0.1), 4, mismatched()),
+        rms(with_law(3.0, 0.1), 4, mismatched()),
+    );
+    eprintln!("mismatched case 2: RMS {g15:.4} m at g_max 1.5, {g3:.4} m at 3");
+    assert!(g3 > 1.4 * g15);
+    let (e10, e05) = (
+        rms(with_law(1.5, 0.1), 4, DoPanParams::DO_PAN),
+        rms(with_law(1.5, 0.05), 4, DoPanParams::DO_PAN),
+    );
+    eprintln!("nominal case 2: RMS {e10:.4} m at boundary 0.1, {e05:.4} m at 0.05");
+    assert!(e05 > 2.0 * e10);
 }

@@ -212,16 +212,19 @@ impl FuzzyConfig {
     /// auv-core's choices (documented, PARAMETERS.md \[G\]):
     /// * ĝ(0) = 1, so (1 + ĝ) b = 2b: Z21's proof reads ĝ b as the estimate
     ///   of the inertia (ĝ ≈ 1/g), the nominal inertia its natural start;
-    ///   ĝ ∈ [0, 1.5] (up to 1.5× the nominal inertia: at 2 the ramp of ĝ
-    ///   pushes the pitch and yaw loops past their discrete-time limit and
-    ///   they chatter on mismatched plants);
+    ///   ĝ ∈ [0, 1.5]: room for an inertia 1.5× the nominal (ĝ̇ ≥ 0 makes ĝ a
+    ///   ramp, not an estimate; at 3 it raises the yaw gain of the mismatched
+    ///   Case 2 until it chatters);
     /// * k4 = 1.8 s⁻¹, k5 = k6 = 12.3 s⁻¹: the SI gains of `practical_si`
     ///   (2000 N s/m, 5·10⁴ N m s) divided by b, i.e. the same proportional
     ///   action at ĝ = 1;
-    /// * ζ_ξ = 2 for every channel (10–20× Z21's 0.2 / 0.1, which in these
-    ///   units let ξ̂ᵀS take ~600 s to learn the pitch load); ζ_D, ζ_g as Z21;
-    /// * ϵ = 0.1 (m/s, rad/s): at 0.05 the in-layer gain D̂(1 + ĝ)/ϵ of the yaw
-    ///   loop reaches ≈ 2/dt after Case 2's sudden disturbance and it chatters;
+    /// * ζ_ξ = 2 for every channel (10–20× Z21's 0.2 / 0.1: ξ̂ᵀS grows at
+    ///   ζ_ξ |S|² ∇_e with |S|² ≈ 0.4, and at Z21's values it learns the
+    ///   pitch load (≈ 0.25 rad/s²) from errors of 0.01 rad/s far slower than
+    ///   a run lasts); ζ_D, ζ_g as Z21;
+    /// * ϵ = 0.1 (m/s, rad/s): at 0.05 the in-layer gain D̂(1 + ĝ)/ϵ, added
+    ///   to k(1 + ĝ), takes the yaw loop past its discrete-time limit after
+    ///   Case 2's sudden disturbance and it chatters;
     /// * δ = 0.01 m/s, 0.005 rad/s, 0.005 rad/s: below the errors the
     ///   transients leave and above the residue of the Z21 disturbance.
     pub const PRACTICAL: FuzzyConfig = FuzzyConfig {

@@ -16,6 +16,7 @@
 use auv_core::control::{
     AdaptiveFuzzy, Channel, ChannelLaw, Controller, FuzzyBasis, FuzzyConfig, FuzzyLaw,
 };
+use auv_core::math::signum0 as sign;
 use auv_core::model::State3;
 use auv_core::path::Line3;
 use nalgebra::SVector;
@@ -66,16 +67,6 @@ fn channel(seed: usize, scale: f64) -> Channel {
 /// zones (δ = 0.01 m/s, 0.005 rad/s) and the boundary layers (ϵ ≤ 0.1).
 const ERRORS: [f64; 8] = [-0.7, -0.2, -0.03, -0.004, 0.002, 0.02, 0.15, 0.9];
 
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
 /// (boundary ϵ_i, dead zone δ_i) of channel `i` (ϵ = 0: sign()).
 fn layer(cfg: &FuzzyConfig, i: usize) -> (f64, f64) {
     match cfg.law {
@@ -108,6 +99,10 @@ struct Case {
     s: SVector<f64, NODES>,
     c: Channel,
     law: ChannelLaw,
+    /// Boundary layer ϵ of the channel (0: sign()).
+    eps: f64,
+    /// The adaptation error the law must use: ∇_e − δ sat(∇_e/δ).
+    ea: f64,
 }
 
 /// Every prepared case of every form, channel and error.
@@ -123,6 +118,7 @@ fn cases() -> Vec<Case> {
                 let s = b.eval(e);
                 let c = channel(10 * i + k, size);
                 let law = cfg.channel_law(i, &s, &c, e);
+                let (eps, dz) = layer(&cfg, i);
                 out.push(Case {
                     label: format!("{name} ch {i} e {e}"),
                     cfg,
@@ -131,6 +127,8 @@ fn cases() -> Vec<Case> {
                     s,
                     c,
                     law,
+                    eps,
+                    ea: adapt_error(e, dz),
                 });
             }
         }
@@ -157,10 +155,11 @@ fn command_is_the_spec_law() {
         s,
         c,
         law,
+        eps,
+        ..
     } in cases()
     {
         let approx = c.xi.dot(&s);
-        let (eps, _) = layer(&cfg, i);
         let gain = (1.0 + c.g) * cfg.scale[i];
         let bound_part = match cfg.law {
             FuzzyLaw::Paper => sign(e) * (approx.abs() + c.d),
@@ -200,14 +199,12 @@ fn xi_update_direction_and_size() {
         label,
         cfg,
         i,
-        e,
         s,
         law,
+        ea,
         ..
     } in cases()
     {
-        let (_, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         assert_eq!(law.adapt_error, ea, "{label}: adaptation error");
         for j in 0..NODES {
             let want = cfg.zeta_xi[i] * ea * s[j];
@@ -242,13 +239,11 @@ fn d_update_direction_and_size() {
         label,
         cfg,
         i,
-        e,
         law,
+        ea,
         ..
     } in cases()
     {
-        let (_, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         let want = cfg.zeta_d[i] * ea.abs();
         assert!(
             close(law.d_rate, want, want),
@@ -273,11 +268,10 @@ fn g_update_direction_and_size() {
         e,
         c,
         law,
+        ea,
         ..
     } in cases()
     {
-        let (_, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         let want = cfg.zeta_g[i] * c.g.powi(3) * ea.abs() * law.tbar;
         assert!(
             close(law.g_rate, want, want),
@@ -361,11 +355,11 @@ fn xi_term_cancels_its_cross_term_in_v_dot() {
         s,
         c,
         law,
+        eps,
+        ea,
     } in cases()
     {
         let m = (1.0 + c.g) * cfg.scale[i];
-        let (eps, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         for trial in 0..4 {
             let xi_star = SVector::<f64, NODES>::from_fn(|j, _| {
                 c.xi[j] + (1.0 + c.xi.amax()) * spread(31 * trial + j + i)
@@ -408,11 +402,11 @@ fn d_term_cancels_its_cross_term_in_v_dot() {
         e,
         c,
         law,
+        eps,
+        ea,
         ..
     } in cases()
     {
-        let (eps, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         let sigma = if eps == 0.0 {
             sign(e)
         } else {
@@ -446,14 +440,12 @@ fn g_term_cancels_its_cross_term_in_v_dot() {
         label,
         cfg,
         i,
-        e,
         c,
         law,
+        ea,
         ..
     } in cases()
     {
-        let (_, dz) = layer(&cfg, i);
-        let ea = adapt_error(e, dz);
         let gbar_dot = -law.g_rate / (c.g * c.g);
         for gamma in [0.3, 0.8, 1.0 / c.g + 0.5, 2.5] {
             let g_tilde = 1.0 / c.g - gamma;

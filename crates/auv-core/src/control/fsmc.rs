@@ -77,16 +77,6 @@ pub struct FuzzySmc<P> {
     rd_f: RateFilter,
 }
 
-fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
 impl<P: Path<3>> FuzzySmc<P> {
     /// The controller with nominal `model`, on `path` from `varpi0`.
     pub fn new(model: DoPan, path: P, cfg: FsmcConfig, varpi0: f64) -> Result<Self, Error> {
@@ -131,9 +121,9 @@ impl<P: Path<3>> Controller<10> for FuzzySmc<P> {
         let kf = &self.cfg.kf;
         let couple_u = k.xe * math::cos(k.theta_e) * math::cos(k.psi_e) / math::cos(k.alpha);
         let v = [
-            0.0 - f[0] - kf[0] * e[0] - couple_u - kf[1] * sgn(e[0]),
-            qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * sgn(e[1]),
-            rd_dot - f[2] - kf[4] * e[2] - k.psi_e + k.psi_app - kf[5] * sgn(e[2]),
+            0.0 - f[0] - kf[0] * e[0] - couple_u - kf[1] * math::signum0(e[0]),
+            qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * math::signum0(e[1]),
+            rd_dot - f[2] - kf[4] * e[2] - k.psi_e + k.psi_app - kf[5] * math::signum0(e[2]),
         ];
         let mut tau = [0.0; 3];
         let mut xi = self.xi;

@@ -103,6 +103,8 @@ struct Case {
     eps: f64,
     /// The adaptation error the law must use: ∇_e − δ sat(∇_e/δ).
     ea: f64,
+    /// σ(∇_e) of the bound terms: sign(∇_e), or tanh(∇_e/ϵ) in a boundary layer.
+    sigma: f64,
 }
 
 /// Every prepared case of every form, channel and error.
@@ -129,6 +131,11 @@ fn cases() -> Vec<Case> {
                     law,
                     eps,
                     ea: adapt_error(e, dz),
+                    sigma: if eps == 0.0 {
+                        sign(e)
+                    } else {
+                        (e / eps).tanh()
+                    },
                 });
             }
         }
@@ -355,8 +362,9 @@ fn xi_term_cancels_its_cross_term_in_v_dot() {
         s,
         c,
         law,
-        eps,
+        sigma,
         ea,
+        ..
     } in cases()
     {
         let m = (1.0 + c.g) * cfg.scale[i];
@@ -369,11 +377,6 @@ fn xi_term_cancels_its_cross_term_in_v_dot() {
             let xi_tilde = c.xi - xi_star;
             let v_dot = ea * edot + xi_tilde.dot(&law.xi_rate) / cfg.zeta_xi[i];
             let approx = c.xi.dot(&s);
-            let sigma = if eps == 0.0 {
-                sign(e)
-            } else {
-                (e / eps).tanh()
-            };
             let rest = match cfg.law {
                 FuzzyLaw::CertaintyEquivalent { .. } => cfg.k[i] * e + sigma * c.d - w,
                 _ => cfg.k[i] * e + sigma * (approx.abs() + c.d) - approx - w,
@@ -399,19 +402,13 @@ fn d_term_cancels_its_cross_term_in_v_dot() {
         label,
         cfg,
         i,
-        e,
         c,
         law,
-        eps,
+        sigma,
         ea,
         ..
     } in cases()
     {
-        let sigma = if eps == 0.0 {
-            sign(e)
-        } else {
-            (e / eps).tanh()
-        };
         for trial in 0..4 {
             let d_plus = c.d * (0.5 + 1.5 * spread(trial).abs());
             let w = d_plus * spread(trial + 11);

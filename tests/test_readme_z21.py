@@ -56,12 +56,60 @@ def test_paper_configuration_numbers():
 
 
 def test_practical_si_numbers():
-    """practical_si: ĝ at its bound 1 from t = 2 s on (every channel, Case 1 a
-    and Case 2); the steady surge command of Case 2 ≈ 330 N."""
-    for name in ("z21_case1_a_practical", "z21_case2_practical"):
+    """practical_si: ĝ at its bound 1 from t = 2 s on (every channel, Case 1
+    a–d and Case 2); the steady surge command of Case 2 ≈ 330 N."""
+    for name in [f"z21_case1_{s}_practical" for s in "abcd"] + ["z21_case2_practical"]:
         result = auvpath.simulate(name, **{"controller.config": "practical_si"})
         assert np.all(result.g_hat[result.t >= 2.0] == 1.0), name
         assert np.any(result.g_hat[result.t < 2.0] < 1.0), name
     r = auvpath.simulate("z21_case2_practical_si")
     window = (r.t >= 60.0) & (r.t < 100.0)
     assert float(np.mean(r.tau_u[window])) == pytest.approx(330.0, rel=0.05)
+
+
+MISMATCH = {
+    "vehicle.m11": 1.3 * 1116.0,
+    "vehicle.m22": 1.3 * 2133.0,
+    "vehicle.m33": 1.3 * 2133.0,
+    "vehicle.m55": 1.25 * 4061.0,
+    "vehicle.m66": 1.25 * 4061.0,
+    "vehicle.d22": 1.5 * 138.0,
+    "controller.model": {"m11": 1116.0, "m22": 2133.0, "m33": 2133.0, "m55": 4061.0, "m66": 4061.0, "d22": 138.0},
+}
+FROZEN = {f"controller.zeta_{a}{c}": 0.0 for a in ("xi", "D") for c in "uqr"}
+
+
+def test_practical_si_is_the_same_with_its_adaptation_frozen():
+    """issue 7's finding: with xi-hat and D-hat frozen practical_si gives the
+    same settling time, RMS cross-track, disturbance peak and max pitch to
+    within 0.1 % (its surge error is 1.5-3 % larger)."""
+    for name in [f"z21_case1_{s}_practical" for s in "abcd"] + ["z21_case2_practical"]:
+        on = auvpath.simulate(name, **{"controller.config": "practical_si"}).metrics()
+        off = auvpath.simulate(name, **{"controller.config": "practical_si"}, **FROZEN).metrics()
+        assert on["settling_time"] == off["settling_time"], name
+        for key in ("rms_cross_track_last_40", "disturbance_peak", "max_abs_theta"):
+            if on[key] is not None:
+                assert on[key] == pytest.approx(off[key], rel=1e-3), (name, key)
+        assert 1.01 < off["final_u_error"] / on["final_u_error"] < 1.04, name
+
+
+def test_mismatched_start_b_limit_cycle():
+    """On the mismatched plant at dt = 0.05 s Case 1 start b settles in
+    neither practical configuration (a yaw limit cycle); at 0.01 s it does."""
+    for config in ("practical", "practical_si"):
+        coarse = auvpath.simulate("z21_case1_b_practical", **{"controller.config": config}, **MISMATCH)
+        assert coarse.ok and coarse.metrics()["settling_time"] is None, config
+    fine = auvpath.simulate("z21_case1_b_practical", **{"simulation.dt": 0.01}, **MISMATCH).metrics()
+    assert fine["settling_time"] <= 30.0
+
+
+def test_half_the_pitch_actuator():
+    """tau_q_max = 8000 N m: both practical configurations settle every case;
+    6000 N m: neither settles Case 2 (nor Case 1 a)."""
+    for config in ("practical", "practical_si"):
+        for name in ("z21_case1_a_practical", "z21_case1_b_practical", "z21_case2_practical"):
+            m = auvpath.simulate(name, **{"controller.config": config, "vehicle.tau_q_max": 8000.0}).metrics()
+            assert m["status"] == "ok" and m["settling_time"] <= 30.0, (config, name)
+            if name != "z21_case1_b_practical":
+                low = auvpath.simulate(name, **{"controller.config": config, "vehicle.tau_q_max": 6000.0}).metrics()
+                assert low["settling_time"] is None or low["settling_time"] > 30.0, (config, name)

@@ -7,8 +7,8 @@ there). As for 2-D, types and shapes are checked here and ranges by the Rust
 constructors, whose errors are re-raised with the section-qualified key.
 
 The defaults below are the Rust core's presets (``Kinematic3Config::Z21`` /
-``PRACTICAL``, ``FuzzyConfig::Z21`` / ``PRACTICAL``, ``FsmcConfig::Z21``),
-written out so that the normalised configuration shows every effective
+``PRACTICAL``, ``FuzzyConfig::Z21`` / ``PRACTICAL_SI`` / ``PRACTICAL``,
+``FsmcConfig::Z21``), written out so that the normalised configuration shows every effective
 value; ``tests/test_z21.py`` pins them to the binding (a run with these
 values given explicitly is bit-identical to one with the binding's presets).
 """

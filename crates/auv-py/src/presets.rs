@@ -99,9 +99,21 @@ fn fuzzy<'py>(py: Python<'py>, c: &FuzzyConfig) -> PyResult<Bound<'py, PyDict>> 
         "units" => if c.scale == [1.0; 3] { "si" } else { "acceleration" },
     });
     d.update(own.as_mapping())?;
-    if let FuzzyLaw::Practical { boundary, g_max } = c.law {
-        d.set_item("boundary", boundary)?;
-        d.set_item("g_max", g_max)?;
+    match c.law {
+        FuzzyLaw::Paper => {}
+        FuzzyLaw::Practical { boundary, g_max } => {
+            d.set_item("boundary", boundary)?;
+            d.set_item("g_max", g_max)?;
+        }
+        FuzzyLaw::CertaintyEquivalent {
+            boundary,
+            g_max,
+            dead_zone,
+        } => {
+            d.set_item("boundary", boundary)?;
+            d.set_item("g_max", g_max)?;
+            d.set_item("dead_zone", dead_zone)?;
+        }
     }
     Ok(d)
 }
@@ -122,15 +134,34 @@ fn fsmc<'py>(
     Ok(d)
 }
 
-/// The 3-D configurations by name: `config` of a fuzzy or FSMC controller.
-/// The FSMC's `config` selects only its kinematic layer.
-pub(crate) const CONFIGS_3D: [(&str, FuzzyConfig, Kinematic3Config); 2] = [
-    (
-        "practical",
-        FuzzyConfig::PRACTICAL,
-        Kinematic3Config::PRACTICAL,
-    ),
-    ("paper", FuzzyConfig::Z21, Kinematic3Config::Z21),
+/// A 3-D configuration: the `config` of a fuzzy or FSMC controller.
+pub(crate) struct Config3 {
+    pub name: &'static str,
+    /// The fuzzy controller's preset (with its kinematic layer).
+    pub fuzzy: FuzzyConfig,
+    /// The FSMC's kinematic layer (its `config` selects only that); `None`:
+    /// a configuration of the fuzzy controller only.
+    pub fsmc: Option<Kinematic3Config>,
+}
+
+/// The 3-D configurations by name, one line each. `practical_si` is a fuzzy
+/// law (issue 4's, in SI units); its kinematic layer is `practical`'s.
+pub(crate) const CONFIGS_3D: [Config3; 3] = [
+    Config3 {
+        name: "practical",
+        fuzzy: FuzzyConfig::PRACTICAL,
+        fsmc: Some(Kinematic3Config::PRACTICAL),
+    },
+    Config3 {
+        name: "practical_si",
+        fuzzy: FuzzyConfig::PRACTICAL_SI,
+        fsmc: None,
+    },
+    Config3 {
+        name: "paper",
+        fuzzy: FuzzyConfig::Z21,
+        fsmc: Some(Kinematic3Config::Z21),
+    },
 ];
 
 /// Every default and preset of the core, keyed by scenario section and key:
@@ -139,7 +170,7 @@ pub(crate) const CONFIGS_3D: [(&str, FuzzyConfig, Kinematic3Config); 2] = [
 ///   placeholder unmodelled terms), `do_pan`;
 /// - `controller`: `ls07` (the 2-D gains, LS07 Table III), `robust` (the
 ///   gains plus the LJ08 options), `fuzzy` and `fsmc` each by `config`
-///   (`practical`, `paper`);
+///   (fuzzy: `practical`, `practical_si`, `paper`; fsmc: `practical`, `paper`);
 /// - `disturbance`: `z21_sudden_window`, the [t0, t1] s of Z21's sudden extra.
 #[pyfunction]
 pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
@@ -155,9 +186,11 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let do_pan = crate::named_dict(py, &DoPanParams::NAMES, &DoPanParams::DO_PAN.to_array())?;
     let fuzzy_configs = PyDict::new(py);
     let fsmc_configs = PyDict::new(py);
-    for (name, f, k) in &CONFIGS_3D {
-        fuzzy_configs.set_item(name, fuzzy(py, f)?)?;
-        fsmc_configs.set_item(name, fsmc(py, &FsmcConfig::Z21, k)?)?;
+    for c in &CONFIGS_3D {
+        fuzzy_configs.set_item(c.name, fuzzy(py, &c.fuzzy)?)?;
+        if let Some(k) = &c.fsmc {
+            fsmc_configs.set_item(c.name, fsmc(py, &FsmcConfig::Z21, k)?)?;
+        }
     }
     Ok(dict!(py, {
         "vehicle" => dict!(py, { "infante" => infante, "infante_rich" => rich, "do_pan" => do_pan }),

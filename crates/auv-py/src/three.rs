@@ -2,7 +2,7 @@
 //! disturbances, 3-D paths, the Z21 controllers and `simulate_3d`.
 //! Conversion only.
 
-use crate::presets::CONFIGS_3D;
+use crate::presets::{Config3, CONFIGS_3D};
 use crate::{
     config_err, controller_class, matrix, named_dict, plant_derivative, plant_step, run_config,
     run_dict, run_err, type_name, with_overrides, ConfigError,
@@ -401,25 +401,57 @@ fn diagnostics3<'py>(py: Python<'py>, d: &Diagnostics3) -> PyResult<Bound<'py, P
     Ok(out)
 }
 
-/// The presets of a `config` name (`presets::CONFIGS_3D`).
-fn config_presets(s: &str) -> PyResult<(FuzzyConfig, Kinematic3Config)> {
+/// The `config` names of `presets::CONFIGS_3D` for which `has` holds, quoted.
+fn config_names(has: impl Fn(&Config3) -> bool) -> String {
+    let names: Vec<String> = CONFIGS_3D
+        .iter()
+        .filter(|c| has(c))
+        .map(|c| format!("{:?}", c.name))
+        .collect();
+    names.join(", ")
+}
+
+/// The fuzzy controller's preset of a `config` name (`presets::CONFIGS_3D`).
+fn fuzzy_preset(s: &str) -> PyResult<FuzzyConfig> {
     CONFIGS_3D
         .iter()
-        .find(|(name, _, _)| *name == s)
-        .map(|(_, f, k)| (*f, *k))
+        .find(|c| c.name == s)
+        .map(|c| c.fuzzy)
         .ok_or_else(|| {
-            let names: Vec<String> = CONFIGS_3D.iter().map(|c| format!("{:?}", c.0)).collect();
             ConfigError::new_err((
-                format!("config = {s:?}: allowed {}", names.join(", ")),
+                format!("config = {s:?}: allowed {}", config_names(|_| true)),
                 "config",
             ))
         })
 }
 
+/// The FSMC's kinematic layer of a `config` name (`presets::CONFIGS_3D`;
+/// the FSMC's `config` selects only its kinematic layer).
+fn fsmc_kinematic(s: &str) -> PyResult<Kinematic3Config> {
+    match CONFIGS_3D.iter().find(|c| c.name == s) {
+        Some(Config3 { fsmc: Some(k), .. }) => Ok(*k),
+        found => {
+            let why = if found.is_some() {
+                "a configuration of the fuzzy controller only; the FSMC's config selects its kinematic layer"
+            } else {
+                "unknown"
+            };
+            Err(ConfigError::new_err((
+                format!(
+                    "config = {s:?}: {why}: allowed {}",
+                    config_names(|c| c.fsmc.is_some())
+                ),
+                "config",
+            )))
+        }
+    }
+}
+
 controller_class! {
     /// Z21 indirect adaptive fuzzy controller with input saturation:
     /// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
-    /// `config = "practical"` (the working design) or `"paper"` (Z21 as printed);
+    /// `config = "practical"` (the working design, acceleration units),
+    /// `"practical_si"` (issue 4's design, SI) or `"paper"` (Z21 as printed);
     /// every other keyword overrides that preset.
     PyFuzzy("FuzzyController", AdaptiveFuzzy<Path3>, Diagnostics3, state = 10)
     step -> (f64, f64, f64) = |c| (c.tau_u, c.tau_q, c.tau_r);
@@ -433,7 +465,8 @@ controller_class! {
         k4 = None, k5 = None, k6 = None,
         zeta_xiu = None, zeta_Du = None, zeta_gu = None, zeta_xiq = None, zeta_Dq = None, zeta_gq = None,
         zeta_xir = None, zeta_Dr = None, zeta_gr = None,
-        boundary = None, g_max = None, g0 = None, D0 = None, span = None, units = "si", model = None
+        boundary = None, g_max = None, dead_zone = None, g0 = None, D0 = None, span = None, units = None,
+        model = None
     ))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
@@ -468,13 +501,14 @@ controller_class! {
         zeta_gr: Option<f64>,
         boundary: Option<[f64; 3]>,
         g_max: Option<f64>,
+        dead_zone: Option<[f64; 3]>,
         g0: Option<[f64; 3]>,
         D0: Option<[f64; 3]>,
         span: Option<[f64; 3]>,
-        units: &str,
+        units: Option<&str>,
         model: Option<PyRef<'_, PyDoPan>>,
     ) -> PyResult<Self> {
-        let (mut c, _) = config_presets(config)?;
+        let mut c = fuzzy_preset(config)?;
         let ka = KinArgs {
             u_d,
             k1,
@@ -506,20 +540,46 @@ controller_class! {
         set(&mut c.g0, g0);
         set(&mut c.d0, D0);
         set(&mut c.span, span);
-        match (&mut c.law, boundary, g_max) {
-            (FuzzyLaw::Practical { boundary: b, g_max: g }, nb, ng) => {
-                set(b, nb);
-                set(g, ng);
+        match &mut c.law {
+            FuzzyLaw::Practical {
+                boundary: b,
+                g_max: g,
             }
-            (FuzzyLaw::Paper, None, None) => {}
-            (FuzzyLaw::Paper, _, _) => {
+            | FuzzyLaw::CertaintyEquivalent {
+                boundary: b,
+                g_max: g,
+                ..
+            } => {
+                set(b, boundary);
+                set(g, g_max);
+            }
+            FuzzyLaw::Paper => {
+                if boundary.is_some() || g_max.is_some() {
+                    return Err(ConfigError::new_err((
+                        "boundary and g_max belong to the practical laws (config = \"practical\" or \"practical_si\"); the paper law uses sign() and an unbounded g",
+                        if boundary.is_some() { "boundary" } else { "g_max" },
+                    )));
+                }
+            }
+        }
+        match (&mut c.law, dead_zone) {
+            (FuzzyLaw::CertaintyEquivalent { dead_zone: d, .. }, nd) => set(d, nd),
+            (_, None) => {}
+            (_, Some(_)) => {
                 return Err(ConfigError::new_err((
-                    "boundary and g_max belong to the practical law (config = \"practical\"); the paper law uses sign() and an unbounded g",
-                    if boundary.is_some() { "boundary" } else { "g_max" },
+                    "dead_zone belongs to the certainty-equivalent law (config = \"practical\")",
+                    "dead_zone",
                 )))
             }
         }
         let vehicle = model.map(|m| m.inner).unwrap_or_else(DoPan::do_pan);
+        // Unset: the preset's units (acceleration for "practical", with the
+        // controller model's inertias; SI for the others).
+        let units = units.unwrap_or(if c.scale == [1.0; 3] {
+            "si"
+        } else {
+            "acceleration"
+        });
         c.scale = match units {
             "si" => [1.0; 3],
             "acceleration" => {
@@ -623,7 +683,7 @@ controller_class! {
         span: Option<[f64; 3]>,
         t_fd: Option<f64>,
     ) -> PyResult<Self> {
-        let (_, base) = config_presets(config)?;
+        let base = fsmc_kinematic(config)?;
         let mut c = FsmcConfig::Z21;
         let ka = KinArgs {
             u_d,

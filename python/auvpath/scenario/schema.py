@@ -601,8 +601,12 @@ _KEYS_3D: dict[str, tuple[Any, str]] = {
     "pitch_limit": (Number, "|theta| at which the run stops, rad, in (0, pi/2)"),
     **{f"k{i}": (Number, f"kinetic gain of channel {c}") for i, c in zip((4, 5, 6), "uqr", strict=True)},
     **{f"zeta_{a}{c}": (Number, f"adaptation gain zeta_{a} of channel {c}") for c in "uqr" for a in ("xi", "D", "g")},
-    "boundary": (vector(3), "tanh boundary layer per channel u, q, r: one number or 3"),
+    "boundary": (vector(3), "tanh boundary layer epsilon per channel u, q, r: one number or 3"),
     "g_max": (Number, "upper bound of the projected g-hat"),
+    "dead_zone": (
+        vector(3),
+        "dead zone delta of the adaptation per channel u, q, r (m/s, rad/s, rad/s; 0: none): one number or 3",
+    ),
     "g0": (vector(3), "initial g-hat per channel: one number or 3"),
     "D0": (vector(3), "initial D-hat per channel: one number or 3"),
     "span": (vector(3), "fuzzy input span per channel: one number or 3"),
@@ -611,9 +615,17 @@ _KEYS_3D: dict[str, tuple[Any, str]] = {
     **{f"zeta_{c}f": (Number, f"FSMC switching gain of channel {c}") for c in "uqr"},
     "t_fd": (Number, "time constant of the FSMC's filtered derivatives, s"),
 }
-CONFIGS_3D: tuple[str, ...] = tuple(_CONTROLLERS["fuzzy"])
+#: The configurations of each 3-D controller kind, as the core publishes them
+#: (``practical_si`` is a fuzzy law: the FSMC's config selects only its kinematic layer).
+CONFIGS_3D: dict[str, tuple[str, ...]] = {kind: tuple(_CONTROLLERS[kind]) for kind in ("fuzzy", "fsmc")}
 #: The configuration of a 3-D controller without ``config``.
 DEFAULT_CONFIG_3D = "practical"
+#: What each fuzzy configuration's law is (in messages rejecting another configuration's key).
+_FUZZY_LAWS = {
+    "practical": "the certainty-equivalent law in acceleration units",
+    "practical_si": "issue 4's boundary-layer law in SI units, adapting on the whole error",
+    "paper": "the law as printed: sign() and an unbounded g-hat",
+}
 
 
 class _Controller3(_Controller):
@@ -627,16 +639,17 @@ class _Controller3(_Controller):
         kind = selected(cls, "kind")
         config = selected(cls, "config")
         other = "fsmc" if kind == "fuzzy" else "fuzzy"
-        if key in _CONTROLLERS[other][config] and key not in cls.model_fields:
+        users = [c for c, preset in _CONTROLLERS[kind].items() if key in preset]
+        if users and key not in cls.model_fields:
+            law = f" ({_FUZZY_LAWS[config]})" if kind == "fuzzy" and config in _FUZZY_LAWS else ""
+            return (
+                f": an option of {' or '.join(f'config = {c!r}' for c in users)}, "
+                f"not of config = {config!r}{law}; remove it"
+            )
+        if any(key in preset for preset in _CONTROLLERS[other].values()) and key not in cls.model_fields:
             return (
                 f": a gain of the {other} controller, not used by the {kind} controller; "
                 f"set controller.kind = {other!r} or remove it"
-            )
-        if any(key in _CONTROLLERS[kind][c] for c in CONFIGS_3D) and key not in cls.model_fields:
-            users = [c for c in CONFIGS_3D if key in _CONTROLLERS[kind][c]]
-            return (
-                f": an option of the {' and '.join(repr(c) for c in users)} configuration (config = {users[0]!r}), "
-                f"not of config = {config!r} (the paper law uses sign() and an unbounded g-hat); remove it"
             )
         return f": unknown key for the {kind} controller; allowed keys: {', '.join(cls.allowed_keys())}"
 
@@ -680,7 +693,7 @@ def _controller3(kind: str, config: str) -> type[_Controller3]:
 
 
 CONTROLLERS_3D: dict[str, type[_Controller3]] = {
-    f"{kind}/{config}": _controller3(kind, config) for kind in ("fuzzy", "fsmc") for config in CONFIGS_3D
+    f"{kind}/{config}": _controller3(kind, config) for kind, configs in CONFIGS_3D.items() for config in configs
 }
 KINDS_3D = ("fuzzy", "fsmc")
 
@@ -695,7 +708,15 @@ def _config_error(value: Mapping[str, Any], kind: str) -> Exception:
     config = value.get("config")
     if not isinstance(config, str):
         return fail(f" = {show(config)}: wrong type {type(config).__name__}, expected a string", at=".config")
-    return fail(f" = {config!r}: unknown, allowed {', '.join(repr(c) for c in CONFIGS_3D)}", at=".config")
+    allowed = ", ".join(repr(c) for c in CONFIGS_3D[kind])
+    owners = [k for k, configs in CONFIGS_3D.items() if config in configs]
+    if owners:  # practical_si: the fuzzy law's; the FSMC's config selects only its kinematic layer
+        return fail(
+            f" = {config!r}: a configuration of the {' and '.join(owners)} controller only; the {kind} "
+            f"controller's config selects only its kinematic layer: allowed {allowed}",
+            at=".config",
+        )
+    return fail(f" = {config!r}: unknown, allowed {allowed}", at=".config")
 
 
 Controller2 = tagged(

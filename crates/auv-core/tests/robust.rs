@@ -459,3 +459,356 @@ fn non_finite_estimate_stops_the_run() {
     eprintln!("failed at step {} (t = {}): {}", f.step, f.t, f.error);
     let _ = c.step(&Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0), 0.01);
 }
+
+// ---------------------------------------------------------------------------
+// The adaptive and switching laws on prepared states (SPEC §6), one tick at a
+// time and independent of any closed-loop outcome: the update's direction and
+// size against the law as SPEC writes it, and the Lyapunov bookkeeping (each
+// estimate's term in V̇ cancels the cross term its error leaves).
+// ---------------------------------------------------------------------------
+
+/// Distinct adaptation gains per entry, so that an index mix-up shows.
+const LAMBDA_P: [f64; 7] = [11.0, 13.0, 17.0, 19.0, 23.0, 29.0, 31.0];
+const LAMBDA_D: [f64; 3] = [37.0, 41.0, 43.0];
+
+/// A controller on the straight line y = 0 (ψ_F = 0, c_c = 0: ψ − δ is then
+/// ψ_B + β − δ(y), easy to prepare), the given model, distinct λ.
+fn on_line(model: Infante, switching: bool, variant: Variant) -> Robust<Path2> {
+    let mut cfg = RobustConfig::new(gains(), Q_BOUNDS, LAMBDA_P, LAMBDA_D);
+    cfg.switching = switching;
+    cfg.variant = variant;
+    let line: Path2 = auv_core::path::Line::new([0.0, 0.0], 0.0).unwrap().into();
+    Robust::new(model, line, cfg, 0.0).unwrap()
+}
+
+/// Prepared states [x, y, ψ_B, u, v, r] off the path, with every regressor
+/// entry non-zero (u, v, r ≠ 0) and both signs of v, r and ψ − δ.
+fn prepared_states() -> Vec<Vector6<f64>> {
+    let mut out = vec![];
+    for (y, psi_b) in [(1.5, 0.2), (-0.8, -0.6), (3.0, -1.1), (-2.5, 1.3)] {
+        for (v, r) in [(0.15, 0.08), (-0.2, 0.05), (0.1, -0.12), (-0.05, -0.3)] {
+            out.push(Vector6::new(4.0, y, psi_b, 1.4, v, r));
+        }
+    }
+    out
+}
+
+/// The regressors of SPEC §6 written out from the reference (f) and the
+/// state (l): f = [R0 − k3 ε̃ − k5 c (ψ−δ), −R_v̇ u r, R_v̇ u v, R_v̇ v|v|, −u v,
+/// −v|v|, −u r] with c = 1 (paper) or 1 − q̂3 g3 (lyapunov);
+/// l = [u̇_d − k4(u − u_d), −u², −v²].
+fn spec_regressors(
+    x: &Vector6<f64>,
+    rf: &auv_core::control::robust::Reference,
+    variant: Variant,
+) -> ([f64; 7], [f64; 3], f64) {
+    let g = gains();
+    let (u, v, r) = (x[3], x[4], x[5]);
+    let eps = r - rf.r_tilde_d;
+    let c = match variant {
+        Variant::Paper => 1.0,
+        Variant::Lyapunov => rf.denominator,
+    };
+    let f = [
+        rf.r0 - g.k3 * eps - g.k5 * c * rf.e,
+        -rf.r_vdot * u * r,
+        rf.r_vdot * u * v,
+        rf.r_vdot * v * v.abs(),
+        -u * v,
+        -v * v.abs(),
+        -u * r,
+    ];
+    let l = [-g.k4 * (u - g.u_d), -u * u, -v * v];
+    (f, l, eps)
+}
+
+fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// SPEC §6 adaptation, one tick from each prepared state with a misestimated
+/// model (so p̂, d̂ are not the true values): the command is Γ = p̂ᵀf, F = d̂ᵀl
+/// with the estimates before the tick, and the tick moves them by forward
+/// Euler, Δp̂ = −λ_p ⊙ ε̃ f dt, Δd̂ = −λ_d ⊙ (u − u_d) l dt — every entry with
+/// the sign −sign(ε̃ fᵢ) (resp. −sign((u − u_d) lᵢ)) and this size. f, l and
+/// ε̃ are written out here from the reference at the tick's q̂ (the R0, R_v̇
+/// of which are checked against finite differences above). Both variants.
+///
+/// Tolerance: the library forms the same products in another order, and
+/// Δp̂ is read as the difference of two estimates of size |p̂| (up to 2e4):
+/// 8ε(|p̂| + |Δp̂|) per entry. dt = 0.05 and the λ above make |Δp̂| ≫ that.
+#[test]
+fn adaptation_moves_each_estimate_by_the_spec_law() {
+    let dt = 0.05;
+    for variant in [Variant::Paper, Variant::Lyapunov] {
+        let mut moved_p = [0usize; 7];
+        for x in prepared_states() {
+            let mut c = on_line(misestimated(), true, variant);
+            let (p0, d0) = (c.p_hat(), c.d_hat());
+            let (cmd, _) = c.step(&x, dt).unwrap();
+            // The reference the tick used: at μ0 = 0 with the q̂ it switched to.
+            let rf = c.reference(&x, 0.0, c.q_hat()).unwrap();
+            let (f, l, eps) = spec_regressors(&x, &rf, variant);
+            let ue = x[3] - gains().u_d;
+            let tol = |a: f64, b: f64| 8.0 * f64::EPSILON * (a.abs() + b.abs()) + 1e-300;
+            assert!(
+                (cmd.gamma - dot(&p0, &f)).abs()
+                    <= 1e-12 * dot(&p0.map(f64::abs), &f.map(f64::abs)),
+                "{variant:?} {x:?}: Γ {} vs p̂ᵀf {}",
+                cmd.gamma,
+                dot(&p0, &f)
+            );
+            assert!(
+                (cmd.f - dot(&d0, &l)).abs() <= 1e-12 * dot(&d0.map(f64::abs), &l.map(f64::abs)),
+                "{variant:?} {x:?}: F {} vs d̂ᵀl {}",
+                cmd.f,
+                dot(&d0, &l)
+            );
+            let (p1, d1) = (c.p_hat(), c.d_hat());
+            for i in 0..7 {
+                let want = -LAMBDA_P[i] * eps * f[i] * dt;
+                let got = p1[i] - p0[i];
+                assert!(
+                    (got - want).abs() <= tol(p0[i], want),
+                    "{variant:?} {x:?}: Δp̂{i} {got:e} vs −λ ε̃ f dt = {want:e}"
+                );
+                assert!(want != 0.0 && got.signum() == want.signum());
+                assert!(
+                    want.abs() > 1e3 * tol(p0[i], want),
+                    "{variant:?} {x:?}: Δp̂{i} = {want:e} too small to tell a frozen estimate"
+                );
+                moved_p[i] += 1;
+            }
+            for i in 0..3 {
+                let want = -LAMBDA_D[i] * ue * l[i] * dt;
+                let got = d1[i] - d0[i];
+                assert!(
+                    (got - want).abs() <= tol(d0[i], want),
+                    "{variant:?} {x:?}: Δd̂{i} {got:e} vs −λ (u − u_d) l dt = {want:e}"
+                );
+                assert!(want != 0.0 && got.signum() == want.signum());
+                assert!(want.abs() > 1e3 * tol(d0[i], want));
+            }
+        }
+        assert!(moved_p.iter().all(|&n| n == prepared_states().len()));
+    }
+}
+
+/// SPEC §6 Lyapunov bookkeeping of the yaw adaptation, on prepared states:
+/// with p̃ = p̂ − p, the plant gives m_r dε̃/dt = p̃ᵀf − m_r(k3 ε̃ + k5 c (ψ−δ)),
+/// so W = ½ m_r ε̃² + ½ Σ p̃ᵢ²/λᵢ has the cross term ε̃ p̃ᵀf, which the
+/// adaptation's term Σ p̃ᵢ p̂̇ᵢ/λᵢ cancels exactly when p̂̇ = −λ ⊙ ε̃ f.
+///
+/// The cross term is taken from the *plant*: dε̃/dt = ṙ − (R0 + R_v̇ v̇) with ṙ,
+/// v̇ the true plant's derivative under the command of the tick (the surge
+/// parameters of the model are exact, so the plant's u̇ is the commanded one
+/// that R0 assumes); p̂̇ is the tick's Δp̂/dt. A flipped sign doubles the sum, a
+/// frozen estimate leaves the cross term. Tolerance: the sum is formed from
+/// terms of size |cross| with O(ε) relative errors, and Δp̂, read as a
+/// difference of two estimates, carries ε|p̂|/|Δp̂| relative; measured worst
+/// 5.8e-13 |cross| (printed); asserted 1e-10 |cross|.
+#[test]
+fn yaw_adaptation_cancels_its_cross_term_in_v_dot() {
+    let plant = Infante::infante();
+    // Yaw and sway parameters misestimated, surge (m, X_udot, X_uu, X_vv) exact.
+    let e = [
+        0.0, -0.4, 0.0, -0.3, 0.4, 0.0, 0.0, 0.45, -0.35, 0.5, -0.4, 0.3, -0.45,
+    ];
+    let a = InfanteParams::INFANTE.to_array();
+    let model = Infante::new(InfanteParams::from_array(core::array::from_fn(|i| {
+        a[i] * (1.0 + e[i])
+    })))
+    .unwrap();
+    assert_eq!(Robust::<Path2>::d_of(&model), Robust::<Path2>::d_of(&plant));
+    let p_true = Robust::<Path2>::p_of(&plant);
+    let g = gains();
+    let dt = 0.05;
+    let mut worst: f64 = 0.0;
+    for variant in [Variant::Paper, Variant::Lyapunov] {
+        for switching in [false, true] {
+            for x in prepared_states() {
+                let mut c = on_line(model, switching, variant);
+                let p0 = c.p_hat();
+                let (cmd, _) = c.step(&x, dt).unwrap();
+                let rf = c.reference(&x, 0.0, c.q_hat()).unwrap();
+                let eps = x[5] - rf.r_tilde_d;
+                let xd = plant.derivative(0.0, &x, &cmd);
+                assert!(
+                    (xd[3] - rf.udot).abs() <= 1e-12 * (1.0 + rf.udot.abs()),
+                    "exact surge: u̇ is the commanded one"
+                );
+                let eps_dot = xd[5] - (rf.r0 + rf.r_vdot * xd[4]);
+                let coupling = match variant {
+                    Variant::Paper => 1.0,
+                    Variant::Lyapunov => rf.denominator,
+                };
+                let m_r = p_true[0];
+                let cross = eps * m_r * (eps_dot + g.k3 * eps + g.k5 * coupling * rf.e);
+                let p1 = c.p_hat();
+                let adapt: f64 = (0..7)
+                    .map(|i| (p0[i] - p_true[i]) * (p1[i] - p0[i]) / dt / LAMBDA_P[i])
+                    .sum();
+                assert!(
+                    cross.abs() > 1e-3,
+                    "{variant:?} {x:?}: cross term {cross:e} too small to test"
+                );
+                assert!(
+                    (cross + adapt).abs() <= 1e-10 * cross.abs(),
+                    "{variant:?} switching {switching} {x:?}: cross term {cross:e} + adaptation term {adapt:e} = {:e}",
+                    cross + adapt
+                );
+                worst = worst.max((cross + adapt).abs() / cross.abs());
+            }
+        }
+    }
+    eprintln!("yaw: worst |cross + adaptation term| / |cross| = {worst:.1e}");
+}
+
+/// The surge counterpart: m_u d(u − u_d)/dt = d̃ᵀl − m_u k4 (u − u_d) on the
+/// plant, so W = ½ m_u (u − u_d)² + ½ Σ d̃ᵢ²/λᵢ has the cross term
+/// (u − u_d) d̃ᵀl, cancelled by Σ d̃ᵢ d̂̇ᵢ/λᵢ when d̂̇ = −λ ⊙ (u − u_d) l. The
+/// cross term from the plant's u̇ under the tick's F (every surge parameter
+/// misestimated). Measured worst 2.7e-13 |cross|; asserted 1e-10 |cross|.
+#[test]
+fn surge_adaptation_cancels_its_cross_term_in_v_dot() {
+    let plant = Infante::infante();
+    let d_true = Robust::<Path2>::d_of(&plant);
+    let (m_u, g) = (d_true[0], gains());
+    let dt = 0.05;
+    let mut worst: f64 = 0.0;
+    for x in prepared_states() {
+        let mut c = on_line(misestimated(), true, Variant::Paper);
+        let d0 = c.d_hat();
+        assert!((0..3).all(|i| d0[i] != d_true[i]));
+        let (cmd, _) = c.step(&x, dt).unwrap();
+        let ue = x[3] - g.u_d;
+        let udot = plant.derivative(0.0, &x, &cmd)[3];
+        let cross = ue * m_u * (udot + g.k4 * ue);
+        let d1 = c.d_hat();
+        let adapt: f64 = (0..3)
+            .map(|i| (d0[i] - d_true[i]) * (d1[i] - d0[i]) / dt / LAMBDA_D[i])
+            .sum();
+        assert!(cross.abs() > 1e-3, "{x:?}: cross term {cross:e}");
+        assert!(
+            (cross + adapt).abs() <= 1e-10 * cross.abs(),
+            "{x:?}: cross term {cross:e} + adaptation term {adapt:e}"
+        );
+        worst = worst.max((cross + adapt).abs() / cross.abs());
+    }
+    eprintln!("surge: worst |cross + adaptation term| / |cross| = {worst:.1e}");
+}
+
+/// SPEC §6 switching (LJ08 eq. 28, q3 rule derived), on prepared states,
+/// first tick: q̂1 = q1_hi iff (ψ−δ) g1 > 0, q̂2 = q2_hi iff (ψ−δ) g2 > 0,
+/// q̂3 = q3_lo iff (ψ−δ) r > 0 (LJ08 as printed: the opposite); and the
+/// resulting cross term (ψ−δ)(Δq1 g1 + Δq2 g2 − Δq3 g3 r), Δq = q − q̂, is
+/// ≤ 0 for every true q in the box of the bounds (its corners, where a
+/// linear function is extreme). Every sign pattern of (ψ−δ, v, r) occurs.
+#[test]
+fn switching_picks_the_bound_that_makes_each_cross_term_non_positive() {
+    let mut patterns = std::collections::HashSet::new();
+    for rule in [Q3Rule::Derived, Q3Rule::Lj08Printed] {
+        for x in prepared_states() {
+            let mut c = on_line(misestimated(), true, Variant::Paper);
+            let mut cfg = *c.config();
+            cfg.q3_rule = rule;
+            c = Robust::new(*c.model(), c.path().clone(), cfg, 0.0).unwrap();
+            let before = c.q_hat();
+            c.step(&x, 0.01).unwrap();
+            let q = c.q_hat();
+            let rf = c.reference(&x, 0.0, q).unwrap();
+            let (e, g, r) = (rf.e, rf.g, x[5]);
+            assert!(e != 0.0 && g[0] != 0.0 && r != 0.0);
+            patterns.insert((e > 0.0, x[4] > 0.0, r > 0.0));
+            let hi = |i: usize, yes: bool| Q_BOUNDS[i][yes as usize];
+            assert_eq!(q[0], hi(0, e * g[0] > 0.0), "q̂1 at {x:?}");
+            assert_eq!(q[1], hi(1, e * g[1] > 0.0), "q̂2 at {x:?}");
+            let q3_hi = match rule {
+                Q3Rule::Derived => e * r < 0.0,
+                Q3Rule::Lj08Printed => e * r > 0.0,
+            };
+            assert_eq!(q[2], hi(2, q3_hi), "{rule:?}: q̂3 at {x:?}");
+            assert_ne!(q, before, "the first tick leaves the model's q");
+            assert_eq!(c.switches(), [0; 3], "the first choice is not a switch");
+            let mut worst = f64::NEG_INFINITY;
+            for corner in 0..8 {
+                let qt: [f64; 3] = core::array::from_fn(|i| Q_BOUNDS[i][(corner >> i) & 1]);
+                let cross =
+                    e * ((qt[0] - q[0]) * g[0] + (qt[1] - q[1]) * g[1] - (qt[2] - q[2]) * g[2] * r);
+                worst = worst.max(cross);
+            }
+            match rule {
+                Q3Rule::Derived => assert!(worst <= 0.0, "cross term {worst:e} at {x:?}"),
+                // The printed rule leaves the q3 part positive at some corner.
+                Q3Rule::Lj08Printed => assert!(worst > 0.0, "{x:?}"),
+            }
+        }
+    }
+    assert_eq!(patterns.len(), 8, "every sign pattern of (ψ−δ, v, r)");
+}
+
+/// Switching off: q̂ stays at the controller model's q whatever the state.
+#[test]
+fn without_switching_q_hat_is_the_model_q() {
+    let model = misestimated();
+    for x in prepared_states() {
+        let mut c = on_line(model, false, Variant::Paper);
+        c.step(&x, 0.01).unwrap();
+        assert_eq!(c.q_hat(), [model.q1(), model.q2(), model.q3()]);
+        assert_eq!(c.switches(), [0; 3]);
+    }
+}
+
+/// Hysteresis and dwell time of the switching, on a prepared sequence of
+/// states whose σ1 = (ψ−δ) g1 is set exactly: ψ_B = −β + e on the line at
+/// y = 0 (δ = 0), so ψ − δ = e. After the first choice (σ1 > 0: q1_hi), a
+/// state with −h < σ1 < 0 keeps the bound; σ1 < −h switches (count 1), and a
+/// switch back within the dwell time is refused, after it allowed.
+#[test]
+fn hysteresis_band_and_dwell_time_on_a_prepared_sequence() {
+    let (u, v): (f64, f64) = (1.4, 0.2);
+    let g1 = u * u * v / (u * u + v * v);
+    let state = |e: f64| Vector6::new(3.0, 0.0, e - v.atan2(u), u, v, 0.07);
+    let h = 1e-3;
+    let mut cfg = RobustConfig::new(gains(), Q_BOUNDS, [0.0; 7], [0.0; 3]);
+    cfg.hysteresis = [h; 3];
+    cfg.dwell_time = 0.25;
+    let line: Path2 = auv_core::path::Line::new([0.0, 0.0], 0.0).unwrap().into();
+    let mut c = Robust::new(misestimated(), line, cfg, 0.0).unwrap();
+    let dt = 0.1;
+    let tick = |c: &mut Robust<Path2>, sigma: f64| {
+        let x = state(sigma / g1);
+        let rf = c.reference(&x, c.mu(), c.q_hat()).unwrap();
+        assert!((rf.e * rf.g[0] - sigma).abs() <= 1e-12, "prepared σ1");
+        c.step(&x, dt).unwrap();
+        (c.q_hat()[0], c.switches()[0])
+    };
+    let (lo, hi) = (Q_BOUNDS[0][0], Q_BOUNDS[0][1]);
+    assert_eq!(
+        tick(&mut c, 0.5 * h),
+        (hi, 0),
+        "first tick: the sign decides"
+    );
+    assert_eq!(tick(&mut c, -0.5 * h), (hi, 0), "inside the band: kept");
+    // t = 0.2 s: beyond the band, and the first switch is not held back by the dwell time.
+    assert_eq!(tick(&mut c, -2.0 * h), (lo, 1), "beyond the band: switched");
+    assert_eq!(
+        tick(&mut c, 2.0 * h),
+        (lo, 1),
+        "0.1 s later: within the dwell time"
+    );
+    assert_eq!(
+        tick(&mut c, 2.0 * h),
+        (lo, 1),
+        "0.2 s later: still within it"
+    );
+    assert_eq!(tick(&mut c, 2.0 * h), (hi, 2), "0.3 s later: switched back");
+    // Without hysteresis the smallest opposite σ switches (after the dwell).
+    cfg.hysteresis = [0.0; 3];
+    cfg.dwell_time = 0.0;
+    let line: Path2 = auv_core::path::Line::new([0.0, 0.0], 0.0).unwrap().into();
+    let mut c = Robust::new(misestimated(), line, cfg, 0.0).unwrap();
+    assert_eq!(tick(&mut c, 0.5 * h), (hi, 0));
+    assert_eq!(tick(&mut c, -0.5 * h), (lo, 1));
+    assert_eq!(tick(&mut c, 0.5 * h), (hi, 2));
+}

@@ -113,6 +113,15 @@ impl<P: Path<3>> FuzzySmc<P> {
     pub fn kinematic(&self) -> &Kinematic3<P> {
         &self.kin
     }
+    /// The fuzzy weights ξ̂_j per channel [u, q, r] (ρ̂_j = ξ̂_jᵀS_j).
+    pub fn xi(&self) -> [[f64; NODES]; 3] {
+        self.xi.map(Into::into)
+    }
+    /// Set the fuzzy weights ξ̂ (a warm start, or a prepared state for a test
+    /// of the weight law); [`Controller::reset`] sets them back to 0.
+    pub fn set_xi(&mut self, xi: [[f64; NODES]; 3]) {
+        self.xi = xi.map(SVector::from);
+    }
 }
 
 impl<P: Path<3>> Controller<10> for FuzzySmc<P> {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import auvpath
 import numpy as np
@@ -131,11 +132,24 @@ def test_module_entry_point(tmp_path):
     assert done.stdout.startswith("ok: circle_centre")
 
 
-def test_metrics_json_is_strict_json(tmp_path, capsys, short_toml):
-    # NaN would make metrics.json unreadable to strict parsers
+def test_metrics_json_is_strict_json(tmp_path, capsys, short_toml, monkeypatch):
+    """NaN would make metrics.json unreadable to strict parsers: a metric that
+    is not finite is written as null (the run's metrics are made NaN and
+    infinite here, since a completed run has none)."""
+    real = Result.metrics
+
+    def metrics(self, *args, **kwargs):
+        m = real(self, *args, **kwargs)
+        m["final_y1"], m["peak_F"] = math.nan, -math.inf
+        return m
+
+    monkeypatch.setattr(Result, "metrics", metrics)
     out = tmp_path / "x"
-    main(["run", str(short_toml), "--out", str(out), "--no-plots"])
+    assert main(["run", str(short_toml), "--out", str(out), "--no-plots"]) == 0
     capsys.readouterr()
     text = (out / "metrics.json").read_text()
     assert "NaN" not in text and "Infinity" not in text
-    np.testing.assert_allclose(json.loads(text)["config"]["path"]["start"], [0.0, 0.0])
+    report = json.loads(text)
+    assert report["metrics"]["final_y1"] is None and report["metrics"]["peak_F"] is None
+    assert report["metrics"]["samples"] == 301
+    np.testing.assert_allclose(report["config"]["path"]["start"], [0.0, 0.0])

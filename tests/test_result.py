@@ -270,7 +270,8 @@ def test_failed_run_is_not_an_exception(short_toml):
     assert r.status == "speed_too_low"
     assert "speed" in r.message
     assert len(r) < 301
-    r.metrics()  # still summarises
+    m = r.metrics()  # still summarises what was recorded
+    assert m["status"] == "speed_too_low" and m["samples"] == len(r) and m["settling_time"] is None
 
 
 def test_simulate_config_error():

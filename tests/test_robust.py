@@ -139,12 +139,14 @@ def test_surge_adaptation_identifies_X_uu(runs):
     X_uu = result.scenario["vehicle.X_uu"]
     assert X_uu == -35.4
     assert result.scenario.parameter_groups("controller")["d"][1] == pytest.approx(-17.7)  # the model's -50 %
-    assert abs(result.d_hat[-1, 1] - X_uu) <= 0.05 * abs(X_uu)  # measured -35.39994
+    # measured -35.39994, 1.6e-6 relative to the true value; 1e-4 (60x) allowed
+    assert abs(result.d_hat[-1, 1] - X_uu) <= 1e-4 * abs(X_uu)
 
 
 def test_hysteresis_cuts_switches(runs):
     plain, hyst = runs["lj08_fig7_14_robust"], runs["lj08_robust_hysteresis"]
-    assert plain.switches == (730, 730, 730) or sum(plain.switches) > 1000
+    # the three q-hat switch together (the count itself is the README's, test_readme_robust_table)
+    assert len(set(plain.switches)) == 1 and plain.switches[0] > 0
     # measured 2190 switches without, 177 (125, 25, 27) with hysteresis = 5e-7: 12.4x fewer
     assert 10 * sum(hyst.switches) <= sum(plain.switches)
     assert hyst.metrics()["rms_y1_last_half"] <= 1e-4  # measured 7.85e-5 m
@@ -580,3 +582,130 @@ def test_cli_run_robust(tmp_path, capsys):
     assert report["metrics"]["switches"] > 0
     assert set(report["estimate_errors"]) == {"q", "p", "d"}
     assert report["config"]["controller"]["model_error"] == MODEL_ERROR
+
+
+# ------------------------------------------------ the README's numbers
+#
+# Every number of the README's "Robust controller (LJ08)" section is produced
+# here and compared at the precision it is printed with: the measured table
+# is read from the README itself, cell by cell; the prose numbers are
+# formatted as the README prints them and looked up in its text.
+
+README = (__import__("pathlib").Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+ROBUST_SECTION = README[README.index("## Robust controller (LJ08)") : README.index("## 3-D: Z21")]
+
+
+def _printed(value: float | None, cell: str) -> bool:
+    """Whether ``value`` rounds to the README ``cell`` at the cell's own
+    precision ("—" for None; "1.9e−7": two significant digits; "14.73": two
+    decimals; "2190": integer)."""
+    cell = cell.strip().replace("\u2212", "-")
+    if cell == "\u2014":
+        return value is None
+    if value is None:
+        return False
+    if "e" in cell:
+        mantissa, exponent = cell.split("e")
+        digits = len(mantissa.replace("-", "").replace(".", ""))
+        ours_m, ours_e = f"{value:.{digits - 1}e}".split("e")
+        return ours_m == mantissa and int(ours_e) == int(exponent)
+    decimals = len(cell.split(".")[1]) if "." in cell else 0
+    return f"{value:.{decimals}f}" == cell
+
+
+def test_printed_helper():
+    assert _printed(1.92e-7, "1.9e\u22127") and not _printed(1.96e-7, "1.9e\u22127")
+    assert _printed(14.734, "14.73") and not _printed(14.736, "14.73")
+    assert _printed(2190, "2190") and not _printed(2191, "2190") and _printed(None, "\u2014")
+
+
+README_TABLE_COLUMNS = ("settling_time", "rms_y1_last_half", "final_u_error", "switches", "tv_Gamma_last_half")
+
+
+def test_readme_robust_table(runs):
+    """The measured table of the README, every cell (auvpath compare of the
+    seven bundled LJ08 scenarios: the same metrics as Result.metrics())."""
+    lines = [line for line in ROBUST_SECTION.splitlines() if line.startswith("| `lj08_")]
+    assert len(lines) == len(LJ08)
+    seen = []
+    for line in lines:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        name = cells[0].split("`")[1]
+        seen.append(name)
+        m = runs[name].metrics()
+        for key, cell in zip(README_TABLE_COLUMNS, cells[1:], strict=True):
+            assert _printed(m[key], cell), f"{name} {key}: measured {m[key]!r}, README {cell!r}"
+    assert sorted(seen) == sorted(LJ08)
+
+
+def _in_readme(text: str) -> None:
+    """``text`` is in the README's robust section (line breaks read as spaces)."""
+    assert text in " ".join(ROBUST_SECTION.split()), f"README does not say {text!r}"
+
+
+def test_readme_robust_prose_numbers(runs):
+    """The numbers of the README's paragraph under the table."""
+    robust_run, mis = runs["lj08_fig7_14_robust"], runs["lj08_fig7_14_misestimated"]
+    rms = robust_run.metrics()["rms_y1_last_half"]
+    # "removes the steady error ... (≈460× in RMS y1)": two significant digits
+    _in_readme(f"(≈{_sig(mis.metrics()['rms_y1_last_half'] / rms, 2):.0f}× in RMS y1)")
+    # "identifies X_uu (−35.39994 vs −35.4)": seven significant digits
+    _in_readme(
+        f"X_uu ({robust_run.d_hat[-1, 1]:.5f} vs {robust_run.scenario['vehicle.X_uu']:.1f})".replace("-", "\u2212")
+    )
+    # "the three q̂ switch together ≈5.6 times a second": switches per second
+    # of each q̂ over the last half (steady state), every switch of one a
+    # switch of all three
+    t, q = robust_run.t, robust_run.q_hat
+    late = t[1:] >= t[-1] / 2
+    switched = np.diff(q, axis=0) != 0
+    rates = switched[late].sum(axis=0) / (t[-1] / 2)
+    assert np.all(switched[late].any(axis=1) == switched[late].all(axis=1)), "the q-hat switch together"
+    assert np.ptp(rates) == 0.0
+    _in_readme(f"together ≈{rates[0]:.1f} times a second")
+    # "Γ jumps by ≈2 N·m peak-to-peak (the inset of controls.png)": max - min
+    # of Γ over the last 5 s, one significant digit
+    tail = t >= t[-1] - 5.0
+    _in_readme(f"Γ jumps by ≈{np.ptp(robust_run.Gamma[tail]):.1g} N·m peak-to-peak")
+    # "F does not chatter": its total variation over the last half is the
+    # dynamic controller's (test_chattering_in_steady_state)
+    # "Hysteresis cuts the switches 12× at a 400× larger |y1|": two and one
+    # significant digits
+    hyst = runs["lj08_robust_hysteresis"]
+    cut = sum(robust_run.switches) / sum(hyst.switches)
+    larger = hyst.metrics()["rms_y1_last_half"] / rms
+    _in_readme(f"cuts the switches {_sig(cut, 2):.0f}× at a {_sig(larger, 1):.0f}× larger |y1|")
+    # "On the richer plant the dynamic controller with the misestimated model
+    # keeps 2.1e−4 m RMS; the robust one 9.5e−7 m."
+    dyn = runs["rich_misestimated"].metrics()["rms_y1_last_half"]
+    rich = runs["lj08_robust_rich_plant"].metrics()["rms_y1_last_half"]
+    _in_readme(f"keeps {_sci(dyn)} m RMS; the robust one {_sci(rich)} m")
+
+
+def _sig(value: float, digits: int) -> float:
+    """``value`` rounded to ``digits`` significant digits."""
+    return float(f"{value:.{digits}g}")
+
+
+def _sci(value: float) -> str:
+    """Two significant digits as the README writes them: 2.1e−4."""
+    mantissa, exponent = f"{value:.1e}".split("e")
+    return f"{mantissa}e{int(exponent)}".replace("-", "\u2212")
+
+
+def test_readme_lambda_p_and_projection_margin_numbers():
+    """The defaults table's reasons: the steady RMS y1 of lj08_fig7_14_robust
+    at λ_p = 20, 30 (the default), 50; and the surge-speed error a projection
+    margin below 1 leaves (it excludes the true X_uu, twice the model's)."""
+    rms = {
+        lp: auvpath.simulate("lj08_fig7_14_robust", controller={"lambda_p": lp}).metrics()["rms_y1_last_half"]
+        for lp in (20.0, 30.0, 50.0)
+    }
+    _in_readme(f"{_sci(rms[20.0])} m (λ_p = 20), {_sci(rms[30.0])} (30), {_sci(rms[50.0])} (50)")
+    ue = {
+        margin: auvpath.simulate("lj08_robust_projection", controller={"projection_margin": margin}).metrics()[
+            "final_u_error"
+        ]
+        for margin in (0.5, 0.9)
+    }
+    _in_readme(f"leaves a surge-speed error of {_sci(ue[0.5])} m/s at margin 0.5 ({_sci(ue[0.9])} at 0.9)")

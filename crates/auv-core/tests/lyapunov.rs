@@ -340,14 +340,28 @@ fn v2_is_non_increasing_on_the_continuous_loop_with_general_gains() {
     let c = 2.0 * g.k1.min(g.k3).min(g.k4);
     let v0 = lp.signals(&lp.start()).lyapunov;
     let mut prev = (0.0, v0);
+    let mut prev_rate = lp.signals(&lp.start()).lyapunov_rate;
     let mut max_rise = f64::NEG_INFINITY;
+    let mut worst_trapezoid: f64 = 0.0;
     let mut steps = 0usize;
     integrate_dynamic(&lp, 1e-3, 20.0, |t, z| {
         let s = lp.signals(z);
         let v = s.lyapunov;
-        assert!(s.lyapunov_rate <= 0.0);
         if t > 0.0 {
             let (t0, v_prev) = prev;
+            // The reported rate is V̇2: its trapezoidal integral over the step
+            // is the change of V2 up to h³|V2‴|/12 (measured worst
+            // 1.2e-5·|ΔV2|, printed; asserted 1e-4·|ΔV2| + 1e-16·V2(0) for
+            // rounding), so a rate that were merely ≤ 0 — as the formula
+            // −k1k5(ψ−δ)² − k3ε² − k4(u−u_d)² is by construction — without
+            // being V̇2 fails here.
+            let trapezoid = 0.5 * (t - t0) * (prev_rate + s.lyapunov_rate);
+            let dv = v - v_prev;
+            assert!(
+                (dv - trapezoid).abs() <= 1e-4 * dv.abs() + 1e-16 * v0,
+                "t = {t}: ΔV2 {dv:e} vs trapezoid of the reported rate {trapezoid:e}"
+            );
+            worst_trapezoid = worst_trapezoid.max((dv - trapezoid).abs() / dv.abs());
             let bound = v_prev * (-c * (t - t0)).exp();
             assert!(
                 v <= bound + 1e-12 * v0,
@@ -361,8 +375,9 @@ fn v2_is_non_increasing_on_the_continuous_loop_with_general_gains() {
             steps += 1;
         }
         prev = (t, v);
+        prev_rate = s.lyapunov_rate;
     });
-    eprintln!("general gains: c = {c}, V2(0) = {v0:.6}, {steps} steps, largest (V2(t+h) - V2(t))/V2(0) = {max_rise:.3e}");
+    eprintln!("general gains: c = {c}, V2(0) = {v0:.6}, {steps} steps, largest (V2(t+h) - V2(t))/V2(0) = {max_rise:.3e}, worst |ΔV2 - trapezoid of V̇2|/|ΔV2| = {worst_trapezoid:.1e}");
     assert!(max_rise < 0.0);
 }
 

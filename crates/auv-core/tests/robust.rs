@@ -60,8 +60,7 @@ fn closed_loop(plant: &Infante, c: &Robust<Path2>, z: &SVector<f64, 7>) -> SVect
     zd
 }
 
-fn start(u_d: f64) -> SVector<f64, 7> {
-    let _ = u_d;
+fn start() -> SVector<f64, 7> {
     SVector::<f64, 7>::from([-20.0, 30.0, 0.0, 0.5, 0.0, 0.0, 0.0])
 }
 
@@ -78,7 +77,7 @@ fn reference_rate_coefficients_match_directional_finite_differences() {
     for (model, q_hat_from) in [(plant, "true q"), (misestimated(), "misestimated q")] {
         let c = Robust::new(model, table_i(), fixed_config(false, 0.0), 0.0).unwrap();
         let q_hat = c.q_hat();
-        let mut z = start(2.0);
+        let mut z = start();
         let h = 1e-3;
         let mut checked = 0;
         for k in 0..40_000 {
@@ -221,7 +220,7 @@ fn lyapunov_bookkeeping_of_both_variants() {
             }
             (v, rate)
         };
-        let mut zs = vec![start(2.0)];
+        let mut zs = vec![start()];
         for _ in 0..30_000 {
             let z = *zs.last().unwrap();
             zs.push(rk4(|_, zz| closed_loop(&plant, &c, zz), 0.0, &z, h));
@@ -457,7 +456,19 @@ fn non_finite_estimate_stops_the_run() {
     assert_eq!(samples, out.samples);
     assert_eq!(f.error, auv_core::RunError::NonFiniteEstimate);
     eprintln!("failed at step {} (t = {}): {}", f.step, f.t, f.error);
-    let _ = c.step(&Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0), 0.01);
+    // The failed tick committed nothing: the estimates are still finite, and
+    // a further tick fails the same way instead of producing a command.
+    assert!(c
+        .p_hat()
+        .iter()
+        .chain(c.d_hat().iter())
+        .all(|v| v.is_finite()));
+    let (p, d) = (c.p_hat(), c.d_hat());
+    assert_eq!(
+        c.step(&Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0), 0.01),
+        Err(auv_core::RunError::NonFiniteEstimate)
+    );
+    assert_eq!((c.p_hat(), c.d_hat()), (p, d));
 }
 
 // ---------------------------------------------------------------------------

@@ -33,6 +33,7 @@ use auv_core::control::{
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces3, State3};
 use auv_core::path::{Helix, Line3, Path3};
 use auv_core::sim::{run, Failure, SimConfig};
+use auv_core::RunError;
 use std::f64::consts::PI;
 
 /// Saturation limits of Z21 eq. 41 (τ_u, τ_q, τ_r).
@@ -296,7 +297,8 @@ fn fmt_opt(v: Option<f64>) -> String {
 /// RMS of ct over the last 40 s ≤ 0.1 m; |u − u_d| ≤ 0.2 m/s at the end;
 /// |θ| < 1.2 rad throughout; the run completes; applied forces within the
 /// limits. At dt = 0.1 s every run completes (no failure status, so |θ|
-/// stays below the 1.5 rad limit) and stays bounded: ct ≤ 10 m after 30 s.
+/// stays below the 1.5 rad limit) and stays bounded: ct ≤ 3 m after 30 s
+/// (measured worst 2.12 m, start c; 0.13 m for the others).
 #[test]
 fn case1_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -320,8 +322,8 @@ fn case1_practical_meets_the_acceptance_numbers() {
             );
             if dt == 0.1 {
                 // Bounded: completed (so |θ| stayed below the 1.5 rad limit)
-                // and ct ≤ 10 m after 30 s.
-                assert!(late <= 10.0, "{label}: ct {late} after 30 s");
+                // and ct ≤ 3 m after 30 s (measured worst 2.12 m).
+                assert!(late <= 3.0, "{label}: ct {late} after 30 s");
                 continue;
             }
             assert!(max_th < 1.2, "{label}: |theta| reached {max_th}");
@@ -339,7 +341,8 @@ fn case1_practical_meets_the_acceptance_numbers() {
 /// dt = 0.05 s and 0.01 s: settles (ct, |x_e| < 0.5 m) within 30 s and stays
 /// until the onset; peak ct on [100 s, 200 s] ≤ 1.5 m; back below 0.5 m
 /// within 10 s of the onset and staying; |θ| < 1.2 rad. At dt = 0.1 s the
-/// run completes and stays bounded (ct ≤ 10 m after 30 s).
+/// run completes and stays bounded (ct ≤ 3 m after 30 s; measured 2.04 m,
+/// the disturbance peak).
 #[test]
 fn case2_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -360,7 +363,7 @@ fn case2_practical_meets_the_acceptance_numbers() {
             r.tv_r()
         );
         if dt == 0.1 {
-            assert!(late <= 10.0, "{label}: ct {late} after 30 s");
+            assert!(late <= 3.0, "{label}: ct {late} after 30 s");
             continue;
         }
         assert!(max_th < 1.2, "{label}: |theta| reached {max_th}");
@@ -505,8 +508,14 @@ fn fuzzy_smc_against_the_practical_controller_on_case2() {
     let (pk_f, pk_p) = (fsmc.max_of(ONSET, |x| x.ct), prac.max_of(ONSET, |x| x.ct));
     assert!(pk_f <= 3.0 && fsmc.recovery(ONSET) <= 20.0);
     assert!(pk_f > pk_p, "FSMC peak {pk_f} vs practical {pk_p}");
-    // At dt = 0.05 s with filtered derivatives the FSMC does not work: it
-    // either fails or never settles (SPEC §10 reports a yaw limit cycle).
+    // At dt = 0.05 s with filtered derivatives the FSMC does not work (SPEC
+    // §10 reports a yaw limit cycle; here a pitch oscillation grows): it
+    // fails through the pitch (measured: at 6.05 s), never settled before.
     let slow = &rows[3].run;
-    assert!(slow.failure.is_some() || slow.settling(ONSET).is_none());
+    let f = slow.failure.expect("FSMC at dt 0.05 s must fail");
+    assert!(
+        matches!(f.error, RunError::PitchLimit { .. }) && f.t < 10.0,
+        "FSMC dt 0.05: {f:?}"
+    );
+    assert!(slow.settling(f.t).is_none());
 }

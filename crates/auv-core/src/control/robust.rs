@@ -115,8 +115,9 @@ pub struct RobustConfig {
 }
 
 /// Default adaptation gains of p̂ (LJ08 Table V is not recovered): chosen on
-/// the bundled LJ08 Fig. 7–14 scenario, where λ_p ∈ [20, 50] gives the same
-/// steady error (~2e-7 m); see the sensitivity table in the docs.
+/// the bundled LJ08 Fig. 7–14 scenario, where the RMS of y1 over the last
+/// half is 2.6e-7 m at λ_p = 20, 1.9e-7 m at 30 and 6.2e-7 m at 50 (README,
+/// asserted by tests/test_robust.py; `examples/robust_sensitivity.rs`).
 pub const DEFAULT_LAMBDA_P: [f64; 7] = [30.0; 7];
 /// Default adaptation gains of d̂: fast enough to identify X_uu within the run.
 pub const DEFAULT_LAMBDA_D: [f64; 3] = [100.0; 3];

@@ -709,3 +709,22 @@ def test_readme_lambda_p_and_projection_margin_numbers():
         for margin in (0.5, 0.9)
     }
     _in_readme(f"leaves a surge-speed error of {_sci(ue[0.5])} m/s at margin 0.5 ({_sci(ue[0.9])} at 0.9)")
+
+
+def test_readme_default_bounds_and_misestimation(runs):
+    """The defaults table: the q bounds are the true q scaled x1.2/x0.6 (q1)
+    and x1.5/x0.4 (q2), to the printed four decimals; "every parameter is
+    misestimated by 30-50 %"; "p-hat does not converge to the true values"
+    (its relative errors at the end of lj08_fig7_14_robust stay above 10 %
+    for some entries while d-hat's X_uu is identified)."""
+    sc = load_scenario("lj08_fig7_14_exact", controller={"kind": "robust"})
+    q1, q2, _ = sc.parameter_groups("vehicle")["q"]
+    # within one unit of the fourth decimal (LJ08 scaled the q rounded to four)
+    assert sc["controller.q1"] == pytest.approx([q1 * 1.2, q1 * 0.6], abs=1e-4)
+    assert sc["controller.q2"] == pytest.approx([q2 * 1.5, q2 * 0.4], abs=1e-4)
+    _in_readme("[−0.1051, −0.0526], [−0.2534, −0.0676], [0.5, 0.7]")
+    assert all(0.3 <= abs(e) <= 0.5 for e in MODEL_ERROR.values())
+    _in_readme("every parameter is misestimated by 30–50 %")
+    errors = runs["lj08_fig7_14_robust"].estimate_errors()
+    assert max(abs(v) for v in errors["p"].values()) > 0.1
+    assert abs(errors["d"]["X_uu"]) < 1e-4

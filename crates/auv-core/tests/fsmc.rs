@@ -250,3 +250,42 @@ fn weight_law_cancels_the_estimates_cross_term_in_v_dot() {
     }
     eprintln!("FSMC: worst |cross + weights' term| / |cross| = {worst:.1e}");
 }
+
+/// At a zero velocity error the sliding term k sgn(j_e) vanishes (sgn(0) =
+/// 0, SPEC §10): the command is then [v̇_d − f − …]/g − ρ̂ without it, and the
+/// weights do not move (ξ̂̇ ∝ j_e). The state is prepared with u = u_d and
+/// q, r set to the q_d, r_d the kinematic layer computes at it (q_d, r_d do
+/// not depend on q, r at the first tick: the flow-angle rates start at 0),
+/// so every j_e is exactly 0.
+#[test]
+fn zero_velocity_error_has_no_sliding_term_and_no_adaptation() {
+    let x0 = State3::from([10.0, 6.0, 51.0, 0.1, 0.2, 4.0, 0.2, -0.1, 0.0, 0.0]);
+    let (_, d) = controller().step(&x0, 0.05).unwrap();
+    let mut x = x0;
+    x[8] = d.kin.q_d;
+    x[9] = d.kin.r_d;
+    let mut c = controller();
+    c.set_xi(prepared_xi(100.0));
+    let (cmd, d) = c.step(&x, 0.05).unwrap();
+    assert_eq!(d.errors, [0.0; 3], "prepared: every velocity error is 0");
+    assert_eq!(c.xi(), prepared_xi(100.0), "ξ̂̇ = g e S/ζ = 0");
+    // Against a controller without the sliding gains, whose command differs
+    // only by the −k sgn(e)/g terms.
+    let cfg = FsmcConfig {
+        kf: {
+            let mut kf = config().kf;
+            kf[1] = 0.0;
+            kf[3] = 0.0;
+            kf[5] = 0.0;
+            kf
+        },
+        ..config()
+    };
+    let line: Path3 = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0])
+        .unwrap()
+        .into();
+    let mut plain = FuzzySmc::new(DoPan::do_pan(), line, cfg, 9.0).unwrap();
+    plain.set_xi(prepared_xi(100.0));
+    let (cmd0, _) = plain.step(&x, 0.05).unwrap();
+    assert_eq!(cmd, cmd0);
+}

@@ -823,3 +823,206 @@ fn hysteresis_band_and_dwell_time_on_a_prepared_sequence() {
     assert_eq!(tick(&mut c, -0.5 * h), (lo, 1));
     assert_eq!(tick(&mut c, 0.5 * h), (hi, 2));
 }
+
+/// The switching with hysteresis and dwell time as a state machine written
+/// out here (SPEC §6 with the options of the robust configuration): per
+/// channel i, σ = ((ψ−δ)g1, (ψ−δ)g2, (ψ−δ)r) from the prepared state,
+/// c_i = σ_i (q1, q2) or −σ_i (q3, derived rule); the first tick takes the
+/// upper bound iff c_i > 0; later the estimate moves to the upper bound when
+/// c_i > h_i, to the lower when c_i < −h_i, and only if the dwell time has
+/// passed since its last switch. A sequence of prepared states whose σ_i
+/// cross the bands of all three channels by different margins (the bands
+/// differ per channel) must give the machine's q̂ and switch counts at every
+/// tick — so the sizes of σ_i count, not only their signs.
+#[test]
+fn switching_follows_the_hysteresis_and_dwell_state_machine() {
+    let h = [2e-3, 4e-4, 1.5e-3];
+    for dwell in [0.0, 0.25] {
+        let mut cfg = RobustConfig::new(gains(), Q_BOUNDS, [0.0; 7], [0.0; 3]);
+        cfg.hysteresis = h;
+        cfg.dwell_time = dwell;
+        let line: Path2 = auv_core::path::Line::new([0.0, 0.0], 0.0).unwrap().into();
+        let mut c = Robust::new(misestimated(), line, cfg, 0.0).unwrap();
+        let dt = 0.1;
+        let (mut hi, mut last, mut count): ([Option<bool>; 3], [f64; 3], [u64; 3]) =
+            ([None; 3], [f64::NEG_INFINITY; 3], [0; 3]);
+        let mut moved = [0u64; 3];
+        let mut kept_in_band = [0u64; 3];
+        for k in 0..60 {
+            let t = k as f64 * dt;
+            // ψ − δ sweeping both signs with varying size; v and r alternate
+            // sign so that σ1, σ2 and σ3 do not move together.
+            let e = 0.03 * (0.7 * k as f64).sin() * (1.0 + (0.31 * k as f64).cos());
+            let (u, v) = (1.4, if k % 7 < 4 { 0.15 } else { -0.09 });
+            let r = if k % 5 < 3 { 0.11 } else { -0.06 };
+            let x = Vector6::new(3.0, 0.0, e - f64::atan2(v, u), u, v, r);
+            let vt2 = u * u + v * v;
+            let ee = c.reference(&x, c.mu(), c.q_hat()).unwrap().e;
+            let sigma = [ee * u * u * v / vt2, ee * u * v * v.abs() / vt2, ee * r];
+            for i in 0..3 {
+                let ci = if i == 2 { -sigma[i] } else { sigma[i] };
+                let want = match hi[i] {
+                    None => Some(ci > 0.0),
+                    Some(true) if ci < -h[i] => Some(false),
+                    Some(false) if ci > h[i] => Some(true),
+                    Some(_) => {
+                        if ci.abs() <= h[i] && ci != 0.0 {
+                            kept_in_band[i] += 1;
+                        }
+                        None
+                    }
+                };
+                if let Some(w) = want {
+                    if hi[i].is_none() {
+                        hi[i] = Some(w);
+                    } else if t - last[i] >= dwell - 1e-12 {
+                        hi[i] = Some(w);
+                        last[i] = t;
+                        count[i] += 1;
+                        moved[i] += 1;
+                    }
+                }
+            }
+            c.step(&x, dt).unwrap();
+            let expect: [f64; 3] = core::array::from_fn(|i| Q_BOUNDS[i][hi[i].unwrap() as usize]);
+            assert_eq!(c.q_hat(), expect, "dwell {dwell}, tick {k}: σ {sigma:?}");
+            assert_eq!(c.switches(), count, "dwell {dwell}, tick {k}");
+        }
+        // The sequence exercises every branch in every channel.
+        assert!(moved.iter().all(|&n| n >= 2), "switches {moved:?}");
+        assert!(
+            kept_in_band.iter().all(|&n| n >= 1),
+            "in-band ticks {kept_in_band:?}"
+        );
+    }
+}
+
+/// Exact ties of the switching functions. At σ = 0 (ψ − δ = 0 exactly: on
+/// the line at y = 0 with ψ_B = −β) the first choice is the lower bound of
+/// every q̂ ("c > 0 calls for the upper bound", c = σ1, σ2, −σ3; the cross
+/// term vanishes, so either bound is admissible — SPEC's wording of the q3
+/// rule would pick q3_hi at this tie). At c_i = ±h_i exactly the estimate
+/// keeps its bound: the band is closed.
+#[test]
+fn switching_ties_at_zero_and_at_the_band_edge() {
+    let (u, v, r): (f64, f64, f64) = (1.4, 0.2, 0.07);
+    let line = || -> Path2 { auv_core::path::Line::new([0.0, 0.0], 0.0).unwrap().into() };
+    let at = |e: f64| Vector6::new(3.0, 0.0, e - v.atan2(u), u, v, r);
+    let mut c = Robust::new(misestimated(), line(), fixed_config(true, 0.0), 0.0).unwrap();
+    let rf = c.reference(&at(0.0), 0.0, c.q_hat()).unwrap();
+    assert_eq!(rf.e, 0.0, "prepared: ψ − δ = 0 exactly");
+    c.step(&at(0.0), 0.01).unwrap();
+    assert_eq!(c.q_hat(), [Q_BOUNDS[0][0], Q_BOUNDS[1][0], Q_BOUNDS[2][0]]);
+    // The band's edge: h set to the σ1 of a prepared state, bit for bit.
+    let probe = Robust::new(misestimated(), line(), fixed_config(true, 0.0), 0.0).unwrap();
+    let rf = probe.reference(&at(0.01), 0.0, probe.q_hat()).unwrap();
+    let s1 = rf.e * rf.g[0];
+    assert!(s1 > 0.0);
+    let mut cfg = fixed_config(true, 0.0);
+    cfg.hysteresis = [s1, 1.0, 1.0];
+    let mut c = Robust::new(misestimated(), line(), cfg, 0.0).unwrap();
+    c.step(&at(-0.01), 0.01).unwrap(); // first tick: σ1 < 0, lower bound
+    assert_eq!(c.q_hat()[0], Q_BOUNDS[0][0]);
+    c.step(&at(0.01), 0.01).unwrap(); // σ1 = h: kept
+    assert_eq!((c.q_hat()[0], c.switches()[0]), (Q_BOUNDS[0][0], 0));
+    let mut cfg = fixed_config(true, 0.0);
+    cfg.hysteresis = [s1, 1.0, 1.0];
+    let mut c = Robust::new(misestimated(), line(), cfg, 0.0).unwrap();
+    c.step(&at(0.01), 0.01).unwrap(); // first tick: σ1 > 0, upper bound
+    assert_eq!(c.q_hat()[0], Q_BOUNDS[0][1]);
+    let rf = c.reference(&at(-0.01), c.mu(), c.q_hat()).unwrap();
+    assert_eq!(rf.e * rf.g[0], -s1, "the mirrored state has σ1 = −h");
+    c.step(&at(-0.01), 0.01).unwrap(); // σ1 = −h: kept
+    assert_eq!((c.q_hat()[0], c.switches()[0]), (Q_BOUNDS[0][1], 0));
+}
+
+/// A command that is not finite in one channel only is reported as such
+/// (NonFiniteCommand), before any estimate is advanced: a yaw rate of
+/// 1e306 rad/s makes Γ overflow while F (which does not involve r) stays
+/// finite.
+#[test]
+fn a_non_finite_yaw_command_alone_stops_the_tick() {
+    let mut c = on_line(misestimated(), true, Variant::Paper);
+    let x = Vector6::new(4.0, 1.0, 0.2, 1.4, 0.1, 1e306);
+    let (p, d) = (c.p_hat(), c.d_hat());
+    assert_eq!(c.step(&x, 0.01), Err(auv_core::RunError::NonFiniteCommand));
+    assert_eq!((c.p_hat(), c.d_hat(), c.mu()), (p, d, 0.0));
+    let l = [
+        -gains().k4 * (x[3] - gains().u_d),
+        -x[3] * x[3],
+        -x[4] * x[4],
+    ];
+    assert!(dot(&d, &l).is_finite(), "F alone would be finite");
+}
+
+/// The diagnostics of a tick, on prepared states with non-unit gains: the
+/// errors and rates of the reference the tick used, ε = ε̃ = r − r̃_d, and the
+/// Lyapunov value V = ½k5(ψ−δ)² + ½ε̃² + ½(u − u_d)² of SPEC §6.
+#[test]
+fn diagnostics_report_the_tick() {
+    let g = Gains2 {
+        u_d: 1.7,
+        k1: 0.7,
+        k2: 1.3,
+        k3: 1.6,
+        k4: 0.9,
+        k5: 1.4,
+        k_delta: 0.6,
+        psi_a: 0.9,
+    };
+    let cfg = RobustConfig::new(g, Q_BOUNDS, LAMBDA_P, LAMBDA_D);
+    for x in prepared_states() {
+        let mut c = Robust::new(misestimated(), table_i(), cfg, 2.0).unwrap();
+        let (_, d) = c.step(&x, 0.01).unwrap();
+        let rf = c.reference(&x, 2.0, c.q_hat()).unwrap();
+        let eps = x[5] - rf.r_tilde_d;
+        let ue = x[3] - g.u_d;
+        assert_eq!(d.mu, 2.0);
+        assert_eq!(
+            (d.s1, d.y1, d.psi_e, d.delta, d.sdot, d.vt, d.denominator),
+            (
+                rf.s1,
+                rf.y1,
+                rf.psi,
+                rf.delta,
+                rf.sdot,
+                rf.vt,
+                rf.denominator
+            )
+        );
+        assert_eq!(d.eps, eps);
+        let v = 0.5 * g.k5 * rf.e * rf.e + 0.5 * eps * eps + 0.5 * ue * ue;
+        assert!(
+            (d.lyapunov - v).abs() <= 4.0 * f64::EPSILON * v,
+            "{x:?}: V {} vs {v}",
+            d.lyapunov
+        );
+        assert!(ue != 0.0 && rf.e != 0.0 && eps != 0.0);
+    }
+}
+
+/// reset() restores the constructed state (μ0, q̂ = the model's q, p̂, d̂ from
+/// the model, no switches, the clock of the dwell time): after a run, reset
+/// and the same ticks again give the same commands and estimates, bit for
+/// bit, as a fresh controller.
+#[test]
+fn reset_restores_the_initial_state() {
+    let mut cfg = RobustConfig::new(gains(), Q_BOUNDS, LAMBDA_P, LAMBDA_D);
+    cfg.dwell_time = 0.05;
+    let fresh = Robust::new(misestimated(), table_i(), cfg, 1.5).unwrap();
+    let mut c = fresh.clone();
+    let ticks = |c: &mut Robust<Path2>| -> Vec<(f64, f64, [f64; 7], [f64; 3], [f64; 3])> {
+        prepared_states()
+            .iter()
+            .map(|x| {
+                let (cmd, _) = c.step(x, 0.02).unwrap();
+                (cmd.f, cmd.gamma, c.p_hat(), c.d_hat(), c.q_hat())
+            })
+            .collect()
+    };
+    let first = ticks(&mut c);
+    assert!(c.switches().iter().sum::<u64>() > 0 && c.mu() != 1.5);
+    c.reset();
+    assert_eq!(c, fresh);
+    assert_eq!(ticks(&mut c), first);
+}

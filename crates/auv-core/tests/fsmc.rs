@@ -289,3 +289,50 @@ fn zero_velocity_error_has_no_sliding_term_and_no_adaptation() {
     let (cmd0, _) = plain.step(&x, 0.05).unwrap();
     assert_eq!(cmd, cmd0);
 }
+
+/// The fuzzy basis of both Z21 kinetic laws (SPEC §9, the FSMC's S_j):
+/// S(x) = [s_1..s_7]/Σ s_i, s_i = exp(−(x − κ_i)²/η²), centres κ_i evenly
+/// spaced on [−span, span] and width η = their spacing; it sums to 1, and far
+/// outside the centres (every s_i underflowing) the nearest end node takes
+/// it all. Written out here, compared to the rounding of exp's argument.
+#[test]
+fn fuzzy_basis_is_the_normalised_gaussian_of_spec_9() {
+    for span in [0.5, 2.0] {
+        let basis = FuzzyBasis::new(span).unwrap();
+        let step = 2.0 * span / 6.0;
+        for x in [
+            -1.3 * span,
+            -0.4 * span,
+            0.0,
+            0.05 * span,
+            0.7 * span,
+            2.5 * span,
+        ] {
+            let arg: [f64; NODES] = core::array::from_fn(|i| {
+                let d = x - (-span + step * i as f64);
+                d * d / (step * step)
+            });
+            let raw = arg.map(|a| (-a).exp());
+            let sum: f64 = raw.iter().sum();
+            let s = basis.eval(x);
+            for i in 0..NODES {
+                let want = raw[i] / sum;
+                // exp turns the argument's rounding (a few ε relative) into
+                // an error of a few ε·|arg| relative; the sum adds ~7ε.
+                let tol = (16.0 + 4.0 * arg[i]) * f64::EPSILON * want;
+                assert!(
+                    (s[i] - want).abs() <= tol,
+                    "span {span}, x {x}: S[{i}] {} vs {want}",
+                    s[i]
+                );
+            }
+            assert!((s.sum() - 1.0).abs() <= 8.0 * f64::EPSILON);
+        }
+        for (x, node) in [(1e3 * span, NODES - 1), (-1e3 * span, 0)] {
+            let s = basis.eval(x);
+            for i in 0..NODES {
+                assert_eq!(s[i], if i == node { 1.0 } else { 0.0 }, "x {x}: S[{i}]");
+            }
+        }
+    }
+}

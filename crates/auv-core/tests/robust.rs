@@ -1011,7 +1011,8 @@ fn reset_restores_the_initial_state() {
     cfg.dwell_time = 0.05;
     let fresh = Robust::new(misestimated(), table_i(), cfg, 1.5).unwrap();
     let mut c = fresh.clone();
-    let ticks = |c: &mut Robust<Path2>| -> Vec<(f64, f64, [f64; 7], [f64; 3], [f64; 3])> {
+    type Tick = (f64, f64, [f64; 7], [f64; 3], [f64; 3]);
+    let ticks = |c: &mut Robust<Path2>| -> Vec<Tick> {
         prepared_states()
             .iter()
             .map(|x| {

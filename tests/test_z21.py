@@ -139,12 +139,19 @@ def test_case2_practical_meets_the_numbers(dt):
     _check_case2(run("z21_case2_practical", dt))
 
 
+#: The largest cross-track after 30 s of practical_si at dt = 0.1 s allowed
+#: per run: measured 0.13 m on Case 1 a, b, d; 2.12 m on start c (settles only
+#: at 69.6 s) and 2.03 m on Case 2 (the disturbance peak).
+DT_0_1_BOUND = {"z21_case1_c_practical": 3.0, "z21_case2_practical": 3.0}
+
+
 @pytest.mark.parametrize("name", PRACTICAL)
 def test_practical_si_at_dt_0_1_stays_bounded(name):
     result = auvpath.simulate(name, **{"simulation.dt": 0.1, "controller.config": "practical_si"})
     assert result.ok, result.message
     assert len(result) == round(result.scenario["simulation.duration"] / 0.1) + 1
-    assert np.all(np.isfinite(result.cross_track)) and np.max(result.cross_track[result.t >= 50.0]) < 5.0
+    late = float(np.max(result.cross_track[result.t >= 30.0]))
+    assert np.all(np.isfinite(result.cross_track)) and late <= DT_0_1_BOUND.get(name, 0.2), late
     assert np.max(np.abs(result.theta)) < result.scenario["controller.pitch_limit"]
 
 

@@ -33,6 +33,7 @@ use auv_core::control::{
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces3, State3};
 use auv_core::path::{Helix, Line3, Path3};
 use auv_core::sim::{run, Failure, SimConfig};
+use auv_core::RunError;
 use std::f64::consts::PI;
 
 /// Saturation limits of Z21 eq. 41 (τ_u, τ_q, τ_r).
@@ -316,7 +317,8 @@ fn fmt_opt(v: Option<f64>) -> String {
 /// |θ| < 1.2 rad throughout; the run completes; applied forces within the
 /// limits. At dt = 0.1 s every `practical_si` run completes (no failure
 /// status, so |θ| stays below the 1.5 rad limit) and stays bounded: ct ≤
-/// 10 m after 30 s.
+/// 3 m after 30 s (measured worst 2.12 m, start c), ≤ 0.2 m for the others
+/// (measured 0.13 m).
 #[test]
 fn case1_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -340,8 +342,11 @@ fn case1_practical_meets_the_acceptance_numbers() {
             );
             if dt == 0.1 {
                 // Bounded: completed (so |θ| stayed below the 1.5 rad limit)
-                // and ct ≤ 10 m after 30 s.
-                assert!(late <= 10.0, "{label}: ct {late} after 30 s");
+                // and ct ≤ 3 m after 30 s (practical_si; measured worst
+                // 2.12 m, start c, which settles only at 69.6 s); ≤ 0.2 m for
+                // the others (measured 0.13 m).
+                let bound = if i == 2 { 3.0 } else { 0.2 };
+                assert!(late <= bound, "{label}: ct {late} after 30 s");
                 continue;
             }
             assert!(max_th < 1.2, "{label}: |theta| reached {max_th}");
@@ -359,7 +364,8 @@ fn case1_practical_meets_the_acceptance_numbers() {
 /// dt = 0.05 s and 0.01 s: settles (ct, |x_e| < 0.5 m) within 30 s and stays
 /// until the onset; peak ct on [100 s, 200 s] ≤ 1.5 m; back below 0.5 m
 /// within 10 s of the onset and staying; |θ| < 1.2 rad. At dt = 0.1 s the
-/// `practical_si` run completes and stays bounded (ct ≤ 10 m after 30 s).
+/// `practical_si` run completes and stays bounded (ct ≤ 3 m after 30 s;
+/// measured 2.04 m, the disturbance peak).
 #[test]
 fn case2_practical_meets_the_acceptance_numbers() {
     for dt in [0.05, 0.01, 0.1] {
@@ -374,13 +380,13 @@ fn case2_practical_meets_the_acceptance_numbers() {
         let max_th = r.max_of(0.0, |x| x.theta.abs());
         let late = r.max_of(30.0, |x| x.ct);
         eprintln!(
-            "{label}: settling {}, steady RMS (60-100 s) {rms:.4} m, disturbance peak {peak:.3} m, recovery {rec:.2} s after onset, max |theta| {max_th:.3}, {}, TV(tau_r) {:.3e} N m",
+            "{label}: settling {}, steady RMS (60-100 s) {rms:.4} m, disturbance peak {peak:.3} m, recovery {rec:.2} s after onset, max ct after 30 s {late:.3} m, max |theta| {max_th:.3}, {}, TV(tau_r) {:.3e} N m",
             fmt_opt(settle),
             r.sat_text(),
             r.tv_r()
         );
         if dt == 0.1 {
-            assert!(late <= 10.0, "{label}: ct {late} after 30 s");
+            assert!(late <= 3.0, "{label}: ct {late} after 30 s");
             continue;
         }
         assert!(max_th < 1.2, "{label}: |theta| reached {max_th}");
@@ -396,54 +402,56 @@ fn case2_practical_meets_the_acceptance_numbers() {
 }
 
 /// The practical configuration at dt = 0.1 s: k(1 + ĝ)·dt = 12.3·2·0.1 > 2,
-/// the pitch and yaw loops chatter at the control rate, the estimates
-/// integrate the chatter and every run ends with the pitch past its limit
-/// (reported as a status; the samples before it stand). Measured: failure at
-/// 62–89 s on Case 1 a, b, d and Case 2; start c never settles.
+/// the pitch and yaw loops chatter at the control rate and the estimates
+/// integrate the chatter. Measured: Case 1 a, b, d and Case 2 end with the
+/// pitch past its limit at 62–89 s (reported as a status; the samples before
+/// it stand); start c completes but never settles. Each run is held to its
+/// own outcome (a failure in [50 s, 95 s] for the four, no settling for c).
 #[test]
 fn practical_fails_at_dt_0_1_with_a_status() {
-    let runs: Vec<(String, Run)> = (0..4)
+    let runs: Vec<(String, bool, Run)> = (0..4)
         .map(|i| {
             (
                 format!("case 1 start {i}"),
+                i != 2,
                 case1_with(FuzzyConfig::PRACTICAL, i, 0.1),
             )
         })
         .chain([(
             "case 2".to_string(),
+            true,
             case2_with(FuzzyConfig::PRACTICAL, 0.1),
         )])
         .collect();
-    let mut failed = 0;
-    for (label, r) in &runs {
+    for (label, fails, r) in &runs {
         r.check_invariants(label);
-        match r.failure {
-            Some(f) => {
-                eprintln!("practical dt 0.1 {label}: {} at {:.2} s", f.error, f.t);
-                assert!(
-                    matches!(f.error, auv_core::RunError::PitchLimit { .. }),
-                    "{label}"
-                );
-                assert_eq!(
-                    r.recs.len(),
-                    f.step,
-                    "{label}: samples before the failure stand"
-                );
-                failed += 1;
-            }
-            None => {
-                eprintln!(
-                    "practical dt 0.1 {label}: completed, settling {}",
-                    fmt_opt(r.settling(ONSET))
-                );
-                assert!(
-                    r.settling(ONSET).is_none_or(|t| t > 30.0),
-                    "{label} meets the numbers at 0.1 s"
-                );
-            }
+        if *fails {
+            let f = r
+                .failure
+                .unwrap_or_else(|| panic!("practical dt 0.1 {label}: completed"));
+            eprintln!("practical dt 0.1 {label}: {} at {:.2} s", f.error, f.t);
+            assert!(
+                matches!(f.error, auv_core::RunError::PitchLimit { .. }),
+                "{label}: {f:?}"
+            );
+            assert!((50.0..=95.0).contains(&f.t), "{label}: failed at {} s", f.t);
+            assert_eq!(
+                r.recs.len(),
+                f.step,
+                "{label}: samples before the failure stand"
+            );
+        } else {
+            assert!(r.failure.is_none(), "{label}: {:?}", r.failure);
+            eprintln!(
+                "practical dt 0.1 {label}: completed, settling {}",
+                fmt_opt(r.settling(f64::INFINITY))
+            );
+            assert!(
+                r.settling(f64::INFINITY).is_none(),
+                "{label} settles at 0.1 s"
+            );
         }
     }
-    assert!(failed >= 4, "{failed} of 5 failed");
 }
 
 /// The paper configuration (Z21's printed kinematic law, γ = 1, no limit,
@@ -576,8 +584,14 @@ fn fuzzy_smc_against_the_practical_controller_on_case2() {
     let (pk_f, pk_p) = (fsmc.max_of(ONSET, |x| x.ct), prac.max_of(ONSET, |x| x.ct));
     assert!(pk_f <= 3.0 && fsmc.recovery(ONSET) <= 20.0);
     assert!(pk_f > pk_p, "FSMC peak {pk_f} vs practical {pk_p}");
-    // At dt = 0.05 s with filtered derivatives the FSMC does not work: it
-    // either fails or never settles (SPEC §10 reports a yaw limit cycle).
+    // At dt = 0.05 s with filtered derivatives the FSMC does not work (SPEC
+    // §10 reports a yaw limit cycle; here a pitch oscillation grows): it
+    // fails through the pitch (measured: at 6.05 s), never settled before.
     let slow = &rows[3].run;
-    assert!(slow.failure.is_some() || slow.settling(ONSET).is_none());
+    let f = slow.failure.expect("FSMC at dt 0.05 s must fail");
+    assert!(
+        matches!(f.error, RunError::PitchLimit { .. }) && f.t < 10.0,
+        "FSMC dt 0.05: {f:?}"
+    );
+    assert!(slow.settling(f.t).is_none());
 }

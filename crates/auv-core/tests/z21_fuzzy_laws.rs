@@ -14,11 +14,13 @@
 //! (the mutation table of issue 7 lists which).
 
 use auv_core::control::{
-    AdaptiveFuzzy, Channel, ChannelLaw, Controller, FuzzyBasis, FuzzyConfig, FuzzyLaw,
+    AdaptiveFuzzy, Channel, ChannelLaw, Controller, FlowRates, FuzzyBasis, FuzzyConfig, FuzzyLaw,
+    Kinematic3Config,
 };
 use auv_core::math::signum0 as sign;
 use auv_core::model::State3;
 use auv_core::path::Line3;
+use auv_core::RunError;
 use nalgebra::SVector;
 
 const NODES: usize = 7;
@@ -457,30 +459,39 @@ fn g_term_cancels_its_cross_term_in_v_dot() {
     }
 }
 
+/// The controller on Case 1's line (y = 5 m, z = 50 m) from ϖ = 10 m.
+fn controller(cfg: FuzzyConfig) -> AdaptiveFuzzy<Line3> {
+    let line = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0]).unwrap();
+    AdaptiveFuzzy::new(line, cfg, 10.0).unwrap()
+}
+
+/// A vehicle off the path at tick `k`, rates of both signs.
+fn vehicle(k: usize) -> State3 {
+    State3::from([
+        10.0 + 0.2 * k as f64,
+        5.3,
+        49.8,
+        0.05,
+        -0.03,
+        3.6 + 0.1 * spread(k),
+        0.05,
+        -0.02,
+        0.02 * spread(k + 1),
+        -0.03 * spread(k + 2),
+    ])
+}
+
 /// `AdaptiveFuzzy::step` is the pure law: the command of each channel and
 /// the estimates after the tick equal `channel_law` at the tick's errors and
 /// `Channel::advanced`, over several ticks (so that ξ̂, D̂, ĝ are nonzero).
 #[test]
 fn step_applies_the_pure_law() {
     for (name, cfg) in forms() {
-        let line = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0]).unwrap();
-        let mut ctrl = AdaptiveFuzzy::new(line, cfg, 10.0).unwrap();
+        let mut ctrl = controller(cfg);
         let basis = FuzzyBasis::channels(cfg.span).unwrap();
         let dt = 0.05;
         for k in 0..6 {
-            // A vehicle off the path, rates of both signs.
-            let x = State3::from([
-                10.0 + 0.2 * k as f64,
-                5.3,
-                49.8,
-                0.05,
-                -0.03,
-                3.6 + 0.1 * spread(k),
-                0.05,
-                -0.02,
-                0.02 * spread(k + 1),
-                -0.03 * spread(k + 2),
-            ]);
+            let x = vehicle(k);
             let before = *ctrl.channels();
             let (tau, diag) = match ctrl.step(&x, dt) {
                 Ok(out) => out,
@@ -507,4 +518,132 @@ fn step_applies_the_pure_law() {
         let ch = ctrl.channels();
         assert!(ch.iter().all(|c| c.d > 0.0), "{name}: D-hat moved");
     }
+}
+
+/// At ∇_e = 0 exactly no estimate moves and the bound terms vanish
+/// (sign(0) = 0, tanh(0) = 0): τ = −(1 + ĝ) b ξ̂ᵀS in the
+/// certainty-equivalent form, 0 in the bound forms; and the law stays finite
+/// without a dead zone (δ = 0: ∇_Δ = ∇_e, never 0·sat(0/0)).
+#[test]
+fn zero_error_moves_nothing() {
+    for (name, cfg) in forms() {
+        let basis = FuzzyBasis::channels(cfg.span).unwrap();
+        for (i, b) in basis.iter().enumerate() {
+            let s = b.eval(0.0);
+            let c = channel(i, 1.0);
+            let law = cfg.channel_law(i, &s, &c, 0.0);
+            let gain = (1.0 + c.g) * cfg.scale[i];
+            let want = match cfg.law {
+                FuzzyLaw::CertaintyEquivalent { .. } => -c.xi.dot(&s) * gain,
+                _ => 0.0,
+            };
+            assert_eq!(law.tau, want, "{name} ch {i}: command");
+            assert_eq!(law.adaptive, want, "{name} ch {i}: adaptive part");
+            assert_eq!(law.adapt_error, 0.0, "{name} ch {i}: adaptation error");
+            assert!(
+                law.xi_rate.iter().all(|&v| v == 0.0) && law.d_rate == 0.0 && law.g_rate == 0.0,
+                "{name} ch {i}: an estimate moves at zero error: {law:?}"
+            );
+        }
+    }
+}
+
+/// A tick whose update leaves one estimate of one channel non-finite — ξ̂
+/// alone, D̂ alone, or ĝ alone (unbounded in the paper law) — fails with
+/// `NonFiniteEstimate` and commits nothing. Prepared with a rate gain at
+/// f64::MAX and a surge error of 6 m/s (u = 10, u_d = 4): ζ·6 overflows while
+/// the command, with ξ̂ = 0 and D̂ = 0 at the start, stays finite. Where ĝ is
+/// projected the same overflow is absorbed: ĝ stops at g_max.
+#[test]
+fn a_lone_non_finite_estimate_fails_the_tick() {
+    let mut x = vehicle(0);
+    x[5] = 10.0;
+    let with = |base: FuzzyConfig, f: fn(&mut FuzzyConfig)| {
+        let mut cfg = base;
+        f(&mut cfg);
+        cfg
+    };
+    let lone = [
+        (
+            "xi",
+            with(FuzzyConfig::PRACTICAL, |c| c.zeta_xi[0] = f64::MAX),
+        ),
+        (
+            "D",
+            with(FuzzyConfig::PRACTICAL, |c| c.zeta_d[0] = f64::MAX),
+        ),
+        (
+            "g (paper)",
+            with(FuzzyConfig::Z21, |c| c.zeta_g[0] = f64::MAX),
+        ),
+    ];
+    for (name, cfg) in lone {
+        let mut ctrl = controller(cfg);
+        let before = *ctrl.channels();
+        assert_eq!(
+            ctrl.step(&x, 0.05),
+            Err(RunError::NonFiniteEstimate),
+            "{name}"
+        );
+        assert_eq!(
+            *ctrl.channels(),
+            before,
+            "{name}: the failed tick committed"
+        );
+    }
+    for base in [FuzzyConfig::PRACTICAL, FuzzyConfig::PRACTICAL_SI] {
+        let mut ctrl = controller(with(base, |c| c.zeta_g[0] = f64::MAX));
+        ctrl.step(&x, 0.05).unwrap();
+        assert_eq!(Some(ctrl.channels()[0].g), base.law.g_max());
+    }
+}
+
+/// `reset` returns the controller to its construction — estimates at their
+/// initial values, the kinematic layer (ϖ, the rate filters) restarted —
+/// so the ticks after it repeat a fresh controller's bit for bit.
+#[test]
+fn reset_restarts_the_estimates_and_the_kinematic_layer() {
+    for (name, cfg) in forms() {
+        let fresh = controller(cfg);
+        let mut used = fresh.clone();
+        for k in 0..2 {
+            used.step(&vehicle(k), 0.05).unwrap();
+        }
+        assert_ne!(used, fresh, "{name}: the ticks changed nothing");
+        used.reset();
+        assert_eq!(used, fresh, "{name}: reset");
+        let mut fresh = fresh;
+        assert_eq!(used.step(&vehicle(3), 0.05), fresh.step(&vehicle(3), 0.05));
+    }
+}
+
+/// The IMU hooks reach the kinematic layer: `uses_rates` is true exactly for
+/// `flow_rates = Imu`, and with it the observed derivative changes the next
+/// command (the sway acceleration v̇ enters β̇, β̇ enters r_d), the same
+/// observation giving the same command.
+#[test]
+fn rate_hooks_reach_the_kinematic_layer() {
+    let imu = FuzzyConfig {
+        kinematic: Kinematic3Config {
+            flow_rates: FlowRates::Imu,
+            ..Kinematic3Config::PRACTICAL
+        },
+        ..FuzzyConfig::PRACTICAL
+    };
+    assert!(controller(imu).uses_rates());
+    assert!(!controller(FuzzyConfig::PRACTICAL).uses_rates());
+    let x = vehicle(0);
+    let xdot =
+        |vdot: f64| State3::from([3.6, 0.1, -0.05, 0.05, 0.02, 0.1, vdot, -0.1, 0.01, -0.02]);
+    let command = |vdot: Option<f64>| {
+        let mut ctrl = controller(imu);
+        if let Some(vdot) = vdot {
+            ctrl.observe_rates(&xdot(vdot));
+        }
+        ctrl.step(&x, 0.05).unwrap().0
+    };
+    let (a, b) = (command(Some(0.4)), command(Some(-0.4)));
+    assert_eq!(a, command(Some(0.4)));
+    assert_ne!(a, b, "the observed rates do not reach the command");
+    assert_ne!(a, command(None));
 }

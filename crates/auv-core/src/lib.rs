@@ -103,6 +103,8 @@ pub mod integrate;
 pub mod math;
 pub mod model;
 pub mod path;
+pub mod real;
 pub mod sim;
 
 pub use error::{Error, RunError};
+pub use real::Real;

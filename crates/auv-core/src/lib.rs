@@ -104,6 +104,7 @@ pub mod math;
 pub mod model;
 pub mod path;
 pub mod real;
+pub mod realistic;
 pub mod sim;
 
 pub use error::{Error, RunError};

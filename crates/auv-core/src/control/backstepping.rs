@@ -32,7 +32,7 @@
 use super::kinematic::{layer1, Layer1};
 use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
 use crate::error::{Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target, project_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use nalgebra::Vector6;
@@ -204,5 +204,15 @@ impl<P: Path<2>> Controller<6> for Backstepping<P> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+    }
+
+    /// The law has no integrator: after a gap only the virtual target is
+    /// re-initialised, to the foot of the normal from the vehicle (s1 = 0).
+    /// The bumpless start does the same; the first command is then the law's
+    /// at the current state (a static law has no state to absorb the
+    /// difference from the applied command).
+    fn recover(&mut self, x: &Vector6<f64>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        Ok(())
     }
 }

@@ -17,7 +17,7 @@ use super::{
     MIN_SPEED,
 };
 use crate::error::{Error, RunError};
-use crate::guidance::{advance_target, errors2, ApproachAngle};
+use crate::guidance::{advance_target, errors2, project_target, ApproachAngle};
 use crate::model::{Infante, KinematicCommand};
 use crate::path::{Frame2, Path};
 use nalgebra::Vector6;
@@ -272,5 +272,15 @@ impl<P: Path<2>> Controller<6> for Kinematic<P> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+    }
+
+    /// The law has no integrator: after a gap only the virtual target is
+    /// re-initialised, to the foot of the normal from the vehicle (s1 = 0).
+    /// The bumpless start does the same; the first command is then the law's
+    /// at the current state (a static law has no state to absorb the
+    /// difference from the applied command).
+    fn recover(&mut self, x: &Vector6<f64>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        Ok(())
     }
 }

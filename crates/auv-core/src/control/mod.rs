@@ -9,6 +9,7 @@ pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
 pub mod robust;
+pub mod supervisor;
 
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
@@ -18,6 +19,7 @@ pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
+pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
 
 use crate::error::{finite, positive, Error, RunError};
 use crate::guidance::ApproachAngle;
@@ -55,6 +57,59 @@ pub trait Controller<const N: usize> {
     /// Receive the state derivative at the coming tick's measurement (called
     /// by [`crate::sim::run`] when [`Self::uses_rates`]).
     fn observe_rates(&mut self, _xdot: &SVector<f64, N>) {}
+
+    /// Recover from a measurement gap longer than the fault policy's limit
+    /// ([`FaultPolicy::gap_limit`]): reset the integrators of tracking errors
+    /// and re-initialise the virtual target from the vehicle's position in
+    /// `x` (the foot of the normal from it, [`crate::guidance::project_target`]).
+    /// What each controller resets is documented on its implementation.
+    /// Default: nothing.
+    fn recover(&mut self, _x: &SVector<f64, N>) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    /// Bumpless start (a controller switched in during flight): initialise
+    /// the internal states from the current state `x` and the command the
+    /// actuators hold, `applied`, so that the first command continues it as
+    /// far as the law's free states allow. Default: [`Self::recover`].
+    fn bumpless_start(
+        &mut self,
+        x: &SVector<f64, N>,
+        _applied: &Self::Command,
+    ) -> Result<(), RunError> {
+        self.recover(x)
+    }
+
+    /// Anti-windup: the command the actuators applied (after magnitude and
+    /// rate limits) for the command this tick returned. A controller with
+    /// integrators or adaptive estimates freezes them for the tick when the
+    /// two differ (documented per controller). Default: nothing.
+    fn observe_applied(&mut self, _commanded: &Self::Command, _applied: &Self::Command) {}
+}
+
+/// A command whose components can be checked for finiteness (the safe
+/// command of a [`FaultPolicy`]).
+pub trait FiniteCommand: Copy {
+    /// Every component is finite.
+    fn is_finite(&self) -> bool;
+}
+
+impl FiniteCommand for crate::model::Forces2 {
+    fn is_finite(&self) -> bool {
+        self.f.is_finite() && self.gamma.is_finite()
+    }
+}
+
+impl FiniteCommand for crate::model::KinematicCommand {
+    fn is_finite(&self) -> bool {
+        self.u.is_finite() && self.r.is_finite()
+    }
+}
+
+impl FiniteCommand for crate::model::Forces3 {
+    fn is_finite(&self) -> bool {
+        self.tau_u.is_finite() && self.tau_q.is_finite() && self.tau_r.is_finite()
+    }
 }
 
 /// Gains of the 2-D controllers (LS07 Table III: all 1, ψ_a = π/4).

@@ -54,7 +54,7 @@ use super::{
     check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
 };
 use crate::error::{finite, Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target, project_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use nalgebra::{SVector, Vector6};
@@ -112,6 +112,13 @@ pub struct RobustConfig {
     pub hysteresis: [f64; 3],
     /// Optional projection of p̂, d̂.
     pub projection: Option<Projection>,
+    /// Anti-windup (default on): when the actuators report an applied
+    /// command that differs from this tick's ([`Controller::observe_applied`]:
+    /// a magnitude or rate limit), the tick's adaptation of the estimates of
+    /// that input is undone — d̂ for F, p̂ for Γ (conditional integration:
+    /// the estimates are frozen while the input is saturated). `false`: the
+    /// unprotected law, whose estimates drift under saturation.
+    pub anti_windup: bool,
 }
 
 /// Default adaptation gains of p̂ (LJ08 Table V is not recovered): chosen on
@@ -148,6 +155,7 @@ impl RobustConfig {
             dwell_time: 0.0,
             hysteresis: [0.0; 3],
             projection: None,
+            anti_windup: true,
         }
     }
 
@@ -241,6 +249,11 @@ pub struct Robust<P> {
     last_switch: [f64; 3],
     switches: [u64; 3],
     t: f64,
+    /// p̂, d̂ before the last tick's adaptation (for the anti-windup freeze).
+    p_prev: SVector<f64, 7>,
+    d_prev: SVector<f64, 3>,
+    /// Ticks whose adaptation was undone for a saturated F, Γ.
+    frozen: [u64; 2],
 }
 
 impl<P: Path<2>> Robust<P> {
@@ -277,6 +290,9 @@ impl<P: Path<2>> Robust<P> {
             last_switch: [f64::NEG_INFINITY; 3],
             switches: [0; 3],
             t: 0.0,
+            p_prev: SVector::from(p0),
+            d_prev: SVector::from(d0),
+            frozen: [0; 2],
         })
     }
 
@@ -314,6 +330,10 @@ impl<P: Path<2>> Robust<P> {
     /// Number of switches of each q̂ᵢ so far.
     pub fn switches(&self) -> [u64; 3] {
         self.switches
+    }
+    /// Ticks whose adaptation the anti-windup undid, for F (d̂) and Γ (p̂).
+    pub fn frozen(&self) -> [u64; 2] {
+        self.frozen
     }
     /// The current virtual-target parameter μ.
     pub fn mu(&self) -> f64 {
@@ -459,13 +479,13 @@ impl<P: Path<2>> Robust<P> {
         }
     }
 
-    /// The command and the estimates' rates at state `x`, with the current q̂.
-    #[allow(clippy::type_complexity)]
-    fn law(
+    /// ε̃ = r − r̃_d and the regressors f (yaw, 7) and l (surge, 3) at `x`.
+    #[inline]
+    fn regressor_vectors(
         &self,
         x: &Vector6<f64>,
         rf: &Reference,
-    ) -> Result<(Forces2, SVector<f64, 7>, SVector<f64, 3>, f64), RunError> {
+    ) -> (f64, SVector<f64, 7>, SVector<f64, 3>) {
         let gn = &self.cfg.gains;
         let (u, v, r) = (x[3], x[4], x[5]);
         let eps = r - rf.r_tilde_d;
@@ -482,8 +502,19 @@ impl<P: Path<2>> Robust<P> {
             -v * v.abs(),
             -u * r,
         ]);
-        let ue = u - gn.u_d;
         let l = SVector::<f64, 3>::new(rf.udot, -u * u, -v * v);
+        (eps, f, l)
+    }
+
+    /// The command and the estimates' rates at state `x`, with the current q̂.
+    #[allow(clippy::type_complexity)]
+    fn law(
+        &self,
+        x: &Vector6<f64>,
+        rf: &Reference,
+    ) -> Result<(Forces2, SVector<f64, 7>, SVector<f64, 3>, f64), RunError> {
+        let (eps, f, l) = self.regressor_vectors(x, rf);
+        let ue = x[3] - self.cfg.gains.u_d;
         let cmd = Forces2 {
             f: self.d_hat.dot(&l),
             gamma: self.p_hat.dot(&f),
@@ -548,6 +579,8 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
         }
         let mu = self.mu;
         self.mu = advance_target(&self.path, mu, rf.sdot, dt)?;
+        self.p_prev = self.p_hat;
+        self.d_prev = self.d_hat;
         self.p_hat = p;
         self.d_hat = d;
         self.t += dt;
@@ -581,5 +614,78 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
         self.last_switch = [f64::NEG_INFINITY; 3];
         self.switches = [0; 3];
         self.t = 0.0;
+        self.p_prev = self.p_hat;
+        self.d_prev = self.d_hat;
+        self.frozen = [0; 2];
+    }
+
+    /// After a gap: the virtual target is re-initialised to the foot of the
+    /// normal from the vehicle (s1 = 0) and the switching memory is cleared
+    /// (each q̂ᵢ is chosen afresh at the next tick, dwell timers restart). The
+    /// adaptive estimates p̂, d̂ are parameter estimates, not integrals of a
+    /// tracking error: they are kept (the vehicle did not change during the
+    /// gap).
+    fn recover(&mut self, x: &Vector6<f64>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        self.q_hi = [None; 3];
+        self.last_switch = [f64::NEG_INFINITY; 3];
+        Ok(())
+    }
+
+    /// Bumpless start: [`Controller::recover`] at `x`, the switched q̂ chosen
+    /// at `x`, then the smallest changes of p̂ and d̂ (along the regressors f
+    /// and l) that make the law's command at `x` equal to `applied`:
+    /// p̂ += f (Γ_a − p̂ᵀf)/|f|², d̂ += l (F_a − d̂ᵀl)/|l|² (clamped to the
+    /// projection intervals when configured). The next tick at `x` then
+    /// returns `applied`, and adaptation goes on from there.
+    fn bumpless_start(&mut self, x: &Vector6<f64>, applied: &Forces2) -> Result<(), RunError> {
+        self.recover(x)?;
+        let l = self.geometry(x, self.mu)?;
+        let vt2 = l.vt * l.vt;
+        self.switch(l.psi - l.delta, regressors(x[3], x[4], vt2), x[5]);
+        let rf = self.reference_from(l, x, self.q_hat)?;
+        let (_, f, lv) = self.regressor_vectors(x, &rf);
+        let mut p = self.p_hat;
+        let mut d = self.d_hat;
+        let ff = f.dot(&f);
+        if ff > 0.0 {
+            p += f * ((applied.gamma - p.dot(&f)) / ff);
+        }
+        let ll = lv.dot(&lv);
+        if ll > 0.0 {
+            d += lv * ((applied.f - d.dot(&lv)) / ll);
+        }
+        if let Some(proj) = &self.cfg.projection {
+            for i in 0..7 {
+                p[i] = p[i].clamp(proj.p[i][0], proj.p[i][1]);
+            }
+            for i in 0..3 {
+                d[i] = d[i].clamp(proj.d[i][0], proj.d[i][1]);
+            }
+        }
+        if !(p.iter().chain(d.iter()).all(|v| v.is_finite())) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.p_hat = p;
+        self.d_hat = d;
+        self.p_prev = p;
+        self.d_prev = d;
+        Ok(())
+    }
+
+    /// Anti-windup ([`RobustConfig::anti_windup`]): a saturated Γ undoes this
+    /// tick's adaptation of p̂, a saturated F that of d̂.
+    fn observe_applied(&mut self, commanded: &Forces2, applied: &Forces2) {
+        if !self.cfg.anti_windup {
+            return;
+        }
+        if applied.gamma != commanded.gamma {
+            self.p_hat = self.p_prev;
+            self.frozen[1] += 1;
+        }
+        if applied.f != commanded.f {
+            self.d_hat = self.d_prev;
+            self.frozen[0] += 1;
+        }
     }
 }

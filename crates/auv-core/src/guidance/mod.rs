@@ -110,6 +110,45 @@ pub fn advance_target<const D: usize, P: Path<D> + ?Sized>(
     }
 }
 
+/// Iterations of [`project_target`] (Newton converges in 3–5 near the path).
+const PROJECT_ITERATIONS: usize = 12;
+
+/// Re-initialise the virtual target from the vehicle position `q`: the
+/// parameter near `mu` where the along-track error vanishes, s1(μ) = 0 (the
+/// foot of the normal from q to the path), by Newton's method on
+///
+/// ```text
+/// s1(μ) = T(μ)·(q − P(μ)),   ds1/dμ = −|P′| (1 − c_c y1)
+/// ```
+/// (from dT/dμ = |P′| c_c N, dP/dμ = |P′| T). Where 1 − c_c y1 < ½ (the
+/// vehicle near or beyond the centre of curvature, where Newton would head
+/// for a maximum of the distance) the step is μ += s1/|P′|, a descent step of
+/// |q − P(μ)|² (its μ-derivative is −2|P′| s1). A fixed number of iterations,
+/// no allocation; the result is finite or an error.
+pub fn project_target<P: Path<2> + ?Sized>(
+    path: &P,
+    q: [f64; 2],
+    mu: f64,
+) -> Result<f64, RunError> {
+    let mut mu = finite("mu", mu).map_err(|_| RunError::PathNotRegular { mu })?;
+    for _ in 0..PROJECT_ITERATIONS {
+        let frame = Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu })?;
+        let e = errors2(q[0], q[1], frame.psi_f, 1.0, 0.0, &frame);
+        let curv = 1.0 - frame.cc * e.y1;
+        let slope = frame.speed * if curv > 0.5 { curv } else { 1.0 };
+        let step = e.s1 / slope;
+        let next = mu + step;
+        if !next.is_finite() {
+            return Err(RunError::PathNotRegular { mu });
+        }
+        mu = next;
+        if e.s1.abs() <= 1e-12 * (1.0 + q[0].abs() + q[1].abs()) {
+            break;
+        }
+    }
+    Ok(mu)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,5 +174,28 @@ mod tests {
         );
         assert_eq!(ApproachAngle::new(0.0, 1.0).unwrap_err().field(), "psi_a");
         assert_eq!(ApproachAngle::new(0.5, 0.0).unwrap_err().field(), "k_delta");
+    }
+
+    #[test]
+    fn project_target_finds_the_foot_of_the_normal() {
+        use crate::path::{Circle, Polynomial};
+        // Circle of radius 20 about the origin: the foot of the normal from
+        // (30, 30) is at angle π/4, arc length 20·π/4.
+        let c = Circle::new([0.0, 0.0], 20.0, false).unwrap();
+        let mu = project_target(&c, [30.0, 30.0], 0.3).unwrap();
+        assert!(
+            (mu - 20.0 * core::f64::consts::FRAC_PI_4).abs() < 1e-9,
+            "{mu}"
+        );
+        // Table I polynomial: s1 = 0 at the result (from a guess 3 off).
+        let p = Polynomial::table_i();
+        let q = [20.0, 14.0];
+        let mu = project_target(&p, q, 22.0).unwrap();
+        let f = Frame2::from_point(&p.point(mu)).unwrap();
+        let e = errors2(q[0], q[1], 0.0, 1.0, 0.0, &f);
+        assert!(e.s1.abs() < 1e-9, "s1 = {}", e.s1);
+        // Negative control: the guess itself is not a foot of the normal.
+        let f0 = Frame2::from_point(&p.point(22.0)).unwrap();
+        assert!(errors2(q[0], q[1], 0.0, 1.0, 0.0, &f0).s1.abs() > 0.5);
     }
 }

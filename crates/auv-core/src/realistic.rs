@@ -1,0 +1,504 @@
+//! Realistic conditions in the simulation loop (SPEC §13): the controller
+//! sees a measurement, not the state (Gaussian noise per channel, a latency
+//! of k ticks, dropouts), and the plant receives what the actuators can give
+//! (magnitude and rate limits), under the fault policy of
+//! [`crate::control::Supervisor`].
+//!
+//! ```text
+//! for k = 0, 1, …, N:      t_k = k·dt
+//!     y_k = sensors(x_k)                          (x_{k−L} + σ⊙n_k, or none with probability p)
+//!     (command_k, status_k) = supervisor.step(y_k, dt)
+//!     applied_k = actuators(command_k)           (rate limit, then magnitude limit)
+//!     controller.observe_applied(command_k, applied_k)   (anti-windup; ticks that ran the law)
+//!     record (t_k, x_k, y_k, command_k, applied_k, status_k, diag_k)
+//!     if k < N: x_{k+1} = RK4 over dt, applied_k held
+//! ```
+//! The random stream is xoshiro256++ seeded from one `u64` (the scenario's
+//! `simulation.seed`): a run is reproducible. Per tick the sensors draw one
+//! uniform for the dropout (when p > 0), then one standard normal per channel
+//! (when any σ > 0, Box–Muller), whether or not the tick drops out, so the
+//! noise of a tick does not depend on the dropouts before it. Nothing
+//! allocates: the latency buffer is a fixed array of [`MAX_LATENCY`] + 1
+//! states.
+
+use crate::control::{Controller, FiniteCommand, Status, Supervisor};
+use crate::error::{non_negative, Error, RunError};
+use crate::model::{Forces2, Plant};
+use crate::sim::{Failure, Outcome, SimConfig};
+use nalgebra::{ComplexField, SVector};
+use rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// Largest sensor latency, ticks.
+pub const MAX_LATENCY: usize = 64;
+
+/// What the simulated sensors do to the state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorConfig<const N: usize> {
+    /// Standard deviation of the additive Gaussian noise of each state
+    /// channel, in state order (SI units; ≥ 0).
+    pub noise: [f64; N],
+    /// Latency, ticks (the measurement of tick k is the state of tick k − L;
+    /// the initial state before L ticks have passed), ≤ [`MAX_LATENCY`].
+    pub latency: usize,
+    /// Probability that a tick has no measurement, in [0, 1].
+    pub dropout: f64,
+}
+
+impl<const N: usize> SensorConfig<N> {
+    /// Validated settings.
+    pub fn new(noise: [f64; N], latency: usize, dropout: f64) -> Result<Self, Error> {
+        for &s in &noise {
+            non_negative("noise", s)?;
+        }
+        if latency > MAX_LATENCY {
+            return Err(Error::OutOfRange {
+                field: "latency",
+                value: latency as f64,
+                allowed: "integer in [0, 64]",
+            });
+        }
+        non_negative("dropout", dropout)?;
+        if !(dropout <= 1.0) {
+            return Err(Error::OutOfRange {
+                field: "dropout",
+                value: dropout,
+                allowed: "[0, 1]",
+            });
+        }
+        Ok(SensorConfig {
+            noise,
+            latency,
+            dropout,
+        })
+    }
+
+    /// Perfect sensors: the state itself, every tick.
+    pub fn ideal() -> Self {
+        SensorConfig {
+            noise: [0.0; N],
+            latency: 0,
+            dropout: 0.0,
+        }
+    }
+}
+
+/// The simulated sensors: configuration, random stream, latency buffer.
+#[derive(Clone, Debug)]
+pub struct Sensors<const N: usize> {
+    cfg: SensorConfig<N>,
+    rng: Xoshiro256PlusPlus,
+    noisy: bool,
+    history: [SVector<f64, N>; MAX_LATENCY + 1],
+    /// Index of the newest state in `history`, and how many are stored.
+    head: usize,
+    len: usize,
+    spare: Option<f64>,
+    dropouts: u64,
+}
+
+impl<const N: usize> Sensors<N> {
+    /// Sensors with settings `cfg` and the random stream of `seed`.
+    pub fn new(cfg: SensorConfig<N>, seed: u64) -> Self {
+        Sensors {
+            noisy: cfg.noise.iter().any(|&s| s > 0.0),
+            cfg,
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            history: [SVector::zeros(); MAX_LATENCY + 1],
+            head: 0,
+            len: 0,
+            spare: None,
+            dropouts: 0,
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SensorConfig<N> {
+        &self.cfg
+    }
+
+    /// Ticks without a measurement so far.
+    pub fn dropouts(&self) -> u64 {
+        self.dropouts
+    }
+
+    /// A uniform number in [0, 1) (53 random bits).
+    #[inline]
+    fn uniform(&mut self) -> f64 {
+        (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A standard normal number (Box–Muller: with u1 ∈ (0, 1], u2 ∈ [0, 1),
+    /// ρ = √(−2 ln u1), the pair ρ cos 2πu2, ρ sin 2πu2 is independent N(0, 1);
+    /// the second is kept for the next call).
+    #[inline]
+    fn normal(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let u1 = 1.0 - self.uniform();
+        let u2 = self.uniform();
+        let rho = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (core::f64::consts::TAU * u2).sin_cos();
+        self.spare = Some(rho * s);
+        rho * c
+    }
+
+    /// The measurement of the tick whose true state is `x` (`None`: dropped).
+    pub fn measure(&mut self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        let cap = MAX_LATENCY + 1;
+        self.head = if self.len == 0 {
+            0
+        } else {
+            (self.head + 1) % cap
+        };
+        self.history[self.head] = *x;
+        self.len = (self.len + 1).min(cap);
+        let back = self.cfg.latency.min(self.len - 1);
+        let mut y = self.history[(self.head + cap - back) % cap];
+        let dropped = self.cfg.dropout > 0.0 && self.uniform() < self.cfg.dropout;
+        if self.noisy {
+            for i in 0..N {
+                let n = self.normal();
+                y[i] += self.cfg.noise[i] * n;
+            }
+        }
+        if dropped {
+            self.dropouts += 1;
+            None
+        } else {
+            Some(y)
+        }
+    }
+}
+
+/// What the actuators make of a command.
+pub trait Actuators<Cmd: Copy> {
+    /// The applied command for `command` over a period `dt`.
+    fn apply(&mut self, command: &Cmd, dt: f64) -> Cmd;
+}
+
+/// Actuators that apply every command as it is.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Ideal;
+
+impl<Cmd: Copy> Actuators<Cmd> for Ideal {
+    #[inline]
+    fn apply(&mut self, command: &Cmd, _dt: f64) -> Cmd {
+        *command
+    }
+}
+
+/// 2-D actuator limits (SPEC §13): |F| ≤ F_max, |Γ| ≤ Γ_max, and optional
+/// rate limits |Ḟ| ≤ F_rate_max, |Γ̇| ≤ Γ_rate_max (`inf`: none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorLimits2 {
+    /// N.
+    pub f_max: f64,
+    /// N m.
+    pub gamma_max: f64,
+    /// N/s.
+    pub f_rate_max: f64,
+    /// N m/s.
+    pub gamma_rate_max: f64,
+}
+
+impl ActuatorLimits2 {
+    /// No limit on anything.
+    pub const NONE: ActuatorLimits2 = ActuatorLimits2 {
+        f_max: f64::INFINITY,
+        gamma_max: f64::INFINITY,
+        f_rate_max: f64::INFINITY,
+        gamma_rate_max: f64::INFINITY,
+    };
+
+    /// Validated limits: each > 0 (`inf`: none).
+    pub fn new(
+        f_max: f64,
+        gamma_max: f64,
+        f_rate_max: f64,
+        gamma_rate_max: f64,
+    ) -> Result<Self, Error> {
+        for (field, v) in [
+            ("F_max", f_max),
+            ("Gamma_max", gamma_max),
+            ("F_rate_max", f_rate_max),
+            ("Gamma_rate_max", gamma_rate_max),
+        ] {
+            if v.is_nan() {
+                return Err(Error::NotFinite { field });
+            }
+            if !(v > 0.0) {
+                return Err(Error::OutOfRange {
+                    field,
+                    value: v,
+                    allowed: "(0, inf]",
+                });
+            }
+        }
+        Ok(ActuatorLimits2 {
+            f_max,
+            gamma_max,
+            f_rate_max,
+            gamma_rate_max,
+        })
+    }
+}
+
+/// The limited 2-D actuators: the limits and the last applied command (zero
+/// before the first tick: the actuators start at rest).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limited2 {
+    limits: ActuatorLimits2,
+    prev: Forces2,
+}
+
+impl Limited2 {
+    /// Actuators at rest with `limits`.
+    pub fn new(limits: ActuatorLimits2) -> Self {
+        Limited2 {
+            limits,
+            prev: Forces2::default(),
+        }
+    }
+    /// The limits.
+    pub fn limits(&self) -> &ActuatorLimits2 {
+        &self.limits
+    }
+}
+
+/// a moved towards `c` by at most `rate·dt`, then clamped to ±`max`.
+#[inline]
+fn limit(c: f64, prev: f64, max: f64, rate: f64, dt: f64) -> f64 {
+    let a = if rate.is_finite() {
+        let step = rate * dt;
+        prev + (c - prev).clamp(-step, step)
+    } else {
+        c
+    };
+    a.clamp(-max, max)
+}
+
+impl Actuators<Forces2> for Limited2 {
+    #[inline]
+    fn apply(&mut self, command: &Forces2, dt: f64) -> Forces2 {
+        let l = &self.limits;
+        let a = Forces2 {
+            f: limit(command.f, self.prev.f, l.f_max, l.f_rate_max, dt),
+            gamma: limit(
+                command.gamma,
+                self.prev.gamma,
+                l.gamma_max,
+                l.gamma_rate_max,
+                dt,
+            ),
+        };
+        self.prev = a;
+        a
+    }
+}
+
+/// One recorded tick of a realistic run.
+#[derive(Clone, Copy, Debug)]
+pub struct RealSample<'a, const N: usize, C: Controller<N>> {
+    /// Tick index k.
+    pub k: usize,
+    /// Time t_k = k·dt, s.
+    pub t: f64,
+    /// The true state x_k (metrics are computed on it).
+    pub state: &'a SVector<f64, N>,
+    /// What the controller saw (`None`: a dropout).
+    pub measurement: Option<&'a SVector<f64, N>>,
+    /// The command of this tick (the law's, the held one or the safe one).
+    pub command: &'a C::Command,
+    /// The command the actuators applied.
+    pub applied: &'a C::Command,
+    /// What the supervisor did.
+    pub status: Status,
+    /// The diagnostics of the last tick that ran the law.
+    pub diagnostics: &'a C::Diagnostics,
+    /// The controller after the tick.
+    pub controller: &'a C,
+}
+
+/// Run `supervisor` on `plant` from `x0` through `sensors` and `actuators`
+/// (module documentation). A failure (non-finite state, an invalid `dt`, an
+/// error of the law on a valid measurement) ends the run as in
+/// [`crate::sim::run`].
+pub fn run_realistic<const N: usize, P, C, A, S>(
+    plant: &P,
+    supervisor: &mut Supervisor<C, N>,
+    actuators: &mut A,
+    sensors: &mut Sensors<N>,
+    x0: &SVector<f64, N>,
+    cfg: &SimConfig,
+    mut sink: S,
+) -> Outcome
+where
+    P: Plant<N>,
+    C: Controller<N, Command = P::Input>,
+    C::Command: FiniteCommand,
+    C::Diagnostics: Default,
+    A: Actuators<C::Command>,
+    S: FnMut(&RealSample<'_, N, C>),
+{
+    let mut x = *x0;
+    let mut failure = None;
+    let mut samples = 0;
+    let mut held = P::Input::default();
+    let imu = supervisor.inner().uses_rates();
+    for k in 0..=cfg.steps {
+        let t = k as f64 * cfg.dt;
+        if !x.iter().all(|v| v.is_finite()) {
+            failure = Some(Failure {
+                step: k,
+                t,
+                error: RunError::NonFiniteState,
+            });
+            break;
+        }
+        if imu {
+            supervisor
+                .inner_mut()
+                .observe_rates(&plant.derivative(t, &x, &held));
+        }
+        let y = sensors.measure(&x);
+        let tick = match supervisor.step(y.as_ref(), cfg.dt) {
+            Ok(tick) => tick,
+            Err(error) => {
+                failure = Some(Failure { step: k, t, error });
+                break;
+            }
+        };
+        let applied = actuators.apply(&tick.command, cfg.dt);
+        if matches!(tick.status, Status::Ok | Status::Recovered) {
+            supervisor.observe_applied(&tick.command, &applied);
+        }
+        sink(&RealSample {
+            k,
+            t,
+            state: &x,
+            measurement: y.as_ref(),
+            command: &tick.command,
+            applied: &applied,
+            status: tick.status,
+            diagnostics: &tick.diagnostics,
+            controller: supervisor.inner(),
+        });
+        samples += 1;
+        if k < cfg.steps {
+            x = plant.step(t, &x, &applied, cfg.dt, cfg.substeps);
+            held = applied;
+        }
+    }
+    Outcome { samples, failure }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_has_the_configured_moments_and_is_reproducible() {
+        let cfg = SensorConfig::new([0.5, 2.0], 0, 0.0).unwrap();
+        let mut a = Sensors::new(cfg, 7);
+        let mut b = Sensors::new(cfg, 7);
+        let mut c = Sensors::new(cfg, 8);
+        let x = SVector::<f64, 2>::new(1.0, -3.0);
+        let n = 40_000;
+        let (mut m, mut m2) = ([0.0; 2], [0.0; 2]);
+        let mut differs = false;
+        for _ in 0..n {
+            let ya = a.measure(&x).unwrap();
+            assert_eq!(Some(ya), b.measure(&x));
+            differs |= Some(ya) != c.measure(&x);
+            for i in 0..2 {
+                let e = ya[i] - x[i];
+                m[i] += e / n as f64;
+                m2[i] += e * e / n as f64;
+            }
+        }
+        assert!(differs, "another seed gives another stream");
+        for (i, s) in [0.5, 2.0].iter().enumerate() {
+            // Standard error of the mean σ/√n, of the variance σ²√(2/n).
+            assert!(m[i].abs() < 4.0 * s / (n as f64).sqrt(), "{m:?}");
+            let var = m2[i] - m[i] * m[i];
+            assert!(
+                (var - s * s).abs() < 4.0 * s * s * (2.0 / n as f64).sqrt(),
+                "{var}"
+            );
+        }
+    }
+
+    #[test]
+    fn latency_delays_by_whole_ticks_and_dropouts_have_their_rate() {
+        let mut s = Sensors::new(SensorConfig::<1>::new([0.0], 3, 0.0).unwrap(), 0);
+        let out: [f64; 6] =
+            core::array::from_fn(|k| s.measure(&SVector::from([k as f64])).unwrap()[0]);
+        assert_eq!(out, [0.0, 0.0, 0.0, 0.0, 1.0, 2.0]);
+        let mut s = Sensors::new(SensorConfig::<1>::new([0.0], 0, 0.1).unwrap(), 3);
+        let n = 20_000;
+        let dropped = (0..n)
+            .filter(|_| s.measure(&SVector::from([0.0])).is_none())
+            .count();
+        assert_eq!(dropped as u64, s.dropouts());
+        let p = dropped as f64 / n as f64;
+        assert!(
+            (p - 0.1).abs() < 4.0 * (0.1f64 * 0.9 / n as f64).sqrt(),
+            "{p}"
+        );
+        assert_eq!(
+            SensorConfig::<1>::new([0.0], 65, 0.0).unwrap_err().field(),
+            "latency"
+        );
+        assert_eq!(
+            SensorConfig::<1>::new([-1.0], 0, 0.0).unwrap_err().field(),
+            "noise"
+        );
+        assert_eq!(
+            SensorConfig::<1>::new([0.0], 0, 1.5).unwrap_err().field(),
+            "dropout"
+        );
+    }
+
+    #[test]
+    fn limits_clamp_magnitude_and_rate() {
+        let lim = ActuatorLimits2::new(100.0, 10.0, 1000.0, f64::INFINITY).unwrap();
+        let mut a = Limited2::new(lim);
+        let c = Forces2 {
+            f: 500.0,
+            gamma: -50.0,
+        };
+        // Rate 1000 N/s over 0.01 s: 10 N per tick from rest; Γ clamped at once.
+        let first = a.apply(&c, 0.01);
+        assert_eq!(
+            first,
+            Forces2 {
+                f: 10.0,
+                gamma: -10.0
+            }
+        );
+        let mut last = first;
+        for _ in 0..20 {
+            last = a.apply(&c, 0.01);
+        }
+        assert_eq!(last.f, 100.0);
+        let inside = Forces2 {
+            f: 95.0,
+            gamma: 3.0,
+        };
+        assert_eq!(a.apply(&inside, 0.01), inside);
+        assert_eq!(
+            ActuatorLimits2::new(0.0, 1.0, 1.0, 1.0)
+                .unwrap_err()
+                .field(),
+            "F_max"
+        );
+        assert_eq!(
+            ActuatorLimits2::new(1.0, f64::NAN, 1.0, 1.0)
+                .unwrap_err()
+                .field(),
+            "Gamma_max"
+        );
+    }
+}

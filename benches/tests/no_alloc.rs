@@ -149,3 +149,44 @@ fn robust_and_3d_ticks_do_not_allocate() {
         assert_eq!(n, 0, "{n} allocations in 1000 ticks");
     }
 }
+
+/// Issue 10: a 10⁶-tick run under realistic conditions (noisy, delayed,
+/// dropping sensors; magnitude- and rate-limited actuators; the fault
+/// policy) holds its memory flat: not one allocation after construction.
+#[test]
+fn a_million_realistic_ticks_do_not_allocate() {
+    use auv_core::control::{FaultPolicy, Supervisor};
+    use auv_core::model::Forces2;
+    use auv_core::realistic::{run_realistic, ActuatorLimits2, Limited2, SensorConfig, Sensors};
+
+    let plant = Infante::infante();
+    let path: Path2 = Circle::new([0.0, 0.0], 30.0, false).unwrap().into();
+    let ctrl = Backstepping::new(plant, path, Gains2::LS07, 0.0).unwrap();
+    let mut sup = Supervisor::new(ctrl, FaultPolicy::<Forces2>::default());
+    let noise = [0.1, 0.1, 0.01, 0.02, 0.02, 0.005];
+    let mut sensors = Sensors::new(SensorConfig::new(noise, 2, 0.1).unwrap(), 0);
+    let mut act = Limited2::new(ActuatorLimits2::new(2000.0, 2000.0, 1e4, 1e4).unwrap());
+    let cfg = SimConfig::new(0.01, 1e4, 1).unwrap();
+    assert_eq!(cfg.steps, 1_000_000);
+    let mut worst: f64 = 0.0;
+    let (n, out) = count(|| {
+        run_realistic(
+            &plant,
+            &mut sup,
+            &mut act,
+            &mut sensors,
+            &Vector6::new(31.0, 0.0, 1.5, 1.0, 0.0, 0.0),
+            &cfg,
+            |s| {
+                if s.t > 100.0 {
+                    worst = worst.max((s.state[0].hypot(s.state[1]) - 30.0).abs());
+                }
+            },
+        )
+    });
+    assert!(out.failure.is_none(), "{out:?}");
+    assert_eq!(out.samples, 1_000_001);
+    assert_eq!(n, 0, "{n} allocations in 10^6 ticks");
+    assert!(worst < 1.0, "distance from the circle up to {worst} m");
+    assert!(sup.counts().hold > 90_000);
+}

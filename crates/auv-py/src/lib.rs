@@ -24,6 +24,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
 mod presets;
+mod realistic;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -942,8 +943,20 @@ where
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64
 /// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
+///
+/// Realistic conditions (SPEC §13; any of them switches the run to the
+/// realistic loop, `docs/realistic.md`): `limits` = (F_max, Gamma_max,
+/// F_rate_max, Gamma_rate_max) with `inf` for none; `sensors` = (noise σ of
+/// the six states, latency in ticks, dropout probability); `faults` =
+/// (timeout, gap_limit, safe_command); `seed` the random stream's. The
+/// realistic run also returns `F_applied`, `Gamma_applied`, `fault_status`
+/// (0 ok, 1 hold, 2 stale, 3 recovered), `y1_measured` (NaN where the law did
+/// not run), `faults` = dict(ok, hold, stale, recovered, dropouts) (robust:
+/// `frozen`, ticks of adaptation undone for F, Γ); its `s1`,
+/// `y1`, `psi_e` are those of the true state.
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, limits = None, sensors = None, faults = None, seed = 0))]
+#[allow(clippy::too_many_arguments)]
 fn simulate_2d<'py>(
     py: Python<'py>,
     plant: &Bound<'py, PyAny>,
@@ -952,11 +965,38 @@ fn simulate_2d<'py>(
     dt: f64,
     duration: f64,
     substeps: u32,
+    limits: Option<[f64; 4]>,
+    sensors: Option<([f64; 6], usize, f64)>,
+    faults: Option<(f64, f64, [f64; 2])>,
+    seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
     let plant = plant_arg(plant)?;
+    if limits.is_some() || sensors.is_some() || faults.is_some() {
+        let opts = realistic::Options::new(limits, sensors, faults, seed)?;
+        let (rec, extra, outcome, adaptive) =
+            realistic::simulate(py, plant, controller, &opts, x0, cfg)?;
+        let rows = rec.cols[0].len();
+        let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+        d.set_item("psi_wraps", rec.psi_wraps)?;
+        if adaptive {
+            d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
+            d.set_item("p_hat", matrix(py, rec.p_hat, rows, 7)?)?;
+            d.set_item("d_hat", matrix(py, rec.d_hat, rows, 3)?)?;
+            d.set_item("switches", rec.switches.to_vec())?;
+            d.set_item("frozen", extra.frozen.to_vec())?;
+        }
+        d.set_item("F_applied", PyArray1::from_vec(py, extra.f_applied))?;
+        d.set_item("Gamma_applied", PyArray1::from_vec(py, extra.gamma_applied))?;
+        d.set_item("fault_status", PyArray1::from_vec(py, extra.status))?;
+        d.set_item("y1_measured", PyArray1::from_vec(py, extra.y1_measured))?;
+        let counts = realistic::counts_dict(py, &extra.counts)?;
+        counts.set_item("dropouts", extra.dropouts)?;
+        d.set_item("faults", counts)?;
+        return Ok(d);
+    }
     let mut adaptive = false;
     let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
         let mut ctrl = c.borrow().inner.clone();
@@ -1030,6 +1070,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDynamic>()?;
     m.add_class::<PyRobust>()?;
     m.add_class::<PyInfanteRich>()?;
+    m.add_class::<realistic::PySupervised>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;

@@ -72,7 +72,7 @@ def test_ls07_fig3_6_contents():
     )
     assert d["controller"]["psi_a"] == pytest.approx(math.pi / 4, abs=1e-15)
     assert d["initial"] == {"x": -20.0, "y": 30.0, "psi": 0.0, "u": 0.5, "v": 0.0, "r": 0.0, "mu": 0.0}
-    assert d["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1}
+    assert d["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1, "seed": 0}
 
 
 def test_lj08_and_circle_contents():
@@ -116,7 +116,7 @@ def test_defaults_filled():
     assert ctrl["psi_a"] == math.pi / 4
     assert ctrl["model"] == d["vehicle"]
     assert d["initial"] == {"x": 0.0, "y": 0.0, "psi": 0.0, "u": 1.0, "v": 0.0, "r": 0.0, "mu": 0.0}
-    assert d["simulation"] == {"dt": 0.01, "duration": 100.0, "substeps": 1}
+    assert d["simulation"] == {"dt": 0.01, "duration": 100.0, "substeps": 1, "seed": 0}
     assert Scenario({"path": {"kind": "circle", "center": [1, 2], "radius": 3}})["path.clockwise"] is False
 
 

@@ -67,6 +67,8 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
     ),
     ("[initial]", [("2-D", "Initial2"), ("3-D", "Initial3")]),
     ("[simulation]", [("", "Simulation")]),
+    ("[sensors] (2-D)", [("", "Sensors2")]),
+    ("[faults] (2-D)", [("", "Faults")]),
 ]
 
 

@@ -50,6 +50,7 @@ from auvpath._core import (
     Line3,
     Polynomial,
     RobustController,
+    SupervisedController,
     Waypoints,
     Waypoints3,
 )
@@ -97,6 +98,7 @@ __all__ = [
     "RobustController",
     "Scenario",
     "SimulationError",
+    "SupervisedController",
     "Waypoints",
     "Waypoints3",
     "__version__",

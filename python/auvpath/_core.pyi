@@ -37,6 +37,7 @@ __all__ = [
     "Path3",
     "Polynomial",
     "RobustController",
+    "SupervisedController",
     "Waypoints",
     "Waypoints3",
     "presets",
@@ -227,7 +228,9 @@ class RobustController:
     ``q3_rule`` "derived" or "lj08_printed"; ``switching = False`` holds q-hat
     at the model's q; ``dwell_time`` (s) and ``hysteresis`` (one value or
     three) limit the switching; ``p_bounds`` (7 x [lo, hi]) and ``d_bounds``
-    (3 x [lo, hi]), given together, project the estimates.
+    (3 x [lo, hi]), given together, project the estimates; ``anti_windup``
+    (default on) freezes the estimates of a saturated input (when the loop
+    reports the applied command, e.g. ``simulate_2d(limits=...)``).
     """
 
     def __new__(
@@ -256,6 +259,7 @@ class RobustController:
         hysteresis: float | Sequence[float] | None = None,
         p_bounds: Sequence[Sequence[float]] | None = None,
         d_bounds: Sequence[Sequence[float]] | None = None,
+        anti_windup: bool = True,
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -293,6 +297,11 @@ def simulate_2d(
     dt: float,
     duration: float,
     substeps: int = 1,
+    *,
+    limits: Sequence[float] | None = None,
+    sensors: tuple[Sequence[float], int, float] | None = None,
+    faults: tuple[float, float, Sequence[float]] | None = None,
+    seed: int = 0,
 ) -> dict[str, Any]:
     """Whole run with the GIL released.
 
@@ -302,7 +311,55 @@ def simulate_2d(
     None). With a RobustController also ``q_hat`` (N, 3), ``p_hat`` (N, 7),
     ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
     controller needs the Infante plant. A failed run never raises.
+
+    Realistic conditions (SPEC section 13; any of them selects the realistic
+    loop): ``limits`` = (F_max, Gamma_max, F_rate_max, Gamma_rate_max), inf for
+    none; ``sensors`` = (noise std devs of the 6 states, latency in ticks,
+    dropout probability); ``faults`` = (timeout, gap_limit, safe_command);
+    ``seed`` of the sensors' random stream. Such a run also returns
+    ``F_applied``, ``Gamma_applied``, ``fault_status`` (0 ok, 1 hold, 2 stale,
+    3 recovered), ``y1_measured`` (NaN where the law did not run) and
+    ``faults`` (dict: ok, hold, stale, recovered, dropouts; robust: also
+    ``frozen``, ticks of adaptation undone for F, Gamma); its s1, y1, psi_e
+    are the true state's.
     """
+
+@final
+class SupervisedController:
+    """A 2-D controller under the fault policy (docs/realistic.md).
+
+    ``step(state or None, dt) -> ((c0, c1), status)``, status ``"ok"``,
+    ``"hold"`` (no valid measurement: the last command, states untouched),
+    ``"stale"`` (none for longer than ``timeout`` s: ``safe_command``) or
+    ``"recovered"`` (a valid one after a gap longer than ``gap_limit`` s: the
+    virtual target re-initialised from the position). dt <= 0 or non-finite:
+    ConfigError (key ``dt``). The controller is copied. Defaults: timeout
+    1 s, gap_limit 0.5 s, safe_command (0, 0).
+    """
+
+    def __new__(
+        cls,
+        controller: KinematicController | DynamicController | RobustController,
+        *,
+        timeout: float = ...,
+        gap_limit: float = ...,
+        safe_command: Sequence[float] = ...,
+    ) -> Self: ...
+    def step(self, state: Sequence[float] | None, dt: float) -> tuple[tuple[float, float], str]: ...
+    def observe_applied(self, commanded: Sequence[float], applied: Sequence[float]) -> None:
+        """Anti-windup: the command the actuators applied for the last command."""
+    def start_from(self, state: Sequence[float], applied: Sequence[float]) -> None:
+        """Bumpless start from ``state`` with the actuators holding ``applied``."""
+    def reset(self) -> None: ...
+    @property
+    def counts(self) -> dict[str, int]:
+        """Ticks of each status: ok, hold, stale, recovered."""
+    @property
+    def mu(self) -> float: ...
+    @property
+    def p_hat(self) -> list[float] | None: ...
+    @property
+    def d_hat(self) -> list[float] | None: ...
 
 # ---------------------------------------------------------------------- 3-D
 

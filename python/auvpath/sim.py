@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -13,6 +14,34 @@ from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from auvpath.scenario.build import requalify
 
 __all__ = ["simulate"]
+
+
+def _optional(sc: Scenario, key: str) -> Any:
+    try:
+        return sc[key]
+    except KeyError:
+        return None
+
+
+def realistic_options(sc: Scenario) -> dict[str, Any]:
+    """The realistic keywords of ``_core.simulate_2d`` (SPEC section 13): actuator
+    limits from ``[vehicle]``, ``[sensors]``, ``[faults]`` and the seed; none when
+    the scenario has none of them (the plain loop, bit for bit as before)."""
+    vehicle = sc["vehicle"]
+    keys = ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max")
+    given = [vehicle.get(k) for k in keys]
+    out: dict[str, Any] = {}
+    if any(v is not None for v in given):
+        out["limits"] = [math.inf if v is None else v for v in given]
+    sensors = _optional(sc, "sensors")
+    if sensors is not None:
+        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+    faults = _optional(sc, "faults")
+    if faults is not None:
+        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    if out:
+        out["seed"] = sc["simulation"]["seed"]
+    return out
 
 
 def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENARIO, /, **overrides: Any) -> Result:
@@ -48,6 +77,7 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     built = sc.build()
     sim = sc["simulation"]
     run = _core.simulate_3d if sc.dimension == 3 else _core.simulate_2d
+    realistic = realistic_options(sc) if sc.dimension == 2 else {}
     try:
         output = run(
             built.plant,  # type: ignore[arg-type]
@@ -56,6 +86,7 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
             sim["dt"],
             sim["duration"],
             sim["substeps"],
+            **realistic,
         )
     except ConfigError as e:
         raise requalify(e, "simulation") from None

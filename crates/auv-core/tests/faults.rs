@@ -12,9 +12,7 @@ use auv_core::control::{
 };
 use auv_core::model::{Forces2, Infante, InfanteParams, KinematicCommand, Plant};
 use auv_core::path::{Path2, Polynomial};
-use auv_core::realistic::{
-    run_realistic, ActuatorLimits2, Actuators, Ideal, Limited2, SensorConfig, Sensors,
-};
+use auv_core::realistic::{run_realistic, ActuatorLimits2, Ideal, Limited2, SensorConfig, Sensors};
 use auv_core::sim::{run, SimConfig};
 use auv_core::RunError;
 use nalgebra::Vector6;
@@ -383,6 +381,7 @@ fn noisy_and_dropping_sensors_keep_the_loop_bounded() {
         let mut sup = Supervisor::new(dynamic(), FaultPolicy::default());
         let mut sensors = Sensors::new(SensorConfig::new(noise, 0, dropout).unwrap(), 0);
         let mut worst_late: f64 = 0.0;
+        let mut worst_s1: f64 = 0.0;
         let mut holds = 0;
         let out = run_realistic(
             &plant,
@@ -394,9 +393,9 @@ fn noisy_and_dropping_sensors_keep_the_loop_bounded() {
             |s| {
                 if s.t > 100.0 {
                     worst_late = worst_late.max(s.diagnostics.y1.abs());
+                    worst_s1 = worst_s1.max(s.diagnostics.s1.abs());
                 }
                 holds += (s.status == Status::Hold) as u64;
-                let _ = Actuators::<Forces2>::apply(&mut Ideal, s.command, DT);
             },
         );
         assert!(out.failure.is_none(), "{out:?}");
@@ -405,6 +404,10 @@ fn noisy_and_dropping_sensors_keep_the_loop_bounded() {
         if dropout > 0.0 {
             assert!((1200..1800).contains(&holds), "{holds}");
             assert!(worst_late < 1e-3, "{worst_late}");
+            // The target advances over the held ticks too: s1 grows by
+            // ≈ 1 cm per held tick and is taken back at once, no steady lag
+            // (advancing by the tick's own dt only leaves s1 ≈ 0.1–0.2 m).
+            assert!(worst_s1 < 0.05, "{worst_s1}");
         } else {
             assert!(worst_late < 1.0, "{worst_late}");
         }

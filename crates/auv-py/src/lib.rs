@@ -647,7 +647,7 @@ controller_class! {
         q1 = LJ08_Q_BOUNDS[0], q2 = LJ08_Q_BOUNDS[1], q3 = LJ08_Q_BOUNDS[2],
         lambda_p = DEFAULT_LAMBDA_P, lambda_d = DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
-        hysteresis = None, p_bounds = None, d_bounds = None
+        hysteresis = None, p_bounds = None, d_bounds = None, anti_windup = true
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -674,6 +674,7 @@ controller_class! {
         hysteresis: Option<&Bound<'_, PyAny>>,
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
+        anti_windup: bool,
     ) -> PyResult<Self> {
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
@@ -681,6 +682,7 @@ controller_class! {
         cfg.q3_rule = parse_q3_rule(q3_rule)?;
         cfg.switching = switching;
         cfg.dwell_time = dwell_time;
+        cfg.anti_windup = anti_windup;
         if let Some(h) = hysteresis {
             cfg.hysteresis = three(h, "hysteresis")?;
         }

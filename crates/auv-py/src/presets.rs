@@ -7,12 +7,15 @@
 //! gives it.
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
+use auv_core::control::FaultPolicy;
 use auv_core::control::{
     FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, Q3Rule, RobustConfig,
     Variant,
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
+use auv_core::model::Forces2 as Forces2Preset;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
+use auv_core::realistic::MAX_LATENCY;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -66,6 +69,7 @@ fn robust<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("dwell_time", c.dwell_time)?;
     d.set_item("hysteresis", c.hysteresis)?;
     d.set_item("projection", c.projection.is_some())?;
+    d.set_item("anti_windup", c.anti_windup)?;
     Ok(d)
 }
 
@@ -201,5 +205,10 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "fsmc" => fsmc_configs,
         }),
         "disturbance" => dict!(py, { "z21_sudden_window" => Z21_SUDDEN_WINDOW }),
+        "faults" => dict!(py, {
+            "timeout" => FaultPolicy::<Forces2Preset>::DEFAULT_TIMEOUT,
+            "gap_limit" => FaultPolicy::<Forces2Preset>::DEFAULT_GAP_LIMIT,
+        }),
+        "sensors" => dict!(py, { "max_latency" => MAX_LATENCY }),
     }))
 }

@@ -165,9 +165,14 @@ def plot_controls(result: Result, ax: _AxesArg = None, *, zoom: float = 5.0) -> 
             va="center",
             color="0.4",
         )
+    applied = "F_applied" in result.arrays  # a run with actuator limits (SPEC section 13)
     if len(axes) > 1:
+        if applied:
+            top.plot(t, result.F_applied, color="k", lw=THIN, ls="--", label="F applied")
         _finish(top, "F [N]", _title(result, "controls"), xlabel=None if stacked else "t [s]")
         axes[1].plot(t, result.Gamma, color="tab:orange", lw=THIN, label="Γ (yaw torque)")
+        if applied:
+            axes[1].plot(t, result.Gamma_applied, color="k", lw=THIN, ls="--", label="Γ applied")
         _zoom(axes[1], t, result.Gamma, zoom, "tab:orange")
         _finish(axes[1], "Γ [N·m]")
     else:

@@ -153,7 +153,7 @@ def _margin_bounds(values: list[float], margin: float) -> list[list[float]]:
     return [sorted((v / (1.0 + margin), v * (1.0 + margin))) for v in values]
 
 
-_ROBUST_PASSED = ("lambda_p", "lambda_d", "variant", "q3_rule", "switching", "dwell_time", "hysteresis")
+_ROBUST_PASSED = ("lambda_p", "lambda_d", "variant", "q3_rule", "switching", "dwell_time", "hysteresis", "anti_windup")
 
 
 def _robust_kwargs(ctrl: Mapping[str, Any], model: _core.Infante) -> tuple[dict[str, Any], dict[str, str]]:

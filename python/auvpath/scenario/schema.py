@@ -216,8 +216,24 @@ def _params(preset: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any
     }
 
 
+def _limit(what: str) -> Any:
+    return _field(None, f"{what} (SPEC section 13), applied plant-side; absent: none")
+
+
 class _Vehicle2(Section):
     what = ""
+    F_max: number(gt=0.0) | None = _limit("surge force limit |F| <= F_max, N")
+    Gamma_max: number(gt=0.0) | None = _limit("yaw torque limit |Gamma| <= Gamma_max, N m")
+    F_rate_max: number(gt=0.0) | None = _limit("surge force rate limit, N/s")
+    Gamma_rate_max: number(gt=0.0) | None = _limit("yaw torque rate limit, N m/s")
+
+    def limits(self) -> list[float] | None:
+        """(F_max, Gamma_max, F_rate_max, Gamma_rate_max) with inf for none, or
+        None when no limit is given."""
+        values = [self.F_max, self.Gamma_max, self.F_rate_max, self.Gamma_rate_max]
+        if all(v is None for v in values):
+            return None
+        return [math.inf if v is None else float(v) for v in values]
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:
@@ -535,6 +551,10 @@ class RobustController(DynamicController):
     dwell_time: Number = _field(_ROBUST["dwell_time"], "shortest time between two switches of one q-hat, s")
     hysteresis: vector(3) = _field(_ROBUST["hysteresis"], "band on the switching functions: one number or 3")
     projection: Boolean = _field(_ROBUST["projection"], "clamp p-hat, d-hat to intervals")
+    anti_windup: Boolean = _field(
+        _ROBUST["anti_windup"],
+        "freeze p-hat (d-hat) while Gamma (F) is saturated by the vehicle's limits; false: unprotected",
+    )
     p_bounds: intervals(7) | None = _field(None, "7 intervals for p-hat, each containing its initial value")
     d_bounds: intervals(3) | None = _field(None, "3 intervals for d-hat")
     projection_margin: number(gt=0.0) | None = _field(
@@ -851,6 +871,9 @@ class Simulation(Section):
     substeps: Annotated[Any, PlainValidator(_substeps), WithJsonSchema({"type": "integer", "minimum": 1})] = _field(
         1, "RK4 steps per control period (integer >= 1)"
     )
+    seed: Annotated[Any, PlainValidator(_seed), WithJsonSchema({"type": "integer", "minimum": 0})] = _field(
+        0, "the one seed of the run's random stream (sensor noise, dropouts)"
+    )
 
     @model_validator(mode="after")
     def _duration(self) -> Simulation:
@@ -859,10 +882,99 @@ class Simulation(Section):
         return self
 
 
+# ------------------------------------------------------------------ realistic conditions
+
+#: The 2-D state, in the order of the noise list.
+STATE_KEYS_2D = ("x", "y", "psi", "u", "v", "r")
+_MAX_LATENCY = PRESETS["sensors"]["max_latency"]
+_FAULTS = PRESETS["faults"]
+
+
+def _noise(value: Any) -> list[float]:
+    """Standard deviations in state order, or a table by state name (others 0)."""
+    if isinstance(value, Mapping):
+        out = [0.0] * len(STATE_KEYS_2D)
+        for key, v in value.items():
+            if key not in STATE_KEYS_2D:
+                raise fail(f".{key}: unknown state; allowed: {', '.join(STATE_KEYS_2D)}")
+            out[STATE_KEYS_2D.index(key)] = finite(v)
+    else:
+        if isinstance(value, (str, bytes)) or not isinstance(value, list | tuple):
+            raise fail(f" = {show(value)}: expected a list of {len(STATE_KEYS_2D)} numbers or a table by state name")
+        if len(value) != len(STATE_KEYS_2D):
+            raise fail(f": has {len(value)} entries, expected {len(STATE_KEYS_2D)} ({', '.join(STATE_KEYS_2D)})")
+        out = [finite(v) for v in value]
+    for key, v in zip(STATE_KEYS_2D, out, strict=True):
+        if not v >= 0.0:
+            raise fail(f".{key} = {v}: out of range, allowed [0, inf) (a standard deviation)")
+    return out
+
+
+def _latency(value: Any) -> int:
+    n = integer(value)
+    if not 0 <= n <= _MAX_LATENCY:
+        raise fail(f" = {n}: out of range, allowed integer in [0, {_MAX_LATENCY}] ticks")
+    return n
+
+
+def _probability(value: Any) -> float:
+    p = finite(value)
+    if not 0.0 <= p <= 1.0:
+        raise fail(f" = {p}: out of range, allowed [0, 1]")
+    return p
+
+
+class Sensors2(Section):
+    """What the controller sees (SPEC section 13): the state with Gaussian noise,
+    a latency and dropouts, drawn from simulation.seed. Metrics use the true state."""
+
+    noise: Annotated[
+        Any,
+        PlainValidator(_noise),
+        WithJsonSchema(
+            {
+                "anyOf": [
+                    {"type": "array", "items": {"type": "number", "minimum": 0}, "minItems": 6, "maxItems": 6},
+                    {
+                        "type": "object",
+                        "properties": {k: {"type": "number", "minimum": 0} for k in STATE_KEYS_2D},
+                        "additionalProperties": False,
+                    },
+                ]
+            }
+        ),
+    ] = _field([0.0] * 6, "noise std devs [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s) or a table by state name")
+    latency: Annotated[
+        Any, PlainValidator(_latency), WithJsonSchema({"type": "integer", "minimum": 0, "maximum": _MAX_LATENCY})
+    ] = _field(0, "ticks between the state and its measurement")
+    dropout: Annotated[
+        Any, PlainValidator(_probability), WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})
+    ] = _field(0.0, "probability that a tick has no measurement")
+
+
+class Faults(Section):
+    """The fault policy of the controller (docs/realistic.md)."""
+
+    timeout: number(gt=0.0, unit=" s") = _field(
+        _FAULTS["timeout"], "no valid measurement for longer than this, s: the safe command (status stale)"
+    )
+    gap_limit: number(gt=0.0, unit=" s") = _field(
+        _FAULTS["gap_limit"], "a gap longer than this, s: integrators reset, target re-initialised (recovered)"
+    )
+    safe_command: vector(2) = _field([0.0, 0.0], "the command when stale: (F, Gamma), or (u, r) for the kinematic law")
+
+
+def _seed(value: Any) -> int:
+    n = integer(value)
+    if not 0 <= n < 2**64:
+        raise fail(f" = {n}: out of range, allowed integer in [0, 2^64)")
+    return n
+
+
 # ------------------------------------------------------------------ scenarios
 
 TOP_KEYS = ("name", "description")
-SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation")
+SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation", "sensors", "faults")
 
 
 class _Scenario(Section):
@@ -895,6 +1007,8 @@ class Scenario2D(_Scenario):
     controller: Controller2 = Field(default_factory=DynamicController, description="the controller")
     initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+    sensors: Sensors2 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
+    faults: Faults | None = Field(None, description="the fault policy (absent: the defaults, when a realistic section is given)")
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:
@@ -913,6 +1027,13 @@ class Scenario2D(_Scenario):
                 f"vehicle.model = 'infante' only, not {self.vehicle.model!r}; use kind = 'dynamic' or 'robust'",
                 at="controller.kind",
             )
+        if self.controller.kind == "kinematic" and self.vehicle.limits() is not None:  # type: ignore[attr-defined]
+            given = next(k for k in ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max") if getattr(self.vehicle, k) is not None)
+            raise fail(
+                ": the kinematic controller commands u and r directly; actuator limits apply to the "
+                "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
+                at=f"vehicle.{given}",
+            )
         self._fill()
         return self
 
@@ -928,6 +1049,15 @@ class Scenario3D(_Scenario):
     disturbance: Disturbance = Field(default_factory=NoDisturbance, description="applied by the plant")
     initial: Initial3 = Field(default_factory=Initial3, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("sensors", "faults"):
+            return (
+                f": realistic sensors and the fault policy in the simulation loop are implemented for 2-D "
+                f"scenarios (the 3-D plant saturates its inputs itself, [vehicle] tau_*_max); remove [{key}]"
+            )
+        return super().unknown_key(key, value)
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:

@@ -13,11 +13,15 @@
 //! | `x` missing or non-finite, missing for ≤ `timeout` | the last command | [`Status::Hold`] | untouched |
 //! | `x` missing or non-finite for > `timeout` | `safe_command` | [`Status::Stale`] | untouched |
 //! | `x` valid after a gap > `gap_limit` | the law's | [`Status::Recovered`] | [`Controller::recover`] first (integrators reset, virtual target re-initialised from the position) |
-//! | `x` valid otherwise | the law's | [`Status::Ok`] | advanced by `dt` |
+//! | `x` valid otherwise | the law's | [`Status::Ok`] | advanced by the gap |
 //!
 //! The gap is the time since the last valid measurement: the `dt` of the
 //! ticks without one plus the `dt` of this tick (so one tick with a `dt`
-//! beyond `gap_limit` also counts). Before the first valid measurement the
+//! beyond `gap_limit` also counts). On a valid tick the controller's states
+//! (virtual target, estimates) are advanced over the gap — `dt` when no tick
+//! was held — so held ticks delay the target's motion but do not lose it
+//! (without this, 10 % dropouts leave the target lagging by a steady
+//! s1 ≈ 0.1 m on LS07); after a recovery, over `dt`. Before the first valid measurement the
 //! held command is `safe_command`. An error of the law itself on a valid
 //! measurement (v_t → 0, a singular denominator, …) is returned as it is.
 //!
@@ -213,7 +217,11 @@ where
         } else {
             Status::Ok
         };
-        let (command, diagnostics) = self.inner.step(x, dt)?;
+        // The states advance over the time since their last update: a held
+        // tick delays the target's motion (and the adaptation) but does not
+        // lose it. After a recovery the target starts afresh: one period.
+        let elapsed = if status == Status::Recovered { dt } else { gap };
+        let (command, diagnostics) = self.inner.step(x, elapsed)?;
         match status {
             Status::Recovered => self.counts.recovered += 1,
             _ => self.counts.ok += 1,

@@ -4,6 +4,7 @@
 //! Construction validates everything once; afterwards the step path never
 //! panics and reports trouble as a [`RunError`] the caller can test.
 
+use crate::Real;
 use core::fmt;
 
 /// A parameter or configuration rejected at construction.
@@ -130,7 +131,7 @@ impl fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 /// Check that `value` is finite.
-pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, Error> {
+pub(crate) fn finite<T: Real>(field: &'static str, value: T) -> Result<T, Error> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -139,28 +140,28 @@ pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, Error> {
 }
 
 /// Check that `value` is finite and strictly positive.
-pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, Error> {
+pub(crate) fn positive<T: Real>(field: &'static str, value: T) -> Result<T, Error> {
     finite(field, value)?;
-    if value > 0.0 {
+    if value > T::zero() {
         Ok(value)
     } else {
         Err(Error::OutOfRange {
             field,
-            value,
+            value: value.to_f64(),
             allowed: "(0, inf)",
         })
     }
 }
 
 /// Check that `value` is finite and ≥ 0.
-pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, Error> {
+pub(crate) fn non_negative<T: Real>(field: &'static str, value: T) -> Result<T, Error> {
     finite(field, value)?;
-    if value >= 0.0 {
+    if value >= T::zero() {
         Ok(value)
     } else {
         Err(Error::OutOfRange {
             field,
-            value,
+            value: value.to_f64(),
             allowed: "[0, inf)",
         })
     }

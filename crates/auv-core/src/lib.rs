@@ -96,6 +96,30 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+#[macro_use]
+mod macros {
+    /// `cast::<U>()` of a parameter struct, field by field: `s` scalar, `a`
+    /// array, `aa` array of arrays, `c` nested struct, `oc` optional struct,
+    /// `os` optional scalar, `k` kept as is.
+    macro_rules! impl_cast {
+        ($name:ident { $($f:ident : $k:tt),* $(,)? }) => {
+            impl<T: $crate::Real> $name<T> {
+                /// The same values in precision `U` (through `f64`: the identity for `f64`).
+                pub fn cast<U: $crate::Real>(&self) -> $name<U> {
+                    $name { $($f: impl_cast!(@ $k self.$f)),* }
+                }
+            }
+        };
+        (@ s $e:expr) => { $crate::cast($e) };
+        (@ a $e:expr) => { $crate::cast_array($e) };
+        (@ aa $e:expr) => { $e.map($crate::cast_array) };
+        (@ c $e:expr) => { $e.cast() };
+        (@ oc $e:expr) => { $e.map(|x| x.cast()) };
+        (@ os $e:expr) => { $e.map($crate::cast) };
+        (@ k $e:expr) => { $e };
+    }
+}
+
 pub mod control;
 pub mod error;
 pub mod guidance;
@@ -107,4 +131,4 @@ pub mod real;
 pub mod sim;
 
 pub use error::{Error, RunError};
-pub use real::Real;
+pub use real::{cast, cast_array, Real};

@@ -1,136 +1,99 @@
-//! Scalar mathematics shim: `std`'s inherent `f64` methods when available,
-//! `libm` otherwise, so every formula in the crate is written once and builds
-//! on `no_std` targets.
+//! Scalar mathematics, generic over the core's [`Real`] scalar (`f32` or
+//! `f64`), so every formula in the crate is written once for both precisions.
+//!
+//! The elementary functions are nalgebra's
+//! [`ComplexField`](nalgebra::ComplexField) / [`RealField`](nalgebra::RealField)
+//! methods (simba): with `std` they are the inherent `f32`/`f64` methods of
+//! the standard library (so the `f64` results are bit for bit those of
+//! `x.sin()` etc.), without `std` they come from `libm` (nalgebra's `libm`
+//! feature, always enabled by this crate).
 
-#[cfg(feature = "std")]
-mod imp {
-    #[inline]
-    pub fn sin(x: f64) -> f64 {
-        x.sin()
-    }
-    #[inline]
-    pub fn cos(x: f64) -> f64 {
-        x.cos()
-    }
-    #[inline]
-    pub fn sin_cos(x: f64) -> (f64, f64) {
-        x.sin_cos()
-    }
-    #[inline]
-    pub fn tan(x: f64) -> f64 {
-        x.tan()
-    }
-    #[inline]
-    pub fn atan(x: f64) -> f64 {
-        x.atan()
-    }
-    #[inline]
-    pub fn atan2(y: f64, x: f64) -> f64 {
-        y.atan2(x)
-    }
-    #[inline]
-    pub fn sqrt(x: f64) -> f64 {
-        x.sqrt()
-    }
-    #[inline]
-    pub fn hypot(x: f64, y: f64) -> f64 {
-        x.hypot(y)
-    }
-    #[inline]
-    pub fn tanh(x: f64) -> f64 {
-        x.tanh()
-    }
-    #[inline]
-    pub fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-    #[inline]
-    pub fn powi(x: f64, n: i32) -> f64 {
-        x.powi(n)
-    }
-    #[inline]
-    pub fn floor(x: f64) -> f64 {
-        x.floor()
-    }
+use crate::Real;
+
+/// sin x.
+#[inline(always)]
+pub fn sin<T: Real>(x: T) -> T {
+    x.sin()
 }
-
-#[cfg(all(not(feature = "std"), feature = "libm"))]
-mod imp {
-    #[inline]
-    pub fn sin(x: f64) -> f64 {
-        libm::sin(x)
-    }
-    #[inline]
-    pub fn cos(x: f64) -> f64 {
-        libm::cos(x)
-    }
-    #[inline]
-    pub fn sin_cos(x: f64) -> (f64, f64) {
-        libm::sincos(x)
-    }
-    #[inline]
-    pub fn tan(x: f64) -> f64 {
-        libm::tan(x)
-    }
-    #[inline]
-    pub fn atan(x: f64) -> f64 {
-        libm::atan(x)
-    }
-    #[inline]
-    pub fn atan2(y: f64, x: f64) -> f64 {
-        libm::atan2(y, x)
-    }
-    #[inline]
-    pub fn sqrt(x: f64) -> f64 {
-        libm::sqrt(x)
-    }
-    #[inline]
-    pub fn hypot(x: f64, y: f64) -> f64 {
-        libm::hypot(x, y)
-    }
-    #[inline]
-    pub fn tanh(x: f64) -> f64 {
-        libm::tanh(x)
-    }
-    #[inline]
-    pub fn exp(x: f64) -> f64 {
-        libm::exp(x)
-    }
-    #[inline]
-    pub fn powi(x: f64, n: i32) -> f64 {
-        libm::pow(x, n as f64)
-    }
-    #[inline]
-    pub fn floor(x: f64) -> f64 {
-        libm::floor(x)
-    }
+/// cos x.
+#[inline(always)]
+pub fn cos<T: Real>(x: T) -> T {
+    x.cos()
 }
-
-pub use imp::*;
+/// (sin x, cos x).
+#[inline(always)]
+pub fn sin_cos<T: Real>(x: T) -> (T, T) {
+    x.sin_cos()
+}
+/// tan x.
+#[inline(always)]
+pub fn tan<T: Real>(x: T) -> T {
+    x.tan()
+}
+/// atan x.
+#[inline(always)]
+pub fn atan<T: Real>(x: T) -> T {
+    x.atan()
+}
+/// atan2(y, x).
+#[inline(always)]
+pub fn atan2<T: Real>(y: T, x: T) -> T {
+    y.atan2(x)
+}
+/// √x.
+#[inline(always)]
+pub fn sqrt<T: Real>(x: T) -> T {
+    x.sqrt()
+}
+/// √(x² + y²) without overflow.
+#[inline(always)]
+pub fn hypot<T: Real>(x: T, y: T) -> T {
+    x.hypot(y)
+}
+/// tanh x.
+#[inline(always)]
+pub fn tanh<T: Real>(x: T) -> T {
+    x.tanh()
+}
+/// eˣ.
+#[inline(always)]
+pub fn exp<T: Real>(x: T) -> T {
+    x.exp()
+}
+/// xⁿ.
+#[inline(always)]
+pub fn powi<T: Real>(x: T, n: i32) -> T {
+    x.powi(n)
+}
+/// ⌊x⌋.
+#[inline(always)]
+pub fn floor<T: Real>(x: T) -> T {
+    x.floor()
+}
 
 /// sign(x) with sign(0) = 0 (the sign() of the sliding-mode and Z21 laws).
 #[inline]
-pub fn signum0(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
+pub fn signum0<T: Real>(x: T) -> T {
+    if x > T::zero() {
+        T::one()
+    } else if x < T::zero() {
+        -T::one()
     } else {
-        0.0
+        T::zero()
     }
 }
 
 /// Wrap an angle to (−π, π] (SPEC §0).
 #[inline]
-pub fn wrap_angle(a: f64) -> f64 {
-    use core::f64::consts::PI;
-    if a > -PI && a <= PI {
+pub fn wrap_angle<T: Real>(a: T) -> T {
+    let pi = T::pi();
+    if a > -pi && a <= pi {
         return a;
     }
-    let two_pi = 2.0 * PI;
-    let w = a - two_pi * floor((a + PI) / two_pi);
+    let two_pi = T::two_pi();
+    let w = a - two_pi * floor((a + pi) / two_pi);
     // `w` is in [−π, π); map −π to π so the interval is (−π, π].
-    if w <= -PI {
+    if w <= -pi {
         w + two_pi
     } else {
         w
@@ -139,26 +102,47 @@ pub fn wrap_angle(a: f64) -> f64 {
 
 /// sech²(x) = 1 − tanh²(x), computed from tanh for accuracy at large |x|.
 #[inline]
-pub fn sech2(x: f64) -> f64 {
+pub fn sech2<T: Real>(x: T) -> T {
     let t = tanh(x);
-    1.0 - t * t
+    T::one() - t * t
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use core::f64::consts::PI;
 
+    fn wrap_case<T: Real>(tol: f64) {
+        let pi = T::pi();
+        for k in -20..=20 {
+            let a = T::c(0.37 * k as f64);
+            let w = wrap_angle(a);
+            assert!(w > -pi && w <= pi, "{a} -> {w}");
+            assert!((sin(w) - sin(a)).abs() < T::c(tol) && (cos(w) - cos(a)).abs() < T::c(tol));
+        }
+        assert_eq!(wrap_angle(pi), pi);
+        assert_eq!(wrap_angle(-pi), pi);
+        assert!((wrap_angle(T::c(3.0) * pi) - pi).abs() < T::c(tol));
+    }
+
+    /// |a| ≤ 7.4: one wrap subtracts 2π (error ≈ 2π·ε), sin/cos then differ by
+    /// a few ε·|a|; 1e-12 in f64 (ε = 2.2e-16, ≈ 600 ε) scales to 600 ε = 7e-5
+    /// in f32 (ε = 1.2e-7).
     #[test]
     fn wrap_is_in_half_open_interval() {
-        for k in -20..=20 {
-            let a = 0.37 * k as f64;
-            let w = wrap_angle(a);
-            assert!(w > -PI && w <= PI, "{a} -> {w}");
-            assert!((sin(w) - sin(a)).abs() < 1e-12 && (cos(w) - cos(a)).abs() < 1e-12);
-        }
-        assert_eq!(wrap_angle(PI), PI);
-        assert_eq!(wrap_angle(-PI), PI);
-        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        wrap_case::<f64>(1e-12);
+        wrap_case::<f32>(600.0 * f32::EPSILON as f64);
+    }
+
+    /// 2π in simba is the correctly rounded constant: the wrap uses it in both precisions.
+    #[test]
+    fn two_pi_is_twice_pi() {
+        assert_eq!(
+            <f64 as nalgebra::RealField>::two_pi(),
+            2.0 * core::f64::consts::PI
+        );
+        assert_eq!(
+            <f32 as nalgebra::RealField>::two_pi(),
+            2.0 * core::f32::consts::PI
+        );
     }
 }

@@ -14,49 +14,50 @@
 use crate::control::Controller;
 use crate::error::{positive, Error, RunError};
 use crate::model::Plant;
+use crate::Real;
 use nalgebra::SVector;
 
 /// Fixed-rate run settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SimConfig {
+pub struct SimConfig<T: Real = f64> {
     /// Control period dt, s.
-    pub dt: f64,
+    pub dt: T,
     /// Number of control periods N (N + 1 samples are recorded).
     pub steps: usize,
     /// RK4 sub-steps per control period (≥ 1).
     pub substeps: u32,
 }
 
-impl SimConfig {
+impl<T: Real> SimConfig<T> {
     /// `dt` > 0 s, `duration` ≥ dt s (rounded to a whole number of periods),
     /// `substeps` ≥ 1.
-    pub fn new(dt: f64, duration: f64, substeps: u32) -> Result<Self, Error> {
+    pub fn new(dt: T, duration: T, substeps: u32) -> Result<Self, Error> {
         positive("dt", dt)?;
         positive("duration", duration)?;
         if duration < dt {
             return Err(Error::OutOfRange {
                 field: "duration",
-                value: duration,
+                value: duration.to_f64(),
                 allowed: "[dt, inf)",
             });
         }
         if substeps == 0 {
             return Err(Error::OutOfRange {
                 field: "substeps",
-                value: 0.0,
+                value: (T::c(0.0)).to_f64(),
                 allowed: "integer >= 1",
             });
         }
         let steps = duration / dt;
-        if steps > 1e9 {
+        if steps > T::c(1e9) {
             return Err(Error::OutOfRange {
                 field: "duration",
-                value: duration,
+                value: duration.to_f64(),
                 allowed: "at most 1e9 control periods",
             });
         }
         // Round to the nearest whole number of periods (duration/dt = 9999.9999… → 10000).
-        let steps = (steps + 0.5) as usize;
+        let steps = (steps + T::c(0.5)).to_f64() as usize;
         Ok(SimConfig {
             dt,
             steps,
@@ -72,13 +73,13 @@ impl SimConfig {
 
 /// One recorded tick.
 #[derive(Clone, Copy, Debug)]
-pub struct Sample<'a, const N: usize, C: Controller<N>> {
+pub struct Sample<'a, const N: usize, C: Controller<N, T>, T: Real = f64> {
     /// Tick index k.
     pub k: usize,
     /// Time t_k = k·dt, s.
-    pub t: f64,
+    pub t: T,
     /// The measured state x_k.
-    pub state: &'a SVector<f64, N>,
+    pub state: &'a SVector<T, N>,
     /// The command computed at x_k (held over the next period).
     pub command: &'a C::Command,
     /// The controller's diagnostics of this tick.
@@ -89,37 +90,37 @@ pub struct Sample<'a, const N: usize, C: Controller<N>> {
 
 /// Where and why a run stopped early.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Failure {
+pub struct Failure<T: Real = f64> {
     /// Tick index at which the failure was detected.
     pub step: usize,
     /// Its time, s.
-    pub t: f64,
+    pub t: T,
     /// The cause.
     pub error: RunError,
 }
 
 /// The end of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Outcome {
+pub struct Outcome<T: Real = f64> {
     /// Samples recorded (N + 1 for a complete run).
     pub samples: usize,
     /// `None` for a complete run.
-    pub failure: Option<Failure>,
+    pub failure: Option<Failure<T>>,
 }
 
 /// Run `controller` on `plant` from `x0` (the controller's own initial state,
 /// such as μ0, is whatever it holds). Each tick is passed to `sink`.
-pub fn run<const N: usize, P, C, S>(
+pub fn run<T: Real, const N: usize, P, C, S>(
     plant: &P,
     controller: &mut C,
-    x0: &SVector<f64, N>,
-    cfg: &SimConfig,
+    x0: &SVector<T, N>,
+    cfg: &SimConfig<T>,
     mut sink: S,
-) -> Outcome
+) -> Outcome<T>
 where
-    P: Plant<N>,
-    C: Controller<N, Command = P::Input>,
-    S: FnMut(&Sample<'_, N, C>),
+    P: Plant<N, T>,
+    C: Controller<N, T, Command = P::Input>,
+    S: FnMut(&Sample<'_, N, C, T>),
 {
     let mut x = *x0;
     let mut failure = None;
@@ -128,7 +129,7 @@ where
     let mut held = P::Input::default();
     let imu = controller.uses_rates();
     for k in 0..=cfg.steps {
-        let t = k as f64 * cfg.dt;
+        let t = T::from_count(k) * cfg.dt;
         if !x.iter().all(|v| v.is_finite()) {
             failure = Some(Failure {
                 step: k,

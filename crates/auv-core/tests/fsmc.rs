@@ -53,7 +53,7 @@ fn prepared_xi(scale: f64) -> [[f64; NODES]; 3] {
 /// Nominal g_j = (1/m11, 1/m55, 1/m66) and the plant's kinetic index of each
 /// channel [u, q, r] in [u̇, v̇, ẇ, q̇, ṙ].
 fn g_nominal() -> [f64; 3] {
-    let p = DoPan::do_pan();
+    let p = DoPan::<f64>::do_pan();
     let p = p.params();
     [1.0 / p.m11, 1.0 / p.m55, 1.0 / p.m66]
 }

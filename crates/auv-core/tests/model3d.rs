@@ -570,7 +570,7 @@ fn series_interpolates_and_holds() {
     // Bad input.
     let row = [0.0; 5];
     assert_eq!(
-        Series::new(&[], &[]).unwrap_err(),
+        Series::<f64>::new(&[], &[]).unwrap_err(),
         Error::BadLength {
             field: "disturbance.t",
             len: 0,

@@ -212,7 +212,11 @@ fn spline3_derivatives_match_central_differences() {
 /// and the curvature κ = R c²/|P′|² = c1 cosθ_p (|c|).
 #[test]
 fn helix_frame_is_the_closed_form() {
-    for (r, c, dz) in [(80.0, 0.2618, 0.5), (15.0, -0.7, -2.0), (30.0, 0.1, 0.0)] {
+    for (r, c, dz) in [
+        (80.0_f64, 0.2618_f64, 0.5_f64),
+        (15.0, -0.7, -2.0),
+        (30.0, 0.1, 0.0),
+    ] {
         let hx = Helix::new([5.0, -7.0], r, c, 50.0, dz).unwrap();
         let speed = (r * r * c * c + dz * dz).sqrt();
         let theta_p = (-dz / (r * c.abs())).atan();
@@ -288,7 +292,7 @@ fn c1_c2_match_differences_of_the_tangent_angles() {
 fn z21_helix_numbers_match_parameters_md() {
     let hx = Helix::z21_case2();
     assert_eq!(hx, Helix::new([0.0, 0.0], 80.0, 0.2618, 50.0, 0.5).unwrap());
-    for mu in [0.0, 3.7, 20.0, 150.0] {
+    for mu in [0.0_f64, 3.7, 20.0, 150.0] {
         let pt = hx.point(mu);
         let speed = pt.d1.norm();
         let kappa = pt.d1.cross(&pt.d2).norm() / speed.powi(3);

@@ -406,7 +406,7 @@ fn frame_on_a_circle_is_the_analytic_one() {
         }
     }
     // A line: ψ_F = heading, c_c = g_c = 0 exactly.
-    for heading in [-3.0, -0.4, 0.0, 1.2, 3.1] {
+    for heading in [-3.0_f64, -0.4, 0.0, 1.2, 3.1] {
         let fr = Frame2::from_point(&Line::new([1.0, 2.0], heading).unwrap().point(-7.5)).unwrap();
         assert!(wrap_angle(fr.psi_f - heading).abs() <= 4.0 * EPS);
         assert_eq!((fr.cc, fr.gc), (0.0, 0.0));

@@ -969,7 +969,7 @@ fn sin_difference_quotient_is_accurate_across_the_series_switch() {
     }
     // Continuity across the switch at |a − b| = 2e-4 (|h| = 1e-4): the two
     // branches agree to a few ε (the series' next term is h⁶/5040 ≈ 2e-28).
-    let b = 0.8;
+    let b: f64 = 0.8;
     let below = sin_difference_quotient(b + 2e-4 * (1.0 - 1e-9), b);
     let above = sin_difference_quotient(b + 2e-4 * (1.0 + 1e-9), b);
     let slope = -0.5 * b.sin(); // ∂f/∂a at a ≈ b

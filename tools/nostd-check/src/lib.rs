@@ -29,3 +29,11 @@ pub fn kinematic_run(seconds: f64) -> Option<f64> {
     });
     out.failure.is_none().then_some(y1)
 }
+
+/// One tick of the dynamic controller in `f32` (the firmware precision): the
+/// same law, every constant and parameter rounded to single precision.
+pub fn dynamic_tick_f32(state: [f32; 6], dt: f32) -> Option<Forces2<f32>> {
+    let path: Path2<f32> = Polynomial::table_i().into();
+    let mut c = Backstepping::new(Infante::infante(), path, Gains2::ls07(), 0.0).ok()?;
+    c.step(&Vector6::from(state), dt).ok().map(|(f, _)| f)
+}

@@ -35,50 +35,51 @@ use crate::error::{Error, RunError};
 use crate::guidance::{advance_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
+use crate::Real;
 use nalgebra::Vector6;
 
 /// Every intermediate signal of the backstepping law at one instant
 /// (exposed so the hand-derived chain can be checked against finite
 /// differences along a trajectory).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Signals {
+pub struct Signals<T: Real = f64> {
     /// The kinematic layer (errors, ṡ, δ̇, β̇, …).
-    pub l1: Layer1,
+    pub l1: Layer1<T>,
     /// ü = −k4 u̇.
-    pub uddot: f64,
-    pub sddot: f64,
-    pub y1ddot: f64,
-    pub deltaddot: f64,
+    pub uddot: T,
+    pub sddot: T,
+    pub y1ddot: T,
+    pub deltaddot: T,
     /// β̈ with ṙ = 0, and its coefficient of ṙ: β̈ = betaddot0 − q3 cos²β ṙ.
-    pub betaddot0: f64,
-    pub zeta: f64,
-    pub eps: f64,
+    pub betaddot0: T,
+    pub zeta: T,
+    pub eps: T,
     /// ζ̇ with ṙ = 0 (ζ̇ = zetadot0 + q3 cos²β ṙ).
-    pub zetadot0: f64,
+    pub zetadot0: T,
     /// The commanded yaw acceleration ṙ*.
-    pub rdot: f64,
+    pub rdot: T,
     /// V2.
-    pub lyapunov: f64,
+    pub lyapunov: T,
     /// −k1k5(ψ−δ)² − k3ε² − k4(u−u_d)²: V̇2 promised by the theory.
-    pub lyapunov_rate: f64,
+    pub lyapunov_rate: T,
 }
 
 /// The dynamic (backstepping) controller of LS07 Prop. 2. Output: (F, Γ).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Backstepping<P> {
-    model: Infante,
+pub struct Backstepping<P, T: Real = f64> {
+    model: Infante<T>,
     path: P,
-    gains: Gains2,
-    approach: ApproachAngle,
-    mu0: f64,
-    mu: f64,
-    wraps: WrapCounter,
+    gains: Gains2<T>,
+    approach: ApproachAngle<T>,
+    mu0: T,
+    mu: T,
+    wraps: WrapCounter<T>,
 }
 
-impl<P: Path<2>> Backstepping<P> {
+impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
     /// Controller on `model` (its own model of the vehicle), following `path`
     /// from the target parameter `mu0`.
-    pub fn new(model: Infante, path: P, gains: Gains2, mu0: f64) -> Result<Self, Error> {
+    pub fn new(model: Infante<T>, path: P, gains: Gains2<T>, mu0: T) -> Result<Self, Error> {
         let approach = gains.validate(true)?;
         let mu0 = check_mu0(mu0)?;
         Ok(Backstepping {
@@ -93,11 +94,11 @@ impl<P: Path<2>> Backstepping<P> {
     }
 
     /// The current virtual-target parameter μ.
-    pub fn mu(&self) -> f64 {
+    pub fn mu(&self) -> T {
         self.mu
     }
     /// Set the virtual-target parameter (e.g. to re-initialise a run).
-    pub fn set_mu(&mut self, mu: f64) {
+    pub fn set_mu(&mut self, mu: T) {
         self.mu = mu;
     }
     /// The path followed.
@@ -105,16 +106,16 @@ impl<P: Path<2>> Backstepping<P> {
         &self.path
     }
     /// The gains.
-    pub fn gains(&self) -> &Gains2 {
+    pub fn gains(&self) -> &Gains2<T> {
         &self.gains
     }
     /// The controller's model.
-    pub fn model(&self) -> &Infante {
+    pub fn model(&self) -> &Infante<T> {
         &self.model
     }
 
     /// The law at state `x` and target `mu`, without advancing anything.
-    pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(Forces2, Signals), RunError> {
+    pub fn law(&self, x: &Vector6<T>, mu: T) -> Result<(Forces2<T>, Signals<T>), RunError> {
         let g = &self.gains;
         let m = &self.model;
         let (u, v, r) = (x[3], x[4], x[5]);
@@ -141,7 +142,7 @@ impl<P: Path<2>> Backstepping<P> {
         // v̈ and β̈ with ṙ = 0; the ṙ terms are collected in q3 cos²β ṙ.
         let ddv = m.d_v_dot(u, v, udot, l.vdot);
         let vddot0 = -(m.m_ur * udot * r + ddv) * m.inv_m_v();
-        let betaddot0 = (u * vddot0 - v * uddot) / vt2 - 2.0 * (l.vtdot / l.vt) * l.betadot;
+        let betaddot0 = (u * vddot0 - v * uddot) / vt2 - T::c(2.0) * (l.vtdot / l.vt) * l.betadot;
         let zetadot0 = deltaddot - betaddot0 - g.k1 * (l.psidot - l.deltadot)
             + l.gc * l.sdot * l.sdot
             + l.cc * sddot;
@@ -152,7 +153,7 @@ impl<P: Path<2>> Backstepping<P> {
         if !(gamma.is_finite() && f.is_finite()) {
             return Err(RunError::NonFiniteCommand);
         }
-        let lyapunov = 0.5 * g.k5 * e * e + 0.5 * eps * eps + 0.5 * ue * ue;
+        let lyapunov = T::c(0.5) * g.k5 * e * e + T::c(0.5) * eps * eps + T::c(0.5) * ue * ue;
         let lyapunov_rate = -g.k1 * g.k5 * e * e - g.k3 * eps * eps - g.k4 * ue * ue;
         Ok((
             Forces2 { f, gamma },
@@ -174,11 +175,11 @@ impl<P: Path<2>> Backstepping<P> {
     }
 }
 
-impl<P: Path<2>> Controller<6> for Backstepping<P> {
-    type Command = Forces2;
-    type Diagnostics = Diagnostics2;
+impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
+    type Command = Forces2<T>;
+    type Diagnostics = Diagnostics2<T>;
 
-    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, Diagnostics2), RunError> {
+    fn step(&mut self, x: &Vector6<T>, dt: T) -> Result<(Forces2<T>, Diagnostics2<T>), RunError> {
         check_input(x, dt)?;
         let (cmd, s) = self.law(x, self.mu)?;
         let mu = self.mu;

@@ -22,34 +22,37 @@ use crate::error::{non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPan, Forces3};
 use crate::path::Path;
+use crate::Real;
 use nalgebra::SVector;
 
 /// Gains of the fuzzy SMC (Z21 §4 / SPEC §10).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FsmcConfig {
+pub struct FsmcConfig<T: Real = f64> {
     /// The kinematic layer.
-    pub kinematic: Kinematic3Config,
+    pub kinematic: Kinematic3Config<T>,
     /// k1f … k6f.
-    pub kf: [f64; 6],
+    pub kf: [T; 6],
     /// ζ_uf, ζ_qf, ζ_rf.
-    pub zeta: [f64; 3],
+    pub zeta: [T; 3],
     /// Fuzzy input spans per channel (as the adaptive controller).
-    pub span: [f64; 3],
+    pub span: [T; 3],
     /// Time constant of the filtered derivatives of q_d, r_d, s.
-    pub t_f: f64,
+    pub t_f: T,
 }
 
-impl FsmcConfig {
+impl FsmcConfig<f64> {
     /// k1f = 0.5, k2f = 0.1, k3f = 0.5, k4f = 0.1, k5f = 0.8, k6f = 0.5,
     /// ζ_uf = 1.0, ζ_qf = 0.5, ζ_rf = 0.2 (SPEC §10), on Z21's kinematic layer.
-    pub const Z21: FsmcConfig = FsmcConfig {
+    pub const Z21: FsmcConfig<f64> = FsmcConfig {
         kinematic: Kinematic3Config::Z21,
         kf: [0.5, 0.1, 0.5, 0.1, 0.8, 0.5],
         zeta: [1.0, 0.5, 0.2],
         span: [2.0, 0.5, 0.5],
         t_f: 0.1,
     };
+}
 
+impl<T: Real> FsmcConfig<T> {
     fn validate(&self) -> Result<(), Error> {
         const KF: [&str; 6] = ["k1f", "k2f", "k3f", "k4f", "k5f", "k6f"];
         const ZETA: [&str; 3] = ["zeta_uf", "zeta_qf", "zeta_rf"];
@@ -66,20 +69,20 @@ impl FsmcConfig {
 
 /// The fuzzy sliding-mode controller. Output: commanded (τ_u, τ_q, τ_r).
 #[derive(Clone, Debug, PartialEq)]
-pub struct FuzzySmc<P> {
-    kin: Kinematic3<P>,
-    cfg: FsmcConfig,
-    model: DoPan,
-    basis: [FuzzyBasis; 3],
-    xi: [SVector<f64, NODES>; 3],
-    rho: [f64; 3],
-    qd_f: RateFilter,
-    rd_f: RateFilter,
+pub struct FuzzySmc<P, T: Real = f64> {
+    kin: Kinematic3<P, T>,
+    cfg: FsmcConfig<T>,
+    model: DoPan<T>,
+    basis: [FuzzyBasis<T>; 3],
+    xi: [SVector<T, NODES>; 3],
+    rho: [T; 3],
+    qd_f: RateFilter<T>,
+    rd_f: RateFilter<T>,
 }
 
-impl<P: Path<3>> FuzzySmc<P> {
+impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
     /// The controller with nominal `model`, on `path` from `varpi0`.
-    pub fn new(model: DoPan, path: P, cfg: FsmcConfig, varpi0: f64) -> Result<Self, Error> {
+    pub fn new(model: DoPan<T>, path: P, cfg: FsmcConfig<T>, varpi0: T) -> Result<Self, Error> {
         cfg.validate()?;
         let kin = Kinematic3::new(path, cfg.kinematic, varpi0)?;
         let basis = FuzzyBasis::channels(cfg.span)?;
@@ -89,52 +92,56 @@ impl<P: Path<3>> FuzzySmc<P> {
             model,
             basis,
             xi: [SVector::zeros(); 3],
-            rho: [0.0; 3],
+            rho: [T::c(0.0); 3],
             qd_f: RateFilter::new(cfg.t_f, false),
             rd_f: RateFilter::new(cfg.t_f, false),
         })
     }
 
     /// ρ̂ = ξ̂ᵀS of the last tick, per channel [u, q, r].
-    pub fn rho(&self) -> [f64; 3] {
+    pub fn rho(&self) -> [T; 3] {
         self.rho
     }
     /// The kinematic layer.
-    pub fn kinematic(&self) -> &Kinematic3<P> {
+    pub fn kinematic(&self) -> &Kinematic3<P, T> {
         &self.kin
     }
     /// The fuzzy weights ξ̂_j per channel [u, q, r] (ρ̂_j = ξ̂_jᵀS_j).
-    pub fn xi(&self) -> [[f64; NODES]; 3] {
+    pub fn xi(&self) -> [[T; NODES]; 3] {
         self.xi.map(Into::into)
     }
     /// Set the fuzzy weights ξ̂ (a warm start, or a prepared state for a test
     /// of the weight law); [`Controller::reset`] sets them back to 0.
-    pub fn set_xi(&mut self, xi: [[f64; NODES]; 3]) {
+    pub fn set_xi(&mut self, xi: [[T; NODES]; 3]) {
         self.xi = xi.map(SVector::from);
     }
 }
 
-impl<P: Path<3>> Controller<10> for FuzzySmc<P> {
-    type Command = Forces3;
-    type Diagnostics = Diagnostics3;
+impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Diagnostics3<T>;
 
-    fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<(Forces3, Diagnostics3), RunError> {
+    fn step(
+        &mut self,
+        x: &SVector<T, 10>,
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
         let k = self.kin.step(x, dt)?;
         let qd_dot = self.qd_f.update(k.q_d, dt);
         let rd_dot = self.rd_f.update(k.r_d, dt);
-        let free = self.model.kinetics(x, &Forces3::default(), &[0.0; 5]);
+        let free = self.model.kinetics(x, &Forces3::default(), &[T::c(0.0); 5]);
         let f = [free[0], free[3], free[4]];
         let p = self.model.params();
-        let g = [1.0 / p.m11, 1.0 / p.m55, 1.0 / p.m66];
+        let g = [T::c(1.0) / p.m11, T::c(1.0) / p.m55, T::c(1.0) / p.m66];
         let e = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
         let kf = &self.cfg.kf;
         let couple_u = k.xe * math::cos(k.theta_e) * math::cos(k.psi_e) / math::cos(k.alpha);
         let v = [
-            0.0 - f[0] - kf[0] * e[0] - couple_u - kf[1] * math::signum0(e[0]),
+            T::c(0.0) - f[0] - kf[0] * e[0] - couple_u - kf[1] * math::signum0(e[0]),
             qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * math::signum0(e[1]),
             rd_dot - f[2] - kf[4] * e[2] - k.psi_e + k.psi_app - kf[5] * math::signum0(e[2]),
         ];
-        let mut tau = [0.0; 3];
+        let mut tau = [T::c(0.0); 3];
         let mut xi = self.xi;
         for i in 0..3 {
             let s = self.basis[i].eval(e[i]);
@@ -162,14 +169,22 @@ impl<P: Path<3>> Controller<10> for FuzzySmc<P> {
     fn reset(&mut self) {
         self.kin.reset();
         self.xi = [SVector::zeros(); 3];
-        self.rho = [0.0; 3];
+        self.rho = [T::c(0.0); 3];
         self.qd_f.reset();
         self.rd_f.reset();
     }
     fn uses_rates(&self) -> bool {
         self.kin.uses_rates()
     }
-    fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.kin.observe_rates(xdot)
     }
 }
+
+impl_cast!(FsmcConfig {
+    kinematic: c,
+    kf: a,
+    zeta: a,
+    span: a,
+    t_f: s
+});

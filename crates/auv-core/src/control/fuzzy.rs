@@ -63,6 +63,7 @@ use crate::error::{finite, non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPanParams, Forces3};
 use crate::path::Path;
+use crate::Real;
 use nalgebra::SVector;
 
 /// Number of fuzzy nodes (Z21 uses seven).
@@ -70,24 +71,24 @@ pub const NODES: usize = 7;
 
 /// Normalised Gaussian fuzzy basis on evenly spaced centres.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FuzzyBasis {
-    centres: [f64; NODES],
-    inv_width2: f64,
+pub struct FuzzyBasis<T: Real = f64> {
+    centres: [T; NODES],
+    inv_width2: T,
 }
 
-impl FuzzyBasis {
+impl<T: Real> FuzzyBasis<T> {
     /// Centres evenly spaced on [−span, span], width = their spacing.
-    pub fn new(span: f64) -> Result<Self, Error> {
+    pub fn new(span: T) -> Result<Self, Error> {
         positive("span", span)?;
-        let step = 2.0 * span / (NODES - 1) as f64;
+        let step = T::c(2.0) * span / T::from_count(NODES - 1);
         Ok(FuzzyBasis {
-            centres: core::array::from_fn(|i| -span + step * i as f64),
-            inv_width2: 1.0 / (step * step),
+            centres: core::array::from_fn(|i| -span + step * T::from_count(i)),
+            inv_width2: T::c(1.0) / (step * step),
         })
     }
 
     /// One basis per channel [u, q, r] from the channels' spans.
-    pub fn channels(span: [f64; 3]) -> Result<[FuzzyBasis; 3], Error> {
+    pub fn channels(span: [T; 3]) -> Result<[FuzzyBasis<T>; 3], Error> {
         Ok([
             FuzzyBasis::new(span[0])?,
             FuzzyBasis::new(span[1])?,
@@ -97,18 +98,18 @@ impl FuzzyBasis {
 
     /// S(x) (sums to 1).
     #[inline]
-    pub fn eval(&self, x: f64) -> SVector<f64, NODES> {
-        let mut s = SVector::<f64, NODES>::from_fn(|i, _| {
+    pub fn eval(&self, x: T) -> SVector<T, NODES> {
+        let mut s = SVector::<T, NODES>::from_fn(|i, _| {
             let d = x - self.centres[i];
             math::exp(-d * d * self.inv_width2)
         });
         let sum = s.sum();
-        if sum > 0.0 {
+        if sum > T::c(0.0) {
             s /= sum;
         } else {
             // Far outside the centres every node underflows: the nearest end node takes it all.
-            s.fill(0.0);
-            s[if x > 0.0 { NODES - 1 } else { 0 }] = 1.0;
+            s.fill(T::c(0.0));
+            s[if x > T::c(0.0) { NODES - 1 } else { 0 }] = T::c(1.0);
         }
         s
     }
@@ -116,27 +117,27 @@ impl FuzzyBasis {
 
 /// The kinetic law's form.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum FuzzyLaw {
+pub enum FuzzyLaw<T: Real = f64> {
     /// Z21 eq. 30–32 as printed: sign(∇_e), ĝ unbounded.
     Paper,
     /// Z21's bound form −sign(∇_e)|ξ̂ᵀS| with the boundary layer
     /// tanh(∇_e/ϵ) on the bound terms (ϵ per channel: m/s, rad/s, rad/s) and
     /// ĝ projected onto [0, g_max] (configuration `practical_si`).
-    Practical { boundary: [f64; 3], g_max: f64 },
+    Practical { boundary: [T; 3], g_max: T },
     /// The fuzzy approximation cancelled (−ξ̂ᵀS), the boundary layer on D̂
     /// alone, ĝ projected onto [0, g_max], and the adaptation on the distance
     /// of ∇_e to the dead zone [−δ, δ] (`dead_zone` = δ per channel: m/s,
     /// rad/s, rad/s; 0 = none) (configuration `practical`).
     CertaintyEquivalent {
-        boundary: [f64; 3],
-        g_max: f64,
-        dead_zone: [f64; 3],
+        boundary: [T; 3],
+        g_max: T,
+        dead_zone: [T; 3],
     },
 }
 
-impl FuzzyLaw {
+impl<T: Real> FuzzyLaw<T> {
     /// The projection bound of ĝ (None: unbounded, the paper law).
-    pub fn g_max(&self) -> Option<f64> {
+    pub fn g_max(&self) -> Option<T> {
         match *self {
             FuzzyLaw::Paper => None,
             FuzzyLaw::Practical { g_max, .. } | FuzzyLaw::CertaintyEquivalent { g_max, .. } => {
@@ -148,32 +149,32 @@ impl FuzzyLaw {
 
 /// Gains and initial estimates of the three channels [u, q, r].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FuzzyConfig {
+pub struct FuzzyConfig<T: Real = f64> {
     /// The kinematic layer.
-    pub kinematic: Kinematic3Config,
+    pub kinematic: Kinematic3Config<T>,
     /// k4, k5, k6: proportional gains of τ̄ (in the units `scale` selects).
-    pub k: [f64; 3],
+    pub k: [T; 3],
     /// ζ_ξ, ζ_D, ζ_g per channel.
-    pub zeta_xi: [f64; 3],
-    pub zeta_d: [f64; 3],
-    pub zeta_g: [f64; 3],
+    pub zeta_xi: [T; 3],
+    pub zeta_d: [T; 3],
+    pub zeta_g: [T; 3],
     /// Initial ĝ, D̂ per channel (ξ̂ starts at 0).
-    pub g0: [f64; 3],
-    pub d0: [f64; 3],
+    pub g0: [T; 3],
+    pub d0: [T; 3],
     /// Fuzzy input spans per channel.
-    pub span: [f64; 3],
+    pub span: [T; 3],
     /// Output scale b per channel: 1 for SI, or the nominal inertia for acceleration units.
-    pub scale: [f64; 3],
+    pub scale: [T; 3],
     /// Law form.
-    pub law: FuzzyLaw,
+    pub law: FuzzyLaw<T>,
 }
 
-impl FuzzyConfig {
+impl FuzzyConfig<f64> {
     /// Z21 §4's adaptation gains (ζ_ξu = 0.2, ζ_Du = 0.2, ζ_gu = 0.1, ζ_ξq = 0.1,
     /// ζ_Dq = 0.5, ζ_gq = 0.2, ζ_ξr = 0.1, ζ_Dr = 0.2, ζ_gr = 0.2) with the
     /// paper's law in SI units. Not printed by Z21 (documented placeholders
     /// \[G\]): k4 = 2000 N s/m, k5 = k6 = 50 000 N m s, ĝ0 = 0.1, D̂0 = 0.
-    pub const Z21: FuzzyConfig = FuzzyConfig {
+    pub const Z21: FuzzyConfig<f64> = FuzzyConfig {
         kinematic: Kinematic3Config::Z21,
         k: [2000.0, 50000.0, 50000.0],
         zeta_xi: [0.2, 0.1, 0.1],
@@ -196,7 +197,7 @@ impl FuzzyConfig {
     /// saturates half the time. Its adaptation does next to nothing: D̂ and
     /// ξ̂ᵀS stay of the order of 1 N (N m) against loads of 10²–10³, and ĝ
     /// reaches its bound within 2 s.
-    pub const PRACTICAL_SI: FuzzyConfig = FuzzyConfig {
+    pub const PRACTICAL_SI: FuzzyConfig<f64> = FuzzyConfig {
         kinematic: Kinematic3Config::PRACTICAL,
         law: FuzzyLaw::Practical {
             boundary: [0.05; 3],
@@ -227,7 +228,7 @@ impl FuzzyConfig {
     ///   Case 2's sudden disturbance and it chatters;
     /// * δ = 0.01 m/s, 0.005 rad/s, 0.005 rad/s: below the errors the
     ///   transients leave and above the residue of the Z21 disturbance.
-    pub const PRACTICAL: FuzzyConfig = FuzzyConfig {
+    pub const PRACTICAL: FuzzyConfig<f64> = FuzzyConfig {
         kinematic: Kinematic3Config::PRACTICAL,
         k: [1.8, 12.3, 12.3],
         zeta_xi: [2.0; 3],
@@ -244,7 +245,9 @@ impl FuzzyConfig {
         },
         ..Self::Z21
     };
+}
 
+impl<T: Real> FuzzyConfig<T> {
     fn validate(&self) -> Result<(), Error> {
         // Field names are the scenario keys of each channel (u, q, r).
         const K: [&str; 3] = ["k4", "k5", "k6"];
@@ -278,12 +281,12 @@ impl FuzzyConfig {
         for b in boundary {
             positive("boundary", b)?;
         }
-        let g_max = self.law.g_max().unwrap_or(f64::INFINITY);
+        let g_max = self.law.g_max().unwrap_or(T::INFINITY);
         finite("g_max", g_max)?;
-        if !(g_max >= 0.0) {
+        if !(g_max >= T::c(0.0)) {
             return Err(Error::OutOfRange {
                 field: "g_max",
-                value: g_max,
+                value: g_max.to_f64(),
                 allowed: "[0, inf)",
             });
         }
@@ -291,7 +294,7 @@ impl FuzzyConfig {
             if g > g_max {
                 return Err(Error::OutOfRange {
                     field: "g0",
-                    value: g,
+                    value: g.to_f64(),
                     allowed: "[0, g_max]",
                 });
             }
@@ -302,29 +305,29 @@ impl FuzzyConfig {
 
 /// Adaptive state of one channel.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Channel {
+pub struct Channel<T: Real = f64> {
     /// ξ̂ (fuzzy weights).
-    pub xi: SVector<f64, NODES>,
+    pub xi: SVector<T, NODES>,
     /// D̂ (bound of disturbance + approximation error).
-    pub d: f64,
+    pub d: T,
     /// ĝ (input-gain compensation).
-    pub g: f64,
+    pub g: T,
     /// ξ̂ᵀS at the last tick (the fuzzy approximation).
-    pub approx: f64,
+    pub approx: T,
     /// The part of the last command supplied by ξ̂ᵀS and D̂ (N, N m).
-    pub adaptive: f64,
+    pub adaptive: T,
 }
 
-impl Channel {
+impl<T: Real> Channel<T> {
     /// The estimates advanced by forward Euler over `dt` with the rates of
     /// `law` (ĝ then projected onto [0, g_max] when `g_max` is given);
     /// `approx` and `adaptive` record the tick's values.
-    pub fn advanced(&self, law: &ChannelLaw, dt: f64, g_max: Option<f64>) -> Channel {
+    pub fn advanced(&self, law: &ChannelLaw<T>, dt: T, g_max: Option<T>) -> Channel<T> {
         let g = self.g + law.g_rate * dt;
         Channel {
             xi: self.xi + law.xi_rate * dt,
             d: self.d + law.d_rate * dt,
-            g: g_max.map_or(g, |m| g.clamp(0.0, m)),
+            g: g_max.map_or(g, |m| g.clamp(T::c(0.0), m)),
             approx: law.approx,
             adaptive: law.adaptive,
         }
@@ -334,34 +337,34 @@ impl Channel {
 /// One channel's law at one tick (SPEC §9), evaluated without advancing
 /// anything: the command and the continuous-time rates of the estimates.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ChannelLaw {
+pub struct ChannelLaw<T: Real = f64> {
     /// Commanded force or moment τ (N, N m).
-    pub tau: f64,
+    pub tau: T,
     /// The part of τ supplied by ξ̂ᵀS and D̂ (N, N m): τ at k = 0.
-    pub adaptive: f64,
+    pub adaptive: T,
     /// τ̄ = |ξ̂ᵀS| + D̂ + k|∇_e| (units of the gains).
-    pub tbar: f64,
+    pub tbar: T,
     /// ξ̂ᵀS.
-    pub approx: f64,
+    pub approx: T,
     /// The error the estimates adapt on: ∇_e, or ∇_Δ outside the dead zone.
-    pub adapt_error: f64,
+    pub adapt_error: T,
     /// ξ̂̇ = ζ_ξ ∇ S, D̂̇ = ζ_D |∇|, ĝ̇ = ζ_g ĝ³ |∇| τ̄ with ∇ = `adapt_error`.
-    pub xi_rate: SVector<f64, NODES>,
-    pub d_rate: f64,
-    pub g_rate: f64,
+    pub xi_rate: SVector<T, NODES>,
+    pub d_rate: T,
+    pub g_rate: T,
 }
 
-impl FuzzyConfig {
+impl<T: Real> FuzzyConfig<T> {
     /// The law of channel `i` (0 = u, 1 = q, 2 = r) at error `e` = ∇_e with
     /// estimates `c` and basis values `s` = S(∇_e) (SPEC §9, Z21 eq. 30–32;
     /// the forms of [`FuzzyLaw`]). Pure.
     pub fn channel_law(
         &self,
         i: usize,
-        s: &SVector<f64, NODES>,
-        c: &Channel,
-        e: f64,
-    ) -> ChannelLaw {
+        s: &SVector<T, NODES>,
+        c: &Channel<T>,
+        e: T,
+    ) -> ChannelLaw<T> {
         let approx = c.xi.dot(s);
         let tbar = approx.abs() + c.d + self.k[i] * e.abs();
         // −sign(e)·k|e| = −k e is continuous: only the bound terms are
@@ -379,15 +382,15 @@ impl FuzzyConfig {
                 ..
             } => {
                 let dz = dead_zone[i];
-                let outside = if dz > 0.0 {
-                    e - dz * (e / dz).clamp(-1.0, 1.0)
+                let outside = if dz > T::c(0.0) {
+                    e - dz * (e / dz).clamp(-T::c(1.0), T::c(1.0))
                 } else {
                     e
                 };
                 (approx + math::tanh(e / boundary[i]) * c.d, outside)
             }
         };
-        let gain = (1.0 + c.g) * self.scale[i];
+        let gain = (T::c(1.0) + c.g) * self.scale[i];
         ChannelLaw {
             tau: -(self.k[i] * e + adaptive) * gain,
             adaptive: -adaptive * gain,
@@ -404,16 +407,16 @@ impl FuzzyConfig {
 /// The Z21 adaptive fuzzy controller. Output: commanded (τ_u, τ_q, τ_r)
 /// (before the plant's saturation).
 #[derive(Clone, Debug, PartialEq)]
-pub struct AdaptiveFuzzy<P> {
-    kin: Kinematic3<P>,
-    cfg: FuzzyConfig,
-    basis: [FuzzyBasis; 3],
-    ch: [Channel; 3],
+pub struct AdaptiveFuzzy<P, T: Real = f64> {
+    kin: Kinematic3<P, T>,
+    cfg: FuzzyConfig<T>,
+    basis: [FuzzyBasis<T>; 3],
+    ch: [Channel<T>; 3],
 }
 
-impl<P: Path<3>> AdaptiveFuzzy<P> {
+impl<P: Path<3, T>, T: Real> AdaptiveFuzzy<P, T> {
     /// The controller on `path` from `varpi0`.
-    pub fn new(path: P, cfg: FuzzyConfig, varpi0: f64) -> Result<Self, Error> {
+    pub fn new(path: P, cfg: FuzzyConfig<T>, varpi0: T) -> Result<Self, Error> {
         cfg.validate()?;
         let kin = Kinematic3::new(path, cfg.kinematic, varpi0)?;
         let basis = FuzzyBasis::channels(cfg.span)?;
@@ -425,38 +428,42 @@ impl<P: Path<3>> AdaptiveFuzzy<P> {
         })
     }
 
-    fn initial_channels(cfg: &FuzzyConfig) -> [Channel; 3] {
+    fn initial_channels(cfg: &FuzzyConfig<T>) -> [Channel<T>; 3] {
         core::array::from_fn(|i| Channel {
             xi: SVector::zeros(),
             d: cfg.d0[i],
             g: cfg.g0[i],
-            approx: 0.0,
-            adaptive: 0.0,
+            approx: T::c(0.0),
+            adaptive: T::c(0.0),
         })
     }
 
     /// Adaptive states of the channels [u, q, r].
-    pub fn channels(&self) -> &[Channel; 3] {
+    pub fn channels(&self) -> &[Channel<T>; 3] {
         &self.ch
     }
     /// The kinematic layer.
-    pub fn kinematic(&self) -> &Kinematic3<P> {
+    pub fn kinematic(&self) -> &Kinematic3<P, T> {
         &self.kin
     }
     /// The configuration.
-    pub fn config(&self) -> &FuzzyConfig {
+    pub fn config(&self) -> &FuzzyConfig<T> {
         &self.cfg
     }
 }
 
-impl<P: Path<3>> Controller<10> for AdaptiveFuzzy<P> {
-    type Command = Forces3;
-    type Diagnostics = Diagnostics3;
+impl<P: Path<3, T>, T: Real> Controller<10, T> for AdaptiveFuzzy<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Diagnostics3<T>;
 
-    fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<(Forces3, Diagnostics3), RunError> {
+    fn step(
+        &mut self,
+        x: &SVector<T, 10>,
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
         let k = self.kin.step(x, dt)?;
         let errors = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
-        let mut tau = [0.0; 3];
+        let mut tau = [T::c(0.0); 3];
         let mut next = self.ch;
         let g_max = self.cfg.law.g_max();
         for i in 0..3 {
@@ -492,7 +499,42 @@ impl<P: Path<3>> Controller<10> for AdaptiveFuzzy<P> {
     fn uses_rates(&self) -> bool {
         self.kin.uses_rates()
     }
-    fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.kin.observe_rates(xdot)
+    }
+}
+
+impl_cast!(FuzzyConfig {
+    kinematic: c,
+    k: a,
+    zeta_xi: a,
+    zeta_d: a,
+    zeta_g: a,
+    g0: a,
+    d0: a,
+    span: a,
+    scale: a,
+    law: c
+});
+
+impl<T: Real> FuzzyLaw<T> {
+    /// The same law in precision `U`.
+    pub fn cast<U: Real>(&self) -> FuzzyLaw<U> {
+        match *self {
+            FuzzyLaw::Paper => FuzzyLaw::Paper,
+            FuzzyLaw::Practical { boundary, g_max } => FuzzyLaw::Practical {
+                boundary: crate::cast_array(boundary),
+                g_max: crate::cast(g_max),
+            },
+            FuzzyLaw::CertaintyEquivalent {
+                boundary,
+                g_max,
+                dead_zone,
+            } => FuzzyLaw::CertaintyEquivalent {
+                boundary: crate::cast_array(boundary),
+                g_max: crate::cast(g_max),
+                dead_zone: crate::cast_array(dead_zone),
+            },
+        }
     }
 }

@@ -20,44 +20,45 @@ use crate::error::{Error, RunError};
 use crate::guidance::{advance_target, errors2, ApproachAngle};
 use crate::model::{Infante, KinematicCommand};
 use crate::path::{Frame2, Path};
+use crate::Real;
 use nalgebra::Vector6;
 
 /// The first layer every 2-D law shares: geometry, errors, virtual-target
 /// rate, approach angle and their first derivatives at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Layer1 {
+pub struct Layer1<T: Real = f64> {
     /// Path frame at the target: ψ_F, c_c, g_c, |P′|.
-    pub psi_f: f64,
-    pub cc: f64,
-    pub gc: f64,
-    pub s1: f64,
-    pub y1: f64,
+    pub psi_f: T,
+    pub cc: T,
+    pub gc: T,
+    pub s1: T,
+    pub y1: T,
     /// ψ (wrapped), and its sine and cosine.
-    pub psi: f64,
-    pub sin_psi: f64,
-    pub cos_psi: f64,
-    pub beta: f64,
-    pub vt: f64,
+    pub psi: T,
+    pub sin_psi: T,
+    pub cos_psi: T,
+    pub beta: T,
+    pub vt: T,
     /// cos²β = u²/v_t².
-    pub cos2b: f64,
+    pub cos2b: T,
     /// 1 − q3 cos²β.
-    pub denominator: f64,
+    pub denominator: T,
     /// Surge acceleration u̇ used by the law.
-    pub udot: f64,
+    pub udot: T,
     /// v̇ from the model.
-    pub vdot: f64,
-    pub vtdot: f64,
-    pub betadot: f64,
-    pub sdot: f64,
-    pub s1dot: f64,
-    pub y1dot: f64,
+    pub vdot: T,
+    pub vtdot: T,
+    pub betadot: T,
+    pub sdot: T,
+    pub s1dot: T,
+    pub y1dot: T,
     /// ψ̇ = r + β̇ − c_c ṡ.
-    pub psidot: f64,
-    pub delta: f64,
+    pub psidot: T,
+    pub delta: T,
     /// dδ/dy1, d²δ/dy1².
-    pub ddelta: f64,
-    pub dddelta: f64,
-    pub deltadot: f64,
+    pub ddelta: T,
+    pub dddelta: T,
+    pub deltadot: T,
 }
 
 /// Evaluate [`Layer1`] for state `x = [x, y, ψ_B, u, v, r]`, target `mu`,
@@ -66,35 +67,38 @@ pub struct Layer1 {
 /// robust law, which is affine in the unknown v̇).
 #[inline]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn layer1<P: Path<2> + ?Sized>(
+pub(crate) fn layer1<T: Real, P: Path<2, T> + ?Sized>(
     path: &P,
-    gains: &Gains2,
-    approach: &ApproachAngle,
-    x: &Vector6<f64>,
-    mu: f64,
-    q3: f64,
-    udot: f64,
-    vdot: f64,
-) -> Result<Layer1, RunError> {
-    let frame = Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu })?;
+    gains: &Gains2<T>,
+    approach: &ApproachAngle<T>,
+    x: &Vector6<T>,
+    mu: T,
+    q3: T,
+    udot: T,
+    vdot: T,
+) -> Result<Layer1<T>, RunError> {
+    let frame =
+        Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu: mu.to_f64() })?;
     let (u, v) = (x[3], x[4]);
     let e = errors2(x[0], x[1], x[2], u, v, &frame);
     let vt = e.vt;
     if !vt.is_finite() {
         return Err(RunError::NonFiniteState);
     }
-    if !(vt >= MIN_SPEED) {
-        return Err(RunError::SpeedTooLow { vt });
+    if !(vt >= T::c(MIN_SPEED)) {
+        return Err(RunError::SpeedTooLow { vt: vt.to_f64() });
     }
     let cos2b = u * u / (vt * vt);
-    let denominator = 1.0 - q3 * cos2b;
-    if !(denominator > MIN_DENOMINATOR) {
-        return Err(RunError::SingularDenominator { value: denominator });
+    let denominator = T::c(1.0) - q3 * cos2b;
+    if !(denominator > T::c(MIN_DENOMINATOR)) {
+        return Err(RunError::SingularDenominator {
+            value: denominator.to_f64(),
+        });
     }
     let (sp, cp) = crate::math::sin_cos(e.psi);
     let cc = frame.cc;
     let sdot = vt * cp + gains.k2 * e.s1;
-    let s1dot = -sdot * (1.0 - cc * e.y1) + vt * cp;
+    let s1dot = -sdot * (T::c(1.0) - cc * e.y1) + vt * cp;
     let y1dot = -cc * sdot * e.s1 + vt * sp;
     let (delta, ddelta, dddelta) = approach.eval(e.y1);
     let mut l = Layer1 {
@@ -124,10 +128,10 @@ pub(crate) fn layer1<P: Path<2> + ?Sized>(
     Ok(l)
 }
 
-impl Layer1 {
+impl<T: Real> Layer1<T> {
     /// Fill the rates that depend on the sway acceleration v̇ (v̇_t, β̇, ψ̇).
     #[inline]
-    pub(crate) fn set_vdot(&mut self, x: &Vector6<f64>, vdot: f64) {
+    pub(crate) fn set_vdot(&mut self, x: &Vector6<T>, vdot: T) {
         let (u, v, r) = (x[3], x[4], x[5]);
         let vt2 = self.vt * self.vt;
         self.vdot = vdot;
@@ -144,7 +148,7 @@ impl Layer1 {
     /// δ̈ = δ″ ẏ1² + δ′ ÿ1
     /// ```
     #[inline]
-    pub(crate) fn second_order(&self, k2: f64) -> (f64, f64, f64) {
+    pub(crate) fn second_order(&self, k2: T) -> (T, T, T) {
         let (sp, cp) = (self.sin_psi, self.cos_psi);
         let sddot = self.vtdot * cp - self.vt * sp * self.psidot + k2 * self.s1dot;
         let y1ddot = -self.gc * self.sdot * self.sdot * self.s1
@@ -159,20 +163,20 @@ impl Layer1 {
 
 /// The kinematic controller of LS07 Prop. 1. Output: (u_d, r).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Kinematic<P> {
-    model: Infante,
+pub struct Kinematic<P, T: Real = f64> {
+    model: Infante<T>,
     path: P,
-    gains: Gains2,
-    approach: ApproachAngle,
-    mu0: f64,
-    mu: f64,
-    wraps: WrapCounter,
+    gains: Gains2<T>,
+    approach: ApproachAngle<T>,
+    mu0: T,
+    mu: T,
+    wraps: WrapCounter<T>,
 }
 
-impl<P: Path<2>> Kinematic<P> {
+impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
     /// Controller on `model` (its own model of the vehicle), following `path`
     /// from the target parameter `mu0`. Uses u_d, k1, k2, k_δ, ψ_a of `gains`.
-    pub fn new(model: Infante, path: P, gains: Gains2, mu0: f64) -> Result<Self, Error> {
+    pub fn new(model: Infante<T>, path: P, gains: Gains2<T>, mu0: T) -> Result<Self, Error> {
         let approach = gains.validate(false)?;
         let mu0 = check_mu0(mu0)?;
         Ok(Kinematic {
@@ -187,7 +191,7 @@ impl<P: Path<2>> Kinematic<P> {
     }
 
     /// The current virtual-target parameter μ.
-    pub fn mu(&self) -> f64 {
+    pub fn mu(&self) -> T {
         self.mu
     }
     /// The path followed.
@@ -195,16 +199,16 @@ impl<P: Path<2>> Kinematic<P> {
         &self.path
     }
     /// The gains.
-    pub fn gains(&self) -> &Gains2 {
+    pub fn gains(&self) -> &Gains2<T> {
         &self.gains
     }
     /// The controller's model.
-    pub fn model(&self) -> &Infante {
+    pub fn model(&self) -> &Infante<T> {
         &self.model
     }
 
     /// The law at state `x` and target `mu`, without advancing anything.
-    pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(KinematicCommand, Layer1), RunError> {
+    pub fn law(&self, x: &Vector6<T>, mu: T) -> Result<(KinematicCommand<T>, Layer1<T>), RunError> {
         let (u, v, r) = (x[3], x[4], x[5]);
         let m = &self.model;
         let l = layer1(
@@ -214,7 +218,7 @@ impl<P: Path<2>> Kinematic<P> {
             x,
             mu,
             m.q3(),
-            0.0,
+            T::c(0.0),
             m.v_dot(u, v, r),
         )?;
         let vt2 = l.vt * l.vt;
@@ -237,15 +241,15 @@ impl<P: Path<2>> Kinematic<P> {
     }
 }
 
-impl<P: Path<2>> Controller<6> for Kinematic<P> {
-    type Command = KinematicCommand;
-    type Diagnostics = Diagnostics2;
+impl<P: Path<2, T>, T: Real> Controller<6, T> for Kinematic<P, T> {
+    type Command = KinematicCommand<T>;
+    type Diagnostics = Diagnostics2<T>;
 
     fn step(
         &mut self,
-        x: &Vector6<f64>,
-        dt: f64,
-    ) -> Result<(KinematicCommand, Diagnostics2), RunError> {
+        x: &Vector6<T>,
+        dt: T,
+    ) -> Result<(KinematicCommand<T>, Diagnostics2<T>), RunError> {
         check_input(x, dt)?;
         let (cmd, l) = self.law(x, self.mu)?;
         let mu = self.mu;
@@ -259,8 +263,8 @@ impl<P: Path<2>> Controller<6> for Kinematic<P> {
                 y1: l.y1,
                 psi_e: l.psi,
                 delta: l.delta,
-                eps: 0.0,
-                lyapunov: 0.5 * e * e,
+                eps: T::c(0.0),
+                lyapunov: T::c(0.5) * e * e,
                 sdot: l.sdot,
                 vt: l.vt,
                 denominator: l.denominator,

@@ -31,51 +31,52 @@ use crate::guidance::three::{
 use crate::math;
 use crate::model::do_pan::rotation;
 use crate::path::{Frame3, Path};
+use crate::Real;
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// How the kinematic layer obtains α̇, β̇.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum FlowRates {
+pub enum FlowRates<T: Real = f64> {
     /// Filtered derivative s/(T_f s + 1) with time constant `t_f` (s).
-    Filtered { t_f: f64 },
+    Filtered { t_f: T },
     /// Exact rates from the IMU (accelerations and angular rates).
     Imu,
 }
 
 /// Configuration of the 3-D kinematic layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Kinematic3Config {
+pub struct Kinematic3Config<T: Real = f64> {
     /// Desired surge speed u_d, m/s.
-    pub u_d: f64,
+    pub u_d: T,
     /// Virtual-target gain k1, 1/s.
-    pub k1: f64,
+    pub k1: T,
     /// Elevation gain k2, 1/s.
-    pub k2: f64,
+    pub k2: T,
     /// Azimuth gain k3, 1/s.
-    pub k3: f64,
+    pub k3: T,
     /// Approach angles ψ_a, θ_a ∈ (0, π/2], rad.
-    pub psi_a: f64,
-    pub theta_a: f64,
+    pub psi_a: T,
+    pub theta_a: T,
     /// Approach-angle gains k_ψ, k_θ, 1/m.
-    pub k_psi: f64,
-    pub k_theta: f64,
+    pub k_psi: T,
+    pub k_theta: T,
     /// Position weight γ in V1, m² (Z21: 1).
-    pub gamma: f64,
+    pub gamma: T,
     /// Bound L on the flight-path-rate parts ω_θ, ω_ψ, rad/s (`None`: Z21, unbounded).
-    pub rate_limit: Option<f64>,
+    pub rate_limit: Option<T>,
     /// Include cosθ_e on the y_e cross term (exact cancellation; not in Z21).
     pub cos_theta_e: bool,
     /// Source of α̇, β̇.
-    pub flow_rates: FlowRates,
+    pub flow_rates: FlowRates<T>,
     /// |θ| at which the run stops (the Euler kinematics are singular at π/2), rad.
-    pub pitch_limit: f64,
+    pub pitch_limit: T,
 }
 
-impl Kinematic3Config {
+impl Kinematic3Config<f64> {
     /// Z21 §4 gains: ψ_a = π/2, θ_a = π/3, k_ψ = 0.8, k_θ = 0.5, k1 = 0.5,
     /// k2 = 1, k3 = 1.5, u_d = 4 m/s (Case 1), γ = 1, no limit, no cosθ_e,
     /// α̇/β̇ filtered with T_f = 0.1 s, pitch limit 1.5 rad (86°).
-    pub const Z21: Kinematic3Config = Kinematic3Config {
+    pub const Z21: Kinematic3Config<f64> = Kinematic3Config {
         u_d: 4.0,
         k1: 0.5,
         k2: 1.0,
@@ -93,14 +94,16 @@ impl Kinematic3Config {
 
     /// The practical design: Z21's gains with γ = 20 m², L = 0.4 rad/s and
     /// the cosθ_e factor (SPEC §8).
-    pub const PRACTICAL: Kinematic3Config = Kinematic3Config {
+    pub const PRACTICAL: Kinematic3Config<f64> = Kinematic3Config {
         gamma: 20.0,
         rate_limit: Some(0.4),
         cos_theta_e: true,
         ..Self::Z21
     };
+}
 
-    fn validate(&self) -> Result<ApproachAngles3, Error> {
+impl<T: Real> Kinematic3Config<T> {
+    fn validate(&self) -> Result<ApproachAngles3<T>, Error> {
         positive("u_d", self.u_d)?;
         positive("k1", self.k1)?;
         positive("k2", self.k2)?;
@@ -113,10 +116,10 @@ impl Kinematic3Config {
             positive("t_f", t_f)?;
         }
         finite("pitch_limit", self.pitch_limit)?;
-        if !(self.pitch_limit > 0.0 && self.pitch_limit < core::f64::consts::FRAC_PI_2) {
+        if !(self.pitch_limit > T::c(0.0) && self.pitch_limit < T::frac_pi_2()) {
             return Err(Error::OutOfRange {
                 field: "pitch_limit",
-                value: self.pitch_limit,
+                value: self.pitch_limit.to_f64(),
                 allowed: "(0, pi/2)",
             });
         }
@@ -127,26 +130,26 @@ impl Kinematic3Config {
 /// A filtered derivative s/(T_f s + 1), discretised exactly for a
 /// zero-order hold, for angles (differences wrapped) or plain signals.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RateFilter {
-    t_f: f64,
-    y: Option<f64>,
+pub struct RateFilter<T: Real = f64> {
+    t_f: T,
+    y: Option<T>,
     wrap: bool,
 }
 
-impl RateFilter {
+impl<T: Real> RateFilter<T> {
     /// Filter with time constant `t_f` > 0; `wrap` for angles.
-    pub fn new(t_f: f64, wrap: bool) -> Self {
+    pub fn new(t_f: T, wrap: bool) -> Self {
         RateFilter { t_f, y: None, wrap }
     }
     /// The derivative estimate at input `x`; advances the state by `dt`.
     #[inline]
-    pub fn update(&mut self, x: f64, dt: f64) -> f64 {
+    pub fn update(&mut self, x: T, dt: T) -> T {
         let y = self.y.unwrap_or(x);
         let mut d = x - y;
         if self.wrap {
             d = math::wrap_angle(d);
         }
-        let a = 1.0 - math::exp(-dt / self.t_f);
+        let a = T::c(1.0) - math::exp(-dt / self.t_f);
         let mut next = y + a * d;
         if self.wrap {
             next = math::wrap_angle(next);
@@ -162,67 +165,71 @@ impl RateFilter {
 
 /// What the kinematic layer computes at one tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Kinematic3Out {
+pub struct Kinematic3Out<T: Real = f64> {
     /// Path parameter ϖ used at this tick.
-    pub varpi: f64,
+    pub varpi: T,
     /// Errors d_e in the path frame, m.
-    pub xe: f64,
-    pub ye: f64,
-    pub ze: f64,
+    pub xe: T,
+    pub ye: T,
+    pub ze: T,
     /// ψ_e, θ_e, ψ_app, θ_app, rad.
-    pub psi_e: f64,
-    pub theta_e: f64,
-    pub psi_app: f64,
-    pub theta_app: f64,
+    pub psi_e: T,
+    pub theta_e: T,
+    pub psi_app: T,
+    pub theta_app: T,
     /// Flow angles and their rate estimates.
-    pub alpha: f64,
-    pub beta: f64,
-    pub alphadot: f64,
-    pub betadot: f64,
+    pub alpha: T,
+    pub beta: T,
+    pub alphadot: T,
+    pub betadot: T,
     /// Total speed, virtual-target rate.
-    pub vt: f64,
-    pub sdot: f64,
+    pub vt: T,
+    pub sdot: T,
     /// Virtual inputs.
-    pub u_d: f64,
-    pub q_d: f64,
-    pub r_d: f64,
+    pub u_d: T,
+    pub q_d: T,
+    pub r_d: T,
     /// Flight-path-rate parts before the limit.
-    pub omega_theta: f64,
-    pub omega_psi: f64,
+    pub omega_theta: T,
+    pub omega_psi: T,
     /// V1.
-    pub lyapunov: f64,
+    pub lyapunov: T,
 }
 
 /// What a 3-D controller reports about a tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Diagnostics3 {
+pub struct Diagnostics3<T: Real = f64> {
     /// The kinematic layer.
-    pub kin: Kinematic3Out,
+    pub kin: Kinematic3Out<T>,
     /// Velocity errors u_e, q_e, r_e.
-    pub errors: [f64; 3],
+    pub errors: [T; 3],
 }
+
+/// The path frame, the errors and the body-to-inertial rotation J at one state
+/// ([`Kinematic3::errors`]).
+pub type Geometry3<T> = (Frame3<T>, Errors3<T>, Matrix3<T>);
 
 /// The 3-D kinematic layer: virtual target, errors, approach angles, q_d, r_d.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Kinematic3<P> {
+pub struct Kinematic3<P, T: Real = f64> {
     path: P,
-    cfg: Kinematic3Config,
-    approach: ApproachAngles3,
-    varpi0: f64,
-    varpi: f64,
-    alpha_f: RateFilter,
-    beta_f: RateFilter,
-    last_rates: Option<SVector<f64, 10>>,
+    cfg: Kinematic3Config<T>,
+    approach: ApproachAngles3<T>,
+    varpi0: T,
+    varpi: T,
+    alpha_f: RateFilter<T>,
+    beta_f: RateFilter<T>,
+    last_rates: Option<SVector<T, 10>>,
 }
 
-impl<P: Path<3>> Kinematic3<P> {
+impl<P: Path<3, T>, T: Real> Kinematic3<P, T> {
     /// The layer on `path` from the parameter `varpi0`.
-    pub fn new(path: P, cfg: Kinematic3Config, varpi0: f64) -> Result<Self, Error> {
+    pub fn new(path: P, cfg: Kinematic3Config<T>, varpi0: T) -> Result<Self, Error> {
         let approach = cfg.validate()?;
         let varpi0 = check_mu0(varpi0)?;
         let t_f = match cfg.flow_rates {
             FlowRates::Filtered { t_f } => t_f,
-            FlowRates::Imu => 1.0,
+            FlowRates::Imu => T::c(1.0),
         };
         Ok(Kinematic3 {
             path,
@@ -237,11 +244,11 @@ impl<P: Path<3>> Kinematic3<P> {
     }
 
     /// Current ϖ.
-    pub fn varpi(&self) -> f64 {
+    pub fn varpi(&self) -> T {
         self.varpi
     }
     /// The configuration.
-    pub fn config(&self) -> &Kinematic3Config {
+    pub fn config(&self) -> &Kinematic3Config<T> {
         &self.cfg
     }
     /// The path.
@@ -257,7 +264,7 @@ impl<P: Path<3>> Kinematic3<P> {
     }
 
     /// Store the plant's state derivative (IMU) for the next tick.
-    pub fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+    pub fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.last_rates = Some(*xdot);
     }
 
@@ -267,13 +274,9 @@ impl<P: Path<3>> Kinematic3<P> {
     }
 
     /// Geometry and errors at state `x` and parameter `varpi`.
-    pub fn errors(
-        &self,
-        x: &SVector<f64, 10>,
-        varpi: f64,
-    ) -> Result<(Frame3, Errors3, Matrix3<f64>), RunError> {
+    pub fn errors(&self, x: &SVector<T, 10>, varpi: T) -> Result<Geometry3<T>, RunError> {
         let frame = Frame3::from_point(&self.path.point(varpi))
-            .ok_or(RunError::PathNotRegular { mu: varpi })?;
+            .ok_or(RunError::PathNotRegular { mu: varpi.to_f64() })?;
         let (theta, psi) = (x[3], x[4]);
         let j = rotation(theta, psi);
         let v_i = j * Vector3::new(x[5], x[6], x[7]);
@@ -283,21 +286,23 @@ impl<P: Path<3>> Kinematic3<P> {
 
     /// One tick of the kinematic layer: q_d, r_d and diagnostics; advances
     /// ϖ and the rate filters by `dt`.
-    pub fn step(&mut self, x: &SVector<f64, 10>, dt: f64) -> Result<Kinematic3Out, RunError> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(RunError::InvalidTimeStep { dt });
+    pub fn step(&mut self, x: &SVector<T, 10>, dt: T) -> Result<Kinematic3Out<T>, RunError> {
+        if !(dt > T::c(0.0) && dt.is_finite()) {
+            return Err(RunError::InvalidTimeStep { dt: dt.to_f64() });
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(RunError::NonFiniteState);
         }
         let theta = x[3];
         if !(theta.abs() < self.cfg.pitch_limit) {
-            return Err(RunError::PitchLimit { theta });
+            return Err(RunError::PitchLimit {
+                theta: theta.to_f64(),
+            });
         }
         let (frame, e, j) = self.errors(x, self.varpi)?;
         let vt = e.vt;
-        if !(vt >= super::MIN_SPEED) {
-            return Err(RunError::SpeedTooLow { vt });
+        if !(vt >= T::c(super::MIN_SPEED)) {
+            return Err(RunError::SpeedTooLow { vt: vt.to_f64() });
         }
         let c = &self.cfg;
         let (xe, ye, ze) = (e.d_e[0], e.d_e[1], e.d_e[2]);
@@ -317,17 +322,17 @@ impl<P: Path<3>> Kinematic3<P> {
             ),
             FlowRates::Imu => match self.last_rates {
                 Some(xd) => flow_rates_from_imu(x, &xd, &j, &frame, &e, sdot),
-                None => (0.0, 0.0),
+                None => (T::c(0.0), T::c(0.0)),
             },
         };
 
-        let cos_y = if c.cos_theta_e { cte } else { 1.0 };
+        let cos_y = if c.cos_theta_e { cte } else { T::c(1.0) };
         let omega_theta = theta_app_dot - c.k2 * (e.theta_e - theta_app)
             + ze * vt * sin_difference_quotient(e.theta_e, theta_app) / c.gamma;
         let omega_psi = psi_app_dot
             - c.k3 * (e.psi_e - psi_app)
             - ye * vt * cos_y * sin_difference_quotient(e.psi_e, psi_app) / c.gamma;
-        let lim = |w: f64| match c.rate_limit {
+        let lim = |w: T| match c.rate_limit {
             Some(l) => w.clamp(-l, l),
             None => w,
         };
@@ -360,7 +365,8 @@ impl<P: Path<3>> Kinematic3<P> {
             r_d,
             omega_theta,
             omega_psi,
-            lyapunov: 0.5 * e.d_e.norm_squared() / c.gamma + 0.5 * (dth * dth + dps * dps),
+            lyapunov: T::c(0.5) * e.d_e.norm_squared() / c.gamma
+                + T::c(0.5) * (dth * dth + dps * dps),
         })
     }
 }
@@ -368,14 +374,14 @@ impl<P: Path<3>> Kinematic3<P> {
 /// Exact α̇, β̇ from the plant's state derivative (IMU): with
 /// a_I = J ν̇ + (∂J/∂θ θ̇ + ∂J/∂ψ ψ̇) ν and v̇_F = R_IFᵀ a_I − ω_F × v_F,
 /// α̇ = θ̇_e + c2 ṡ − q, β̇ = ψ̇_e + c1 ṡ − r/cosθ.
-fn flow_rates_from_imu(
-    x: &SVector<f64, 10>,
-    xd: &SVector<f64, 10>,
-    j: &Matrix3<f64>,
-    frame: &Frame3,
-    e: &Errors3,
-    sdot: f64,
-) -> (f64, f64) {
+fn flow_rates_from_imu<T: Real>(
+    x: &SVector<T, 10>,
+    xd: &SVector<T, 10>,
+    j: &Matrix3<T>,
+    frame: &Frame3<T>,
+    e: &Errors3<T>,
+    sdot: T,
+) -> (T, T) {
     let (theta, psi) = (x[3], x[4]);
     let nu = Vector3::new(x[5], x[6], x[7]);
     let nudot = Vector3::new(xd[5], xd[6], xd[7]);
@@ -383,13 +389,13 @@ fn flow_rates_from_imu(
     let (sp, cp) = math::sin_cos(psi);
     let dj_dtheta = Matrix3::new(
         -st * cp,
-        0.0,
+        T::c(0.0),
         ct * cp,
         -st * sp,
-        0.0,
+        T::c(0.0),
         ct * sp,
         -ct,
-        0.0,
+        T::c(0.0),
         -st,
     );
     let dj_dpsi = Matrix3::new(
@@ -399,9 +405,9 @@ fn flow_rates_from_imu(
         ct * cp,
         -sp,
         st * cp,
-        0.0,
-        0.0,
-        0.0,
+        T::c(0.0),
+        T::c(0.0),
+        T::c(0.0),
     );
     let a_i = j * nudot + (dj_dtheta * xd[3] + dj_dpsi * xd[4]) * nu;
     let (stp, ctp) = math::sin_cos(frame.theta_p);
@@ -421,15 +427,11 @@ fn flow_rates_from_imu(
 
 /// Kinematic layer as a controller on its own (for analysis): the command
 /// is the virtual input (u_d, q_d, r_d).
-impl<P: Path<3>> Controller<10> for Kinematic3<P> {
-    type Command = [f64; 3];
-    type Diagnostics = Kinematic3Out;
+impl<P: Path<3, T>, T: Real> Controller<10, T> for Kinematic3<P, T> {
+    type Command = [T; 3];
+    type Diagnostics = Kinematic3Out<T>;
 
-    fn step(
-        &mut self,
-        x: &SVector<f64, 10>,
-        dt: f64,
-    ) -> Result<([f64; 3], Kinematic3Out), RunError> {
+    fn step(&mut self, x: &SVector<T, 10>, dt: T) -> Result<([T; 3], Kinematic3Out<T>), RunError> {
         let out = Kinematic3::step(self, x, dt)?;
         Ok(([out.u_d, out.q_d, out.r_d], out))
     }
@@ -439,7 +441,35 @@ impl<P: Path<3>> Controller<10> for Kinematic3<P> {
     fn uses_rates(&self) -> bool {
         Kinematic3::uses_rates(self)
     }
-    fn observe_rates(&mut self, xdot: &SVector<f64, 10>) {
+    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         Kinematic3::observe_rates(self, xdot)
+    }
+}
+
+impl_cast!(Kinematic3Config {
+    u_d: s,
+    k1: s,
+    k2: s,
+    k3: s,
+    psi_a: s,
+    theta_a: s,
+    k_psi: s,
+    k_theta: s,
+    gamma: s,
+    rate_limit: os,
+    cos_theta_e: k,
+    flow_rates: c,
+    pitch_limit: s
+});
+
+impl<T: Real> FlowRates<T> {
+    /// The same source in precision `U`.
+    pub fn cast<U: Real>(&self) -> FlowRates<U> {
+        match *self {
+            FlowRates::Filtered { t_f } => FlowRates::Filtered {
+                t_f: crate::cast(t_f),
+            },
+            FlowRates::Imu => FlowRates::Imu,
+        }
     }
 }

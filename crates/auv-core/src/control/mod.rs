@@ -15,12 +15,13 @@ pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
 pub use kinematic::{Kinematic, Layer1};
 pub use kinematic3::{
-    Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
+    Diagnostics3, FlowRates, Geometry3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};
 use crate::guidance::ApproachAngle;
+use crate::{cast, Real};
 use nalgebra::SVector;
 
 /// Smallest total speed v_t (m/s) at which the 2-D laws are evaluated: β and
@@ -30,7 +31,7 @@ pub const MIN_SPEED: f64 = 1e-6;
 pub const MIN_DENOMINATOR: f64 = 1e-6;
 
 /// A fixed-rate controller of an N-state plant.
-pub trait Controller<const N: usize> {
+pub trait Controller<const N: usize, T: Real = f64> {
     /// The command held over the control period.
     type Command: Copy;
     /// What the controller reports about a tick.
@@ -39,8 +40,8 @@ pub trait Controller<const N: usize> {
     /// One control tick from the measured state; advances internal states by `dt`.
     fn step(
         &mut self,
-        x: &SVector<f64, N>,
-        dt: f64,
+        x: &SVector<T, N>,
+        dt: T,
     ) -> Result<(Self::Command, Self::Diagnostics), RunError>;
 
     /// Restore the initial internal state.
@@ -54,31 +55,31 @@ pub trait Controller<const N: usize> {
 
     /// Receive the state derivative at the coming tick's measurement (called
     /// by [`crate::sim::run`] when [`Self::uses_rates`]).
-    fn observe_rates(&mut self, _xdot: &SVector<f64, N>) {}
+    fn observe_rates(&mut self, _xdot: &SVector<T, N>) {}
 }
 
 /// Gains of the 2-D controllers (LS07 Table III: all 1, ψ_a = π/4).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gains2 {
+pub struct Gains2<T: Real = f64> {
     /// Desired surge speed u_d, m/s (constant: u̇_d = ü_d = 0).
-    pub u_d: f64,
+    pub u_d: T,
     /// Heading-error gain k1, 1/s.
-    pub k1: f64,
+    pub k1: T,
     /// Virtual-target gain k2, 1/s.
-    pub k2: f64,
+    pub k2: T,
     /// Yaw-rate error gain k3, 1/s (dynamic controller).
-    pub k3: f64,
+    pub k3: T,
     /// Surge-speed error gain k4, 1/s (dynamic controller).
-    pub k4: f64,
+    pub k4: T,
     /// Backstepping coupling weight k5, 1/s² (dynamic controller).
-    pub k5: f64,
+    pub k5: T,
     /// Approach-angle gain k_δ, 1/m.
-    pub k_delta: f64,
+    pub k_delta: T,
     /// Approach angle ψ_a, rad, in (0, π/2).
-    pub psi_a: f64,
+    pub psi_a: T,
 }
 
-impl Gains2 {
+impl Gains2<f64> {
     /// LS07 Table III: k1 = … = k5 = 1, k_δ = 1, ψ_a = π/4, u_d = 1 m/s.
     pub const LS07: Gains2 = Gains2 {
         u_d: 1.0,
@@ -90,9 +91,30 @@ impl Gains2 {
         k_delta: 1.0,
         psi_a: core::f64::consts::FRAC_PI_4,
     };
+}
+
+impl<T: Real> Gains2<T> {
+    /// [`Gains2::LS07`] in precision `T`.
+    pub fn ls07() -> Self {
+        Gains2::LS07.cast()
+    }
+
+    /// The gains in precision `U`.
+    pub fn cast<U: Real>(&self) -> Gains2<U> {
+        Gains2 {
+            u_d: cast(self.u_d),
+            k1: cast(self.k1),
+            k2: cast(self.k2),
+            k3: cast(self.k3),
+            k4: cast(self.k4),
+            k5: cast(self.k5),
+            k_delta: cast(self.k_delta),
+            psi_a: cast(self.psi_a),
+        }
+    }
 
     /// Validate the gains a controller uses; `dynamic` also checks k3..k5.
-    pub(crate) fn validate(&self, dynamic: bool) -> Result<ApproachAngle, Error> {
+    pub(crate) fn validate(&self, dynamic: bool) -> Result<ApproachAngle<T>, Error> {
         positive("u_d", self.u_d)?;
         positive("k1", self.k1)?;
         positive("k2", self.k2)?;
@@ -105,45 +127,48 @@ impl Gains2 {
     }
 }
 
-impl Default for Gains2 {
+impl<T: Real> Default for Gains2<T> {
     /// [`Gains2::LS07`].
     fn default() -> Self {
-        Self::LS07
+        Self::ls07()
     }
 }
 
 /// What a 2-D controller reports about one tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Diagnostics2 {
+pub struct Diagnostics2<T: Real = f64> {
     /// Virtual-target parameter μ used in this tick.
-    pub mu: f64,
+    pub mu: T,
     /// Along-track error s1, m.
-    pub s1: f64,
+    pub s1: T,
     /// Cross-track error y1, m.
-    pub y1: f64,
+    pub y1: T,
     /// Velocity-to-tangent angle ψ (SPEC §3), rad.
-    pub psi_e: f64,
+    pub psi_e: T,
     /// Approach angle δ(y1), rad.
-    pub delta: f64,
+    pub delta: T,
     /// Backstepping error ε = r − ζ, rad/s (0 for the kinematic controller).
-    pub eps: f64,
+    pub eps: T,
     /// Lyapunov value: V1 = ½(ψ−δ)² (kinematic) or V2 = ½k5(ψ−δ)² + ½ε² + ½(u−u_d)² (dynamic).
-    pub lyapunov: f64,
+    pub lyapunov: T,
     /// Arc-length rate of the virtual target ṡ, m/s.
-    pub sdot: f64,
+    pub sdot: T,
     /// Total speed v_t, m/s.
-    pub vt: f64,
+    pub vt: T,
     /// Denominator 1 − q3 cos²β of the solved yaw law.
-    pub denominator: f64,
+    pub denominator: T,
     /// Times ψ has wrapped across ±π so far (ζ and ε then jump by 2πk1).
     pub psi_wraps: u32,
 }
 
 /// Reject a non-finite measurement or a non-positive time step.
 #[inline]
-pub(crate) fn check_input<const N: usize>(x: &SVector<f64, N>, dt: f64) -> Result<(), RunError> {
-    if !(dt > 0.0 && dt.is_finite()) {
-        return Err(RunError::InvalidTimeStep { dt });
+pub(crate) fn check_input<T: Real, const N: usize>(
+    x: &SVector<T, N>,
+    dt: T,
+) -> Result<(), RunError> {
+    if !(dt > T::c(0.0) && dt.is_finite()) {
+        return Err(RunError::InvalidTimeStep { dt: dt.to_f64() });
     }
     if !x.iter().all(|v| v.is_finite()) {
         return Err(RunError::NonFiniteState);
@@ -152,22 +177,22 @@ pub(crate) fn check_input<const N: usize>(x: &SVector<f64, N>, dt: f64) -> Resul
 }
 
 /// Validate an initial virtual-target parameter.
-pub(crate) fn check_mu0(mu0: f64) -> Result<f64, Error> {
+pub(crate) fn check_mu0<T: Real>(mu0: T) -> Result<T, Error> {
     finite("mu0", mu0)
 }
 
 /// Tracks wraps of ψ across ±π between ticks.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct WrapCounter {
-    last: Option<f64>,
+pub(crate) struct WrapCounter<T: Real = f64> {
+    last: Option<T>,
     count: u32,
 }
 
-impl WrapCounter {
+impl<T: Real> WrapCounter<T> {
     #[inline]
-    pub(crate) fn update(&mut self, psi: f64) -> u32 {
+    pub(crate) fn update(&mut self, psi: T) -> u32 {
         if let Some(last) = self.last {
-            if (psi - last).abs() > core::f64::consts::PI {
+            if (psi - last).abs() > T::pi() {
                 self.count = self.count.saturating_add(1);
             }
         }

@@ -57,6 +57,7 @@ use crate::error::{finite, Error, RunError};
 use crate::guidance::{advance_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
+use crate::Real;
 use nalgebra::{SVector, Vector6};
 
 /// Form of the first regressor entry f1.
@@ -81,24 +82,24 @@ pub enum Q3Rule {
 
 /// Intervals onto which the adapted estimates are projected.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Projection {
+pub struct Projection<T: Real = f64> {
     /// [lo, hi] for each of the seven p̂.
-    pub p: [[f64; 2]; 7],
+    pub p: [[T; 2]; 7],
     /// [lo, hi] for each of the three d̂.
-    pub d: [[f64; 2]; 3],
+    pub d: [[T; 2]; 3],
 }
 
 /// Configuration of the robust controller. The defaults are the paper's law.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RobustConfig {
+pub struct RobustConfig<T: Real = f64> {
     /// u_d, k1..k5, k_δ, ψ_a as for the dynamic controller.
-    pub gains: Gains2,
+    pub gains: Gains2<T>,
     /// Switching bounds [lo, hi] of q1, q2, q3.
-    pub q_bounds: [[f64; 2]; 3],
+    pub q_bounds: [[T; 2]; 3],
     /// Adaptation gains of p̂ (≥ 0; 0 switches a parameter's adaptation off).
-    pub lambda_p: [f64; 7],
+    pub lambda_p: [T; 7],
     /// Adaptation gains of d̂ (≥ 0).
-    pub lambda_d: [f64; 3],
+    pub lambda_d: [T; 3],
     /// f1 form.
     pub variant: Variant,
     /// q̂3 rule.
@@ -106,12 +107,12 @@ pub struct RobustConfig {
     /// `false`: q̂ fixed at the controller model's q (no switching).
     pub switching: bool,
     /// Shortest time between two switches of one q̂ᵢ, s (0: none).
-    pub dwell_time: f64,
+    pub dwell_time: T,
     /// Hysteresis band on each switching function σ1 = (ψ−δ)g1, σ2 = (ψ−δ)g2,
     /// σ3 = (ψ−δ)r (0: none). Within the band the estimate keeps its value.
-    pub hysteresis: [f64; 3],
+    pub hysteresis: [T; 3],
     /// Optional projection of p̂, d̂.
-    pub projection: Option<Projection>,
+    pub projection: Option<Projection<T>>,
 }
 
 /// Default adaptation gains of p̂ (LJ08 Table V is not recovered): chosen on
@@ -129,13 +130,13 @@ pub const LJ08_Q_BOUNDS: [[f64; 2]; 3] = [[-0.1051, -0.0526], [-0.2534, -0.0676]
 /// Field names used in errors.
 const Q_FIELDS: [&str; 3] = ["q1", "q2", "q3"];
 
-impl RobustConfig {
+impl<T: Real> RobustConfig<T> {
     /// The paper's law with the given switching bounds and adaptation gains.
     pub fn new(
-        gains: Gains2,
-        q_bounds: [[f64; 2]; 3],
-        lambda_p: [f64; 7],
-        lambda_d: [f64; 3],
+        gains: Gains2<T>,
+        q_bounds: [[T; 2]; 3],
+        lambda_p: [T; 7],
+        lambda_d: [T; 3],
     ) -> Self {
         RobustConfig {
             gains,
@@ -145,13 +146,13 @@ impl RobustConfig {
             variant: Variant::Paper,
             q3_rule: Q3Rule::Derived,
             switching: true,
-            dwell_time: 0.0,
-            hysteresis: [0.0; 3],
+            dwell_time: T::c(0.0),
+            hysteresis: [T::c(0.0); 3],
             projection: None,
         }
     }
 
-    fn validate(&self) -> Result<ApproachAngle, Error> {
+    fn validate(&self) -> Result<ApproachAngle<T>, Error> {
         let approach = self.gains.validate(true)?;
         for (i, b) in self.q_bounds.iter().enumerate() {
             finite(Q_FIELDS[i], b[0])?;
@@ -159,15 +160,15 @@ impl RobustConfig {
             if !(b[0] < b[1]) {
                 return Err(Error::OutOfRange {
                     field: Q_FIELDS[i],
-                    value: b[0],
+                    value: b[0].to_f64(),
                     allowed: "[lo, hi] with lo < hi",
                 });
             }
         }
-        if !(self.q_bounds[2][1] < 1.0) {
+        if !(self.q_bounds[2][1] < T::c(1.0)) {
             return Err(Error::OutOfRange {
                 field: "q3",
-                value: self.q_bounds[2][1],
+                value: self.q_bounds[2][1].to_f64(),
                 allowed: "upper bound < 1 (the denominator 1 - q3 g3 must stay positive)",
             });
         }
@@ -185,68 +186,68 @@ impl RobustConfig {
     }
 }
 
-fn nonneg(field: &'static str, v: f64) -> Result<f64, Error> {
+fn nonneg<T: Real>(field: &'static str, v: T) -> Result<T, Error> {
     crate::error::non_negative(field, v)
 }
 
 /// The kinematic reference and its rate, ṙ̃_d = R0 + R_v̇ v̇.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Reference {
+pub struct Reference<T: Real = f64> {
     /// r̃_d, rad/s.
-    pub r_tilde_d: f64,
+    pub r_tilde_d: T,
     /// R0 (ṙ̃_d at v̇ = 0), rad/s².
-    pub r0: f64,
+    pub r0: T,
     /// R_v̇ = ∂ṙ̃_d/∂v̇, rad/m.
-    pub r_vdot: f64,
+    pub r_vdot: T,
     /// 1 − q̂3 g3.
-    pub denominator: f64,
+    pub denominator: T,
     /// g1, g2, g3.
-    pub g: [f64; 3],
+    pub g: [T; 3],
     /// ψ − δ.
-    pub e: f64,
+    pub e: T,
     /// Commanded surge acceleration u̇.
-    pub udot: f64,
+    pub udot: T,
     /// Geometric errors s1, y1 (m), ψ, δ (rad), total speed v_t, target rate ṡ.
-    pub s1: f64,
-    pub y1: f64,
-    pub psi: f64,
-    pub delta: f64,
-    pub vt: f64,
-    pub sdot: f64,
+    pub s1: T,
+    pub y1: T,
+    pub psi: T,
+    pub delta: T,
+    pub vt: T,
+    pub sdot: T,
 }
 
 /// g1 = u² v/v_t², g2 = u v|v|/v_t², g3 = u²/v_t².
 #[inline]
-fn regressors(u: f64, v: f64, vt2: f64) -> [f64; 3] {
+fn regressors<T: Real>(u: T, v: T, vt2: T) -> [T; 3] {
     [u * u * v / vt2, u * v * v.abs() / vt2, u * u / vt2]
 }
 
 /// The robust controller of LJ08. Output: (F, Γ).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Robust<P> {
-    model: Infante,
+pub struct Robust<P, T: Real = f64> {
+    model: Infante<T>,
     path: P,
-    cfg: RobustConfig,
-    approach: ApproachAngle,
-    mu0: f64,
-    mu: f64,
-    wraps: WrapCounter,
-    p0: [f64; 7],
-    d0: [f64; 3],
-    p_hat: SVector<f64, 7>,
-    d_hat: SVector<f64, 3>,
-    q_hat: [f64; 3],
+    cfg: RobustConfig<T>,
+    approach: ApproachAngle<T>,
+    mu0: T,
+    mu: T,
+    wraps: WrapCounter<T>,
+    p0: [T; 7],
+    d0: [T; 3],
+    p_hat: SVector<T, 7>,
+    d_hat: SVector<T, 3>,
+    q_hat: [T; 3],
     /// Which bound each q̂ᵢ sits on (`None` before the first tick).
     q_hi: [Option<bool>; 3],
-    last_switch: [f64; 3],
+    last_switch: [T; 3],
     switches: [u64; 3],
-    t: f64,
+    t: T,
 }
 
-impl<P: Path<2>> Robust<P> {
+impl<P: Path<2, T>, T: Real> Robust<P, T> {
     /// Controller with its own `model` (the initial p̂, d̂ come from it), the
     /// path, the configuration and the initial target parameter `mu0`.
-    pub fn new(model: Infante, path: P, cfg: RobustConfig, mu0: f64) -> Result<Self, Error> {
+    pub fn new(model: Infante<T>, path: P, cfg: RobustConfig<T>, mu0: T) -> Result<Self, Error> {
         let approach = cfg.validate()?;
         let mu0 = check_mu0(mu0)?;
         let p0 = Self::p_of(&model);
@@ -274,14 +275,14 @@ impl<P: Path<2>> Robust<P> {
             d_hat: SVector::from(d0),
             q_hat: q_fixed,
             q_hi: [None; 3],
-            last_switch: [f64::NEG_INFINITY; 3],
+            last_switch: [-T::INFINITY; 3],
             switches: [0; 3],
-            t: 0.0,
+            t: T::c(0.0),
         })
     }
 
     /// p = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] of a model.
-    pub fn p_of(m: &Infante) -> [f64; 7] {
+    pub fn p_of(m: &Infante<T>) -> [T; 7] {
         let p = m.params();
         [
             m.m_r,
@@ -295,20 +296,20 @@ impl<P: Path<2>> Robust<P> {
     }
 
     /// d = [m_u, X_uu, X_vv] of a model.
-    pub fn d_of(m: &Infante) -> [f64; 3] {
+    pub fn d_of(m: &Infante<T>) -> [T; 3] {
         [m.m_u, m.params().X_uu, m.params().X_vv]
     }
 
     /// Current estimates q̂ = (q̂1, q̂2, q̂3).
-    pub fn q_hat(&self) -> [f64; 3] {
+    pub fn q_hat(&self) -> [T; 3] {
         self.q_hat
     }
     /// Current p̂.
-    pub fn p_hat(&self) -> [f64; 7] {
+    pub fn p_hat(&self) -> [T; 7] {
         self.p_hat.into()
     }
     /// Current d̂.
-    pub fn d_hat(&self) -> [f64; 3] {
+    pub fn d_hat(&self) -> [T; 3] {
         self.d_hat.into()
     }
     /// Number of switches of each q̂ᵢ so far.
@@ -316,15 +317,15 @@ impl<P: Path<2>> Robust<P> {
         self.switches
     }
     /// The current virtual-target parameter μ.
-    pub fn mu(&self) -> f64 {
+    pub fn mu(&self) -> T {
         self.mu
     }
     /// The configuration.
-    pub fn config(&self) -> &RobustConfig {
+    pub fn config(&self) -> &RobustConfig<T> {
         &self.cfg
     }
     /// The controller's model.
-    pub fn model(&self) -> &Infante {
+    pub fn model(&self) -> &Infante<T> {
         &self.model
     }
     /// The path followed.
@@ -334,30 +335,39 @@ impl<P: Path<2>> Robust<P> {
 
     /// The first layer at state `x`, target `mu` (the denominator there is
     /// left at 1: the robust law forms its own, 1 − q̂3 g3).
-    fn geometry(&self, x: &Vector6<f64>, mu: f64) -> Result<Layer1, RunError> {
+    fn geometry(&self, x: &Vector6<T>, mu: T) -> Result<Layer1<T>, RunError> {
         let g = &self.cfg.gains;
         let udot = -g.k4 * (x[3] - g.u_d);
-        layer1(&self.path, g, &self.approach, x, mu, 0.0, udot, 0.0)
+        layer1(
+            &self.path,
+            g,
+            &self.approach,
+            x,
+            mu,
+            T::c(0.0),
+            udot,
+            T::c(0.0),
+        )
     }
 
     /// The kinematic reference r̃_d and its rate coefficients R0, R_v̇ at
     /// state `x`, target `mu`, with the estimates `q_hat` held.
     pub fn reference(
         &self,
-        x: &Vector6<f64>,
-        mu: f64,
-        q_hat: [f64; 3],
-    ) -> Result<Reference, RunError> {
+        x: &Vector6<T>,
+        mu: T,
+        q_hat: [T; 3],
+    ) -> Result<Reference<T>, RunError> {
         let l = self.geometry(x, mu)?;
         self.reference_from(l, x, q_hat)
     }
 
     fn reference_from(
         &self,
-        mut l: Layer1,
-        x: &Vector6<f64>,
-        q_hat: [f64; 3],
-    ) -> Result<Reference, RunError> {
+        mut l: Layer1<T>,
+        x: &Vector6<T>,
+        q_hat: [T; 3],
+    ) -> Result<Reference<T>, RunError> {
         let g = &self.cfg.gains;
         let (u, v) = (x[3], x[4]);
         let udot = l.udot;
@@ -365,9 +375,11 @@ impl<P: Path<2>> Robust<P> {
         let vt = l.vt;
         let vt2 = vt * vt;
         let [g1, g2, g3] = regressors(u, v, vt2);
-        let den = 1.0 - q_hat[2] * g3;
-        if !(den > MIN_DENOMINATOR) {
-            return Err(RunError::SingularDenominator { value: den });
+        let den = T::c(1.0) - q_hat[2] * g3;
+        if !(den > T::c(MIN_DENOMINATOR)) {
+            return Err(RunError::SingularDenominator {
+                value: den.to_f64(),
+            });
         }
         let e = l.psi - l.delta;
         let f_r = l.deltadot - g.k1 * e + l.cc * l.sdot;
@@ -376,24 +388,24 @@ impl<P: Path<2>> Robust<P> {
         let r_tilde_d = num / den;
 
         // ṙ̃_d at an assumed v̇ (affine in v̇).
-        let mut rate = |vdot: f64| {
+        let mut rate = |vdot: T| {
             l.set_vdot(x, vdot);
             let (sddot, _y1ddot, deltaddot) = l.second_order(g.k2);
             let fr_dot =
                 deltaddot - g.k1 * (l.psidot - l.deltadot) + l.gc * l.sdot * l.sdot + l.cc * sddot;
             // d/dt (· / v_t²) contributes −2 (v̇_t / v_t) (·).
-            let k = 2.0 * l.vtdot / vt;
-            let g1dot = (2.0 * u * udot * v + u * u * vdot) / vt2 - k * g1;
-            let g2dot = (udot * v * v.abs() + 2.0 * u * v.abs() * vdot) / vt2 - k * g2;
-            let g3dot = 2.0 * u * udot / vt2 - k * g3;
+            let k = T::c(2.0) * l.vtdot / vt;
+            let g1dot = (T::c(2.0) * u * udot * v + u * u * vdot) / vt2 - k * g1;
+            let g2dot = (udot * v * v.abs() + T::c(2.0) * u * v.abs() * vdot) / vt2 - k * g2;
+            let g3dot = T::c(2.0) * u * udot / vt2 - k * g3;
             let wdot = (vdot * udot + v * uddot) / vt2 - k * w;
             let num_dot = fr_dot - q_hat[0] * g1dot - q_hat[1] * g2dot + wdot;
             let den_dot = -q_hat[2] * g3dot;
             (num_dot - r_tilde_d * den_dot) / den
         };
-        let r0 = rate(0.0);
-        let r_vdot = rate(1.0) - r0;
-        l.set_vdot(x, 0.0);
+        let r0 = rate(T::c(0.0));
+        let r_vdot = rate(T::c(1.0)) - r0;
+        l.set_vdot(x, T::c(0.0));
         Ok(Reference {
             r_tilde_d,
             r0,
@@ -417,16 +429,16 @@ impl<P: Path<2>> Robust<P> {
     /// continuous-time law.
     pub fn evaluate(
         &self,
-        x: &Vector6<f64>,
-        mu: f64,
-    ) -> Result<(Forces2, Reference, f64), RunError> {
+        x: &Vector6<T>,
+        mu: T,
+    ) -> Result<(Forces2<T>, Reference<T>, T), RunError> {
         let rf = self.reference(x, mu, self.q_hat)?;
         let (cmd, _, _, eps) = self.law(x, &rf)?;
         Ok((cmd, rf, eps))
     }
 
     /// Update the switched estimates from the switching functions.
-    fn switch(&mut self, e: f64, g: [f64; 3], r: f64) {
+    fn switch(&mut self, e: T, g: [T; 3], r: T) {
         if !self.cfg.switching {
             return;
         }
@@ -440,7 +452,7 @@ impl<P: Path<2>> Robust<P> {
             };
             let h = self.cfg.hysteresis[i];
             let want = match self.q_hi[i] {
-                None => Some(c > 0.0),
+                None => Some(c > T::c(0.0)),
                 Some(true) if c < -h => Some(false),
                 Some(false) if c > h => Some(true),
                 _ => None,
@@ -463,17 +475,17 @@ impl<P: Path<2>> Robust<P> {
     #[allow(clippy::type_complexity)]
     fn law(
         &self,
-        x: &Vector6<f64>,
-        rf: &Reference,
-    ) -> Result<(Forces2, SVector<f64, 7>, SVector<f64, 3>, f64), RunError> {
+        x: &Vector6<T>,
+        rf: &Reference<T>,
+    ) -> Result<(Forces2<T>, SVector<T, 7>, SVector<T, 3>, T), RunError> {
         let gn = &self.cfg.gains;
         let (u, v, r) = (x[3], x[4], x[5]);
         let eps = r - rf.r_tilde_d;
         let coupling = match self.cfg.variant {
-            Variant::Paper => 1.0,
+            Variant::Paper => T::c(1.0),
             Variant::Lyapunov => rf.denominator,
         };
-        let f = SVector::<f64, 7>::from([
+        let f = SVector::<T, 7>::from([
             rf.r0 - gn.k3 * eps - gn.k5 * coupling * rf.e,
             -rf.r_vdot * u * r,
             rf.r_vdot * u * v,
@@ -483,7 +495,7 @@ impl<P: Path<2>> Robust<P> {
             -u * r,
         ]);
         let ue = u - gn.u_d;
-        let l = SVector::<f64, 3>::new(rf.udot, -u * u, -v * v);
+        let l = SVector::<T, 3>::new(rf.udot, -u * u, -v * v);
         let cmd = Forces2 {
             f: self.d_hat.dot(&l),
             gamma: self.p_hat.dot(&f),
@@ -491,39 +503,39 @@ impl<P: Path<2>> Robust<P> {
         if !(cmd.f.is_finite() && cmd.gamma.is_finite()) {
             return Err(RunError::NonFiniteCommand);
         }
-        let lp = SVector::<f64, 7>::from(self.cfg.lambda_p);
-        let ld = SVector::<f64, 3>::from(self.cfg.lambda_d);
+        let lp = SVector::<T, 7>::from(self.cfg.lambda_p);
+        let ld = SVector::<T, 3>::from(self.cfg.lambda_d);
         let p_rate = -lp.component_mul(&f) * eps;
         let d_rate = -ld.component_mul(&l) * ue;
         Ok((cmd, p_rate, d_rate, eps))
     }
 }
 
-fn check_interval(field: &'static str, b: [f64; 2], x0: f64) -> Result<(), Error> {
+fn check_interval<T: Real>(field: &'static str, b: [T; 2], x0: T) -> Result<(), Error> {
     finite(field, b[0])?;
     finite(field, b[1])?;
     if !(b[0] <= b[1]) {
         return Err(Error::OutOfRange {
             field,
-            value: b[0],
+            value: b[0].to_f64(),
             allowed: "[lo, hi] with lo <= hi",
         });
     }
     if !(b[0] <= x0 && x0 <= b[1]) {
         return Err(Error::OutOfRange {
             field,
-            value: x0,
+            value: x0.to_f64(),
             allowed: "an interval containing the initial estimate",
         });
     }
     Ok(())
 }
 
-impl<P: Path<2>> Controller<6> for Robust<P> {
-    type Command = Forces2;
-    type Diagnostics = Diagnostics2;
+impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
+    type Command = Forces2<T>;
+    type Diagnostics = Diagnostics2<T>;
 
-    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, Diagnostics2), RunError> {
+    fn step(&mut self, x: &Vector6<T>, dt: T) -> Result<(Forces2<T>, Diagnostics2<T>), RunError> {
         check_input(x, dt)?;
         // The switching functions need only ψ − δ, g and r, which do not
         // depend on q̂: switch first, then form the reference with the new q̂.
@@ -562,7 +574,9 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
                 psi_e: rf.psi,
                 delta: rf.delta,
                 eps,
-                lyapunov: 0.5 * k5 * rf.e * rf.e + 0.5 * eps * eps + 0.5 * ue * ue,
+                lyapunov: T::c(0.5) * k5 * rf.e * rf.e
+                    + T::c(0.5) * eps * eps
+                    + T::c(0.5) * ue * ue,
                 sdot: rf.sdot,
                 vt: rf.vt,
                 denominator: rf.denominator,
@@ -578,8 +592,22 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
         self.d_hat = SVector::from(self.d0);
         self.q_hat = [self.model.q1(), self.model.q2(), self.model.q3()];
         self.q_hi = [None; 3];
-        self.last_switch = [f64::NEG_INFINITY; 3];
+        self.last_switch = [-T::INFINITY; 3];
         self.switches = [0; 3];
-        self.t = 0.0;
+        self.t = T::c(0.0);
     }
 }
+
+impl_cast!(RobustConfig {
+    gains: c,
+    q_bounds: aa,
+    lambda_p: a,
+    lambda_d: a,
+    variant: k,
+    q3_rule: k,
+    switching: k,
+    dwell_time: s,
+    hysteresis: a,
+    projection: oc
+});
+impl_cast!(Projection { p: aa, d: aa });

@@ -21,28 +21,28 @@ use crate::error::{finite, Error, RunError};
 use crate::integrate::rk4_scalar;
 use crate::math;
 use crate::path::{Frame2, Path};
-use core::f64::consts::FRAC_PI_2;
+use crate::Real;
 
 pub mod three;
 
 /// Geometric path-following errors of a planar vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Errors2 {
+pub struct Errors2<T: Real = f64> {
     /// Along-track error s1, m.
-    pub s1: f64,
+    pub s1: T,
     /// Cross-track error y1, m (positive to the left of the path).
-    pub y1: f64,
+    pub y1: T,
     /// Angle of the velocity to the path tangent ψ = ψ_B + β − ψ_F, rad, wrapped to (−π, π].
-    pub psi: f64,
+    pub psi: T,
     /// Sideslip β = atan2(v, u), rad.
-    pub beta: f64,
+    pub beta: T,
     /// Total speed v_t, m/s.
-    pub vt: f64,
+    pub vt: T,
 }
 
 /// Errors of the vehicle at `(x, y, ψ_B, u, v)` with respect to `frame`.
 #[inline]
-pub fn errors2(x: f64, y: f64, psi_b: f64, u: f64, v: f64, frame: &Frame2) -> Errors2 {
+pub fn errors2<T: Real>(x: T, y: T, psi_b: T, u: T, v: T, frame: &Frame2<T>) -> Errors2<T> {
     let (sf, cf) = math::sin_cos(frame.psi_f);
     let dx = x - frame.p[0];
     let dy = y - frame.p[1];
@@ -58,19 +58,19 @@ pub fn errors2(x: f64, y: f64, psi_b: f64, u: f64, v: f64, frame: &Frame2) -> Er
 
 /// Approach angle δ(y1) = −ψ_a tanh(k_δ y1) and its derivatives (LS07 eq. 8).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ApproachAngle {
-    psi_a: f64,
-    k_delta: f64,
+pub struct ApproachAngle<T: Real = f64> {
+    psi_a: T,
+    k_delta: T,
 }
 
-impl ApproachAngle {
+impl<T: Real> ApproachAngle<T> {
     /// `psi_a` ∈ (0, π/2) rad, `k_delta` > 0 (1/m).
-    pub fn new(psi_a: f64, k_delta: f64) -> Result<Self, Error> {
+    pub fn new(psi_a: T, k_delta: T) -> Result<Self, Error> {
         finite("psi_a", psi_a)?;
-        if !(psi_a > 0.0 && psi_a < FRAC_PI_2) {
+        if !(psi_a > T::c(0.0) && psi_a < T::frac_pi_2()) {
             return Err(Error::OutOfRange {
                 field: "psi_a",
-                value: psi_a,
+                value: psi_a.to_f64(),
                 allowed: "(0, pi/2)",
             });
         }
@@ -80,14 +80,14 @@ impl ApproachAngle {
 
     /// (δ, dδ/dy1, d²δ/dy1²).
     #[inline]
-    pub fn eval(&self, y1: f64) -> (f64, f64, f64) {
+    pub fn eval(&self, y1: T) -> (T, T, T) {
         let k = self.k_delta;
         let t = math::tanh(k * y1);
-        let sech2 = 1.0 - t * t;
+        let sech2 = T::c(1.0) - t * t;
         (
             -self.psi_a * t,
             -self.psi_a * k * sech2,
-            2.0 * self.psi_a * k * k * sech2 * t,
+            T::c(2.0) * self.psi_a * k * k * sech2 * t,
         )
     }
 }
@@ -96,27 +96,28 @@ impl ApproachAngle {
 /// step of dμ/dτ = ṡ/|P′(μ)| with ṡ held, so the target moves by ṡ·dt of arc
 /// length (exactly on paths with constant |P′|).
 #[inline]
-pub fn advance_target<const D: usize, P: Path<D> + ?Sized>(
+pub fn advance_target<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
     path: &P,
-    mu: f64,
-    sdot: f64,
-    dt: f64,
-) -> Result<f64, RunError> {
+    mu: T,
+    sdot: T,
+    dt: T,
+) -> Result<T, RunError> {
     let next = rk4_scalar(|m| sdot / path.speed(m), mu, dt);
     if next.is_finite() {
         Ok(next)
     } else {
-        Err(RunError::PathNotRegular { mu })
+        Err(RunError::PathNotRegular { mu: mu.to_f64() })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::FRAC_PI_2;
 
     #[test]
     fn approach_angle_derivatives_match_finite_differences() {
-        let a = ApproachAngle::new(0.7, 0.8).unwrap();
+        let a = ApproachAngle::<f64>::new(0.7, 0.8).unwrap();
         for &y in &[-3.0, -0.4, 0.0, 0.3, 2.5] {
             let h = 1e-5;
             let (_, d1, d2) = a.eval(y);

@@ -15,38 +15,38 @@
 use crate::error::{finite, positive, Error};
 use crate::math;
 use crate::path::Frame3;
-use core::f64::consts::FRAC_PI_2;
+use crate::Real;
 use nalgebra::Vector3;
 
 /// Geometric errors of a 3-D vehicle with respect to the path frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Errors3 {
+pub struct Errors3<T: Real = f64> {
     /// d_e = (x_e, y_e, z_e), m.
-    pub d_e: Vector3<f64>,
+    pub d_e: Vector3<T>,
     /// Velocity in the path frame v_F, m/s.
-    pub v_f: Vector3<f64>,
+    pub v_f: Vector3<T>,
     /// Total speed v_t = |v_I|, m/s.
-    pub vt: f64,
+    pub vt: T,
     /// Velocity azimuth relative to the path ψ_e, rad.
-    pub psi_e: f64,
+    pub psi_e: T,
     /// Velocity elevation relative to the path θ_e, rad (positive up).
-    pub theta_e: f64,
+    pub theta_e: T,
     /// Flow angle α = θ_e + θ_p − θ, rad.
-    pub alpha: f64,
+    pub alpha: T,
     /// Flow angle β = wrap(ψ_e + ψ_p − ψ), rad.
-    pub beta: f64,
+    pub beta: T,
 }
 
 /// Errors of a vehicle at position `p`, attitude (θ, ψ), inertial velocity
 /// `v_i`, with respect to `frame`.
 #[inline]
-pub fn errors3(
-    p: &Vector3<f64>,
-    theta: f64,
-    psi: f64,
-    v_i: &Vector3<f64>,
-    frame: &Frame3,
-) -> Errors3 {
+pub fn errors3<T: Real>(
+    p: &Vector3<T>,
+    theta: T,
+    psi: T,
+    v_i: &Vector3<T>,
+    frame: &Frame3<T>,
+) -> Errors3<T> {
     let rt = frame.r_if.transpose();
     let d_e = rt * (p - frame.p);
     let v_f = rt * v_i;
@@ -65,30 +65,30 @@ pub fn errors3(
 
 /// Exact rate of the errors: ḋ_e = v_F − (ṡ, 0, 0) − ω_F × d_e.
 #[inline]
-pub fn errors3_rate(e: &Errors3, frame: &Frame3, sdot: f64) -> Vector3<f64> {
+pub fn errors3_rate<T: Real>(e: &Errors3<T>, frame: &Frame3<T>, sdot: T) -> Vector3<T> {
     let (st, ct) = math::sin_cos(frame.theta_p);
     let w = Vector3::new(-st * frame.c1, frame.c2, ct * frame.c1) * sdot;
-    e.v_f - Vector3::new(sdot, 0.0, 0.0) - w.cross(&e.d_e)
+    e.v_f - Vector3::new(sdot, T::c(0.0), T::c(0.0)) - w.cross(&e.d_e)
 }
 
 /// Approach angles in the horizontal and vertical planes (Z21 eq. 21).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ApproachAngles3 {
-    psi_a: f64,
-    theta_a: f64,
-    k_psi: f64,
-    k_theta: f64,
+pub struct ApproachAngles3<T: Real = f64> {
+    psi_a: T,
+    theta_a: T,
+    k_psi: T,
+    k_theta: T,
 }
 
-impl ApproachAngles3 {
+impl<T: Real> ApproachAngles3<T> {
     /// ψ_a, θ_a ∈ (0, π/2] rad; k_ψ, k_θ > 0 (1/m).
-    pub fn new(psi_a: f64, theta_a: f64, k_psi: f64, k_theta: f64) -> Result<Self, Error> {
+    pub fn new(psi_a: T, theta_a: T, k_psi: T, k_theta: T) -> Result<Self, Error> {
         for (field, v) in [("psi_a", psi_a), ("theta_a", theta_a)] {
             finite(field, v)?;
-            if !(v > 0.0 && v <= FRAC_PI_2) {
+            if !(v > T::c(0.0) && v <= T::frac_pi_2()) {
                 return Err(Error::OutOfRange {
                     field,
-                    value: v,
+                    value: v.to_f64(),
                     allowed: "(0, pi/2]",
                 });
             }
@@ -105,18 +105,18 @@ impl ApproachAngles3 {
 
     /// (ψ_app, dψ_app/dy_e).
     #[inline]
-    pub fn psi_app(&self, ye: f64) -> (f64, f64) {
-        let a = 0.5 * self.k_psi;
+    pub fn psi_app(&self, ye: T) -> (T, T) {
+        let a = T::c(0.5) * self.k_psi;
         let t = math::tanh(a * ye);
-        (-self.psi_a * t, -self.psi_a * a * (1.0 - t * t))
+        (-self.psi_a * t, -self.psi_a * a * (T::c(1.0) - t * t))
     }
 
     /// (θ_app, dθ_app/dz_e).
     #[inline]
-    pub fn theta_app(&self, ze: f64) -> (f64, f64) {
-        let a = 0.5 * self.k_theta;
+    pub fn theta_app(&self, ze: T) -> (T, T) {
+        let a = T::c(0.5) * self.k_theta;
         let t = math::tanh(a * ze);
-        (self.theta_a * t, self.theta_a * a * (1.0 - t * t))
+        (self.theta_a * t, self.theta_a * a * (T::c(1.0) - t * t))
     }
 }
 
@@ -124,20 +124,21 @@ impl ApproachAngles3 {
 /// f = cos((a+b)/2) · sinc((a−b)/2), sinc x = sin x / x (a series near 0).
 /// f(a, a) = cos a.
 #[inline]
-pub fn sin_difference_quotient(a: f64, b: f64) -> f64 {
-    let h = 0.5 * (a - b);
-    let sinc = if h.abs() < 1e-4 {
+pub fn sin_difference_quotient<T: Real>(a: T, b: T) -> T {
+    let h = T::c(0.5) * (a - b);
+    let sinc = if h.abs() < T::c(1e-4) {
         let h2 = h * h;
-        1.0 - h2 / 6.0 * (1.0 - h2 / 20.0)
+        T::c(1.0) - h2 / T::c(6.0) * (T::c(1.0) - h2 / T::c(20.0))
     } else {
         math::sin(h) / h
     };
-    math::cos(0.5 * (a + b)) * sinc
+    math::cos(T::c(0.5) * (a + b)) * sinc
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::FRAC_PI_2;
 
     #[test]
     fn sin_difference_quotient_has_no_singularity() {
@@ -148,7 +149,7 @@ mod tests {
             (2.0, 2.0 + 3e-5),
             (0.1, 0.1 + 2e-4),
         ] {
-            let f = sin_difference_quotient(a, b);
+            let f: f64 = sin_difference_quotient(a, b);
             assert!(f.is_finite());
             let reference = if (a - b).abs() > 1e-3 {
                 (math::sin(a) - math::sin(b)) / (a - b)
@@ -164,7 +165,7 @@ mod tests {
         }
         assert_eq!(sin_difference_quotient(0.8, 0.8), math::cos(0.8));
         // a − b = 1e−12: the direct formula loses ~4 digits; the product form does not.
-        let (a, b) = (0.5, 0.5 - 1e-12);
+        let (a, b): (f64, f64) = (0.5, 0.5 - 1e-12);
         assert!((sin_difference_quotient(a, b) - math::cos(0.5 * (a + b))).abs() < 1e-15);
     }
 

@@ -52,37 +52,38 @@ use crate::error::{finite, Error};
 use crate::math;
 use nalgebra::Vector3;
 
+use crate::Real;
 #[cfg(feature = "alloc")]
 use alloc::vec::Vec;
 
 /// c₀ + c₁ sin(ω t).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Harmonic {
+pub struct Harmonic<T: Real = f64> {
     /// c₀ (dimensionless).
-    pub offset: f64,
+    pub offset: T,
     /// c₁ (dimensionless).
-    pub amplitude: f64,
+    pub amplitude: T,
     /// ω, rad/s.
-    pub omega: f64,
+    pub omega: T,
 }
 
-impl Harmonic {
+impl<T: Real> Harmonic<T> {
     /// c₀ + c₁ sin(ω t).
     #[inline]
-    pub fn eval(&self, t: f64) -> f64 {
+    pub fn eval(&self, t: T) -> T {
         self.offset + self.amplitude * math::sin(self.omega * t)
     }
 }
 
 /// d(t) = 1 + 0.1 sin(0.2 t) (Z21 eq. 42).
-pub const Z21_BASE: Harmonic = Harmonic {
+pub const Z21_BASE: Harmonic<f64> = Harmonic {
     offset: 1.0,
     amplitude: 0.1,
     omega: 0.2,
 };
 
 /// d_sudden(t) = 5 + 0.5 sin(0.2 t), added to d(t) in the window (Z21 Case 2).
-pub const Z21_SUDDEN: Harmonic = Harmonic {
+pub const Z21_SUDDEN: Harmonic<f64> = Harmonic {
     offset: 5.0,
     amplitude: 0.5,
     omega: 0.2,
@@ -94,9 +95,15 @@ pub const Z21_SUDDEN_WINDOW: (f64, f64) = (100.0, 105.0);
 /// τ_d = d(t) · (gains ∘ (m11, m22, m33, m55, m66)) (Z21 eq. 42).
 pub const Z21_GAINS: [f64; 5] = [-0.2, 0.1, -0.1, 0.1, -0.2];
 
+impl_cast!(Harmonic {
+    offset: s,
+    amplitude: s,
+    omega: s
+});
+
 /// A disturbance acting on [`DoPanPlant`](super::DoPanPlant).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Disturbance {
+pub enum Disturbance<T: Real = f64> {
     /// No disturbance.
     None,
     /// The generalized forces of Z21 eq. 42, with the sudden part on
@@ -104,13 +111,13 @@ pub enum Disturbance {
     Z21 { sudden: bool },
     /// A constant ocean current `velocity` = V_c in the inertial NED frame,
     /// m/s (see the module documentation).
-    Current { velocity: [f64; 3] },
+    Current { velocity: [T; 3] },
     /// User-given generalized forces over time.
     #[cfg(feature = "alloc")]
-    Series(Series),
+    Series(Series<T>),
 }
 
-impl Disturbance {
+impl<T: Real> Disturbance<T> {
     /// Check the parameters (a [`Series`] is checked when built): the
     /// current must be finite (`field = "disturbance.velocity"`).
     pub fn validate(&self) -> Result<(), Error> {
@@ -127,17 +134,17 @@ impl Disturbance {
     /// [`Disturbance::Current`] (a current acts through the relative
     /// velocity, not as a force).
     #[inline]
-    pub fn forces(&self, t: f64, vehicle: &DoPan) -> [f64; 5] {
+    pub fn forces(&self, t: T, vehicle: &DoPan<T>) -> [T; 5] {
         match self {
-            Disturbance::None | Disturbance::Current { .. } => [0.0; 5],
+            Disturbance::None | Disturbance::Current { .. } => [T::c(0.0); 5],
             Disturbance::Z21 { sudden } => {
-                let mut d = Z21_BASE.eval(t);
-                if *sudden && t >= Z21_SUDDEN_WINDOW.0 && t <= Z21_SUDDEN_WINDOW.1 {
-                    d += Z21_SUDDEN.eval(t);
+                let mut d = Z21_BASE.cast::<T>().eval(t);
+                if *sudden && t >= T::c(Z21_SUDDEN_WINDOW.0) && t <= T::c(Z21_SUDDEN_WINDOW.1) {
+                    d += Z21_SUDDEN.cast::<T>().eval(t);
                 }
                 let p = vehicle.params();
                 let m = [p.m11, p.m22, p.m33, p.m55, p.m66];
-                core::array::from_fn(|i| Z21_GAINS[i] * m[i] * d)
+                core::array::from_fn(|i| T::c(Z21_GAINS[i]) * m[i] * d)
             }
             #[cfg(feature = "alloc")]
             Disturbance::Series(s) => s.eval(t),
@@ -147,7 +154,7 @@ impl Disturbance {
 
 /// ν_c = R_IBᵀ(θ, ψ) V_c: a current `v_c` (inertial NED) in body axes.
 #[inline]
-pub fn current_body(v_c: &[f64; 3], theta: f64, psi: f64) -> Vector3<f64> {
+pub fn current_body<T: Real>(v_c: &[T; 3], theta: T, psi: T) -> Vector3<T> {
     let (st, ct) = math::sin_cos(theta);
     let (sp, cp) = math::sin_cos(psi);
     // a = R_z(ψ)ᵀ V_c, then R_y(θ)ᵀ a.
@@ -160,7 +167,7 @@ pub fn current_body(v_c: &[f64; 3], theta: f64, psi: f64) -> Vector3<f64> {
 /// ν̇_c = −ω_e × ν_c with ω_e = (−r tanθ, q, r): the time derivative of
 /// R_IBᵀ V_c along θ̇ = q, ψ̇ = r/cosθ for a constant V_c.
 #[inline]
-pub fn current_body_rate(nu_c: &Vector3<f64>, theta: f64, q: f64, r: f64) -> Vector3<f64> {
+pub fn current_body_rate<T: Real>(nu_c: &Vector3<T>, theta: T, q: T, r: T) -> Vector3<T> {
     let omega = Vector3::new(-r * math::tan(theta), q, r);
     -omega.cross(nu_c)
 }
@@ -170,13 +177,13 @@ pub fn current_body_rate(nu_c: &Vector3<f64>, theta: f64, q: f64, r: f64) -> Vec
 /// the range. Evaluation is a binary search and does not allocate.
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug, PartialEq)]
-pub struct Series {
-    t: Vec<f64>,
-    values: Vec<[f64; 5]>,
+pub struct Series<T: Real = f64> {
+    t: Vec<T>,
+    values: Vec<[T; 5]>,
 }
 
 #[cfg(feature = "alloc")]
-impl Series {
+impl<T: Real> Series<T> {
     /// The series with sample times `t` (s; finite, strictly increasing, at
     /// least one) and forces `values` (one (τ_du, τ_dv, τ_dw, τ_dq, τ_dr) per
     /// time, finite).
@@ -186,7 +193,7 @@ impl Series {
     /// (`"disturbance.values"`); [`Error::NotFinite`] for a non-finite time or
     /// value; [`Error::OutOfRange`] (`"disturbance.t"`, the offending time)
     /// for times not strictly increasing.
-    pub fn new(t: &[f64], values: &[[f64; 5]]) -> Result<Self, Error> {
+    pub fn new(t: &[T], values: &[[T; 5]]) -> Result<Self, Error> {
         if t.is_empty() {
             return Err(Error::BadLength {
                 field: "disturbance.t",
@@ -208,7 +215,7 @@ impl Series {
             if !(w[1] > w[0]) {
                 return Err(Error::OutOfRange {
                     field: "disturbance.t",
-                    value: w[1],
+                    value: w[1].to_f64(),
                     allowed: "strictly increasing sample times",
                 });
             }
@@ -223,18 +230,18 @@ impl Series {
     }
 
     /// Sample times, s.
-    pub fn times(&self) -> &[f64] {
+    pub fn times(&self) -> &[T] {
         &self.t
     }
 
     /// Samples, one row per time.
-    pub fn values(&self) -> &[[f64; 5]] {
+    pub fn values(&self) -> &[[T; 5]] {
         &self.values
     }
 
     /// The forces at time `t` (a NaN `t` gives the first sample).
     #[inline]
-    pub fn eval(&self, t: f64) -> [f64; 5] {
+    pub fn eval(&self, t: T) -> [T; 5] {
         let n = self.t.len();
         if !(t > self.t[0]) {
             return self.values[0];

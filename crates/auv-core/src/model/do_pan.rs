@@ -45,73 +45,74 @@ use super::disturbance::{current_body, current_body_rate, Disturbance};
 use super::Plant;
 use crate::error::{finite, non_negative, positive, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::{Matrix3, SVector, Vector3};
 
 /// State of the 5-DOF model: `[x, y, z, θ, ψ, u, v, w, q, r]`.
-pub type State3 = SVector<f64, 10>;
+pub type State3<T = f64> = SVector<T, 10>;
 
 /// Parameters of the 5-DOF model (PARAMETERS.md, "Z21 AUV"). Names are the
 /// scenario keys. Tags: \[C\] confirmed by a public source, \[D\] derived from
 /// the papers' equations, \[G\] documented placeholder.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
-pub struct DoPanParams {
+pub struct DoPanParams<T: Real = f64> {
     /// Surge mass m11 (rigid body + added), kg. Default 1116 \[C\].
-    pub m11: f64,
+    pub m11: T,
     /// Sway mass m22, kg. Default 2133 \[C\].
-    pub m22: f64,
+    pub m22: T,
     /// Heave mass m33, kg. Default 2133 \[C\].
-    pub m33: f64,
+    pub m33: T,
     /// Pitch inertia m55, kg m². Default 4061 \[C\].
-    pub m55: f64,
+    pub m55: T,
     /// Yaw inertia m66, kg m². Default 4061 \[C\].
-    pub m66: f64,
+    pub m66: T,
     /// Linear surge damping d11, kg/s. Default 25.5 \[C\].
-    pub d11: f64,
+    pub d11: T,
     /// Linear sway damping d22, kg/s. Default 138 \[C\].
-    pub d22: f64,
+    pub d22: T,
     /// Linear heave damping d33, kg/s. Default 138 \[C\].
-    pub d33: f64,
+    pub d33: T,
     /// Linear pitch damping d55, kg m²/s. Default 490 \[C\].
-    pub d55: f64,
+    pub d55: T,
     /// Linear yaw damping d66, kg m²/s. Default 490 \[C\].
-    pub d66: f64,
+    pub d66: T,
     /// Quadratic surge damping d_u2 (coefficient of |u|u), kg/m. Default 0
     /// \[C\] ("other nonlinear damping 0").
-    pub d_u2: f64,
+    pub d_u2: T,
     /// Quadratic sway damping d_v2 (coefficient of |v|v), kg/m. Default
     /// 920.1 \[C\] (value; unit as consistent).
-    pub d_v2: f64,
+    pub d_v2: T,
     /// Cubic sway damping d_v3 (coefficient of v³), kg s/m². Default 750 \[C\]
     /// (value; unit as consistent).
-    pub d_v3: f64,
+    pub d_v3: T,
     /// Quadratic heave damping d_w2 (coefficient of |w|w), kg/m. Default
     /// 920.1 \[C\].
-    pub d_w2: f64,
+    pub d_w2: T,
     /// Cubic heave damping d_w3 (coefficient of w³), kg s/m². Default 750
     /// \[C\].
-    pub d_w3: f64,
+    pub d_w3: T,
     /// Weight W = m g, equal to the buoyancy ρ g ∇ (neutrally buoyant), N.
     /// Default 10 691 \[D\] (m = 1089.8 kg, g = 9.81 m/s²).
-    pub W: f64,
+    pub W: T,
     /// Longitudinal metacentric height GM_L, the arm of the pitch restoring
     /// moment W·GM_L·sinθ, m. Default 0.1 — a **placeholder** \[G\]: no value
     /// was recovered from the papers. Any finite value is accepted (0: no
     /// restoring moment; negative: statically unstable in pitch).
-    pub GM_L: f64,
+    pub GM_L: T,
     /// Surge force limit |τ_u| ≤ tau_u_max, N. Default 2·10⁴ \[C\] (Z21 eq. 41).
-    pub tau_u_max: f64,
+    pub tau_u_max: T,
     /// Pitch torque limit |τ_q| ≤ tau_q_max, N m. Default 1.5·10⁴ \[C\].
-    pub tau_q_max: f64,
+    pub tau_q_max: T,
     /// Yaw torque limit |τ_r| ≤ tau_r_max, N m. Default 1.5·10⁴ \[C\].
-    pub tau_r_max: f64,
+    pub tau_r_max: T,
 }
 
-impl DoPanParams {
+impl DoPanParams<f64> {
     /// The vehicle of Z21 Table 3 (Do & Pan 2009 / McEwen & Streitlien
     /// 2001), with the saturation of Z21 eq. 41 and the placeholder
     /// GM_L = 0.1 m \[G\].
-    pub const DO_PAN: DoPanParams = DoPanParams {
+    pub const DO_PAN: DoPanParams<f64> = DoPanParams {
         m11: 1116.0,
         m22: 2133.0,
         m33: 2133.0,
@@ -157,9 +158,11 @@ impl DoPanParams {
         "tau_q_max",
         "tau_r_max",
     ];
+}
 
+impl<T: Real> DoPanParams<T> {
     /// The parameters as an array in the order of [`Self::NAMES`].
-    pub fn to_array(&self) -> [f64; 20] {
+    pub fn to_array(&self) -> [T; 20] {
         [
             self.m11,
             self.m22,
@@ -185,7 +188,7 @@ impl DoPanParams {
     }
 
     /// Parameters from an array in the order of [`Self::NAMES`].
-    pub fn from_array(a: [f64; 20]) -> Self {
+    pub fn from_array(a: [T; 20]) -> Self {
         DoPanParams {
             m11: a[0],
             m22: a[1],
@@ -211,41 +214,64 @@ impl DoPanParams {
     }
 }
 
-impl Default for DoPanParams {
+impl_cast!(DoPanParams {
+    m11: s,
+    m22: s,
+    m33: s,
+    m55: s,
+    m66: s,
+    d11: s,
+    d22: s,
+    d33: s,
+    d55: s,
+    d66: s,
+    d_u2: s,
+    d_v2: s,
+    d_v3: s,
+    d_w2: s,
+    d_w3: s,
+    W: s,
+    GM_L: s,
+    tau_u_max: s,
+    tau_q_max: s,
+    tau_r_max: s
+});
+
+impl<T: Real> Default for DoPanParams<T> {
     /// [`DoPanParams::DO_PAN`] (Z21 Table 3; GM_L a placeholder).
     fn default() -> Self {
-        Self::DO_PAN
+        DoPanParams::DO_PAN.cast()
     }
 }
 
 /// Surge force τ_u, pitch torque τ_q and yaw torque τ_r.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Forces3 {
+pub struct Forces3<T: Real = f64> {
     /// Surge force τ_u, N.
-    pub tau_u: f64,
+    pub tau_u: T,
     /// Pitch torque τ_q, N m.
-    pub tau_q: f64,
+    pub tau_q: T,
     /// Yaw torque τ_r, N m.
-    pub tau_r: f64,
+    pub tau_r: T,
 }
 
 /// The validated 5-DOF model (SPEC §7) with precomputed inverse masses.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DoPan {
-    params: DoPanParams,
+pub struct DoPan<T: Real = f64> {
+    params: DoPanParams<T>,
     /// 1/m11, 1/m22, 1/m33, 1/m55, 1/m66.
-    inv_m: [f64; 5],
+    inv_m: [T; 5],
     /// W·GM_L, N m.
-    restoring: f64,
+    restoring: T,
 }
 
-impl DoPan {
+impl<T: Real> DoPan<T> {
     /// Validate `params` and precompute the inverse masses.
     ///
     /// Rejected (with the parameter's name as `field`): non-finite values,
     /// masses m11 … m66 ≤ 0, damping coefficients < 0, W ≤ 0, saturation
     /// limits ≤ 0. GM_L may be any finite number.
-    pub fn new(params: DoPanParams) -> Result<Self, Error> {
+    pub fn new(params: DoPanParams<T>) -> Result<Self, Error> {
         let a = params.to_array();
         let names = DoPanParams::NAMES;
         for (name, value) in names.iter().zip(a) {
@@ -264,11 +290,11 @@ impl DoPan {
         Ok(DoPan {
             params,
             inv_m: [
-                1.0 / params.m11,
-                1.0 / params.m22,
-                1.0 / params.m33,
-                1.0 / params.m55,
-                1.0 / params.m66,
+                T::c(1.0) / params.m11,
+                T::c(1.0) / params.m22,
+                T::c(1.0) / params.m33,
+                T::c(1.0) / params.m55,
+                T::c(1.0) / params.m66,
             ],
             restoring: params.W * params.GM_L,
         })
@@ -277,24 +303,24 @@ impl DoPan {
     /// The [`DoPanParams::DO_PAN`] preset.
     #[allow(clippy::self_named_constructors)]
     pub fn do_pan() -> Self {
-        Self::new(DoPanParams::DO_PAN).expect("the Do & Pan preset is valid")
+        Self::new(DoPanParams::DO_PAN.cast()).expect("the Do & Pan preset is valid")
     }
 
     /// The parameters this model was built from.
-    pub fn params(&self) -> &DoPanParams {
+    pub fn params(&self) -> &DoPanParams<T> {
         &self.params
     }
 
     /// The true input gains of Z21 eq. 8: (g_u, g_q, g_r) = (1/m11, 1/m55,
     /// 1/m66) \[D\].
-    pub fn input_gains(&self) -> [f64; 3] {
+    pub fn input_gains(&self) -> [T; 3] {
         [self.inv_m[0], self.inv_m[3], self.inv_m[4]]
     }
 
     /// `forces` with each component clamped to ±its limit (Z21 eq. 41).
     /// A NaN component stays NaN.
     #[inline]
-    pub fn saturate(&self, forces: &Forces3) -> Forces3 {
+    pub fn saturate(&self, forces: &Forces3<T>) -> Forces3<T> {
         let p = &self.params;
         Forces3 {
             tau_u: forces.tau_u.clamp(-p.tau_u_max, p.tau_u_max),
@@ -305,7 +331,7 @@ impl DoPan {
 
     /// Inertial velocity (ẋ, ẏ, ż) = R_IB (u, v, w) of the kinematics.
     #[inline]
-    pub fn inertial_velocity(&self, x: &State3) -> Vector3<f64> {
+    pub fn inertial_velocity(&self, x: &State3<T>) -> Vector3<T> {
         body_to_inertial(x[3], x[4], &Vector3::new(x[5], x[6], x[7]))
     }
 
@@ -314,14 +340,14 @@ impl DoPan {
     /// τ_dr) (N, N, N, N m, N m). The velocities are taken relative to the
     /// water (no current here; see [`DoPanPlant`] for one).
     #[inline]
-    pub fn kinetics(&self, x: &State3, applied: &Forces3, dist: &[f64; 5]) -> [f64; 5] {
+    pub fn kinetics(&self, x: &State3<T>, applied: &Forces3<T>, dist: &[T; 5]) -> [T; 5] {
         self.kinetics_at(x[3], [x[5], x[6], x[7], x[8], x[9]], applied, dist)
     }
 
     /// The kinetic equations at pitch `theta` for velocities
     /// `nu` = (u, v, w, q, r).
     #[inline]
-    fn kinetics_at(&self, theta: f64, nu: [f64; 5], tau: &Forces3, d: &[f64; 5]) -> [f64; 5] {
+    fn kinetics_at(&self, theta: T, nu: [T; 5], tau: &Forces3<T>, d: &[T; 5]) -> [T; 5] {
         let p = &self.params;
         let [u, v, w, q, r] = nu;
         let im = &self.inv_m;
@@ -341,15 +367,25 @@ impl DoPan {
 
 /// R_IB = R_z(ψ) R_y(θ) (no roll): body to inertial NED.
 #[inline]
-pub fn rotation(theta: f64, psi: f64) -> Matrix3<f64> {
+pub fn rotation<T: Real>(theta: T, psi: T) -> Matrix3<T> {
     let (st, ct) = math::sin_cos(theta);
     let (sp, cp) = math::sin_cos(psi);
-    Matrix3::new(ct * cp, -sp, st * cp, ct * sp, cp, st * sp, -st, 0.0, ct)
+    Matrix3::new(
+        ct * cp,
+        -sp,
+        st * cp,
+        ct * sp,
+        cp,
+        st * sp,
+        -st,
+        T::c(0.0),
+        ct,
+    )
 }
 
 /// R_IB(θ, ψ) · `b`, written out as in the kinematics of SPEC §7.
 #[inline]
-fn body_to_inertial(theta: f64, psi: f64, b: &Vector3<f64>) -> Vector3<f64> {
+fn body_to_inertial<T: Real>(theta: T, psi: T, b: &Vector3<T>) -> Vector3<T> {
     let (st, ct) = math::sin_cos(theta);
     let (sp, cp) = math::sin_cos(psi);
     let (u, v, w) = (b[0], b[1], b[2]);
@@ -364,15 +400,15 @@ fn body_to_inertial(theta: f64, psi: f64, b: &Vector3<f64>) -> Vector3<f64> {
 /// integrates. Its input is the **commanded** [`Forces3`]; the plant
 /// saturates it and adds the disturbance.
 #[derive(Clone, Debug, PartialEq)]
-pub struct DoPanPlant {
-    pub vehicle: DoPan,
-    pub disturbance: Disturbance,
+pub struct DoPanPlant<T: Real = f64> {
+    pub vehicle: DoPan<T>,
+    pub disturbance: Disturbance<T>,
 }
 
-impl DoPanPlant {
+impl<T: Real> DoPanPlant<T> {
     /// The plant of `vehicle` under `disturbance` (checked with
     /// [`Disturbance::validate`]).
-    pub fn new(vehicle: DoPan, disturbance: Disturbance) -> Result<Self, Error> {
+    pub fn new(vehicle: DoPan<T>, disturbance: Disturbance<T>) -> Result<Self, Error> {
         disturbance.validate()?;
         Ok(DoPanPlant {
             vehicle,
@@ -382,16 +418,16 @@ impl DoPanPlant {
 
     /// The forces that act for the command `cmd`: [`DoPan::saturate`].
     #[inline]
-    pub fn applied(&self, cmd: &Forces3) -> Forces3 {
+    pub fn applied(&self, cmd: &Forces3<T>) -> Forces3<T> {
         self.vehicle.saturate(cmd)
     }
 }
 
-impl Plant<10> for DoPanPlant {
-    type Input = Forces3;
+impl<T: Real> Plant<10, T> for DoPanPlant<T> {
+    type Input = Forces3<T>;
 
     #[inline]
-    fn derivative(&self, t: f64, x: &State3, cmd: &Forces3) -> State3 {
+    fn derivative(&self, t: T, x: &State3<T>, cmd: &Forces3<T>) -> State3<T> {
         let veh = &self.vehicle;
         let applied = veh.saturate(cmd);
         let (theta, psi) = (x[3], x[4]);
@@ -401,7 +437,7 @@ impl Plant<10> for DoPanPlant {
                 // Hydrodynamics on ν_r = ν − ν_c; ν̇ = ν̇_r + ν̇_c.
                 let nu_c = current_body(velocity, theta, psi);
                 let nu_r = [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2], q, r];
-                let a = veh.kinetics_at(theta, nu_r, &applied, &[0.0; 5]);
+                let a = veh.kinetics_at(theta, nu_r, &applied, &[T::c(0.0); 5]);
                 let c = current_body_rate(&nu_c, theta, q, r);
                 [a[0] + c[0], a[1] + c[1], a[2] + c[2], a[3], a[4]]
             }
@@ -446,7 +482,7 @@ mod tests {
     #[test]
     fn rotation_matches_the_kinematics() {
         let b = Vector3::new(1.3, -0.4, 0.25);
-        let (th, ps) = (0.3, -2.1);
+        let (th, ps): (f64, f64) = (0.3, -2.1);
         let r = rotation(th, ps);
         assert!((r * b - body_to_inertial(th, ps, &b)).norm() < 1e-15);
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-15);
@@ -455,7 +491,7 @@ mod tests {
 
     #[test]
     fn input_gains_are_inverse_masses() {
-        let m = DoPan::do_pan();
+        let m = DoPan::<f64>::do_pan();
         assert_eq!(m.input_gains(), [1.0 / 1116.0, 1.0 / 4061.0, 1.0 / 4061.0]);
     }
 }

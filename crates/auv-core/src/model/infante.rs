@@ -17,45 +17,46 @@
 use super::Plant;
 use crate::error::{finite, positive, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector6;
 
 /// Parameters of the 2-D model. Names follow the scenario keys
 /// (`Y_vv` = Y_v|v|, `N_vv` = N_v|v|). Units: kg, kg m², kg/m, kg, kg m.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
-pub struct InfanteParams {
+pub struct InfanteParams<T: Real = f64> {
     /// Mass m, kg.
-    pub m: f64,
+    pub m: T,
     /// Yaw moment of inertia I_z, kg m².
-    pub Iz: f64,
+    pub Iz: T,
     /// Added mass X_u̇, kg.
-    pub X_udot: f64,
+    pub X_udot: T,
     /// Added mass Y_v̇, kg.
-    pub Y_vdot: f64,
+    pub Y_vdot: T,
     /// Added inertia N_ṙ, kg m².
-    pub N_rdot: f64,
+    pub N_rdot: T,
     /// Quadratic surge drag X_uu, kg/m.
-    pub X_uu: f64,
+    pub X_uu: T,
     /// Surge drag due to sway X_vv, kg/m (a placeholder value, PARAMETERS.md \[G\]).
-    pub X_vv: f64,
+    pub X_vv: T,
     /// Linear sway damping Y_v, kg/m.
-    pub Y_v: f64,
+    pub Y_v: T,
     /// Quadratic sway damping Y_v|v|, kg/m.
-    pub Y_vv: f64,
+    pub Y_vv: T,
     /// Sway force due to yaw rate Y_r, kg.
-    pub Y_r: f64,
+    pub Y_r: T,
     /// Munk-type yaw moment N_v, kg.
-    pub N_v: f64,
+    pub N_v: T,
     /// Quadratic yaw moment N_v|v|, kg.
-    pub N_vv: f64,
+    pub N_vv: T,
     /// Yaw damping N_r, kg m.
-    pub N_r: f64,
+    pub N_r: T,
 }
 
-impl InfanteParams {
+impl InfanteParams<f64> {
     /// The Infante AUV (LS07 Table II / LJ08 Table II, recovered as documented
     /// in PARAMETERS.md; X_vv is a placeholder).
-    pub const INFANTE: InfanteParams = InfanteParams {
+    pub const INFANTE: InfanteParams<f64> = InfanteParams {
         m: 2234.5,
         Iz: 2000.0,
         X_udot: -142.0,
@@ -76,9 +77,11 @@ impl InfanteParams {
         "m", "Iz", "X_udot", "Y_vdot", "N_rdot", "X_uu", "X_vv", "Y_v", "Y_vv", "Y_r", "N_v",
         "N_vv", "N_r",
     ];
+}
 
+impl<T: Real> InfanteParams<T> {
     /// The parameters as an array in the order of [`Self::NAMES`].
-    pub fn to_array(&self) -> [f64; 13] {
+    pub fn to_array(&self) -> [T; 13] {
         [
             self.m,
             self.Iz,
@@ -97,7 +100,7 @@ impl InfanteParams {
     }
 
     /// Parameters from an array in the order of [`Self::NAMES`].
-    pub fn from_array(a: [f64; 13]) -> Self {
+    pub fn from_array(a: [T; 13]) -> Self {
         InfanteParams {
             m: a[0],
             Iz: a[1],
@@ -116,46 +119,62 @@ impl InfanteParams {
     }
 }
 
-impl Default for InfanteParams {
+impl_cast!(InfanteParams {
+    m: s,
+    Iz: s,
+    X_udot: s,
+    Y_vdot: s,
+    N_rdot: s,
+    X_uu: s,
+    X_vv: s,
+    Y_v: s,
+    Y_vv: s,
+    Y_r: s,
+    N_v: s,
+    N_vv: s,
+    N_r: s
+});
+
+impl<T: Real> Default for InfanteParams<T> {
     /// [`InfanteParams::INFANTE`].
     fn default() -> Self {
-        Self::INFANTE
+        InfanteParams::INFANTE.cast()
     }
 }
 
 /// Surge force F and yaw torque Γ.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Forces2 {
+pub struct Forces2<T: Real = f64> {
     /// Surge force F, N.
-    pub f: f64,
+    pub f: T,
     /// Yaw torque Γ, N m.
-    pub gamma: f64,
+    pub gamma: T,
 }
 
 /// The validated 2-D model with derived masses (SPEC §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Infante {
-    params: InfanteParams,
+pub struct Infante<T: Real = f64> {
+    params: InfanteParams<T>,
     /// m_u = m − X_u̇.
-    pub m_u: f64,
+    pub m_u: T,
     /// m_v = m − Y_v̇.
-    pub m_v: f64,
+    pub m_v: T,
     /// m_r = I_z − N_ṙ.
-    pub m_r: f64,
+    pub m_r: T,
     /// m_ur = m − Y_r.
-    pub m_ur: f64,
-    inv_m_u: f64,
-    inv_m_v: f64,
-    inv_m_r: f64,
+    pub m_ur: T,
+    inv_m_u: T,
+    inv_m_v: T,
+    inv_m_r: T,
 }
 
-impl Infante {
+impl<T: Real> Infante<T> {
     /// Validate `params` and precompute the derived masses.
     ///
     /// Rejected: non-finite values, m ≤ 0, I_z ≤ 0, m_u, m_v, m_r ≤ 0, and
     /// q3 = m_ur/m_v ≥ 1 (the controllers' denominator 1 − q3 cos²β must stay
     /// positive, LS07 eq. 11).
-    pub fn new(params: InfanteParams) -> Result<Self, Error> {
+    pub fn new(params: InfanteParams<T>) -> Result<Self, Error> {
         for (name, value) in InfanteParams::NAMES.iter().zip(params.to_array()) {
             finite(name, value)?;
         }
@@ -166,19 +185,19 @@ impl Infante {
         let m_r = params.Iz - params.N_rdot;
         let m_ur = params.m - params.Y_r;
         for (field, value) in [("X_udot", m_u), ("Y_vdot", m_v), ("N_rdot", m_r)] {
-            if !(value > 0.0) {
+            if !(value > T::c(0.0)) {
                 return Err(Error::OutOfRange {
                     field,
-                    value,
+                    value: value.to_f64(),
                     allowed: "values giving a positive total mass (m - X_udot, m - Y_vdot, Iz - N_rdot > 0)",
                 });
             }
         }
         let q3 = m_ur / m_v;
-        if !(q3 < 1.0) {
+        if !(q3 < T::c(1.0)) {
             return Err(Error::OutOfRange {
                 field: "q3",
-                value: q3,
+                value: q3.to_f64(),
                 allowed: "q3 = (m - Y_r)/(m - Y_vdot) < 1",
             });
         }
@@ -188,79 +207,79 @@ impl Infante {
             m_v,
             m_r,
             m_ur,
-            inv_m_u: 1.0 / m_u,
-            inv_m_v: 1.0 / m_v,
-            inv_m_r: 1.0 / m_r,
+            inv_m_u: T::c(1.0) / m_u,
+            inv_m_v: T::c(1.0) / m_v,
+            inv_m_r: T::c(1.0) / m_r,
         })
     }
 
     /// The Infante preset.
     #[allow(clippy::self_named_constructors)]
     pub fn infante() -> Self {
-        Self::new(InfanteParams::INFANTE).expect("the Infante preset is valid")
+        Self::new(InfanteParams::INFANTE.cast()).expect("the Infante<T> preset is valid")
     }
 
     /// The parameters this model was built from.
-    pub fn params(&self) -> &InfanteParams {
+    pub fn params(&self) -> &InfanteParams<T> {
         &self.params
     }
 
     /// q1 = Y_v/m_v.
-    pub fn q1(&self) -> f64 {
+    pub fn q1(&self) -> T {
         self.params.Y_v * self.inv_m_v
     }
     /// q2 = Y_v|v|/m_v.
-    pub fn q2(&self) -> f64 {
+    pub fn q2(&self) -> T {
         self.params.Y_vv * self.inv_m_v
     }
     /// q3 = m_ur/m_v (< 1).
-    pub fn q3(&self) -> f64 {
+    pub fn q3(&self) -> T {
         self.m_ur * self.inv_m_v
     }
     /// 1/m_v.
-    pub fn inv_m_v(&self) -> f64 {
+    pub fn inv_m_v(&self) -> T {
         self.inv_m_v
     }
 
     /// Surge damping d_u = −X_uu u² − X_vv v².
     #[inline]
-    pub fn d_u(&self, u: f64, v: f64) -> f64 {
+    pub fn d_u(&self, u: T, v: T) -> T {
         -self.params.X_uu * u * u - self.params.X_vv * v * v
     }
     /// Sway damping d_v = −Y_v u v − Y_v|v| v|v|.
     #[inline]
-    pub fn d_v(&self, u: f64, v: f64) -> f64 {
+    pub fn d_v(&self, u: T, v: T) -> T {
         -self.params.Y_v * u * v - self.params.Y_vv * v * v.abs()
     }
     /// ḋ_v = −Y_v (u̇ v + u v̇) − 2 Y_v|v| |v| v̇.
     #[inline]
-    pub fn d_v_dot(&self, u: f64, v: f64, udot: f64, vdot: f64) -> f64 {
-        -self.params.Y_v * (udot * v + u * vdot) - 2.0 * self.params.Y_vv * v.abs() * vdot
+    pub fn d_v_dot(&self, u: T, v: T, udot: T, vdot: T) -> T {
+        -self.params.Y_v * (udot * v + u * vdot) - T::c(2.0) * self.params.Y_vv * v.abs() * vdot
     }
     /// Yaw damping d_r = −N_v u v − N_v|v| v|v| − N_r u r.
     #[inline]
-    pub fn d_r(&self, u: f64, v: f64, r: f64) -> f64 {
+    pub fn d_r(&self, u: T, v: T, r: T) -> T {
         -self.params.N_v * u * v - self.params.N_vv * v * v.abs() - self.params.N_r * u * r
     }
     /// Sway acceleration v̇ = −(m_ur u r + d_v)/m_v.
     #[inline]
-    pub fn v_dot(&self, u: f64, v: f64, r: f64) -> f64 {
+    pub fn v_dot(&self, u: T, v: T, r: T) -> T {
         -(self.m_ur * u * r + self.d_v(u, v)) * self.inv_m_v
     }
 
     /// Planar kinematics ẋ, ẏ, ψ̇_B.
     #[inline]
-    fn kinematics(x: &Vector6<f64>) -> (f64, f64, f64) {
+    fn kinematics(x: &Vector6<T>) -> (T, T, T) {
         let (s, c) = math::sin_cos(x[2]);
         (x[3] * c - x[4] * s, x[3] * s + x[4] * c, x[5])
     }
 }
 
-impl Plant<6> for Infante {
-    type Input = Forces2;
+impl<T: Real> Plant<6, T> for Infante<T> {
+    type Input = Forces2<T>;
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &Vector6<f64>, input: &Forces2) -> Vector6<f64> {
+    fn derivative(&self, _t: T, x: &Vector6<T>, input: &Forces2<T>) -> Vector6<T> {
         let (u, v, r) = (x[3], x[4], x[5]);
         let (xd, yd, psid) = Self::kinematics(x);
         Vector6::new(
@@ -276,11 +295,11 @@ impl Plant<6> for Infante {
 
 /// Commands of the kinematic controller: surge speed u and yaw rate r.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct KinematicCommand {
+pub struct KinematicCommand<T: Real = f64> {
     /// Surge speed, m/s.
-    pub u: f64,
+    pub u: T,
     /// Yaw rate, rad/s.
-    pub r: f64,
+    pub r: T,
 }
 
 /// The Infante model driven kinematically (LS07 Prop. 1): u and r are set to
@@ -288,19 +307,26 @@ pub struct KinematicCommand {
 /// inner loop) and held; the sway velocity v follows the sway dynamics of
 /// §1, so the sideslip the kinematic law compensates is the model's.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KinematicInfante(pub Infante);
+pub struct KinematicInfante<T: Real = f64>(pub Infante<T>);
 
-impl Plant<6> for KinematicInfante {
-    type Input = KinematicCommand;
+impl<T: Real> Plant<6, T> for KinematicInfante<T> {
+    type Input = KinematicCommand<T>;
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &Vector6<f64>, _input: &KinematicCommand) -> Vector6<f64> {
+    fn derivative(&self, _t: T, x: &Vector6<T>, _input: &KinematicCommand<T>) -> Vector6<T> {
         let (xd, yd, psid) = Infante::kinematics(x);
-        Vector6::new(xd, yd, psid, 0.0, self.0.v_dot(x[3], x[4], x[5]), 0.0)
+        Vector6::new(
+            xd,
+            yd,
+            psid,
+            T::c(0.0),
+            self.0.v_dot(x[3], x[4], x[5]),
+            T::c(0.0),
+        )
     }
 
     #[inline]
-    fn hold(&self, x: &mut Vector6<f64>, input: &KinematicCommand) {
+    fn hold(&self, x: &mut Vector6<T>, input: &KinematicCommand<T>) {
         x[3] = input.u;
         x[5] = input.r;
     }
@@ -312,7 +338,7 @@ mod tests {
 
     #[test]
     fn derived_quantities_match_parameters_md() {
-        let m = Infante::infante();
+        let m = Infante::<f64>::infante();
         assert!((m.m_u - 2376.5).abs() < 1e-9);
         assert!((m.m_v - 3949.5).abs() < 1e-9);
         assert!((m.m_r - 3350.0).abs() < 1e-9);

@@ -14,32 +14,33 @@ pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicIn
 pub use rich::{InfanteRich, RichTerms};
 
 use crate::integrate::rk4_substeps;
+use crate::Real;
 use nalgebra::SVector;
 
 /// A continuous-time vehicle model ẋ = f(t, x, input).
-pub trait Plant<const N: usize> {
+pub trait Plant<const N: usize, T: Real = f64> {
     /// The input held over a control period (zero-order hold).
     type Input: Copy + Default;
 
     /// ẋ at time `t`, state `x`, input `input`.
-    fn derivative(&self, t: f64, x: &SVector<f64, N>, input: &Self::Input) -> SVector<f64, N>;
+    fn derivative(&self, t: T, x: &SVector<T, N>, input: &Self::Input) -> SVector<T, N>;
 
     /// Apply a held input that sets states directly (a perfectly tracking
     /// inner loop, as the kinematic model's u and r). The default does nothing.
     #[inline]
-    fn hold(&self, _x: &mut SVector<f64, N>, _input: &Self::Input) {}
+    fn hold(&self, _x: &mut SVector<T, N>, _input: &Self::Input) {}
 
     /// Integrate over one control period `dt` with the input held, by
     /// `substeps` RK4 steps (≥ 1).
     #[inline]
     fn step(
         &self,
-        t: f64,
-        x: &SVector<f64, N>,
+        t: T,
+        x: &SVector<T, N>,
         input: &Self::Input,
-        dt: f64,
+        dt: T,
         substeps: u32,
-    ) -> SVector<f64, N> {
+    ) -> SVector<T, N> {
         let mut x0 = *x;
         self.hold(&mut x0, input);
         rk4_substeps(

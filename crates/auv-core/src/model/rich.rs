@@ -15,72 +15,83 @@
 use super::{Forces2, Infante, Plant};
 use crate::error::{finite, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector6;
 
 /// The extra terms of the richer plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RichTerms {
+pub struct RichTerms<T: Real = f64> {
     /// Munk-type yaw moment coefficient m_uv, kg (moment m_uv u v).
-    pub munk: f64,
+    pub munk: T,
     /// Quadratic yaw damping N_r|r|, kg m² (moment N_r|r| r|r|; negative damps).
-    pub n_rr: f64,
+    pub n_rr: T,
     /// Surge Coriolis term m_v v r on (`true`) or off.
     pub surge_coriolis: bool,
 }
 
-impl RichTerms {
+impl RichTerms<f64> {
     /// Placeholder values \[G\]: m_uv = 150 kg (≈ 22 % of |N_v|, destabilising),
     /// N_r|r| = −500 kg m², surge Coriolis on.
-    pub const DEFAULT: RichTerms = RichTerms {
+    pub const DEFAULT: RichTerms<f64> = RichTerms {
         munk: 150.0,
         n_rr: -500.0,
         surge_coriolis: true,
     };
 }
 
-impl Default for RichTerms {
+impl_cast!(RichTerms {
+    munk: s,
+    n_rr: s,
+    surge_coriolis: k
+});
+
+impl<T: Real> Default for RichTerms<T> {
     /// [`RichTerms::DEFAULT`].
     fn default() -> Self {
-        Self::DEFAULT
+        RichTerms::DEFAULT.cast()
     }
 }
 
 /// The Infante model plus [`RichTerms`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct InfanteRich {
-    base: Infante,
-    terms: RichTerms,
-    coriolis: f64,
+pub struct InfanteRich<T: Real = f64> {
+    base: Infante<T>,
+    terms: RichTerms<T>,
+    coriolis: T,
 }
 
-impl InfanteRich {
+impl<T: Real> InfanteRich<T> {
     /// The richer plant on `base` with `terms` (finite values).
-    pub fn new(base: Infante, terms: RichTerms) -> Result<Self, Error> {
+    pub fn new(base: Infante<T>, terms: RichTerms<T>) -> Result<Self, Error> {
         finite("munk", terms.munk)?;
         finite("N_rr", terms.n_rr)?;
         Ok(InfanteRich {
             base,
             terms,
-            coriolis: if terms.surge_coriolis { 1.0 } else { 0.0 },
+            coriolis: if terms.surge_coriolis {
+                T::c(1.0)
+            } else {
+                T::c(0.0)
+            },
         })
     }
 
     /// The base model.
-    pub fn base(&self) -> &Infante {
+    pub fn base(&self) -> &Infante<T> {
         &self.base
     }
 
     /// The extra terms.
-    pub fn terms(&self) -> &RichTerms {
+    pub fn terms(&self) -> &RichTerms<T> {
         &self.terms
     }
 }
 
-impl Plant<6> for InfanteRich {
-    type Input = Forces2;
+impl<T: Real> Plant<6, T> for InfanteRich<T> {
+    type Input = Forces2<T>;
 
     #[inline]
-    fn derivative(&self, _t: f64, x: &Vector6<f64>, input: &Forces2) -> Vector6<f64> {
+    fn derivative(&self, _t: T, x: &Vector6<T>, input: &Forces2<T>) -> Vector6<T> {
         let b = &self.base;
         let p = b.params();
         let (u, v, r) = (x[3], x[4], x[5]);

@@ -8,31 +8,32 @@
 use super::{Path, PathPoint};
 use crate::error::{finite, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector2;
 
 /// Circle path; see the module documentation for its parametrization.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Circle {
-    center: Vector2<f64>,
-    radius: f64,
+pub struct Circle<T: Real = f64> {
+    center: Vector2<T>,
+    radius: T,
     /// σ/R: the angular rate dφ/dμ.
-    w: f64,
+    w: T,
 }
 
-impl Circle {
+impl<T: Real> Circle<T> {
     /// Circle about `center` with `radius` > 0 (m).
-    pub fn new(center: [f64; 2], radius: f64, clockwise: bool) -> Result<Self, Error> {
+    pub fn new(center: [T; 2], radius: T, clockwise: bool) -> Result<Self, Error> {
         finite("center", center[0])?;
         finite("center", center[1])?;
         finite("radius", radius)?;
-        if !(radius > 0.0) {
+        if !(radius > T::c(0.0)) {
             return Err(Error::DegeneratePath {
                 field: "radius",
                 reason: "radius must be > 0",
                 index: None,
             });
         }
-        let sigma = if clockwise { -1.0 } else { 1.0 };
+        let sigma = if clockwise { -T::c(1.0) } else { T::c(1.0) };
         Ok(Circle {
             center: Vector2::new(center[0], center[1]),
             radius,
@@ -41,14 +42,14 @@ impl Circle {
     }
 
     /// Radius, m.
-    pub fn radius(&self) -> f64 {
+    pub fn radius(&self) -> T {
         self.radius
     }
 }
 
-impl Path<2> for Circle {
+impl<T: Real> Path<2, T> for Circle<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<2> {
+    fn point(&self, mu: T) -> PathPoint<2, T> {
         let (s, c) = math::sin_cos(self.w * mu);
         let r = self.radius;
         let w = self.w;
@@ -62,7 +63,7 @@ impl Path<2> for Circle {
         }
     }
     #[inline]
-    fn speed(&self, _mu: f64) -> f64 {
-        1.0
+    fn speed(&self, _mu: T) -> T {
+        T::c(1.0)
     }
 }

@@ -26,39 +26,40 @@
 use super::Spline3;
 use super::{Helix, Line3, Path, PathPoint};
 use crate::math;
+use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 
 /// The path frame {F} at a point of a 3-D path.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame3 {
+pub struct Frame3<T: Real = f64> {
     /// Target position P(ϖ), m (NED).
-    pub p: Vector3<f64>,
+    pub p: Vector3<T>,
     /// Tangent heading ψ_p = atan2(y′, x′), rad.
-    pub psi_p: f64,
+    pub psi_p: T,
     /// Tangent elevation θ_p = atan(−z′/√(x′² + y′²)), rad (positive climbing).
-    pub theta_p: f64,
+    pub theta_p: T,
     /// c1 = dψ_p/ds, 1/m.
-    pub c1: f64,
+    pub c1: T,
     /// c2 = dθ_p/ds, 1/m (the elevation's rate, not the Frenet torsion).
-    pub c2: f64,
+    pub c2: T,
     /// |P′(ϖ)| = ds/dϖ.
-    pub speed: f64,
+    pub speed: T,
     /// R_IF = R_z(ψ_p) R_y(θ_p): path frame to inertial; its first column is
     /// the unit tangent.
-    pub r_if: Matrix3<f64>,
+    pub r_if: Matrix3<T>,
 }
 
-impl Frame3 {
+impl<T: Real> Frame3<T> {
     /// The frame from P and its derivatives. `None` where |P′| ≤ 10⁻¹² or
     /// the tangent is vertical (√(x′² + y′²) ≤ 10⁻¹² |P′|).
-    pub fn from_point(pt: &PathPoint<3>) -> Option<Frame3> {
+    pub fn from_point(pt: &PathPoint<3, T>) -> Option<Frame3<T>> {
         let (x1, y1, z1) = (pt.d1[0], pt.d1[1], pt.d1[2]);
         let (x2, y2, z2) = (pt.d2[0], pt.d2[1], pt.d2[2]);
         let h2 = x1 * x1 + y1 * y1;
         let h = math::sqrt(h2);
         let sp2 = h2 + z1 * z1;
         let speed = math::sqrt(sp2);
-        if !(speed > 1e-12) || !(h > 1e-12 * speed) {
+        if !(speed > T::c(1e-12)) || !(h > T::c(1e-12) * speed) {
             return None;
         }
         let h_dot = (x1 * x2 + y1 * y2) / h;
@@ -67,7 +68,17 @@ impl Frame3 {
         // Trigonometric values from the tangent itself (no atan round trip).
         let (cp, sp) = (x1 / h, y1 / h);
         let (ct, st) = (h / speed, -z1 / speed);
-        let r_if = Matrix3::new(cp * ct, -sp, cp * st, sp * ct, cp, sp * st, -st, 0.0, ct);
+        let r_if = Matrix3::new(
+            cp * ct,
+            -sp,
+            cp * st,
+            sp * ct,
+            cp,
+            sp * st,
+            -st,
+            T::c(0.0),
+            ct,
+        );
         Some(Frame3 {
             p: pt.p,
             psi_p: math::atan2(y1, x1),
@@ -83,16 +94,16 @@ impl Frame3 {
 /// Any spatial path of the library, dispatched by `match` (no trait objects,
 /// no allocation in evaluation).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Path3 {
-    Line(Line3),
-    Helix(Helix),
+pub enum Path3<T: Real = f64> {
+    Line(Line3<T>),
+    Helix(Helix<T>),
     #[cfg(feature = "alloc")]
-    Spline(Spline3),
+    Spline(Spline3<T>),
 }
 
-impl Path<3> for Path3 {
+impl<T: Real> Path<3, T> for Path3<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<3> {
+    fn point(&self, mu: T) -> PathPoint<3, T> {
         match self {
             Path3::Line(p) => p.point(mu),
             Path3::Helix(p) => p.point(mu),
@@ -101,7 +112,7 @@ impl Path<3> for Path3 {
         }
     }
     #[inline]
-    fn speed(&self, mu: f64) -> f64 {
+    fn speed(&self, mu: T) -> T {
         match self {
             Path3::Line(p) => p.speed(mu),
             Path3::Helix(p) => p.speed(mu),
@@ -111,19 +122,19 @@ impl Path<3> for Path3 {
     }
 }
 
-impl From<Line3> for Path3 {
-    fn from(p: Line3) -> Self {
+impl<T: Real> From<Line3<T>> for Path3<T> {
+    fn from(p: Line3<T>) -> Self {
         Path3::Line(p)
     }
 }
-impl From<Helix> for Path3 {
-    fn from(p: Helix) -> Self {
+impl<T: Real> From<Helix<T>> for Path3<T> {
+    fn from(p: Helix<T>) -> Self {
         Path3::Helix(p)
     }
 }
 #[cfg(feature = "alloc")]
-impl From<Spline3> for Path3 {
-    fn from(p: Spline3) -> Self {
+impl<T: Real> From<Spline3<T>> for Path3<T> {
+    fn from(p: Spline3<T>) -> Self {
         Path3::Spline(p)
     }
 }

@@ -18,41 +18,42 @@
 use super::{Path, PathPoint};
 use crate::error::{finite, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector3;
 
 /// Helix path; see the module documentation for its parametrization.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Helix {
-    center: [f64; 2],
-    radius: f64,
-    c: f64,
-    z0: f64,
-    dz: f64,
-    speed: f64,
+pub struct Helix<T: Real = f64> {
+    center: [T; 2],
+    radius: T,
+    c: T,
+    z0: T,
+    dz: T,
+    speed: T,
 }
 
-impl Helix {
+impl<T: Real> Helix<T> {
     /// Helix about the vertical axis through `center` (m) with `radius`
     /// R > 0 (m), angular rate `c` ≠ 0 (rad per unit ϖ), depth `z0` (m) at
     /// ϖ = 0 and depth rate `dz` (m per unit ϖ; 0 gives a horizontal circle).
     ///
     /// Errors: [`Error::NotFinite`] for a non-finite value,
     /// [`Error::DegeneratePath`] for `radius` ≤ 0 or `c` = 0.
-    pub fn new(center: [f64; 2], radius: f64, c: f64, z0: f64, dz: f64) -> Result<Self, Error> {
+    pub fn new(center: [T; 2], radius: T, c: T, z0: T, dz: T) -> Result<Self, Error> {
         finite("center", center[0])?;
         finite("center", center[1])?;
         finite("radius", radius)?;
         finite("c", c)?;
         finite("z0", z0)?;
         finite("dz", dz)?;
-        if !(radius > 0.0) {
+        if !(radius > T::c(0.0)) {
             return Err(Error::DegeneratePath {
                 field: "radius",
                 reason: "radius must be > 0",
                 index: None,
             });
         }
-        if c == 0.0 {
+        if c == T::c(0.0) {
             return Err(Error::DegeneratePath {
                 field: "c",
                 reason: "c must be non-zero (c = 0 is a vertical line)",
@@ -63,7 +64,7 @@ impl Helix {
         if !speed.is_finite() {
             return Err(Error::OutOfRange {
                 field: "radius",
-                value: radius,
+                value: radius.to_f64(),
                 allowed: "values with a finite |P'| = sqrt(R^2 c^2 + dz^2)",
             });
         }
@@ -80,33 +81,40 @@ impl Helix {
     /// The helix of Z21 Case 2: centre (0, 0), R = 80 m, c = 0.2618,
     /// z0 = 50 m, dz = 0.5 m (SPEC §11).
     pub fn z21_case2() -> Self {
-        Helix::new([0.0, 0.0], 80.0, 0.2618, 50.0, 0.5).expect("the Z21 helix is valid")
+        Helix::new(
+            [T::c(0.0), T::c(0.0)],
+            T::c(80.0),
+            T::c(0.2618),
+            T::c(50.0),
+            T::c(0.5),
+        )
+        .expect("the Z21 helix is valid")
     }
 
     /// Radius R, m.
-    pub fn radius(&self) -> f64 {
+    pub fn radius(&self) -> T {
         self.radius
     }
 
     /// Angular rate c, rad per unit ϖ.
-    pub fn c(&self) -> f64 {
+    pub fn c(&self) -> T {
         self.c
     }
 
     /// Depth rate dz, m per unit ϖ.
-    pub fn dz(&self) -> f64 {
+    pub fn dz(&self) -> T {
         self.dz
     }
 
     /// Curvature κ = R c² / (R²c² + dz²), 1/m.
-    pub fn curvature(&self) -> f64 {
+    pub fn curvature(&self) -> T {
         self.radius * self.c * self.c / (self.speed * self.speed)
     }
 }
 
-impl Path<3> for Helix {
+impl<T: Real> Path<3, T> for Helix<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<3> {
+    fn point(&self, mu: T) -> PathPoint<3, T> {
         let (s, co) = math::sin_cos(self.c * mu);
         let (r, c) = (self.radius, self.c);
         let (rc, rc2) = (r * c, r * c * c);
@@ -118,12 +126,12 @@ impl Path<3> for Helix {
                 self.z0 + self.dz * mu,
             ),
             d1: Vector3::new(-rc * s, rc * co, self.dz),
-            d2: Vector3::new(-rc2 * co, -rc2 * s, 0.0),
-            d3: Vector3::new(rc3 * s, -rc3 * co, 0.0),
+            d2: Vector3::new(-rc2 * co, -rc2 * s, T::c(0.0)),
+            d3: Vector3::new(rc3 * s, -rc3 * co, T::c(0.0)),
         }
     }
     #[inline]
-    fn speed(&self, _mu: f64) -> f64 {
+    fn speed(&self, _mu: T) -> T {
         self.speed
     }
 }

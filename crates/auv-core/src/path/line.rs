@@ -3,19 +3,20 @@
 use super::{Path, PathPoint};
 use crate::error::{finite, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector2;
 
 /// Planar straight line through `start` with heading `heading` (rad, from
 /// the x axis). The parameter μ is the arc length from `start`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Line {
-    start: Vector2<f64>,
-    dir: Vector2<f64>,
+pub struct Line<T: Real = f64> {
+    start: Vector2<T>,
+    dir: Vector2<T>,
 }
 
-impl Line {
+impl<T: Real> Line<T> {
     /// Line through `start` with heading `heading` (rad).
-    pub fn new(start: [f64; 2], heading: f64) -> Result<Self, Error> {
+    pub fn new(start: [T; 2], heading: T) -> Result<Self, Error> {
         finite("start", start[0])?;
         finite("start", start[1])?;
         finite("heading", heading)?;
@@ -27,9 +28,9 @@ impl Line {
     }
 }
 
-impl Path<2> for Line {
+impl<T: Real> Path<2, T> for Line<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<2> {
+    fn point(&self, mu: T) -> PathPoint<2, T> {
         PathPoint {
             p: self.start + self.dir * mu,
             d1: self.dir,
@@ -38,7 +39,7 @@ impl Path<2> for Line {
         }
     }
     #[inline]
-    fn speed(&self, _mu: f64) -> f64 {
-        1.0
+    fn speed(&self, _mu: T) -> T {
+        T::c(1.0)
     }
 }

@@ -4,24 +4,25 @@
 use super::{Path, PathPoint};
 use crate::error::{finite, Error};
 use crate::math;
+use crate::Real;
 use nalgebra::Vector3;
 
 /// Straight line through `start` along a unit direction (NED: a negative z
 /// component climbs). The parameter ϖ is the arc length from `start`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Line3 {
-    start: Vector3<f64>,
-    dir: Vector3<f64>,
+pub struct Line3<T: Real = f64> {
+    start: Vector3<T>,
+    dir: Vector3<T>,
 }
 
-impl Line3 {
+impl<T: Real> Line3<T> {
     /// Line through `start` (m) along `direction` (any non-zero length; it
     /// is normalised).
     ///
     /// Errors: [`Error::NotFinite`] (`"start"`, `"direction"`) for NaN or
     /// infinite components, [`Error::DegeneratePath`] (`"direction"`) for a
     /// zero direction.
-    pub fn new(start: [f64; 3], direction: [f64; 3]) -> Result<Self, Error> {
+    pub fn new(start: [T; 3], direction: [T; 3]) -> Result<Self, Error> {
         for v in start {
             finite("start", v)?;
         }
@@ -32,7 +33,7 @@ impl Line3 {
         // directions do not overflow the norm.
         let d = Vector3::from(direction);
         let big = d.amax();
-        if !(big > 0.0) {
+        if !(big > T::c(0.0)) {
             return Err(Error::DegeneratePath {
                 field: "direction",
                 reason: "direction must be non-zero",
@@ -48,14 +49,14 @@ impl Line3 {
     }
 
     /// The unit direction e.
-    pub fn direction(&self) -> Vector3<f64> {
+    pub fn direction(&self) -> Vector3<T> {
         self.dir
     }
 }
 
-impl Path<3> for Line3 {
+impl<T: Real> Path<3, T> for Line3<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<3> {
+    fn point(&self, mu: T) -> PathPoint<3, T> {
         PathPoint {
             p: self.start + self.dir * mu,
             d1: self.dir,
@@ -64,7 +65,7 @@ impl Path<3> for Line3 {
         }
     }
     #[inline]
-    fn speed(&self, _mu: f64) -> f64 {
-        1.0
+    fn speed(&self, _mu: T) -> T {
+        T::c(1.0)
     }
 }

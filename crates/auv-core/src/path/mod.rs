@@ -34,15 +34,16 @@ pub use polynomial::{Polynomial, MAX_COEFFS};
 pub use spline::{Spline, Spline2, Spline3};
 
 use crate::math;
+use crate::Real;
 use nalgebra::{SVector, Vector2};
 
 /// P(μ) and its first three derivatives with respect to μ.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PathPoint<const D: usize> {
-    pub p: SVector<f64, D>,
-    pub d1: SVector<f64, D>,
-    pub d2: SVector<f64, D>,
-    pub d3: SVector<f64, D>,
+pub struct PathPoint<const D: usize, T: Real = f64> {
+    pub p: SVector<T, D>,
+    pub d1: SVector<T, D>,
+    pub d2: SVector<T, D>,
+    pub d3: SVector<T, D>,
 }
 
 /// A regular parametric curve in the plane (D = 2) or in space (D = 3).
@@ -50,47 +51,48 @@ pub struct PathPoint<const D: usize> {
 /// Implementations are pure and allocation-free; they are defined for every
 /// finite μ (paths with ends are extended smoothly beyond them, see each
 /// type's documentation).
-pub trait Path<const D: usize> {
+pub trait Path<const D: usize, T: Real = f64> {
     /// P(μ), P′(μ), P″(μ), P‴(μ).
-    fn point(&self, mu: f64) -> PathPoint<D>;
+    fn point(&self, mu: T) -> PathPoint<D, T>;
 
     /// |P′(μ)|: the arc-length rate ds/dμ.
     #[inline]
-    fn speed(&self, mu: f64) -> f64 {
+    fn speed(&self, mu: T) -> T {
         self.point(mu).d1.norm()
     }
 }
 
 /// Serret–Frenet frame of a planar path at the virtual target.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame2 {
+pub struct Frame2<T: Real = f64> {
     /// Target position P(μ), m.
-    pub p: Vector2<f64>,
+    pub p: Vector2<T>,
     /// Tangent angle ψ_F, rad.
-    pub psi_f: f64,
+    pub psi_f: T,
     /// Signed curvature c_c, 1/m (positive when the path turns left).
-    pub cc: f64,
+    pub cc: T,
     /// Curvature derivative with respect to arc length g_c = dc_c/ds, 1/m².
-    pub gc: f64,
+    pub gc: T,
     /// |P′(μ)| = ds/dμ.
-    pub speed: f64,
+    pub speed: T,
 }
 
-impl Frame2 {
+impl<T: Real> Frame2<T> {
     /// Frame from P and its derivatives. Returns `None` where |P′| = 0.
-    pub fn from_point(pt: &PathPoint<2>) -> Option<Frame2> {
+    pub fn from_point(pt: &PathPoint<2, T>) -> Option<Frame2<T>> {
         let (x1, y1) = (pt.d1[0], pt.d1[1]);
         let (x2, y2) = (pt.d2[0], pt.d2[1]);
         let (x3, y3) = (pt.d3[0], pt.d3[1]);
         let sp2 = x1 * x1 + y1 * y1;
         let speed = math::sqrt(sp2);
-        if !(speed > 1e-12) {
+        if !(speed > T::c(1e-12)) {
             return None;
         }
         let sp3 = sp2 * speed;
         let cross = x1 * y2 - y1 * x2;
         let cc = cross / sp3;
-        let dcc_dmu = (x1 * y3 - y1 * x3) / sp3 - 3.0 * cross * (x1 * x2 + y1 * y2) / (sp3 * sp2);
+        let dcc_dmu =
+            (x1 * y3 - y1 * x3) / sp3 - T::c(3.0) * cross * (x1 * x2 + y1 * y2) / (sp3 * sp2);
         Some(Frame2 {
             p: pt.p,
             psi_f: math::atan2(y1, x1),
@@ -104,17 +106,17 @@ impl Frame2 {
 /// Any planar path of the library, dispatched by `match` (no trait objects,
 /// no allocation in evaluation).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Path2 {
-    Line(Line),
-    Circle(Circle),
-    Polynomial(Polynomial),
+pub enum Path2<T: Real = f64> {
+    Line(Line<T>),
+    Circle(Circle<T>),
+    Polynomial(Polynomial<T>),
     #[cfg(feature = "alloc")]
-    Spline(Spline2),
+    Spline(Spline2<T>),
 }
 
-impl Path<2> for Path2 {
+impl<T: Real> Path<2, T> for Path2<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<2> {
+    fn point(&self, mu: T) -> PathPoint<2, T> {
         match self {
             Path2::Line(p) => p.point(mu),
             Path2::Circle(p) => p.point(mu),
@@ -125,31 +127,31 @@ impl Path<2> for Path2 {
     }
 }
 
-impl From<Line> for Path2 {
-    fn from(p: Line) -> Self {
+impl<T: Real> From<Line<T>> for Path2<T> {
+    fn from(p: Line<T>) -> Self {
         Path2::Line(p)
     }
 }
-impl From<Circle> for Path2 {
-    fn from(p: Circle) -> Self {
+impl<T: Real> From<Circle<T>> for Path2<T> {
+    fn from(p: Circle<T>) -> Self {
         Path2::Circle(p)
     }
 }
-impl From<Polynomial> for Path2 {
-    fn from(p: Polynomial) -> Self {
+impl<T: Real> From<Polynomial<T>> for Path2<T> {
+    fn from(p: Polynomial<T>) -> Self {
         Path2::Polynomial(p)
     }
 }
 #[cfg(feature = "alloc")]
-impl From<Spline2> for Path2 {
-    fn from(p: Spline2) -> Self {
+impl<T: Real> From<Spline2<T>> for Path2<T> {
+    fn from(p: Spline2<T>) -> Self {
         Path2::Spline(p)
     }
 }
 
-impl<const D: usize, T: Path<D> + ?Sized> Path<D> for &T {
+impl<const D: usize, T: Real, Q: Path<D, T> + ?Sized> Path<D, T> for &Q {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<D> {
+    fn point(&self, mu: T) -> PathPoint<D, T> {
         (**self).point(mu)
     }
 }

@@ -3,6 +3,7 @@
 
 use super::{Path, PathPoint};
 use crate::error::{finite, Error};
+use crate::Real;
 use nalgebra::Vector2;
 
 /// Largest number of coefficients per coordinate (degree ≤ 15). A fixed
@@ -11,14 +12,14 @@ pub const MAX_COEFFS: usize = 16;
 
 /// Planar polynomial path of degree < [`MAX_COEFFS`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Polynomial {
-    a: [f64; MAX_COEFFS],
-    b: [f64; MAX_COEFFS],
+pub struct Polynomial<T: Real = f64> {
+    a: [T; MAX_COEFFS],
+    b: [T; MAX_COEFFS],
     /// Number of stored coefficients (the longer of the two lists).
     n: usize,
 }
 
-impl Polynomial {
+impl<T: Real> Polynomial<T> {
     /// The path with coefficients `x = [a0, a1, …]`, `y = [b0, b1, …]`
     /// (lowest power first; the lists may differ in length).
     ///
@@ -27,7 +28,7 @@ impl Polynomial {
     /// isolated μ is accepted; controllers check |P′| at the virtual target
     /// (at construction and in every tick) and report
     /// [`RunError::PathNotRegular`](crate::RunError::PathNotRegular).
-    pub fn new(x: &[f64], y: &[f64]) -> Result<Self, Error> {
+    pub fn new(x: &[T], y: &[T]) -> Result<Self, Error> {
         for (field, c) in [("x", x), ("y", y)] {
             if c.is_empty() || c.len() > MAX_COEFFS {
                 return Err(Error::BadLength {
@@ -40,12 +41,12 @@ impl Polynomial {
                 finite(field, v)?;
             }
         }
-        let mut a = [0.0; MAX_COEFFS];
-        let mut b = [0.0; MAX_COEFFS];
+        let mut a = [T::c(0.0); MAX_COEFFS];
+        let mut b = [T::c(0.0); MAX_COEFFS];
         a[..x.len()].copy_from_slice(x);
         b[..y.len()].copy_from_slice(y);
         let n = x.len().max(y.len());
-        if a[1..].iter().chain(b[1..].iter()).all(|&c| c == 0.0) {
+        if a[1..].iter().chain(b[1..].iter()).all(|&c| c == T::c(0.0)) {
             return Err(Error::DegeneratePath {
                 field: "x",
                 reason: "constant polynomial (P' = 0 everywhere)",
@@ -58,8 +59,14 @@ impl Polynomial {
     /// The LS07/LJ08 Table I path (SPEC §2).
     pub fn table_i() -> Self {
         Polynomial::new(
-            &[0.0, 0.866, -0.02, 1e-5, 1.5e-6],
-            &[0.0, 0.5, -5e-4, 1e-5, 1e-7],
+            &[
+                T::c(0.0),
+                T::c(0.866),
+                -T::c(0.02),
+                T::c(1e-5),
+                T::c(1.5e-6),
+            ],
+            &[T::c(0.0), T::c(0.5), -T::c(5e-4), T::c(1e-5), T::c(1e-7)],
         )
         .expect("Table I coefficients are valid")
     }
@@ -67,21 +74,21 @@ impl Polynomial {
 
 /// Value and first three derivatives of Σ cᵢ μⁱ by Horner's scheme.
 #[inline]
-fn horner(c: &[f64], mu: f64) -> [f64; 4] {
-    let (mut p0, mut p1, mut p2, mut p3) = (0.0, 0.0, 0.0, 0.0);
+fn horner<T: Real>(c: &[T], mu: T) -> [T; 4] {
+    let (mut p0, mut p1, mut p2, mut p3) = (T::c(0.0), T::c(0.0), T::c(0.0), T::c(0.0));
     for &ci in c.iter().rev() {
         // Derivatives of (p · μ + cᵢ): p3 ← p3 μ + 3 p2, p2 ← p2 μ + 2 p1, p1 ← p1 μ + p0.
-        p3 = p3 * mu + 3.0 * p2;
-        p2 = p2 * mu + 2.0 * p1;
+        p3 = p3 * mu + T::c(3.0) * p2;
+        p2 = p2 * mu + T::c(2.0) * p1;
         p1 = p1 * mu + p0;
         p0 = p0 * mu + ci;
     }
     [p0, p1, p2, p3]
 }
 
-impl Path<2> for Polynomial {
+impl<T: Real> Path<2, T> for Polynomial<T> {
     #[inline]
-    fn point(&self, mu: f64) -> PathPoint<2> {
+    fn point(&self, mu: T) -> PathPoint<2, T> {
         let x = horner(&self.a[..self.n], mu);
         let y = horner(&self.b[..self.n], mu);
         PathPoint {
@@ -100,7 +107,7 @@ mod tests {
     #[test]
     fn horner_matches_direct_derivatives() {
         let c = [1.0, -2.0, 0.5, 3.0, -0.25];
-        let mu = 1.7;
+        let mu: f64 = 1.7;
         let d = horner(&c, mu);
         let p: f64 = c
             .iter()

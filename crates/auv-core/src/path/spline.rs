@@ -121,6 +121,7 @@
 
 use super::{Path, PathPoint};
 use crate::error::Error;
+use crate::{cast, cast_array, Real};
 use alloc::vec::Vec;
 use nalgebra::SVector;
 
@@ -165,28 +166,59 @@ const UNEVEN: &str = "waypoint spacing too uneven for an accurate spline (a segm
 /// The equations are set out at the top of the source file
 /// (`path/spline.rs`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Spline<const D: usize> {
+pub struct Spline<const D: usize, T: Real = f64> {
     /// t_0 = 0, …, t_n: μ at each waypoint (n + 1 entries, n ≥ 1).
-    knots: Vec<f64>,
+    knots: Vec<T>,
     /// n segments; segment i covers [t_i, t_{i+1}].
-    segments: Vec<Segment<D>>,
+    segments: Vec<Segment<D, T>>,
     /// p_n and d_n = P′(t_n), for the straight extension beyond t_n (the one
     /// before t_0 uses c0 and c1 of the first segment).
-    end: [SVector<f64, D>; 2],
+    end: [SVector<T, D>; 2],
 }
 
 /// Planar waypoint spline.
-pub type Spline2 = Spline<2>;
+pub type Spline2<T = f64> = Spline<2, T>;
 /// Spatial waypoint spline.
-pub type Spline3 = Spline<3>;
+pub type Spline3<T = f64> = Spline<3, T>;
 
 /// One quintic piece: P(t_i + s) = Σ_k c[k] s^k.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Segment<const D: usize> {
-    c: [SVector<f64, D>; 6],
+struct Segment<const D: usize, T: Real = f64> {
+    c: [SVector<T, D>; 6],
 }
 
-impl<const D: usize> Segment<D> {
+impl<const D: usize, T: Real> Segment<D, T> {
+    /// The piece in precision `U`.
+    fn cast<U: Real>(&self) -> Segment<D, U> {
+        Segment {
+            c: self.c.map(|v| v.map(cast)),
+        }
+    }
+
+    /// P′ at local s.
+    #[inline]
+    fn d1(&self, s: T) -> SVector<T, D> {
+        let c = &self.c;
+        let k = T::c;
+        c[1] + (c[2] * k(2.0) + (c[3] * k(3.0) + (c[4] * k(4.0) + c[5] * (k(5.0) * s)) * s) * s) * s
+    }
+
+    /// P, P′, P″, P‴, P⁗ at local s (Horner).
+    #[inline]
+    fn eval(&self, s: T) -> [SVector<T, D>; 5] {
+        let c = &self.c;
+        let k = T::c;
+        let p = c[0] + (c[1] + (c[2] + (c[3] + (c[4] + c[5] * s) * s) * s) * s) * s;
+        let d2 = c[2] * k(2.0) + (c[3] * k(6.0) + (c[4] * k(12.0) + c[5] * (k(20.0) * s)) * s) * s;
+        let d3 = c[3] * k(6.0) + (c[4] * k(24.0) + c[5] * (k(60.0) * s)) * s;
+        let d4 = c[4] * k(24.0) + c[5] * (k(120.0) * s);
+        [p, self.d1(s), d2, d3, d4]
+    }
+}
+
+/// Construction (in `f64` for both precisions: the solve and the regularity
+/// proof need the headroom; an `f32` spline stores the rounded coefficients).
+impl<const D: usize> Segment<D, f64> {
     /// The quintic Hermite piece with P(0) = p0, P′(0) = d0, P″(0) = a0 and
     /// P(h) = p1, P′(h) = d1, P″(h) = a1.
     fn hermite(
@@ -205,13 +237,6 @@ impl<const D: usize> Segment<D> {
         Segment {
             c: [p0, d0, a0 * 0.5, c3, c4, c5],
         }
-    }
-
-    /// P′ at local s.
-    #[inline]
-    fn d1(&self, s: f64) -> SVector<f64, D> {
-        let c = &self.c;
-        c[1] + (c[2] * 2.0 + (c[3] * 3.0 + (c[4] * 4.0 + c[5] * (5.0 * s)) * s) * s) * s
     }
 
     /// An upper bound of |P″| on [0, h]: Σ_k k(k−1) |c_k| h^(k−2).
@@ -259,20 +284,9 @@ impl<const D: usize> Segment<D> {
         self.regular_on(a, mid, va, vm, m2, depth - 1)
             && self.regular_on(mid, b, vm, vb, m2, depth - 1)
     }
-
-    /// P, P′, P″, P‴, P⁗ at local s (Horner).
-    #[inline]
-    fn eval(&self, s: f64) -> [SVector<f64, D>; 5] {
-        let c = &self.c;
-        let p = c[0] + (c[1] + (c[2] + (c[3] + (c[4] + c[5] * s) * s) * s) * s) * s;
-        let d2 = c[2] * 2.0 + (c[3] * 6.0 + (c[4] * 12.0 + c[5] * (20.0 * s)) * s) * s;
-        let d3 = c[3] * 6.0 + (c[4] * 24.0 + c[5] * (60.0 * s)) * s;
-        let d4 = c[4] * 24.0 + c[5] * (120.0 * s);
-        [p, self.d1(s), d2, d3, d4]
-    }
 }
 
-impl<const D: usize> Spline<D> {
+impl<const D: usize, T: Real> Spline<D, T> {
     /// The spline through `points` (at least two, finite, no two consecutive
     /// ones equal).
     ///
@@ -285,7 +299,27 @@ impl<const D: usize> Spline<D> {
     ///   P‴ is not continuous, or `None` for a singular system),
     /// * a spline that is not regular (`index` = the segment where |P′| may
     ///   fall below 0.05: waypoints too close or too sharp a turn).
-    pub fn new(points: &[[f64; D]]) -> Result<Self, Error> {
+    ///
+    /// The spline is built in `f64` whatever `T` (the points widen exactly)
+    /// and its coefficients are rounded to `T`: an `f64` spline is bit for bit
+    /// the one built from `f64` points.
+    pub fn new(points: &[[T; D]]) -> Result<Self, Error> {
+        let points: Vec<[f64; D]> = points.iter().map(|p| cast_array(*p)).collect();
+        Ok(Spline::<D, f64>::build(&points)?.cast())
+    }
+
+    /// The spline in precision `U`.
+    pub fn cast<U: Real>(&self) -> Spline<D, U> {
+        Spline {
+            knots: self.knots.iter().map(|&t| cast(t)).collect(),
+            segments: self.segments.iter().map(Segment::cast).collect(),
+            end: self.end.map(|v| v.map(cast)),
+        }
+    }
+}
+
+impl<const D: usize> Spline<D, f64> {
+    fn build(points: &[[f64; D]]) -> Result<Self, Error> {
         let m = points.len();
         if m < 2 {
             return Err(Error::BadLength {
@@ -310,7 +344,7 @@ impl<const D: usize> Spline<D> {
         if !scale.is_finite() {
             return Err(Error::OutOfRange {
                 field: FIELD,
-                value: scale,
+                value: scale.to_f64(),
                 allowed: "waypoint coordinate differences that do not overflow",
             });
         }
@@ -339,7 +373,7 @@ impl<const D: usize> Spline<D> {
         if !t.is_finite() {
             return Err(Error::OutOfRange {
                 field: FIELD,
-                value: t,
+                value: t.to_f64(),
                 allowed: "a total chord length that does not overflow",
             });
         }
@@ -407,22 +441,24 @@ impl<const D: usize> Spline<D> {
             end,
         })
     }
+}
 
+impl<const D: usize, T: Real> Spline<D, T> {
     /// μ at each waypoint: t_0 = 0 and t_i = t_{i−1} + |p_i − p_{i−1}|.
-    pub fn knots(&self) -> &[f64] {
+    pub fn knots(&self) -> &[T] {
         &self.knots
     }
 
     /// t_n, the cumulative chord length of the waypoint polygon (μ at the
     /// last waypoint). Approximately, not exactly, the curve's arc length.
-    pub fn length_parameter(&self) -> f64 {
+    pub fn length_parameter(&self) -> T {
         self.knots[self.knots.len() - 1]
     }
 
     /// Index of the segment that holds μ ∈ [t_0, t_n] (at an interior knot's
     /// exact value the one starting there, at t_n the last one).
     #[inline]
-    fn segment_index(&self, mu: f64) -> usize {
+    fn segment_index(&self, mu: T) -> usize {
         let n = self.segments.len();
         self.knots
             .partition_point(|&t| t <= mu)
@@ -433,16 +469,16 @@ impl<const D: usize> Spline<D> {
     /// P … P⁗ of segment `i`'s polynomial at μ (any μ, also outside the
     /// segment; used to check continuity across knots).
     #[cfg(test)]
-    fn eval_segment(&self, i: usize, mu: f64) -> [SVector<f64, D>; 5] {
+    fn eval_segment(&self, i: usize, mu: T) -> [SVector<T, D>; 5] {
         self.segments[i].eval(mu - self.knots[i])
     }
 }
 
-impl<const D: usize> Path<D> for Spline<D> {
-    fn point(&self, mu: f64) -> PathPoint<D> {
+impl<const D: usize, T: Real> Path<D, T> for Spline<D, T> {
+    fn point(&self, mu: T) -> PathPoint<D, T> {
         let n = self.segments.len();
         let t_n = self.knots[n];
-        let line = |p: SVector<f64, D>, d: SVector<f64, D>, s: f64| PathPoint {
+        let line = |p: SVector<T, D>, d: SVector<T, D>, s: T| PathPoint {
             p: p + d * s,
             d1: d,
             d2: SVector::zeros(),
@@ -1104,7 +1140,7 @@ mod tests {
         };
         assert_eq!(Spline2::new(&[[0.0, 0.0]]), Err(few));
         assert_eq!(
-            Spline3::new(&[]).unwrap_err(),
+            Spline3::<f64>::new(&[]).unwrap_err(),
             Error::BadLength {
                 field: "points",
                 len: 0,

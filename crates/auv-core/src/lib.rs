@@ -61,9 +61,44 @@
 //! |---|---|---|
 //! | `std` | yes | std math; implies `alloc` |
 //! | `alloc` | with `std` | waypoint splines (segments allocated at construction) |
-//! | `libm` | no | scalar math through `libm` for `no_std` targets |
+//! | `libm` | no | scalar math through `libm` (nalgebra's) for `no_std` targets |
 //!
-//! One of `std` or `libm` is required.
+//! One of `std` or `libm` is required. No feature selects the precision.
+//!
+//! ## Precision
+//! Every model, path, guidance law, controller, the integrator and the loop
+//! are generic over the sealed scalar [`Real`], implemented for `f32` and
+//! `f64` (nalgebra's `RealField + Copy`); both are built and tested in one
+//! `cargo test`. Public types take the scalar as a trailing parameter that
+//! defaults to `f64` (`Infante<T = f64>`, `Backstepping<P, T = f64>`,
+//! `Path2<T = f64>`, `SimConfig<T = f64>`), so `Infante` in a type is
+//! `Infante<f64>`, and the `f64` results are bit for bit those of the former
+//! `f64`-only core. Constants are written once as `T::c(x)`.
+//!
+//! * Presets are `f64` constants (`Gains2::LS07`, `InfanteParams::INFANTE`,
+//!   `FuzzyConfig::PRACTICAL`, …); every parameter struct has `cast::<U>()`,
+//!   and the preset constructors are generic: `Infante::<f32>::infante()`,
+//!   `Gains2::<f32>::ls07()`, `Polynomial::<f32>::table_i()`.
+//! * In an expression whose scalar nothing else fixes, name it:
+//!   `Infante::<f64>::infante()` (or `<Infante>::infante()`).
+//! * Errors ([`Error`], [`RunError`]) carry `f64` values in both precisions.
+//! * Waypoint splines are solved and verified in `f64` whatever `T`.
+//! * An `f32` run of `ls07_fig3_6` (Table I, dynamic controller, dt = 0.01 s,
+//!   150 s) ends 1.7e-4 m from the `f64` run and is at most 2.5e-4 m away
+//!   (asserted in `tests/precision.rs`); one tick of each controller agrees
+//!   with `f64` within a few ε_f32.
+//!
+//! ```
+//! use auv_core::control::{Backstepping, Controller, Gains2};
+//! use auv_core::model::Infante;
+//! use auv_core::path::{Path2, Polynomial};
+//! use nalgebra::Vector6;
+//!
+//! let path: Path2<f32> = Polynomial::table_i().into();
+//! let mut ctrl = Backstepping::new(Infante::infante(), path, Gains2::ls07(), 0.0).unwrap();
+//! let (cmd, _) = ctrl.step(&Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0), 0.01).unwrap();
+//! assert!(cmd.f.is_finite() && cmd.gamma.is_finite());
+//! ```
 //!
 //! ## Example
 //! ```

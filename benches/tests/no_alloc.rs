@@ -149,3 +149,25 @@ fn robust_and_3d_ticks_do_not_allocate() {
         assert_eq!(n, 0, "{n} allocations in 1000 ticks");
     }
 }
+
+#[test]
+fn f32_simulation_loop_does_not_allocate() {
+    let plant = Infante::<f32>::infante();
+    let path: Path2<f32> = Polynomial::table_i().into();
+    let mut ctrl = Backstepping::new(plant, path, Gains2::ls07(), 0.0).unwrap();
+    let cfg = SimConfig::new(0.01_f32, 50.0, 1).unwrap();
+    let mut y1 = vec![0.0_f32; cfg.samples()];
+    let (n, out) = count(|| {
+        run(
+            &plant,
+            &mut ctrl,
+            &Vector6::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0),
+            &cfg,
+            |s| y1[s.k] = s.diagnostics.y1,
+        )
+    });
+    assert!(out.failure.is_none());
+    assert_eq!(out.samples, cfg.samples());
+    assert_eq!(n, 0);
+    assert!(y1[cfg.steps].abs() < 0.1);
+}

@@ -25,6 +25,7 @@ use crate::control::{Controller, FiniteCommand, Status, Supervisor};
 use crate::error::{non_negative, Error, RunError};
 use crate::model::{Forces2, Plant};
 use crate::sim::{Failure, Outcome, SimConfig};
+use crate::Real;
 use nalgebra::{ComplexField, SVector};
 use rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -34,10 +35,10 @@ pub const MAX_LATENCY: usize = 64;
 
 /// What the simulated sensors do to the state.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorConfig<const N: usize> {
+pub struct SensorConfig<const N: usize, T: Real = f64> {
     /// Standard deviation of the additive Gaussian noise of each state
     /// channel, in state order (SI units; ≥ 0).
-    pub noise: [f64; N],
+    pub noise: [T; N],
     /// Latency, ticks (the measurement of tick k is the state of tick k − L;
     /// the initial state before L ticks have passed), ≤ [`MAX_LATENCY`].
     pub latency: usize,
@@ -45,9 +46,9 @@ pub struct SensorConfig<const N: usize> {
     pub dropout: f64,
 }
 
-impl<const N: usize> SensorConfig<N> {
+impl<const N: usize, T: Real> SensorConfig<N, T> {
     /// Validated settings.
-    pub fn new(noise: [f64; N], latency: usize, dropout: f64) -> Result<Self, Error> {
+    pub fn new(noise: [T; N], latency: usize, dropout: f64) -> Result<Self, Error> {
         for &s in &noise {
             non_negative("noise", s)?;
         }
@@ -76,7 +77,7 @@ impl<const N: usize> SensorConfig<N> {
     /// Perfect sensors: the state itself, every tick.
     pub fn ideal() -> Self {
         SensorConfig {
-            noise: [0.0; N],
+            noise: [T::c(0.0); N],
             latency: 0,
             dropout: 0.0,
         }
@@ -85,11 +86,11 @@ impl<const N: usize> SensorConfig<N> {
 
 /// The simulated sensors: configuration, random stream, latency buffer.
 #[derive(Clone, Debug)]
-pub struct Sensors<const N: usize> {
-    cfg: SensorConfig<N>,
+pub struct Sensors<const N: usize, T: Real = f64> {
+    cfg: SensorConfig<N, T>,
     rng: Xoshiro256PlusPlus,
     noisy: bool,
-    history: [SVector<f64, N>; MAX_LATENCY + 1],
+    history: [SVector<T, N>; MAX_LATENCY + 1],
     /// Index of the newest state in `history`, and how many are stored.
     head: usize,
     len: usize,
@@ -97,11 +98,11 @@ pub struct Sensors<const N: usize> {
     dropouts: u64,
 }
 
-impl<const N: usize> Sensors<N> {
+impl<const N: usize, T: Real> Sensors<N, T> {
     /// Sensors with settings `cfg` and the random stream of `seed`.
-    pub fn new(cfg: SensorConfig<N>, seed: u64) -> Self {
+    pub fn new(cfg: SensorConfig<N, T>, seed: u64) -> Self {
         Sensors {
-            noisy: cfg.noise.iter().any(|&s| s > 0.0),
+            noisy: cfg.noise.iter().any(|&s| s > T::c(0.0)),
             cfg,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             history: [SVector::zeros(); MAX_LATENCY + 1],
@@ -113,7 +114,7 @@ impl<const N: usize> Sensors<N> {
     }
 
     /// The settings.
-    pub fn config(&self) -> &SensorConfig<N> {
+    pub fn config(&self) -> &SensorConfig<N, T> {
         &self.cfg
     }
 
@@ -138,14 +139,14 @@ impl<const N: usize> Sensors<N> {
         }
         let u1 = 1.0 - self.uniform();
         let u2 = self.uniform();
-        let rho = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (core::f64::consts::TAU * u2).sin_cos();
+        let rho = ComplexField::sqrt(-2.0 * ComplexField::ln(u1));
+        let (s, c) = ComplexField::sin_cos(core::f64::consts::TAU * u2);
         self.spare = Some(rho * s);
         rho * c
     }
 
     /// The measurement of the tick whose true state is `x` (`None`: dropped).
-    pub fn measure(&mut self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+    pub fn measure(&mut self, x: &SVector<T, N>) -> Option<SVector<T, N>> {
         let cap = MAX_LATENCY + 1;
         self.head = if self.len == 0 {
             0
@@ -160,7 +161,7 @@ impl<const N: usize> Sensors<N> {
         if self.noisy {
             for i in 0..N {
                 let n = self.normal();
-                y[i] += self.cfg.noise[i] * n;
+                y[i] += self.cfg.noise[i] * T::c(n);
             }
         }
         if dropped {
@@ -173,18 +174,18 @@ impl<const N: usize> Sensors<N> {
 }
 
 /// What the actuators make of a command.
-pub trait Actuators<Cmd: Copy> {
+pub trait Actuators<Cmd: Copy, T: Real = f64> {
     /// The applied command for `command` over a period `dt`.
-    fn apply(&mut self, command: &Cmd, dt: f64) -> Cmd;
+    fn apply(&mut self, command: &Cmd, dt: T) -> Cmd;
 }
 
 /// Actuators that apply every command as it is.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Ideal;
 
-impl<Cmd: Copy> Actuators<Cmd> for Ideal {
+impl<Cmd: Copy, T: Real> Actuators<Cmd, T> for Ideal {
     #[inline]
-    fn apply(&mut self, command: &Cmd, _dt: f64) -> Cmd {
+    fn apply(&mut self, command: &Cmd, _dt: T) -> Cmd {
         *command
     }
 }
@@ -192,33 +193,30 @@ impl<Cmd: Copy> Actuators<Cmd> for Ideal {
 /// 2-D actuator limits (SPEC §13): |F| ≤ F_max, |Γ| ≤ Γ_max, and optional
 /// rate limits |Ḟ| ≤ F_rate_max, |Γ̇| ≤ Γ_rate_max (`inf`: none).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ActuatorLimits2 {
+pub struct ActuatorLimits2<T: Real = f64> {
     /// N.
-    pub f_max: f64,
+    pub f_max: T,
     /// N m.
-    pub gamma_max: f64,
+    pub gamma_max: T,
     /// N/s.
-    pub f_rate_max: f64,
+    pub f_rate_max: T,
     /// N m/s.
-    pub gamma_rate_max: f64,
+    pub gamma_rate_max: T,
 }
 
-impl ActuatorLimits2 {
+impl<T: Real> ActuatorLimits2<T> {
     /// No limit on anything.
-    pub const NONE: ActuatorLimits2 = ActuatorLimits2 {
-        f_max: f64::INFINITY,
-        gamma_max: f64::INFINITY,
-        f_rate_max: f64::INFINITY,
-        gamma_rate_max: f64::INFINITY,
-    };
+    pub fn none() -> Self {
+        ActuatorLimits2 {
+            f_max: T::INFINITY,
+            gamma_max: T::INFINITY,
+            f_rate_max: T::INFINITY,
+            gamma_rate_max: T::INFINITY,
+        }
+    }
 
     /// Validated limits: each > 0 (`inf`: none).
-    pub fn new(
-        f_max: f64,
-        gamma_max: f64,
-        f_rate_max: f64,
-        gamma_rate_max: f64,
-    ) -> Result<Self, Error> {
+    pub fn new(f_max: T, gamma_max: T, f_rate_max: T, gamma_rate_max: T) -> Result<Self, Error> {
         for (field, v) in [
             ("F_max", f_max),
             ("Gamma_max", gamma_max),
@@ -228,10 +226,10 @@ impl ActuatorLimits2 {
             if v.is_nan() {
                 return Err(Error::NotFinite { field });
             }
-            if !(v > 0.0) {
+            if !(v > T::c(0.0)) {
                 return Err(Error::OutOfRange {
                     field,
-                    value: v,
+                    value: v.to_f64(),
                     allowed: "(0, inf]",
                 });
             }
@@ -248,28 +246,28 @@ impl ActuatorLimits2 {
 /// The limited 2-D actuators: the limits and the last applied command (zero
 /// before the first tick: the actuators start at rest).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Limited2 {
-    limits: ActuatorLimits2,
-    prev: Forces2,
+pub struct Limited2<T: Real = f64> {
+    limits: ActuatorLimits2<T>,
+    prev: Forces2<T>,
 }
 
-impl Limited2 {
+impl<T: Real> Limited2<T> {
     /// Actuators at rest with `limits`.
-    pub fn new(limits: ActuatorLimits2) -> Self {
+    pub fn new(limits: ActuatorLimits2<T>) -> Self {
         Limited2 {
             limits,
             prev: Forces2::default(),
         }
     }
     /// The limits.
-    pub fn limits(&self) -> &ActuatorLimits2 {
+    pub fn limits(&self) -> &ActuatorLimits2<T> {
         &self.limits
     }
 }
 
 /// a moved towards `c` by at most `rate·dt`, then clamped to ±`max`.
 #[inline]
-fn limit(c: f64, prev: f64, max: f64, rate: f64, dt: f64) -> f64 {
+fn limit<T: Real>(c: T, prev: T, max: T, rate: T, dt: T) -> T {
     let a = if rate.is_finite() {
         let step = rate * dt;
         prev + (c - prev).clamp(-step, step)
@@ -279,9 +277,9 @@ fn limit(c: f64, prev: f64, max: f64, rate: f64, dt: f64) -> f64 {
     a.clamp(-max, max)
 }
 
-impl Actuators<Forces2> for Limited2 {
+impl<T: Real> Actuators<Forces2<T>, T> for Limited2<T> {
     #[inline]
-    fn apply(&mut self, command: &Forces2, dt: f64) -> Forces2 {
+    fn apply(&mut self, command: &Forces2<T>, dt: T) -> Forces2<T> {
         let l = &self.limits;
         let a = Forces2 {
             f: limit(command.f, self.prev.f, l.f_max, l.f_rate_max, dt),
@@ -300,15 +298,15 @@ impl Actuators<Forces2> for Limited2 {
 
 /// One recorded tick of a realistic run.
 #[derive(Clone, Copy, Debug)]
-pub struct RealSample<'a, const N: usize, C: Controller<N>> {
+pub struct RealSample<'a, const N: usize, C: Controller<N, T>, T: Real = f64> {
     /// Tick index k.
     pub k: usize,
     /// Time t_k = k·dt, s.
-    pub t: f64,
+    pub t: T,
     /// The true state x_k (metrics are computed on it).
-    pub state: &'a SVector<f64, N>,
+    pub state: &'a SVector<T, N>,
     /// What the controller saw (`None`: a dropout).
-    pub measurement: Option<&'a SVector<f64, N>>,
+    pub measurement: Option<&'a SVector<T, N>>,
     /// The command of this tick (the law's, the held one or the safe one).
     pub command: &'a C::Command,
     /// The command the actuators applied.
@@ -325,22 +323,22 @@ pub struct RealSample<'a, const N: usize, C: Controller<N>> {
 /// (module documentation). A failure (non-finite state, an invalid `dt`, an
 /// error of the law on a valid measurement) ends the run as in
 /// [`crate::sim::run`].
-pub fn run_realistic<const N: usize, P, C, A, S>(
+pub fn run_realistic<T: Real, const N: usize, P, C, A, S>(
     plant: &P,
-    supervisor: &mut Supervisor<C, N>,
+    supervisor: &mut Supervisor<C, N, T>,
     actuators: &mut A,
-    sensors: &mut Sensors<N>,
-    x0: &SVector<f64, N>,
-    cfg: &SimConfig,
+    sensors: &mut Sensors<N, T>,
+    x0: &SVector<T, N>,
+    cfg: &SimConfig<T>,
     mut sink: S,
-) -> Outcome
+) -> Outcome<T>
 where
-    P: Plant<N>,
-    C: Controller<N, Command = P::Input>,
+    P: Plant<N, T>,
+    C: Controller<N, T, Command = P::Input>,
     C::Command: FiniteCommand,
     C::Diagnostics: Default,
-    A: Actuators<C::Command>,
-    S: FnMut(&RealSample<'_, N, C>),
+    A: Actuators<C::Command, T>,
+    S: FnMut(&RealSample<'_, N, C, T>),
 {
     let mut x = *x0;
     let mut failure = None;
@@ -348,7 +346,7 @@ where
     let mut held = P::Input::default();
     let imu = supervisor.inner().uses_rates();
     for k in 0..=cfg.steps {
-        let t = k as f64 * cfg.dt;
+        let t = T::from_count(k) * cfg.dt;
         if !x.iter().all(|v| v.is_finite()) {
             failure = Some(Failure {
                 step: k,

@@ -151,7 +151,7 @@ fn invalid_time_steps_are_errors_and_change_nothing() {
     }
     assert_eq!(s, before);
     // Bad policies are configuration errors naming the field.
-    let z = Forces2::default();
+    let z = Forces2::<f64>::default();
     assert_eq!(
         FaultPolicy::new(0.0, 1.0, z).unwrap_err().field(),
         "timeout"
@@ -412,4 +412,69 @@ fn noisy_and_dropping_sensors_keep_the_loop_bounded() {
             assert!(worst_late < 1.0, "{worst_late}");
         }
     }
+}
+
+/// The fault policy and the realistic loop in f32 (firmware precision): the
+/// same hold/stale behaviour, and LS07 with the noise, 10 % dropouts
+/// and limits stays bounded and ends within centimetres of the f64 run.
+#[test]
+fn f32_supervisor_and_realistic_loop() {
+    let plant = Infante::<f32>::infante();
+    let path: Path2<f32> = Polynomial::table_i().into();
+    let ctrl = Backstepping::new(plant, path, Gains2::ls07(), 0.0).unwrap();
+    let safe = Forces2 {
+        f: 1.0_f32,
+        gamma: 0.0,
+    };
+    let mut s = Supervisor::new(
+        ctrl.clone(),
+        FaultPolicy::new(0.055_f32, 0.5, safe).unwrap(),
+    );
+    let x = Vector6::<f32>::new(-20.0, 30.0, 0.0, 0.5, 0.0, 0.0);
+    let ok = s.step(Some(&x), 0.01).unwrap().command;
+    let mut nan = x;
+    nan[2] = f32::NAN;
+    assert_eq!(s.step(Some(&nan), 0.01).unwrap().command, ok);
+    for _ in 0..5 {
+        s.step(None, 0.01).unwrap();
+    }
+    assert_eq!(s.step(None, 0.01).unwrap().status, Status::Stale);
+    assert!(s.step(Some(&x), f32::NAN).is_err());
+
+    let sigma = [0.1, 0.1, 0.01, 0.02, 0.02, 0.005];
+    let lim = [2000.0, 2000.0, 1e5, 1e5];
+    let end32 = {
+        let mut sup = Supervisor::new(ctrl, FaultPolicy::default());
+        let mut sensors = Sensors::new(
+            SensorConfig::new(sigma.map(|v| v as f32), 1, 0.1).unwrap(),
+            0,
+        );
+        let mut act = Limited2::new(
+            ActuatorLimits2::new(lim[0] as f32, lim[1] as f32, lim[2] as f32, lim[3] as f32)
+                .unwrap(),
+        );
+        let cfg = SimConfig::new(0.01_f32, 100.0, 1).unwrap();
+        let mut end = [0.0_f32; 2];
+        let out = run_realistic(&plant, &mut sup, &mut act, &mut sensors, &x, &cfg, |s| {
+            end = [s.state[0], s.state[1]];
+        });
+        assert!(out.failure.is_none(), "{out:?}");
+        assert!(sup.counts().hold > 800);
+        end
+    };
+    let end64 = {
+        let plant = Infante::infante();
+        let mut sup = Supervisor::new(dynamic(), FaultPolicy::default());
+        let mut sensors = Sensors::new(SensorConfig::new(sigma, 1, 0.1).unwrap(), 0);
+        let mut act = Limited2::new(ActuatorLimits2::new(lim[0], lim[1], lim[2], lim[3]).unwrap());
+        let cfg = SimConfig::new(DT, 100.0, 1).unwrap();
+        let mut end = [0.0; 2];
+        run_realistic(&plant, &mut sup, &mut act, &mut sensors, &x0(), &cfg, |s| {
+            end = [s.state[0], s.state[1]];
+        });
+        end
+    };
+    let gap = (end32[0] as f64 - end64[0]).hypot(end32[1] as f64 - end64[1]);
+    eprintln!("f32 vs f64 realistic LS07 end position: {gap:.3e} m");
+    assert!(gap < 0.05, "{gap}");
 }

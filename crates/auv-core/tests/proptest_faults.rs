@@ -11,6 +11,7 @@ use auv_core::control::{
 };
 use auv_core::model::{DoPan, Infante};
 use auv_core::path::{Circle, Helix, Path2, Path3, Polynomial, Spline2};
+use auv_core::Real;
 use nalgebra::SVector;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -66,9 +67,9 @@ fn draw<const N: usize>(
 
 /// Run every tick through a fresh copy of the controller and through a
 /// supervised copy; check the property.
-fn check<const N: usize, C>(name: &str, make: impl Fn() -> C, typical: [f64; N])
+fn check<const N: usize, T: Real, C>(name: &str, make: impl Fn() -> C, typical: [f64; N])
 where
-    C: Controller<N> + Clone,
+    C: Controller<N, T> + Clone,
     C::Command: FiniteCommand + Default,
     C::Diagnostics: Default,
 {
@@ -82,11 +83,17 @@ where
     let ran = std::cell::Cell::new(0u64);
     let result = runner.run(&any::<u64>(), |seed| {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let seq: Vec<_> = (0..TICKS).map(|_| draw(&mut rng, &typical)).collect();
+        // Drawn in f64, rounded to the controller's precision.
+        let seq: Vec<_> = (0..TICKS)
+            .map(|_| {
+                let (x, dt) = draw(&mut rng, &typical);
+                (x.map(|x| x.map(T::c)), T::c(dt))
+            })
+            .collect();
         let mut raw = make();
         let mut sup = Supervisor::new(
             make(),
-            FaultPolicy::new(0.2, 0.1, C::Command::default()).unwrap(),
+            FaultPolicy::new(T::c(0.2), T::c(0.1), C::Command::default()).unwrap(),
         );
         for (x, dt) in &seq {
             if let Some(x) = x {
@@ -118,7 +125,7 @@ where
                 }
                 Err(_) => {
                     prop_assert!(
-                        sup.step(None, 0.01).is_ok(),
+                        sup.step(None, T::c(0.01)).is_ok(),
                         "{name}: a hold after an error"
                     );
                     sup.reset();
@@ -171,6 +178,28 @@ fn dynamic_never_panics() {
             STATE2,
         );
     }
+}
+
+#[test]
+fn f32_dynamic_and_robust_never_panic() {
+    let path: Path2<f32> = Polynomial::table_i().into();
+    check(
+        "dynamic f32",
+        || Backstepping::new(Infante::<f32>::infante(), path.clone(), Gains2::ls07(), 0.0).unwrap(),
+        STATE2,
+    );
+    let cfg = RobustConfig::new(
+        Gains2::LS07,
+        LJ08_Q_BOUNDS,
+        DEFAULT_LAMBDA_P,
+        DEFAULT_LAMBDA_D,
+    )
+    .cast::<f32>();
+    check(
+        "robust f32",
+        || Robust::new(Infante::<f32>::infante(), path.clone(), cfg, 0.0).unwrap(),
+        STATE2,
+    );
 }
 
 #[test]

@@ -7,13 +7,11 @@
 //! gives it.
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
-use auv_core::control::FaultPolicy;
 use auv_core::control::{
     FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, Q3Rule, RobustConfig,
     Variant,
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
-use auv_core::model::Forces2 as Forces2Preset;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
 use auv_core::realistic::MAX_LATENCY;
 use pyo3::prelude::*;
@@ -206,8 +204,8 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         }),
         "disturbance" => dict!(py, { "z21_sudden_window" => Z21_SUDDEN_WINDOW }),
         "faults" => dict!(py, {
-            "timeout" => FaultPolicy::<Forces2Preset>::DEFAULT_TIMEOUT,
-            "gap_limit" => FaultPolicy::<Forces2Preset>::DEFAULT_GAP_LIMIT,
+            "timeout" => auv_core::control::supervisor::DEFAULT_TIMEOUT,
+            "gap_limit" => auv_core::control::supervisor::DEFAULT_GAP_LIMIT,
         }),
         "sensors" => dict!(py, { "max_latency" => MAX_LATENCY }),
     }))

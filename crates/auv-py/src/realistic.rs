@@ -51,8 +51,8 @@ impl Options {
             }
         };
         let faults = faults.unwrap_or((
-            FaultPolicy::<Forces2>::DEFAULT_TIMEOUT,
-            FaultPolicy::<Forces2>::DEFAULT_GAP_LIMIT,
+            auv_core::control::supervisor::DEFAULT_TIMEOUT,
+            auv_core::control::supervisor::DEFAULT_GAP_LIMIT,
             [0.0; 2],
         ));
         // Validated here once, for the message; each run builds its own.
@@ -351,7 +351,7 @@ pub struct PySupervised {
 #[pymethods]
 impl PySupervised {
     #[new]
-    #[pyo3(signature = (controller, *, timeout = FaultPolicy::<Forces2>::DEFAULT_TIMEOUT, gap_limit = FaultPolicy::<Forces2>::DEFAULT_GAP_LIMIT, safe_command = [0.0, 0.0]))]
+    #[pyo3(signature = (controller, *, timeout = auv_core::control::supervisor::DEFAULT_TIMEOUT, gap_limit = auv_core::control::supervisor::DEFAULT_GAP_LIMIT, safe_command = [0.0, 0.0]))]
     fn new(
         controller: &Bound<'_, PyAny>,
         timeout: f64,

@@ -31,6 +31,7 @@
 
 use super::{Controller, FiniteCommand};
 use crate::error::{Error, RunError};
+use crate::Real;
 use nalgebra::SVector;
 
 /// What a supervised tick did.
@@ -64,27 +65,27 @@ impl Status {
 
 /// The fault policy's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaultPolicy<Cmd> {
+pub struct FaultPolicy<Cmd, T: Real = f64> {
     /// Time without a valid measurement after which the safe command replaces
     /// the held one, s (> 0; `inf`: never).
-    pub timeout: f64,
+    pub timeout: T,
     /// Gap in the measurements beyond which the controller recovers
     /// (integrators reset, target re-initialised), s (> 0; `inf`: never).
-    pub gap_limit: f64,
+    pub gap_limit: T,
     /// The command sent when the measurement is stale (finite).
     pub safe_command: Cmd,
 }
 
-impl<Cmd: FiniteCommand + Default> FaultPolicy<Cmd> {
-    /// Default timeout, s: one second without a measurement (100 ticks at
-    /// the bundled scenarios' 100 Hz).
-    pub const DEFAULT_TIMEOUT: f64 = 1.0;
-    /// Default gap limit, s.
-    pub const DEFAULT_GAP_LIMIT: f64 = 0.5;
+/// Default timeout of a [`FaultPolicy`], s: one second without a
+/// measurement (100 ticks at the bundled scenarios' 100 Hz).
+pub const DEFAULT_TIMEOUT: f64 = 1.0;
+/// Default gap limit of a [`FaultPolicy`], s.
+pub const DEFAULT_GAP_LIMIT: f64 = 0.5;
 
+impl<Cmd: FiniteCommand + Default, T: Real> FaultPolicy<Cmd, T> {
     /// Validated policy: `timeout`, `gap_limit` > 0 (infinity allowed), a
     /// finite `safe_command`.
-    pub fn new(timeout: f64, gap_limit: f64, safe_command: Cmd) -> Result<Self, Error> {
+    pub fn new(timeout: T, gap_limit: T, safe_command: Cmd) -> Result<Self, Error> {
         positive_or_inf("timeout", timeout)?;
         positive_or_inf("gap_limit", gap_limit)?;
         if !safe_command.is_finite() {
@@ -100,26 +101,26 @@ impl<Cmd: FiniteCommand + Default> FaultPolicy<Cmd> {
     }
 }
 
-impl<Cmd: FiniteCommand + Default> Default for FaultPolicy<Cmd> {
-    /// [`Self::DEFAULT_TIMEOUT`], [`Self::DEFAULT_GAP_LIMIT`], a zero safe command.
+impl<Cmd: FiniteCommand + Default, T: Real> Default for FaultPolicy<Cmd, T> {
+    /// [`DEFAULT_TIMEOUT`], [`DEFAULT_GAP_LIMIT`], a zero safe command.
     fn default() -> Self {
         FaultPolicy {
-            timeout: Self::DEFAULT_TIMEOUT,
-            gap_limit: Self::DEFAULT_GAP_LIMIT,
+            timeout: T::c(DEFAULT_TIMEOUT),
+            gap_limit: T::c(DEFAULT_GAP_LIMIT),
             safe_command: Cmd::default(),
         }
     }
 }
 
-fn positive_or_inf(field: &'static str, v: f64) -> Result<f64, Error> {
-    if v > 0.0 {
+fn positive_or_inf<T: Real>(field: &'static str, v: T) -> Result<T, Error> {
+    if v > T::c(0.0) {
         Ok(v)
     } else if v.is_nan() {
         Err(Error::NotFinite { field })
     } else {
         Err(Error::OutOfRange {
             field,
-            value: v,
+            value: v.to_f64(),
             allowed: "(0, inf]",
         })
     }
@@ -148,32 +149,32 @@ pub struct Tick<Cmd, D> {
 
 /// A controller under the fault policy (module documentation).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Supervisor<C: Controller<N>, const N: usize> {
+pub struct Supervisor<C: Controller<N, T>, const N: usize, T: Real = f64> {
     inner: C,
-    policy: FaultPolicy<C::Command>,
+    policy: FaultPolicy<C::Command, T>,
     last: C::Command,
     last_diag: C::Diagnostics,
     /// Time since the last valid measurement, not counting the coming tick, s.
-    missing: f64,
+    missing: T,
     /// A valid measurement has been seen since the start or the last reset.
     started: bool,
     counts: FaultCounts,
 }
 
-impl<C, const N: usize> Supervisor<C, N>
+impl<C, const N: usize, T: Real> Supervisor<C, N, T>
 where
-    C: Controller<N>,
+    C: Controller<N, T>,
     C::Command: FiniteCommand,
     C::Diagnostics: Default,
 {
     /// `inner` under `policy`.
-    pub fn new(inner: C, policy: FaultPolicy<C::Command>) -> Self {
+    pub fn new(inner: C, policy: FaultPolicy<C::Command, T>) -> Self {
         Supervisor {
             inner,
             last: policy.safe_command,
             policy,
             last_diag: C::Diagnostics::default(),
-            missing: 0.0,
+            missing: T::c(0.0),
             started: false,
             counts: FaultCounts::default(),
         }
@@ -183,11 +184,11 @@ where
     /// seconds (module documentation).
     pub fn step(
         &mut self,
-        x: Option<&SVector<f64, N>>,
-        dt: f64,
+        x: Option<&SVector<T, N>>,
+        dt: T,
     ) -> Result<Tick<C::Command, C::Diagnostics>, RunError> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(RunError::InvalidTimeStep { dt });
+        if !(dt > T::c(0.0) && dt.is_finite()) {
+            return Err(RunError::InvalidTimeStep { dt: dt.to_f64() });
         }
         let valid = x.filter(|x| x.iter().all(|v| v.is_finite()));
         let Some(x) = valid else {
@@ -227,7 +228,7 @@ where
             _ => self.counts.ok += 1,
         }
         self.started = true;
-        self.missing = 0.0;
+        self.missing = T::c(0.0);
         self.last = command;
         self.last_diag = diagnostics;
         Ok(Tick {
@@ -250,7 +251,7 @@ where
         self.inner.reset();
         self.last = self.policy.safe_command;
         self.last_diag = C::Diagnostics::default();
-        self.missing = 0.0;
+        self.missing = T::c(0.0);
         self.started = false;
         self.counts = FaultCounts::default();
     }
@@ -258,7 +259,7 @@ where
     /// Bumpless start from the current state `x` with the actuators holding
     /// `applied` ([`Controller::bumpless_start`]); `applied` becomes the held
     /// command. A non-finite `x` or `applied` is an error and changes nothing.
-    pub fn start_from(&mut self, x: &SVector<f64, N>, applied: C::Command) -> Result<(), RunError> {
+    pub fn start_from(&mut self, x: &SVector<T, N>, applied: C::Command) -> Result<(), RunError> {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(RunError::NonFiniteState);
         }
@@ -267,7 +268,7 @@ where
         }
         self.inner.bumpless_start(x, &applied)?;
         self.last = applied;
-        self.missing = 0.0;
+        self.missing = T::c(0.0);
         self.started = true;
         Ok(())
     }
@@ -281,7 +282,7 @@ where
         &mut self.inner
     }
     /// The policy.
-    pub fn policy(&self) -> &FaultPolicy<C::Command> {
+    pub fn policy(&self) -> &FaultPolicy<C::Command, T> {
         &self.policy
     }
     /// The command held on a `Hold` tick.
@@ -293,7 +294,7 @@ where
         self.counts
     }
     /// Time since the last valid measurement, s.
-    pub fn missing(&self) -> f64 {
+    pub fn missing(&self) -> T {
         self.missing
     }
 }

@@ -21,28 +21,28 @@ use crate::error::{finite, Error, RunError};
 use crate::integrate::rk4_scalar;
 use crate::math;
 use crate::path::{Frame2, Path};
-use core::f64::consts::FRAC_PI_2;
+use crate::Real;
 
 pub mod three;
 
 /// Geometric path-following errors of a planar vehicle.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Errors2 {
+pub struct Errors2<T: Real = f64> {
     /// Along-track error s1, m.
-    pub s1: f64,
+    pub s1: T,
     /// Cross-track error y1, m (positive to the left of the path).
-    pub y1: f64,
+    pub y1: T,
     /// Angle of the velocity to the path tangent ψ = ψ_B + β − ψ_F, rad, wrapped to (−π, π].
-    pub psi: f64,
+    pub psi: T,
     /// Sideslip β = atan2(v, u), rad.
-    pub beta: f64,
+    pub beta: T,
     /// Total speed v_t, m/s.
-    pub vt: f64,
+    pub vt: T,
 }
 
 /// Errors of the vehicle at `(x, y, ψ_B, u, v)` with respect to `frame`.
 #[inline]
-pub fn errors2(x: f64, y: f64, psi_b: f64, u: f64, v: f64, frame: &Frame2) -> Errors2 {
+pub fn errors2<T: Real>(x: T, y: T, psi_b: T, u: T, v: T, frame: &Frame2<T>) -> Errors2<T> {
     let (sf, cf) = math::sin_cos(frame.psi_f);
     let dx = x - frame.p[0];
     let dy = y - frame.p[1];
@@ -58,19 +58,19 @@ pub fn errors2(x: f64, y: f64, psi_b: f64, u: f64, v: f64, frame: &Frame2) -> Er
 
 /// Approach angle δ(y1) = −ψ_a tanh(k_δ y1) and its derivatives (LS07 eq. 8).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ApproachAngle {
-    psi_a: f64,
-    k_delta: f64,
+pub struct ApproachAngle<T: Real = f64> {
+    psi_a: T,
+    k_delta: T,
 }
 
-impl ApproachAngle {
+impl<T: Real> ApproachAngle<T> {
     /// `psi_a` ∈ (0, π/2) rad, `k_delta` > 0 (1/m).
-    pub fn new(psi_a: f64, k_delta: f64) -> Result<Self, Error> {
+    pub fn new(psi_a: T, k_delta: T) -> Result<Self, Error> {
         finite("psi_a", psi_a)?;
-        if !(psi_a > 0.0 && psi_a < FRAC_PI_2) {
+        if !(psi_a > T::c(0.0) && psi_a < T::frac_pi_2()) {
             return Err(Error::OutOfRange {
                 field: "psi_a",
-                value: psi_a,
+                value: psi_a.to_f64(),
                 allowed: "(0, pi/2)",
             });
         }
@@ -80,14 +80,14 @@ impl ApproachAngle {
 
     /// (δ, dδ/dy1, d²δ/dy1²).
     #[inline]
-    pub fn eval(&self, y1: f64) -> (f64, f64, f64) {
+    pub fn eval(&self, y1: T) -> (T, T, T) {
         let k = self.k_delta;
         let t = math::tanh(k * y1);
-        let sech2 = 1.0 - t * t;
+        let sech2 = T::c(1.0) - t * t;
         (
             -self.psi_a * t,
             -self.psi_a * k * sech2,
-            2.0 * self.psi_a * k * k * sech2 * t,
+            T::c(2.0) * self.psi_a * k * k * sech2 * t,
         )
     }
 }
@@ -96,17 +96,17 @@ impl ApproachAngle {
 /// step of dμ/dτ = ṡ/|P′(μ)| with ṡ held, so the target moves by ṡ·dt of arc
 /// length (exactly on paths with constant |P′|).
 #[inline]
-pub fn advance_target<const D: usize, P: Path<D> + ?Sized>(
+pub fn advance_target<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
     path: &P,
-    mu: f64,
-    sdot: f64,
-    dt: f64,
-) -> Result<f64, RunError> {
+    mu: T,
+    sdot: T,
+    dt: T,
+) -> Result<T, RunError> {
     let next = rk4_scalar(|m| sdot / path.speed(m), mu, dt);
     if next.is_finite() {
         Ok(next)
     } else {
-        Err(RunError::PathNotRegular { mu })
+        Err(RunError::PathNotRegular { mu: mu.to_f64() })
     }
 }
 
@@ -125,24 +125,27 @@ const PROJECT_ITERATIONS: usize = 12;
 /// for a maximum of the distance) the step is μ += s1/|P′|, a descent step of
 /// |q − P(μ)|² (its μ-derivative is −2|P′| s1). A fixed number of iterations,
 /// no allocation; the result is finite or an error.
-pub fn project_target<P: Path<2> + ?Sized>(
+pub fn project_target<T: Real, P: Path<2, T> + ?Sized>(
     path: &P,
-    q: [f64; 2],
-    mu: f64,
-) -> Result<f64, RunError> {
-    let mut mu = finite("mu", mu).map_err(|_| RunError::PathNotRegular { mu })?;
+    q: [T; 2],
+    mu: T,
+) -> Result<T, RunError> {
+    let not_regular = |mu: T| RunError::PathNotRegular { mu: mu.to_f64() };
+    let mut mu = finite("mu", mu).map_err(|_| not_regular(mu))?;
+    let (one, half) = (T::c(1.0), T::c(0.5));
+    // Converged when s1 is at the rounding level of the coordinates.
+    let tol = T::c(4.0) * T::EPSILON * (one + q[0].abs() + q[1].abs());
     for _ in 0..PROJECT_ITERATIONS {
-        let frame = Frame2::from_point(&path.point(mu)).ok_or(RunError::PathNotRegular { mu })?;
-        let e = errors2(q[0], q[1], frame.psi_f, 1.0, 0.0, &frame);
-        let curv = 1.0 - frame.cc * e.y1;
-        let slope = frame.speed * if curv > 0.5 { curv } else { 1.0 };
-        let step = e.s1 / slope;
-        let next = mu + step;
+        let frame = Frame2::from_point(&path.point(mu)).ok_or_else(|| not_regular(mu))?;
+        let e = errors2(q[0], q[1], frame.psi_f, one, T::c(0.0), &frame);
+        let curv = one - frame.cc * e.y1;
+        let slope = frame.speed * if curv > half { curv } else { one };
+        let next = mu + e.s1 / slope;
         if !next.is_finite() {
-            return Err(RunError::PathNotRegular { mu });
+            return Err(not_regular(mu));
         }
         mu = next;
-        if e.s1.abs() <= 1e-12 * (1.0 + q[0].abs() + q[1].abs()) {
+        if e.s1.abs() <= tol {
             break;
         }
     }
@@ -152,10 +155,11 @@ pub fn project_target<P: Path<2> + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::FRAC_PI_2;
 
     #[test]
     fn approach_angle_derivatives_match_finite_differences() {
-        let a = ApproachAngle::new(0.7, 0.8).unwrap();
+        let a = ApproachAngle::<f64>::new(0.7, 0.8).unwrap();
         for &y in &[-3.0, -0.4, 0.0, 0.3, 2.5] {
             let h = 1e-5;
             let (_, d1, d2) = a.eval(y);
@@ -176,26 +180,32 @@ mod tests {
         assert_eq!(ApproachAngle::new(0.5, 0.0).unwrap_err().field(), "k_delta");
     }
 
-    #[test]
-    fn project_target_finds_the_foot_of_the_normal() {
+    /// The foot of the normal, in precision `T` (tolerance `tol` m on s1).
+    fn foot_of_the_normal<T: Real>(tol: f64) {
         use crate::path::{Circle, Polynomial};
+        let c = T::c;
         // Circle of radius 20 about the origin: the foot of the normal from
         // (30, 30) is at angle π/4, arc length 20·π/4.
-        let c = Circle::new([0.0, 0.0], 20.0, false).unwrap();
-        let mu = project_target(&c, [30.0, 30.0], 0.3).unwrap();
-        assert!(
-            (mu - 20.0 * core::f64::consts::FRAC_PI_4).abs() < 1e-9,
-            "{mu}"
-        );
+        let circle = Circle::<T>::new([c(0.0), c(0.0)], c(20.0), false).unwrap();
+        let mu = project_target(&circle, [c(30.0), c(30.0)], c(0.3)).unwrap();
+        let exact = 20.0 * core::f64::consts::FRAC_PI_4;
+        assert!((mu.to_f64() - exact).abs() < 100.0 * tol, "{mu}");
         // Table I polynomial: s1 = 0 at the result (from a guess 3 off).
-        let p = Polynomial::table_i();
-        let q = [20.0, 14.0];
-        let mu = project_target(&p, q, 22.0).unwrap();
+        let p = Polynomial::<T>::table_i();
+        let q = [c(20.0), c(14.0)];
+        let mu = project_target(&p, q, c(22.0)).unwrap();
         let f = Frame2::from_point(&p.point(mu)).unwrap();
-        let e = errors2(q[0], q[1], 0.0, 1.0, 0.0, &f);
-        assert!(e.s1.abs() < 1e-9, "s1 = {}", e.s1);
+        let e = errors2(q[0], q[1], c(0.0), c(1.0), c(0.0), &f);
+        assert!(e.s1.abs().to_f64() < tol, "s1 = {}", e.s1);
         // Negative control: the guess itself is not a foot of the normal.
-        let f0 = Frame2::from_point(&p.point(22.0)).unwrap();
-        assert!(errors2(q[0], q[1], 0.0, 1.0, 0.0, &f0).s1.abs() > 0.5);
+        let f0 = Frame2::from_point(&p.point(c(22.0))).unwrap();
+        let e0 = errors2(q[0], q[1], c(0.0), c(1.0), c(0.0), &f0);
+        assert!(e0.s1.abs().to_f64() > 0.5);
+    }
+
+    #[test]
+    fn project_target_finds_the_foot_of_the_normal() {
+        foot_of_the_normal::<f64>(1e-9);
+        foot_of_the_normal::<f32>(1e-3);
     }
 }

@@ -24,6 +24,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
 mod presets;
+mod realistic;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -646,7 +647,7 @@ controller_class! {
         q1 = LJ08_Q_BOUNDS[0], q2 = LJ08_Q_BOUNDS[1], q3 = LJ08_Q_BOUNDS[2],
         lambda_p = DEFAULT_LAMBDA_P, lambda_d = DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
-        hysteresis = None, p_bounds = None, d_bounds = None
+        hysteresis = None, p_bounds = None, d_bounds = None, anti_windup = true
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -673,6 +674,7 @@ controller_class! {
         hysteresis: Option<&Bound<'_, PyAny>>,
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
+        anti_windup: bool,
     ) -> PyResult<Self> {
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
@@ -680,6 +682,7 @@ controller_class! {
         cfg.q3_rule = parse_q3_rule(q3_rule)?;
         cfg.switching = switching;
         cfg.dwell_time = dwell_time;
+        cfg.anti_windup = anti_windup;
         if let Some(h) = hysteresis {
             cfg.hysteresis = three(h, "hysteresis")?;
         }
@@ -942,8 +945,20 @@ where
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64
 /// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
+///
+/// Realistic conditions (SPEC §13; any of them switches the run to the
+/// realistic loop, `docs/realistic.md`): `limits` = (F_max, Gamma_max,
+/// F_rate_max, Gamma_rate_max) with `inf` for none; `sensors` = (noise σ of
+/// the six states, latency in ticks, dropout probability); `faults` =
+/// (timeout, gap_limit, safe_command); `seed` the random stream's. The
+/// realistic run also returns `F_applied`, `Gamma_applied`, `fault_status`
+/// (0 ok, 1 hold, 2 stale, 3 recovered), `y1_measured` (NaN where the law did
+/// not run), `faults` = dict(ok, hold, stale, recovered, dropouts) (robust:
+/// `frozen`, ticks of adaptation undone for F, Γ); its `s1`,
+/// `y1`, `psi_e` are those of the true state.
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, limits = None, sensors = None, faults = None, seed = 0))]
+#[allow(clippy::too_many_arguments)]
 fn simulate_2d<'py>(
     py: Python<'py>,
     plant: &Bound<'py, PyAny>,
@@ -952,11 +967,38 @@ fn simulate_2d<'py>(
     dt: f64,
     duration: f64,
     substeps: u32,
+    limits: Option<[f64; 4]>,
+    sensors: Option<([f64; 6], usize, f64)>,
+    faults: Option<(f64, f64, [f64; 2])>,
+    seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
     let plant = plant_arg(plant)?;
+    if limits.is_some() || sensors.is_some() || faults.is_some() {
+        let opts = realistic::Options::new(limits, sensors, faults, seed)?;
+        let (rec, extra, outcome, adaptive) =
+            realistic::simulate(py, plant, controller, &opts, x0, cfg)?;
+        let rows = rec.cols[0].len();
+        let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+        d.set_item("psi_wraps", rec.psi_wraps)?;
+        if adaptive {
+            d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
+            d.set_item("p_hat", matrix(py, rec.p_hat, rows, 7)?)?;
+            d.set_item("d_hat", matrix(py, rec.d_hat, rows, 3)?)?;
+            d.set_item("switches", rec.switches.to_vec())?;
+            d.set_item("frozen", extra.frozen.to_vec())?;
+        }
+        d.set_item("F_applied", PyArray1::from_vec(py, extra.f_applied))?;
+        d.set_item("Gamma_applied", PyArray1::from_vec(py, extra.gamma_applied))?;
+        d.set_item("fault_status", PyArray1::from_vec(py, extra.status))?;
+        d.set_item("y1_measured", PyArray1::from_vec(py, extra.y1_measured))?;
+        let counts = realistic::counts_dict(py, &extra.counts)?;
+        counts.set_item("dropouts", extra.dropouts)?;
+        d.set_item("faults", counts)?;
+        return Ok(d);
+    }
     let mut adaptive = false;
     let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
         let mut ctrl = c.borrow().inner.clone();
@@ -1030,6 +1072,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDynamic>()?;
     m.add_class::<PyRobust>()?;
     m.add_class::<PyInfanteRich>()?;
+    m.add_class::<realistic::PySupervised>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;

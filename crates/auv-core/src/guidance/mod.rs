@@ -110,6 +110,48 @@ pub fn advance_target<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
     }
 }
 
+/// Iterations of [`project_target`] (Newton converges in 3–5 near the path).
+const PROJECT_ITERATIONS: usize = 12;
+
+/// Re-initialise the virtual target from the vehicle position `q`: the
+/// parameter near `mu` where the along-track error vanishes, s1(μ) = 0 (the
+/// foot of the normal from q to the path), by Newton's method on
+///
+/// ```text
+/// s1(μ) = T(μ)·(q − P(μ)),   ds1/dμ = −|P′| (1 − c_c y1)
+/// ```
+/// (from dT/dμ = |P′| c_c N, dP/dμ = |P′| T). Where 1 − c_c y1 < ½ (the
+/// vehicle near or beyond the centre of curvature, where Newton would head
+/// for a maximum of the distance) the step is μ += s1/|P′|, a descent step of
+/// |q − P(μ)|² (its μ-derivative is −2|P′| s1). A fixed number of iterations,
+/// no allocation; the result is finite or an error.
+pub fn project_target<T: Real, P: Path<2, T> + ?Sized>(
+    path: &P,
+    q: [T; 2],
+    mu: T,
+) -> Result<T, RunError> {
+    let not_regular = |mu: T| RunError::PathNotRegular { mu: mu.to_f64() };
+    let mut mu = finite("mu", mu).map_err(|_| not_regular(mu))?;
+    let (one, half) = (T::c(1.0), T::c(0.5));
+    // Converged when s1 is at the rounding level of the coordinates.
+    let tol = T::c(4.0) * T::EPSILON * (one + q[0].abs() + q[1].abs());
+    for _ in 0..PROJECT_ITERATIONS {
+        let frame = Frame2::from_point(&path.point(mu)).ok_or_else(|| not_regular(mu))?;
+        let e = errors2(q[0], q[1], frame.psi_f, one, T::c(0.0), &frame);
+        let curv = one - frame.cc * e.y1;
+        let slope = frame.speed * if curv > half { curv } else { one };
+        let next = mu + e.s1 / slope;
+        if !next.is_finite() {
+            return Err(not_regular(mu));
+        }
+        mu = next;
+        if e.s1.abs() <= tol {
+            break;
+        }
+    }
+    Ok(mu)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +178,34 @@ mod tests {
         );
         assert_eq!(ApproachAngle::new(0.0, 1.0).unwrap_err().field(), "psi_a");
         assert_eq!(ApproachAngle::new(0.5, 0.0).unwrap_err().field(), "k_delta");
+    }
+
+    /// The foot of the normal, in precision `T` (tolerance `tol` m on s1).
+    fn foot_of_the_normal<T: Real>(tol: f64) {
+        use crate::path::{Circle, Polynomial};
+        let c = T::c;
+        // Circle of radius 20 about the origin: the foot of the normal from
+        // (30, 30) is at angle π/4, arc length 20·π/4.
+        let circle = Circle::<T>::new([c(0.0), c(0.0)], c(20.0), false).unwrap();
+        let mu = project_target(&circle, [c(30.0), c(30.0)], c(0.3)).unwrap();
+        let exact = 20.0 * core::f64::consts::FRAC_PI_4;
+        assert!((mu.to_f64() - exact).abs() < 100.0 * tol, "{mu}");
+        // Table I polynomial: s1 = 0 at the result (from a guess 3 off).
+        let p = Polynomial::<T>::table_i();
+        let q = [c(20.0), c(14.0)];
+        let mu = project_target(&p, q, c(22.0)).unwrap();
+        let f = Frame2::from_point(&p.point(mu)).unwrap();
+        let e = errors2(q[0], q[1], c(0.0), c(1.0), c(0.0), &f);
+        assert!(e.s1.abs().to_f64() < tol, "s1 = {}", e.s1);
+        // Negative control: the guess itself is not a foot of the normal.
+        let f0 = Frame2::from_point(&p.point(c(22.0))).unwrap();
+        let e0 = errors2(q[0], q[1], c(0.0), c(1.0), c(0.0), &f0);
+        assert!(e0.s1.abs().to_f64() > 0.5);
+    }
+
+    #[test]
+    fn project_target_finds_the_foot_of_the_normal() {
+        foot_of_the_normal::<f64>(1e-9);
+        foot_of_the_normal::<f32>(1e-3);
     }
 }

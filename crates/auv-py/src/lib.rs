@@ -22,6 +22,8 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
+use pyo3::IntoPyObjectExt;
+use std::sync::Arc;
 
 mod presets;
 mod three;
@@ -43,8 +45,51 @@ pub(crate) fn tick<const N: usize, C: Controller<N>>(
     Ok(cmd)
 }
 
+/// How an object was built: `functools.partial(cls, *args, **kwargs)` of
+/// its constructor's arguments, which `__reduce__` returns so that the
+/// object pickles (and crosses to a process pool, Dask or Ray).
+pub(crate) type Rebuild = Arc<Py<PyAny>>;
+
+/// `functools.partial(callable, *args, **kwargs)`.
+pub(crate) fn partial(
+    callable: &Bound<'_, PyAny>,
+    args: Vec<Bound<'_, PyAny>>,
+    kwargs: &Bound<'_, PyDict>,
+) -> PyResult<Rebuild> {
+    let py = callable.py();
+    let mut all = vec![callable.clone()];
+    all.extend(args);
+    let tuple = pyo3::types::PyTuple::new(py, all)?;
+    let p = py
+        .import("functools")?
+        .getattr("partial")?
+        .call(tuple, Some(kwargs))?;
+    Ok(Arc::new(p.unbind()))
+}
+
+/// `rebuild!(py, Class, (positional, ...), {keyword, ...})`: the
+/// [`Rebuild`] of a constructor call, from the `#[new]` arguments by name
+/// (evaluated before the body consumes them).
+macro_rules! rebuild {
+    ($py:expr, $cls:ty, ($($a:expr),*), {$($k:ident),*}) => {{
+        let kw = pyo3::types::PyDict::new($py);
+        $( kw.set_item(stringify!($k), &$k)?; )*
+        let args: Vec<Bound<'_, PyAny>> = vec![$( pyo3::IntoPyObjectExt::into_bound_py_any(&$a, $py)? ),*];
+        $crate::partial($py.get_type::<$cls>().as_any(), args, &kw)?
+    }};
+}
+pub(crate) use rebuild;
+
+/// `__reduce__` of a rebuildable object: `(partial, ())`.
+pub(crate) fn reduce<'py>(
+    py: Python<'py>,
+    r: &Rebuild,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    Ok((r.bind(py).clone(), pyo3::types::PyTuple::empty(py)))
+}
+
 /// A construction error as `ConfigError(message, key)`.
-fn config_err(e: Error) -> PyErr {
+pub(crate) fn config_err(e: Error) -> PyErr {
     ConfigError::new_err((e.to_string(), e.field()))
 }
 
@@ -173,11 +218,12 @@ macro_rules! controller_class {
         pub struct $rust {
             pub inner: $inner,
             last: $diag,
+            rebuild: $crate::Rebuild,
         }
 
         impl $rust {
-            fn wrap(inner: $inner) -> Self {
-                $rust { inner, last: <$diag>::default() }
+            fn wrap(inner: $inner, rebuild: $crate::Rebuild) -> Self {
+                $rust { inner, last: <$diag>::default(), rebuild }
             }
         }
 
@@ -194,6 +240,36 @@ macro_rules! controller_class {
             fn reset(&mut self) {
                 self.inner.reset();
                 self.last = <$diag>::default();
+            }
+
+            /// Pickle support: the constructor call. A controller pickles in
+            /// its initial state only (after construction or `reset()`):
+            /// the states `step` advances are not carried, so a stepped
+            /// controller refuses rather than come back silently reset.
+            fn __reduce__<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+                let mut fresh = self.inner.clone();
+                fresh.reset();
+                if fresh != self.inner || self.last != <$diag>::default() {
+                    return Err(pyo3::exceptions::PyTypeError::new_err(concat!(
+                        "a ", $name, " pickles in its initial state only: call reset() first ",
+                        "(the states step() advanced are not carried)"
+                    )));
+                }
+                $crate::reduce(py, &self.rebuild)
+            }
+
+            /// Equal: the same class, configuration and current state.
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                other
+                    .cast::<Self>()
+                    .map(|o| {
+                        let o = o.borrow();
+                        o.inner == self.inner && o.last == self.last
+                    })
+                    .unwrap_or(false)
             }
 
             $($body)*
@@ -281,6 +357,27 @@ impl PyInfante {
         )?;
         let inner = Infante::new(InfanteParams::from_array(values)).map_err(config_err)?;
         Ok(PyInfante { inner })
+    }
+
+    /// Pickle support: `Infante(**params)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![],
+            &params_dict(py, self.inner.params())?,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same parameters.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// Parameter names, in order.
@@ -398,10 +495,28 @@ pub(crate) fn named_dict<'py>(
 #[pyclass(name = "Path", module = "auvpath._core", subclass, frozen)]
 struct PyPath {
     inner: Path2,
+    rebuild: Rebuild,
 }
 
 #[pymethods]
 impl PyPath {
+    /// Pickle support: the constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same class and geometry.
+    fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> bool {
+        other.get_type().is(slf.get_type())
+            && other
+                .cast::<PyPath>()
+                .map(|o| o.get().inner == slf.get().inner)
+                .unwrap_or(false)
+    }
+
     /// (P, P′, P″, P‴) at `mu`, each an (x, y) tuple.
     #[allow(clippy::type_complexity)]
     fn point(&self, mu: f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]) {
@@ -446,9 +561,16 @@ struct PyLine;
 #[pymethods]
 impl PyLine {
     #[new]
-    fn new(start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyLine, (start, heading), {});
         let p = Line::new(start, heading).map_err(config_err)?;
-        Ok((PyLine, PyPath { inner: p.into() }))
+        Ok((
+            PyLine,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -461,9 +583,21 @@ struct PyCircle;
 impl PyCircle {
     #[new]
     #[pyo3(signature = (center, radius, clockwise = false))]
-    fn new(center: [f64; 2], radius: f64, clockwise: bool) -> PyResult<(Self, PyPath)> {
+    fn new(
+        py: Python<'_>,
+        center: [f64; 2],
+        radius: f64,
+        clockwise: bool,
+    ) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyCircle, (center, radius), { clockwise });
         let p = Circle::new(center, radius, clockwise).map_err(config_err)?;
-        Ok((PyCircle, PyPath { inner: p.into() }))
+        Ok((
+            PyCircle,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -474,9 +608,16 @@ struct PyPolynomial;
 #[pymethods]
 impl PyPolynomial {
     #[new]
-    fn new(x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyPolynomial, (x, y), {});
         let p = Polynomial::new(&x, &y).map_err(config_err)?;
-        Ok((PyPolynomial, PyPath { inner: p.into() }))
+        Ok((
+            PyPolynomial,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -490,10 +631,17 @@ struct PyWaypoints {
 #[pymethods]
 impl PyWaypoints {
     #[new]
-    fn new(points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyWaypoints, (points), {});
         let s = Spline2::new(&points).map_err(config_err)?;
         let knots = s.knots().to_vec();
-        Ok((PyWaypoints { knots }, PyPath { inner: s.into() }))
+        Ok((
+            PyWaypoints { knots },
+            PyPath {
+                inner: s.into(),
+                rebuild,
+            },
+        ))
     }
 
     /// μ at each waypoint.
@@ -530,6 +678,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -539,9 +688,10 @@ controller_class! {
             psi_a: f64,
             mu0: f64,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k_delta, psi_a, mu0 });
             let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
             Kinematic::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c, r))
                 .map_err(config_err)
         }
 
@@ -568,6 +718,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -580,9 +731,10 @@ controller_class! {
             psi_a: f64,
             mu0: f64,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0 });
             let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
             Backstepping::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c, r))
                 .map_err(config_err)
         }
 
@@ -650,6 +802,7 @@ controller_class! {
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         model: PyRef<'_, PyInfante>,
         path: PyRef<'_, PyPath>,
         u_d: f64,
@@ -674,6 +827,10 @@ controller_class! {
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
     ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (model, path), {
+            u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, q1, q2, q3, lambda_p, lambda_d,
+            variant, q3_rule, switching, dwell_time, hysteresis, p_bounds, d_bounds
+        });
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
         cfg.variant = parse_variant(variant)?;
@@ -698,7 +855,7 @@ controller_class! {
             }
         };
         Robust::new(model.inner, path.inner.clone(), cfg, mu0)
-            .map(Self::wrap)
+            .map(|c| Self::wrap(c, r))
             .map_err(config_err)
     }
 
@@ -783,6 +940,34 @@ impl PyInfanteRich {
         )
         .map_err(config_err)?;
         Ok(PyInfanteRich { inner })
+    }
+
+    /// Pickle support: `InfanteRich(base, munk=…, N_rr=…, surge_coriolis=…)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let base = PyInfante {
+            inner: *self.inner.base(),
+        };
+        let kw = PyDict::new(py);
+        kw.set_item("munk", self.inner.terms().munk)?;
+        kw.set_item("N_rr", self.inner.terms().n_rr)?;
+        kw.set_item("surge_coriolis", self.inner.terms().surge_coriolis)?;
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![base.into_bound_py_any(py)?],
+            &kw,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same base model and terms.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// The base model's parameters.

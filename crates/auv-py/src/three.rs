@@ -4,8 +4,9 @@
 
 use crate::presets::{Config3, CONFIGS_3D};
 use crate::{
-    config_err, controller_class, matrix, named_dict, plant_derivative, plant_step, run_config,
-    run_dict, run_err, type_name, with_overrides, ConfigError,
+    config_err, controller_class, matrix, named_dict, partial, plant_derivative, plant_step,
+    rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides, ConfigError,
+    Rebuild,
 };
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
@@ -20,6 +21,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pyo3::IntoPyObjectExt;
 
 type State = SVector<f64, 10>;
 
@@ -55,6 +57,27 @@ impl PyDoPan {
         )?;
         let inner = DoPan::new(DoPanParams::from_array(values)).map_err(config_err)?;
         Ok(PyDoPan { inner })
+    }
+
+    /// Pickle support: `DoPan(**params)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![],
+            &params_dict(py, self.inner.params())?,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same parameters.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// Parameter names, in order.
@@ -101,45 +124,80 @@ fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyD
 pub struct PyDisturbance {
     pub inner: Disturbance,
     kind: &'static str,
+    rebuild: Rebuild,
+}
+
+/// The [`Rebuild`] of a `Disturbance` static constructor `kind(*args)`.
+fn disturbance_rebuild(
+    py: Python<'_>,
+    kind: &str,
+    args: Vec<Bound<'_, PyAny>>,
+) -> PyResult<Rebuild> {
+    let f = py.get_type::<PyDisturbance>().getattr(kind)?;
+    partial(&f, args, &PyDict::new(py))
 }
 
 #[pymethods]
 impl PyDisturbance {
     /// No disturbance.
     #[staticmethod]
-    fn none() -> Self {
-        PyDisturbance {
+    fn none(py: Python<'_>) -> PyResult<Self> {
+        Ok(PyDisturbance {
             inner: Disturbance::None,
             kind: "none",
-        }
+            rebuild: disturbance_rebuild(py, "none", vec![])?,
+        })
     }
     /// Z21 eq. 42, with the 100–105 s sudden extra if `sudden`.
     #[staticmethod]
     #[pyo3(signature = (sudden = false))]
-    fn z21(sudden: bool) -> Self {
-        PyDisturbance {
+    fn z21(py: Python<'_>, sudden: bool) -> PyResult<Self> {
+        Ok(PyDisturbance {
             inner: Disturbance::Z21 { sudden },
             kind: "z21",
-        }
+            rebuild: disturbance_rebuild(py, "z21", vec![sudden.into_bound_py_any(py)?])?,
+        })
     }
     /// A constant ocean current (inertial NED velocity, m/s).
     #[staticmethod]
-    fn current(velocity: [f64; 3]) -> PyResult<Self> {
+    fn current(py: Python<'_>, velocity: [f64; 3]) -> PyResult<Self> {
         let inner = Disturbance::Current { velocity };
         inner.validate().map_err(config_err)?;
         Ok(PyDisturbance {
             inner,
             kind: "current",
+            rebuild: disturbance_rebuild(py, "current", vec![velocity.into_bound_py_any(py)?])?,
         })
     }
     /// User time series of the five generalized forces (τ_du, τ_dv, τ_dw, τ_dq, τ_dr), linearly interpolated.
     #[staticmethod]
-    fn series(t: Vec<f64>, values: Vec<[f64; 5]>) -> PyResult<Self> {
+    fn series(py: Python<'_>, t: Vec<f64>, values: Vec<[f64; 5]>) -> PyResult<Self> {
         let s = Series::new(&t, &values).map_err(config_err)?;
+        let args = vec![
+            (&t).into_bound_py_any(py)?,
+            (&values).into_bound_py_any(py)?,
+        ];
         Ok(PyDisturbance {
             inner: Disturbance::Series(s),
             kind: "series",
+            rebuild: disturbance_rebuild(py, "series", args)?,
         })
+    }
+
+    /// Pickle support: the static constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same kind and data.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
     /// The kind name.
     #[getter]
@@ -158,6 +216,7 @@ impl PyDisturbance {
 #[derive(Clone)]
 pub struct PyDoPanPlant {
     pub inner: DoPanPlant,
+    rebuild: Rebuild,
 }
 
 #[pymethods]
@@ -165,15 +224,34 @@ impl PyDoPanPlant {
     #[new]
     #[pyo3(signature = (vehicle, disturbance = None))]
     fn new(
+        py: Python<'_>,
         vehicle: PyRef<'_, PyDoPan>,
         disturbance: Option<PyRef<'_, PyDisturbance>>,
     ) -> PyResult<Self> {
+        let rebuild = rebuild!(py, Self, (vehicle), { disturbance });
         let d = disturbance
             .map(|d| d.inner.clone())
             .unwrap_or(Disturbance::None);
         Ok(PyDoPanPlant {
             inner: DoPanPlant::new(vehicle.inner, d).map_err(config_err)?,
+            rebuild,
         })
+    }
+
+    /// Pickle support: the constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same vehicle and disturbance.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// ẋ for state (x, y, z, theta, psi, u, v, w, q, r), commanded (tau_u, tau_q, tau_r), time t.
@@ -208,10 +286,28 @@ impl PyDoPanPlant {
 #[pyclass(name = "Path3", module = "auvpath._core", subclass, frozen)]
 pub struct PyPath3 {
     pub inner: Path3,
+    rebuild: Rebuild,
 }
 
 #[pymethods]
 impl PyPath3 {
+    /// Pickle support: the constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same class and geometry.
+    fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> bool {
+        other.get_type().is(slf.get_type())
+            && other
+                .cast::<PyPath3>()
+                .map(|o| o.get().inner == slf.get().inner)
+                .unwrap_or(false)
+    }
+
     /// (P, P′, P″, P‴) at `varpi`, each an (x, y, z) tuple.
     #[allow(clippy::type_complexity)]
     fn point(&self, varpi: f64) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
@@ -257,9 +353,16 @@ pub struct PyLine3;
 #[pymethods]
 impl PyLine3 {
     #[new]
-    fn new(start: [f64; 3], direction: [f64; 3]) -> PyResult<(Self, PyPath3)> {
+    fn new(py: Python<'_>, start: [f64; 3], direction: [f64; 3]) -> PyResult<(Self, PyPath3)> {
+        let rebuild = rebuild!(py, PyLine3, (start, direction), {});
         let p = Line3::new(start, direction).map_err(config_err)?;
-        Ok((PyLine3, PyPath3 { inner: p.into() }))
+        Ok((
+            PyLine3,
+            PyPath3 {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -271,9 +374,23 @@ pub struct PyHelix;
 impl PyHelix {
     #[new]
     #[pyo3(signature = (radius, c, z0, dz, center = [0.0, 0.0]))]
-    fn new(radius: f64, c: f64, z0: f64, dz: f64, center: [f64; 2]) -> PyResult<(Self, PyPath3)> {
+    fn new(
+        py: Python<'_>,
+        radius: f64,
+        c: f64,
+        z0: f64,
+        dz: f64,
+        center: [f64; 2],
+    ) -> PyResult<(Self, PyPath3)> {
+        let rebuild = rebuild!(py, PyHelix, (radius, c, z0, dz), { center });
         let p = Helix::new(center, radius, c, z0, dz).map_err(config_err)?;
-        Ok((PyHelix, PyPath3 { inner: p.into() }))
+        Ok((
+            PyHelix,
+            PyPath3 {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -286,10 +403,17 @@ pub struct PyWaypoints3 {
 #[pymethods]
 impl PyWaypoints3 {
     #[new]
-    fn new(points: Vec<[f64; 3]>) -> PyResult<(Self, PyPath3)> {
+    fn new(py: Python<'_>, points: Vec<[f64; 3]>) -> PyResult<(Self, PyPath3)> {
+        let rebuild = rebuild!(py, PyWaypoints3, (points), {});
         let s = Spline3::new(&points).map_err(config_err)?;
         let knots = s.knots().to_vec();
-        Ok((PyWaypoints3 { knots }, PyPath3 { inner: s.into() }))
+        Ok((
+            PyWaypoints3 { knots },
+            PyPath3 {
+                inner: s.into(),
+                rebuild,
+            },
+        ))
     }
     /// ϖ at each waypoint.
     #[getter]
@@ -470,6 +594,7 @@ controller_class! {
     ))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
+        py: Python<'_>,
         path: PyRef<'_, PyPath3>,
         config: &str,
         varpi0: f64,
@@ -508,6 +633,12 @@ controller_class! {
         units: Option<&str>,
         model: Option<PyRef<'_, PyDoPan>>,
     ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (path), {
+            config, varpi0, flow_rates, u_d, k1, k2, k3, psi_a, theta_a, k_psi, k_theta,
+            gamma, rate_limit, cos_theta_e, t_f, pitch_limit, k4, k5, k6,
+            zeta_xiu, zeta_Du, zeta_gu, zeta_xiq, zeta_Dq, zeta_gq, zeta_xir, zeta_Dr, zeta_gr,
+            boundary, g_max, dead_zone, g0, D0, span, units, model
+        });
         let mut c = fuzzy_preset(config)?;
         let ka = KinArgs {
             u_d,
@@ -594,7 +725,7 @@ controller_class! {
             }
         };
         AdaptiveFuzzy::new(path.inner.clone(), c, varpi0)
-            .map(Self::wrap)
+            .map(|c| Self::wrap(c, r))
             .map_err(config_err)
     }
 
@@ -653,6 +784,7 @@ controller_class! {
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         model: PyRef<'_, PyDoPan>,
         path: PyRef<'_, PyPath3>,
         config: &str,
@@ -683,6 +815,11 @@ controller_class! {
         span: Option<[f64; 3]>,
         t_fd: Option<f64>,
     ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (model, path), {
+            config, varpi0, flow_rates, u_d, k1, k2, k3, psi_a, theta_a, k_psi, k_theta,
+            gamma, rate_limit, cos_theta_e, t_f, pitch_limit, k1f, k2f, k3f, k4f, k5f, k6f,
+            zeta_uf, zeta_qf, zeta_rf, span, t_fd
+        });
         let base = fsmc_kinematic(config)?;
         let mut c = FsmcConfig::Z21;
         let ka = KinArgs {
@@ -710,7 +847,7 @@ controller_class! {
         set(&mut c.span, span);
         set(&mut c.t_f, t_fd);
         FuzzySmc::new(model.inner, path.inner.clone(), c, varpi0)
-            .map(Self::wrap)
+            .map(|c| Self::wrap(c, r))
             .map_err(config_err)
     }
 

@@ -87,7 +87,7 @@ def test_bundled_lj08_scenarios():
         assert all(sc[f"controller.{k}"] == 1.0 for k in ("k1", "k2", "k3", "k4", "k5", "k_delta"))
         assert sc["controller.psi_a"] == pytest.approx(math.pi / 4, abs=1e-15)
         assert (sc["initial.x"], sc["initial.y"], sc["initial.psi"], sc["initial.u"]) == (-20.0, 30.0, 0.0, 0.5)
-        assert sc["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1}
+        assert sc["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1, "seed": 0}
         assert "Tables IV-V" in sc.description and "not recovered" in sc.description
         expected_error = {} if name == "lj08_fig7_14_exact" else MODEL_ERROR
         assert sc["controller.model_error"] == expected_error, name

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import auvpath
 import helpers
+import numpy as np
 import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
@@ -72,7 +73,7 @@ def test_ls07_fig3_6_contents():
     )
     assert d["controller"]["psi_a"] == pytest.approx(math.pi / 4, abs=1e-15)
     assert d["initial"] == {"x": -20.0, "y": 30.0, "psi": 0.0, "u": 0.5, "v": 0.0, "r": 0.0, "mu": 0.0}
-    assert d["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1}
+    assert d["simulation"] == {"dt": 0.01, "duration": 150.0, "substeps": 1, "seed": 0}
 
 
 def test_lj08_and_circle_contents():
@@ -116,7 +117,7 @@ def test_defaults_filled():
     assert ctrl["psi_a"] == math.pi / 4
     assert ctrl["model"] == d["vehicle"]
     assert d["initial"] == {"x": 0.0, "y": 0.0, "psi": 0.0, "u": 1.0, "v": 0.0, "r": 0.0, "mu": 0.0}
-    assert d["simulation"] == {"dt": 0.01, "duration": 100.0, "substeps": 1}
+    assert d["simulation"] == {"dt": 0.01, "duration": 100.0, "substeps": 1, "seed": 0}
     assert Scenario({"path": {"kind": "circle", "center": [1, 2], "radius": 3}})["path.clockwise"] is False
 
 
@@ -279,6 +280,24 @@ def test_duration_at_least_dt():
 
 def test_substeps_at_least_one():
     rejects(minimal(simulation={"substeps": 0}), "simulation.substeps", "out of range", ">= 1")
+
+
+def test_seed_is_a_non_negative_integer():
+    rejects(minimal(simulation={"seed": -1}), "simulation.seed", "out of range", ">= 0")
+    rejects(minimal(simulation={"seed": 1.5}), "simulation.seed", "integer")
+    rejects(minimal(simulation={"seed": True}), "simulation.seed", "integer")
+    assert Scenario(minimal())["simulation.seed"] == 0
+    big = 2**63 - 1  # the largest run seed of auvpath.sweep (63 bits)
+    assert Scenario(minimal(simulation={"seed": big}))["simulation.seed"] == big
+
+
+def test_the_seed_does_not_change_a_deterministic_run():
+    # No random element yet: the arrays are the same for every seed.
+    a = auvpath.simulate(minimal(simulation={"duration": 1.0}))
+    b = auvpath.simulate(minimal(simulation={"duration": 1.0, "seed": 12345}))
+    assert a.arrays.keys() == b.arrays.keys()
+    for k, v in a.arrays.items():
+        np.testing.assert_array_equal(v, b.arrays[k])
 
 
 def test_zero_initial_speed():

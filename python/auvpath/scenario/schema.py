@@ -822,6 +822,13 @@ def _substeps(value: Any) -> int:
     return n
 
 
+def _seed(value: Any) -> int:
+    n = integer(value)
+    if n < 0:
+        raise fail(f" = {n}: out of range, allowed integer >= 0")
+    return n
+
+
 class Initial3(Section):
     """The initial state of a 3-D run."""
 
@@ -850,6 +857,10 @@ class Simulation(Section):
     duration: Number = _field(100.0, "s (>= dt; rounded to whole periods)")
     substeps: Annotated[Any, PlainValidator(_substeps), WithJsonSchema({"type": "integer", "minimum": 1})] = _field(
         1, "RK4 steps per control period (integer >= 1)"
+    )
+
+    seed: Annotated[Any, PlainValidator(_seed), WithJsonSchema({"type": "integer", "minimum": 0})] = _field(
+        0, "the one seed of the run: every random element draws from it (integer >= 0)"
     )
 
     @model_validator(mode="after")

@@ -19,6 +19,7 @@ nav:
       - Adaptive fuzzy (Z21): controllers/fuzzy.md
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
   - Gallery: gallery.md
+  - Studies: studies.md
   - Python API: api.md
   - Rust crate: rust.md
 markdown_extensions:

@@ -22,6 +22,8 @@ BLOCKS = [
 #: Each documented block, by page and a marker only it contains.
 GETTING_STARTED = ("getting-started.md", 'auvpath.simulate("ls07_fig3_6")')
 OWN_LOOP_3D = ("controllers/fuzzy.md", "built.plant.step(")
+SWEEP = ("studies.md", "sweep.Record(")
+SWEEP_POOL = ("studies.md", "ThreadPoolExecutor")
 
 
 def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
@@ -33,9 +35,9 @@ def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
 
 
 def test_every_python_block_is_compared_below():
-    assert len(BLOCKS) == 2
+    assert len(BLOCKS) == 4
     for page, block in BLOCKS:
-        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D)) == 1, page
+        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D, SWEEP, SWEEP_POOL)) == 1, page
 
 
 def test_getting_started(tmp_path, monkeypatch):
@@ -59,3 +61,22 @@ def test_own_loop_3d_equals_simulate_bit_for_bit(tmp_path, monkeypatch):
     assert ns["built"].controller.diagnostics["ze"] == result.ze[199]
     assert ns["res"].ok and ns["res"].t[-1] == pytest.approx(20.0)
     assert ns["res"].scenario.name == "z21_case1_a_practical"
+
+
+def test_the_studies_page_sweep(tmp_path, monkeypatch):
+    ns = _run(SWEEP, tmp_path, monkeypatch)
+    table, traces, again = ns["table"], ns["traces"], ns["again"]
+    assert len(table) == 16 and (table["status"] == "ok").all()
+    assert table["controller.u_d"].between(0.5, 1.5).all()  # u_d = 1 m/s in ls07_fig3_6
+    assert set(table["initial.y"]) == {10.0, 30.0}
+    assert traces["y1"].shape == (16, 201)  # 2,001 samples, every 10th
+    np.testing.assert_array_equal(traces["y1"].sel(run=5), again.y1[::10])
+    assert again.metrics()["rms_y1_last_half"] == table["rms_y1_last_half"][5]
+    assert len(ns["fig"].axes) == 2
+
+
+def test_the_studies_page_executor(tmp_path, monkeypatch):
+    ns = _run(SWEEP_POOL, tmp_path, monkeypatch)
+    import pandas as pd
+
+    pd.testing.assert_frame_equal(ns["on_pool"].table, ns["in_process"].table, check_exact=True)

@@ -28,6 +28,7 @@ LAYERS = {
     "sim": 3,
     "plots": 4,
     "study": 5,
+    "sweep": 6,
     "cli": 6,
     "plotting": 6,
     "comparison": 6,

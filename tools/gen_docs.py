@@ -4,7 +4,9 @@
   with its type, default and meaning, from the JSON Schema
   (:func:`auvpath.scenario_schema`, itself generated from the pydantic models);
 - ``docs/gallery.md`` and ``docs/gallery/<scenario>/*.png``: the figures of
-  every bundled scenario, simulated from the scenario files themselves.
+  every bundled scenario, simulated from the scenario files themselves;
+- ``docs/study-figures/*.png``: the figures of ``docs/studies.md``, the
+  bundled studies run at their small ``docs_n``.
 
 Run: ``python tools/gen_docs.py [--no-gallery]`` (``tools/build-docs`` runs it,
 then ``mkdocs build --strict``). The generated files are not committed.
@@ -191,6 +193,68 @@ def gallery(dpi: int) -> str:
     return "\n".join(out)
 
 
+def studies(dpi: int) -> None:
+    """The figures of docs/studies.md: each bundled study at its ``docs_n``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from auvpath import sweep
+
+    target = DOCS / "study-figures"
+    shutil.rmtree(target, ignore_errors=True)
+    target.mkdir(parents=True)
+
+    def docs_run(name: str) -> sweep.SweepResult:
+        study = sweep.load_study(name)
+        n = study.docs_n or study.n
+        design = sweep.sample(study.space, n, method=study.method, seed=study.seed, scenario=study.scenario)
+        print(f"studies: {name} ({len(design)} runs)", file=sys.stderr)
+        return sweep.run(study.scenario, design, metrics=study.metrics, seed=study.seed, progress=False)
+
+    ls07 = docs_run("ls07_settling_map")
+    fig = ls07.plot("settling_time", by=["initial.x", "initial.y"])
+    fig.savefig(target / "ls07_settling_map.png", dpi=dpi)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    for name in ("lj08_mc_dynamic", "lj08_mc_robust"):
+        res = docs_run(name)
+        ok = res.table[res.table["status"] == "ok"]
+        rate = 1 - len(ok) / len(res.table)
+        for ax, metric in zip(axes, ("rms_y1_last_half", "rms_u_error_last_half"), strict=True):
+            v = np.sort(ok[metric].to_numpy(dtype=float))
+            ax.step(
+                v,
+                np.arange(1, len(v) + 1) / len(v),
+                where="post",
+                label=f"{name.rsplit('_', 1)[-1]} ({rate:.0%} failed)",
+            )
+            ax.set_xscale("log")
+            ax.set_xlabel(metric)
+            ax.set_ylabel("ECDF")
+    axes[0].legend()
+    fig.tight_layout()
+    fig.savefig(target / "lj08_mc.png", dpi=dpi)
+    plt.close(fig)
+
+    cur = docs_run("z21_current_sweep")
+    v = np.array([list(x) for x in cur.table["disturbance.velocity"]])
+    speed = np.round(np.hypot(v[:, 0], v[:, 1]), 6)
+    direction = np.round(np.degrees(np.arctan2(v[:, 1], v[:, 0])) % 360.0, 3)
+    frame = cur.table.assign(speed=speed, direction=direction)
+    grid = frame.pivot_table(index="speed", columns="direction", values="rms_cross_track_last_40")
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    mesh = ax.pcolormesh(grid.columns.to_numpy(float), grid.index.to_numpy(float), grid.to_numpy(), shading="nearest")
+    fig.colorbar(mesh, ax=ax, label="rms cross-track, last 40 s (m)")
+    ax.set_xlabel("current direction (deg, NED)")
+    ax.set_ylabel("current speed (m/s)")
+    fig.tight_layout()
+    fig.savefig(target / "z21_current_sweep.png", dpi=dpi)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-gallery", action="store_true", help="skip the gallery (a placeholder page)")
@@ -202,6 +266,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         text = gallery(args.dpi) + "\n"
     (DOCS / "gallery.md").write_text(text, encoding="utf-8")
+    studies(args.dpi)
     return 0
 
 

@@ -39,9 +39,11 @@ __all__ = [
     "RobustController",
     "Waypoints",
     "Waypoints3",
+    "batch_threads",
     "presets",
     "simulate_2d",
     "simulate_3d",
+    "simulate_batch_2d",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
@@ -303,6 +305,32 @@ def simulate_2d(
     ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
     controller needs the Infante plant. A failed run never raises.
     """
+
+def simulate_batch_2d(
+    plants: Sequence[Infante | InfanteRich],
+    controllers: Sequence[KinematicController | DynamicController | RobustController],
+    initials: Sequence[Sequence[float]],
+    dt: Sequence[float],
+    duration: Sequence[float],
+    substeps: Sequence[int],
+    threads: int | None = None,
+) -> dict[str, Any]:
+    """A chunk of whole 2-D runs (one per entry of every argument) on a rayon
+    pool of ``threads`` threads (default ``AUVPATH_NUM_THREADS``, else the
+    cores), the GIL released. Each run is the loop of :func:`simulate_2d`.
+
+    Columnar keys: the float64 arrays of :data:`COLUMNS_2D`, all runs
+    concatenated, run i at ``offsets[i]:offsets[i + 1]`` (``offsets``: int64,
+    runs + 1); with a RobustController among them also ``q_hat``, ``p_hat``,
+    ``d_hat`` (NaN rows for the other runs). Per run (lists): ``status``,
+    ``message``, ``fail_step``, ``psi_wraps``, ``switches`` (3 ints, or None).
+    A run that fails, or whose loop settings are out of range
+    (``status = "config_error"``), is an entry, never an exception; a wrong
+    object type raises TypeError. The pool is rebuilt in a forked child.
+    """
+
+def batch_threads(threads: int | None = None) -> int:
+    """The threads a batch would use (``threads``, ``AUVPATH_NUM_THREADS``, the cores)."""
 
 # ---------------------------------------------------------------------- 3-D
 

@@ -1,4 +1,4 @@
-"""Command line: ``auvpath run | compare | list | validate | schema``.
+"""Command line: ``auvpath run | compare | sweep | list | validate | schema``.
 
 Exit codes: 0 success; 1 the run failed (its outputs are still written) or an
 output could not be written; 2 an invalid scenario or command line (message on
@@ -109,6 +109,32 @@ def _parser() -> argparse.ArgumentParser:
         metavar="M",
         help="error band for the settling time, m (default: 0.1 for 2-D scenarios, 0.5 for 3-D)",
     )
+
+    sw = sub.add_parser(
+        "sweep",
+        help="run a study spec (a sweep or Monte Carlo over a scenario): table.parquet, summary.csv, figures",
+    )
+    sw.add_argument("spec", metavar="SPEC", help="a study spec (TOML) or a bundled study name (see docs: Studies)")
+    sw.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (parts, table, figures)")
+    sw.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="N spawned worker processes (default: in-process, all cores)",
+    )
+    sw.add_argument("--dask", default=None, metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS")
+    sw.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        metavar="N",
+        help="threads per chunk (default: all cores in-process, 1 per worker)",
+    )
+    sw.add_argument("-n", type=int, default=None, metavar="RUNS", help="override the spec's n")
+    sw.add_argument("--no-resume", action="store_true", help="refuse an existing DIR instead of resuming it")
+    sw.add_argument("--no-plots", action="store_true", help="do not write the figures")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
     sub.add_parser("list", help="list the bundled scenarios")
 
@@ -322,6 +348,49 @@ def _schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    import concurrent.futures as cf
+    import multiprocessing
+
+    from auvpath.study import sweep
+
+    study = sweep.load_study(args.spec)
+    if args.n is not None:
+        study.n = args.n
+    executor: Any = None
+    client = None
+    if args.dask is not None and args.workers is not None:
+        raise ConfigError("--dask and --workers: choose one", key="--dask")
+    if args.dask is not None:
+        from distributed import Client
+
+        client = Client(args.dask)
+        executor = client.get_executor()
+    elif args.workers is not None:
+        if args.workers < 1:
+            raise ConfigError(f"--workers {args.workers}: allowed integer >= 1", key="--workers")
+        executor = cf.ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        result = study.run(
+            executor=executor,
+            threads=args.threads,
+            out=args.out,
+            resume=not args.no_resume,
+            progress=not args.quiet,
+        )
+    finally:
+        if isinstance(executor, cf.ProcessPoolExecutor):
+            executor.shutdown()
+        if client is not None:
+            client.close()
+    written = sweep.write_outputs(study, result, args.out, plots=not args.no_plots)
+    failed = int((result.table["status"] != "ok").sum())
+    print(f"{study.name}: {len(result.table)} runs, {failed} failed")
+    for path in written:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
     parser = _parser()
@@ -329,7 +398,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version, usage errors
         return e.code if isinstance(e.code, int) else EXIT_CONFIG
-    command = {"run": _run, "compare": _compare, "list": _list, "validate": _validate, "schema": _schema}[args.command]
+    command = {
+        "run": _run,
+        "compare": _compare,
+        "sweep": _sweep,
+        "list": _list,
+        "validate": _validate,
+        "schema": _schema,
+    }[args.command]
     try:
         return command(args)
     except ConfigError as e:

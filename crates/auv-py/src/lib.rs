@@ -25,6 +25,7 @@ use pyo3::types::{PyBool, PyDict};
 use pyo3::IntoPyObjectExt;
 use std::sync::Arc;
 
+mod batch;
 mod presets;
 mod three;
 
@@ -94,7 +95,7 @@ pub(crate) fn config_err(e: Error) -> PyErr {
 }
 
 /// The status name of a run-time error (the `status` of a failed run).
-fn status_name(e: &RunError) -> &'static str {
+pub(crate) fn status_name(e: &RunError) -> &'static str {
     match e {
         RunError::NonFiniteState => "non_finite_state",
         RunError::InvalidTimeStep { .. } => "invalid_time_step",
@@ -1000,7 +1001,7 @@ impl PyInfanteRich {
 
 // ---------------------------------------------------------------- whole run
 
-const COLUMNS_2D: [&str; 18] = [
+pub(crate) const COLUMNS_2D: [&str; 18] = [
     "t",
     "x",
     "y",
@@ -1023,13 +1024,13 @@ const COLUMNS_2D: [&str; 18] = [
 
 /// The recorded channels of a 2-D run, each allocated once; `extra` holds
 /// the adaptive estimates of the robust controller (q̂, p̂, d̂ row-major).
-struct Record2 {
-    cols: [Vec<f64>; 18],
-    q_hat: Vec<f64>,
-    p_hat: Vec<f64>,
-    d_hat: Vec<f64>,
-    switches: [u64; 3],
-    psi_wraps: u32,
+pub(crate) struct Record2 {
+    pub(crate) cols: [Vec<f64>; 18],
+    pub(crate) q_hat: Vec<f64>,
+    pub(crate) p_hat: Vec<f64>,
+    pub(crate) d_hat: Vec<f64>,
+    pub(crate) switches: [u64; 3],
+    pub(crate) psi_wraps: u32,
 }
 
 impl Record2 {
@@ -1088,7 +1089,7 @@ impl Record2 {
 
 /// The plant of a run.
 #[derive(Clone, Copy)]
-enum Plant2 {
+pub(crate) enum Plant2 {
     Base(Infante),
     Rich(InfanteRich),
 }
@@ -1124,6 +1125,96 @@ where
     }
 }
 
+/// A 2-D controller converted to Rust: a clone of the Python object's.
+#[derive(Clone)]
+// One value per run, moved once: boxing would add an allocation for nothing.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Ctrl2 {
+    Kinematic(Kinematic<Path2>),
+    Dynamic(Backstepping<Path2>),
+    Robust(Robust<Path2>),
+}
+
+impl Ctrl2 {
+    /// Whether the run records the adaptive estimates (robust controller).
+    pub(crate) fn adaptive(&self) -> bool {
+        matches!(self, Ctrl2::Robust(_))
+    }
+}
+
+/// The plant and controller of a 2-D run, checked to fit each other.
+pub(crate) fn run_args_2d(
+    plant: &Bound<'_, PyAny>,
+    controller: &Bound<'_, PyAny>,
+) -> PyResult<(Plant2, Ctrl2)> {
+    let plant = plant_arg(plant)?;
+    let ctrl = if let Ok(c) = controller.cast::<PyDynamic>() {
+        Ctrl2::Dynamic(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyRobust>() {
+        Ctrl2::Robust(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyKinematic>() {
+        if !matches!(plant, Plant2::Base(_)) {
+            return Err(PyTypeError::new_err(
+                "the kinematic controller drives the Infante model only (plant: Infante)",
+            ));
+        }
+        Ctrl2::Kinematic(c.borrow().inner.clone())
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "controller: expected KinematicController, DynamicController or RobustController, got {}",
+            type_name(controller)
+        )));
+    };
+    Ok((plant, ctrl))
+}
+
+/// One whole 2-D run (no Python object touched: callable without the GIL).
+pub(crate) fn run_2d(
+    plant: Plant2,
+    ctrl: Ctrl2,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+) -> (Record2, Outcome) {
+    let n = cfg.samples();
+    match ctrl {
+        Ctrl2::Dynamic(mut ctrl) => {
+            let mut rec = Record2::new(n, false);
+            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
+            });
+            (rec, out)
+        }
+        Ctrl2::Robust(mut ctrl) => {
+            let mut rec = Record2::new(n, true);
+            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
+                rec.push_robust(s.controller);
+            });
+            (rec, out)
+        }
+        Ctrl2::Kinematic(mut ctrl) => {
+            // `run_args_2d` admits the kinematic controller on the base model only.
+            let base = match plant {
+                Plant2::Base(b) => b,
+                Plant2::Rich(r) => *r.base(),
+            };
+            let kplant = KinematicInfante(base);
+            let mut rec = Record2::new(n, false);
+            let out = run(
+                &kplant,
+                &mut ctrl,
+                x0,
+                cfg,
+                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
+                    let _: &KinematicCommand = s.command;
+                    rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
+                },
+            );
+            (rec, out)
+        }
+    }
+}
+
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64
 /// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
@@ -1140,57 +1231,9 @@ fn simulate_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
-    let n = cfg.samples();
-    let plant = plant_arg(plant)?;
-    let mut adaptive = false;
-    let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
-            let mut rec = Record2::new(n, false);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
-                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
-            });
-            (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyRobust>() {
-        adaptive = true;
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
-            let mut rec = Record2::new(n, true);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
-                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
-                rec.push_robust(s.controller);
-            });
-            (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyKinematic>() {
-        let Plant2::Base(base) = plant else {
-            return Err(PyTypeError::new_err(
-                "the kinematic controller drives the Infante model only (plant: Infante)",
-            ));
-        };
-        let mut ctrl = c.borrow().inner.clone();
-        let kplant = KinematicInfante(base);
-        py.detach(move || {
-            let mut rec = Record2::new(n, false);
-            let out = run(
-                &kplant,
-                &mut ctrl,
-                &x0,
-                &cfg,
-                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
-                    let _: &KinematicCommand = s.command;
-                    rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
-                },
-            );
-            (rec, out)
-        })
-    } else {
-        return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController or RobustController, got {}",
-            type_name(controller)
-        )));
-    };
+    let (plant, ctrl) = run_args_2d(plant, controller)?;
+    let adaptive = ctrl.adaptive();
+    let (rec, outcome) = py.detach(move || run_2d(plant, ctrl, &x0, &cfg));
     let rows = rec.cols[0].len();
     let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
     d.set_item("psi_wraps", rec.psi_wraps)?;
@@ -1219,5 +1262,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
+    batch::register(m)?;
     Ok(())
 }

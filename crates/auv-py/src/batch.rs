@@ -1,0 +1,278 @@
+//! The batch kernel of `auvpath.sweep`: a chunk of whole 2-D runs on a
+//! rayon pool with the GIL released. Conversion only, no mathematics: every
+//! run is `run_2d`, the loop `simulate_2d` runs, so a run of a batch gives
+//! the arrays of the same run alone.
+//!
+//! Inputs are converted to Rust values first (with the GIL), then the runs
+//! go to the pool (without it); the outputs are columnar: each channel of
+//! all runs concatenated into one array, run i at `offsets[i]..offsets[i+1]`.
+//! A run that fails (at construction of its loop or during it) is a row with
+//! its status and message, never an exception for the batch.
+
+use crate::{
+    run_2d, run_args_2d, run_config, status_name, ConfigError, Ctrl2, Plant2, Record2, COLUMNS_2D,
+};
+use auv_core::sim::{Outcome, SimConfig};
+use nalgebra::Vector6;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use std::sync::{Arc, Mutex};
+
+/// The environment variable that caps the pool's threads (as `threads`).
+const NUM_THREADS_ENV: &str = "AUVPATH_NUM_THREADS";
+
+/// The pool of this process: rebuilt when the thread count changes, and
+/// when the process id changes — a forked child inherits the parent's pool
+/// object but none of its threads, and would wait on it for ever.
+struct Pool {
+    pid: u32,
+    threads: usize,
+    pool: Arc<rayon::ThreadPool>,
+}
+
+static POOL: Mutex<Option<Pool>> = Mutex::new(None);
+
+/// The thread count: `threads`, else `AUVPATH_NUM_THREADS`, else the cores.
+fn thread_count(threads: Option<usize>) -> PyResult<usize> {
+    let bad = |v: String, key: &str| {
+        ConfigError::new_err((
+            format!("{key} = {v}: out of range, allowed integer >= 1"),
+            key.to_string(),
+        ))
+    };
+    match threads {
+        Some(0) => Err(bad("0".into(), "threads")),
+        Some(n) => Ok(n),
+        None => match std::env::var(NUM_THREADS_ENV) {
+            Ok(v) => match v.trim().parse::<usize>() {
+                Ok(n) if n >= 1 => Ok(n),
+                _ => Err(bad(format!("{v:?}"), NUM_THREADS_ENV)),
+            },
+            Err(_) => Ok(std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)),
+        },
+    }
+}
+
+fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
+    let pid = std::process::id();
+    let mut guard = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(p) = guard.as_ref() {
+        if p.pid == pid && p.threads == threads {
+            return Ok(p.pool.clone());
+        }
+    }
+    if let Some(old) = guard.take() {
+        if old.pid != pid {
+            // Inherited across fork: its threads are not in this process, so
+            // it must not be dropped (that would signal threads that do not
+            // exist); leak the handle.
+            std::mem::forget(old);
+        }
+    }
+    let built = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("auvpath-{i}"))
+        .build()
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("thread pool: {e}")))?;
+    let built = Arc::new(built);
+    *guard = Some(Pool {
+        pid,
+        threads,
+        pool: built.clone(),
+    });
+    Ok(built)
+}
+
+/// One run of a batch, converted.
+// One value per run, moved once: boxing would add an allocation for nothing.
+#[allow(clippy::large_enum_variant)]
+enum Job {
+    Ready {
+        plant: Plant2,
+        ctrl: Ctrl2,
+        x0: Vector6<f64>,
+        cfg: SimConfig,
+    },
+    /// Its loop could not be set up: (status, message).
+    Invalid(&'static str, String),
+}
+
+/// One run's output.
+// One value per run, moved once: boxing would add an allocation for nothing.
+#[allow(clippy::large_enum_variant)]
+enum Done {
+    Ran(Record2, Outcome, bool),
+    Invalid(&'static str, String),
+}
+
+fn execute(job: Job) -> Done {
+    match job {
+        Job::Ready {
+            plant,
+            ctrl,
+            x0,
+            cfg,
+        } => {
+            let adaptive = ctrl.adaptive();
+            let (rec, out) = run_2d(plant, ctrl, &x0, &cfg);
+            Done::Ran(rec, out, adaptive)
+        }
+        Job::Invalid(s, m) => Done::Invalid(s, m),
+    }
+}
+
+/// Run a chunk of 2-D runs on the pool (GIL released); see `_core.pyi`.
+#[pyfunction]
+#[pyo3(signature = (plants, controllers, initials, dt, duration, substeps, threads = None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_batch_2d<'py>(
+    py: Python<'py>,
+    plants: Vec<Bound<'py, PyAny>>,
+    controllers: Vec<Bound<'py, PyAny>>,
+    initials: Vec<[f64; 6]>,
+    dt: Vec<f64>,
+    duration: Vec<f64>,
+    substeps: Vec<u32>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = plants.len();
+    for (key, len) in [
+        ("controllers", controllers.len()),
+        ("initials", initials.len()),
+        ("dt", dt.len()),
+        ("duration", duration.len()),
+        ("substeps", substeps.len()),
+    ] {
+        if len != n {
+            return Err(ConfigError::new_err((
+                format!("{key}: {len} entries for {n} plants; every argument has one per run"),
+                key,
+            )));
+        }
+    }
+    let pool = pool(thread_count(threads)?)?;
+    // Convert everything first, with the GIL; a wrong object type is a
+    // programming error (TypeError for the batch), a bad loop setting a row.
+    let mut jobs = Vec::with_capacity(n);
+    for i in 0..n {
+        let (plant, ctrl) = run_args_2d(&plants[i], &controllers[i])?;
+        jobs.push(
+            match run_config(&initials[i], dt[i], duration[i], substeps[i]) {
+                Ok(cfg) => Job::Ready {
+                    plant,
+                    ctrl,
+                    x0: Vector6::from(initials[i]),
+                    cfg,
+                },
+                Err(e) => Job::Invalid("config_error", e.value(py).to_string()),
+            },
+        );
+    }
+    let done: Vec<Done> =
+        py.detach(move || pool.install(|| jobs.into_par_iter().map(execute).collect()));
+    columns(py, done)
+}
+
+/// The columnar output of a batch.
+fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>> {
+    let total: usize = done
+        .iter()
+        .map(|d| match d {
+            Done::Ran(r, _, _) => r.cols[0].len(),
+            Done::Invalid(..) => 0,
+        })
+        .sum();
+    let any_adaptive = done.iter().any(|d| matches!(d, Done::Ran(_, _, true)));
+    let mut cols: [Vec<f64>; 18] = std::array::from_fn(|_| Vec::with_capacity(total));
+    let est = |k: usize| {
+        if any_adaptive {
+            Vec::with_capacity(total * k)
+        } else {
+            Vec::new()
+        }
+    };
+    let (mut q_hat, mut p_hat, mut d_hat) = (est(3), est(7), est(3));
+    let mut offsets = Vec::with_capacity(done.len() + 1);
+    offsets.push(0_i64);
+    let (mut status, mut message) = (Vec::new(), Vec::new());
+    let mut fail_step: Vec<Option<usize>> = Vec::new();
+    let mut psi_wraps = Vec::new();
+    let mut switches: Vec<Option<[u64; 3]>> = Vec::new();
+    for d in done {
+        match d {
+            Done::Ran(rec, out, adaptive) => {
+                let rows = rec.cols[0].len();
+                for (c, r) in cols.iter_mut().zip(rec.cols) {
+                    c.extend_from_slice(&r);
+                }
+                if any_adaptive {
+                    if adaptive {
+                        q_hat.extend_from_slice(&rec.q_hat);
+                        p_hat.extend_from_slice(&rec.p_hat);
+                        d_hat.extend_from_slice(&rec.d_hat);
+                    } else {
+                        q_hat.extend(std::iter::repeat_n(f64::NAN, rows * 3));
+                        p_hat.extend(std::iter::repeat_n(f64::NAN, rows * 7));
+                        d_hat.extend(std::iter::repeat_n(f64::NAN, rows * 3));
+                    }
+                }
+                match &out.failure {
+                    None => {
+                        status.push("ok");
+                        message.push(String::new());
+                        fail_step.push(None);
+                    }
+                    Some(f) => {
+                        status.push(status_name(&f.error));
+                        message.push(format!("step {} (t = {} s): {}", f.step, f.t, f.error));
+                        fail_step.push(Some(f.step));
+                    }
+                }
+                psi_wraps.push(rec.psi_wraps);
+                switches.push(adaptive.then_some(rec.switches));
+                offsets.push(offsets[offsets.len() - 1] + rows as i64);
+            }
+            Done::Invalid(s, m) => {
+                status.push(s);
+                message.push(m);
+                fail_step.push(Some(0));
+                psi_wraps.push(0);
+                switches.push(None);
+                offsets.push(offsets[offsets.len() - 1]);
+            }
+        }
+    }
+    let out = PyDict::new(py);
+    for (name, col) in COLUMNS_2D.iter().zip(cols) {
+        out.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    if any_adaptive {
+        out.set_item("q_hat", PyArray1::from_vec(py, q_hat).reshape([total, 3])?)?;
+        out.set_item("p_hat", PyArray1::from_vec(py, p_hat).reshape([total, 7])?)?;
+        out.set_item("d_hat", PyArray1::from_vec(py, d_hat).reshape([total, 3])?)?;
+    }
+    out.set_item("offsets", PyArray1::from_vec(py, offsets))?;
+    out.set_item("status", status)?;
+    out.set_item("message", message)?;
+    out.set_item("fail_step", fail_step)?;
+    out.set_item("psi_wraps", psi_wraps)?;
+    out.set_item("switches", switches)?;
+    Ok(out)
+}
+
+/// The threads a batch would use now (`threads`, `AUVPATH_NUM_THREADS`, cores).
+#[pyfunction]
+#[pyo3(signature = (threads = None))]
+fn batch_threads(threads: Option<usize>) -> PyResult<usize> {
+    thread_count(threads)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate_batch_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(batch_threads, m)?)?;
+    Ok(())
+}

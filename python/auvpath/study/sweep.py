@@ -1,0 +1,1022 @@
+"""Sweeps and Monte Carlo studies: many runs of one scenario, on every core
+of this machine or on any :class:`concurrent.futures.Executor` (process
+pools, Dask, Ray, mpi4py).
+
+A study is a base scenario and a *design*: a table of overrides, one row per
+run, one column per dotted scenario key (:func:`sample` draws one from a
+space). :func:`run` runs it in chunks; each chunk is one call of the Rust
+batch kernel (``_core.simulate_batch_2d``: a rayon pool, GIL released), and
+gives one row per run — its design values, its seed, its status and its
+metrics. A run that fails (an override out of range, a divergence) is a row
+with its status and message, not an exception.
+
+Seeds: one root ``seed``; run ``i`` gets ``SeedSequence(seed,
+spawn_key=(i,))`` as its ``simulation.seed``, so a table does not depend on
+the chunk size, the thread count or the engine, and :meth:`SweepResult.rerun`
+gives run ``i`` again exactly.
+
+Needs the ``[sweep]`` extra (pandas, scipy, tqdm, pyarrow).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import hashlib
+import json
+import math
+import os
+import warnings
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from auvpath import _core
+from auvpath.errors import AuvPathWarning, ConfigError, SimulationError
+from auvpath.results import Result
+from auvpath.scenario import Scenario, load_scenario
+from auvpath.sim import simulate
+
+__all__ = [
+    "RayExecutor",
+    "Record",
+    "Study",
+    "SweepResult",
+    "auto_chunk_size",
+    "bundled_studies",
+    "default_metrics",
+    "evaluate",
+    "load_study",
+    "run",
+    "run_seed",
+    "sample",
+    "summary_table",
+    "write_outputs",
+]
+
+METHODS = ("sobol", "lhs", "random", "grid")
+#: Columns of every table, besides the design's and the metrics.
+FIXED_COLUMNS = ("run_id", "seed", "status", "message")
+#: Aimed-at work per chunk (s) of the automatic chunk size, and the memory a
+#: chunk's arrays may take before metrics reduce them (bytes).
+CHUNK_SECONDS = 1.0
+CHUNK_BYTES = 256 * 2**20
+#: Rough cost of one tick of a 2-D run in the release core (s), for the
+#: automatic chunk size only (measured by tools/bench_sweep.py).
+TICK_SECONDS = 0.35e-6
+
+
+# ---------------------------------------------------------------- designs
+
+
+def _entry(key: str, spec: Any, base: Scenario | None) -> tuple[str, Any]:
+    """A space entry as ("range", lo, hi) or ("values", list)."""
+    if isinstance(spec, list):
+        if not spec:
+            raise ConfigError(f"space[{key!r}]: an empty list of values", key=key)
+        return ("values", list(spec))
+    if isinstance(spec, tuple) and len(spec) == 3 and spec[0] == "rel":
+        if base is None:
+            raise ConfigError(
+                f"space[{key!r}] = {spec!r}: a relative range needs the base scenario (sample(..., scenario=...))",
+                key=key,
+            )
+        value = _lookup(base.to_dict(), key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"space[{key!r}]: the base value {value!r} is not a number", key=key)
+        lo, hi = float(spec[1]) * value, float(spec[2]) * value
+        return ("range", min(lo, hi), max(lo, hi))
+    if isinstance(spec, tuple) and len(spec) == 2:
+        lo, hi = float(spec[0]), float(spec[1])
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise ConfigError(f"space[{key!r}] = {spec!r}: expected finite lo <= hi", key=key)
+        return ("range", lo, hi)
+    raise ConfigError(f"space[{key!r}] = {spec!r}: expected (lo, hi), ('rel', lo, hi) or a list of values", key=key)
+
+
+def _lookup(config: Mapping[str, Any], key: str) -> Any:
+    node: Any = config
+    for part in key.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise ConfigError(f"{key}: not a key of the base scenario", key=key)
+        node = node[part]
+    return node
+
+
+def sample(
+    space: Mapping[str, Any],
+    n: int,
+    method: str = "sobol",
+    seed: int = 0,
+    scenario: str | Path | Mapping[str, Any] | Scenario | None = None,
+) -> pd.DataFrame:
+    """A design: ``n`` rows of overrides drawn from ``space``.
+
+    Parameters
+    ----------
+    space:
+        Dotted scenario key → ``(lo, hi)`` (absolute), ``("rel", lo, hi)``
+        (factors of the base scenario's value; needs ``scenario``) or a list
+        of values (a grid axis; in the other methods a categorical choice).
+    n:
+        Runs (``"grid"``: points per range axis; the rows are the product of
+        the axes).
+    method:
+        ``"sobol"`` (scrambled, ``scipy.stats.qmc.Sobol``; a power-of-two
+        ``n`` keeps its balance), ``"lhs"`` (``qmc.LatinHypercube``),
+        ``"random"`` (uniform) or ``"grid"``.
+    seed:
+        The seed of the draw.
+    """
+    from scipy.stats import qmc
+
+    if method not in METHODS:
+        raise ConfigError(f"method = {method!r}: allowed {', '.join(METHODS)}", key="method")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ConfigError(f"n = {n!r}: out of range, allowed integer >= 1", key="n")
+    base = None if scenario is None else load_scenario(scenario)
+    entries = [(k, _entry(k, v, base)) for k, v in space.items()]
+    if not entries:
+        raise ConfigError("space: no keys", key="space")
+    if method == "grid":
+        axes = []
+        for _, e in entries:
+            axes.append(e[1] if e[0] == "values" else list(np.linspace(e[1], e[2], int(n))))
+        mesh = np.meshgrid(*[np.arange(len(a)) for a in axes], indexing="ij")
+        columns = {k: [axes[j][i] for i in mesh[j].ravel()] for j, (k, _) in enumerate(entries)}
+        return pd.DataFrame(columns)
+    d = len(entries)
+    rng = np.random.default_rng(seed)
+    if method == "sobol":
+        with warnings.catch_warnings():
+            # n not a power of two: documented above, not an error.
+            warnings.filterwarnings("ignore", message=".*balance properties.*")
+            unit = qmc.Sobol(d, scramble=True, rng=rng).random(int(n))
+    elif method == "lhs":
+        unit = qmc.LatinHypercube(d, rng=rng).random(int(n))
+    else:
+        unit = rng.random((int(n), d))
+    columns = {}
+    for j, (k, e) in enumerate(entries):
+        u = unit[:, j]
+        if e[0] == "values":
+            idx = np.minimum((u * len(e[1])).astype(int), len(e[1]) - 1)
+            columns[k] = [e[1][i] for i in idx]
+        else:
+            columns[k] = e[1] + u * (e[2] - e[1])
+    return pd.DataFrame(columns)
+
+
+def run_seed(seed: int, run_id: int) -> int:
+    """The seed of run ``run_id``: the first 63 bits of
+    ``SeedSequence(seed, spawn_key=(run_id,))`` (an ``int64``: a TOML and
+    Parquet integer)."""
+    state = np.random.SeedSequence(int(seed), spawn_key=(int(run_id),)).generate_state(1, np.uint64)[0]
+    return int(state >> np.uint64(1))
+
+
+# ---------------------------------------------------------------- records
+
+
+@dataclass(frozen=True)
+class Record:
+    """Arrays kept per run for :attr:`SweepResult.traces`: ``keys`` (names of
+    the :class:`~auvpath.Result` arrays, 1-D), every ``every``-th sample."""
+
+    keys: tuple[str, ...]
+    every: int = 1
+
+    def __init__(self, keys: Iterable[str] | str, every: int = 1) -> None:
+        keys = (keys,) if isinstance(keys, str) else tuple(keys)
+        if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+            raise ConfigError(f"every = {every!r}: out of range, allowed integer >= 1", key="record.every")
+        object.__setattr__(self, "keys", keys)
+        object.__setattr__(self, "every", every)
+
+
+def _record(record: Record | Iterable[str] | str | None) -> Record | None:
+    if record is None or isinstance(record, Record):
+        return record
+    return Record(record)
+
+
+# ---------------------------------------------------------------- one chunk
+
+
+@dataclass
+class _Task:
+    """What a worker needs for one chunk (pickled to it)."""
+
+    scenario: dict[str, Any]
+    run_ids: list[int]
+    rows: list[dict[str, Any]]
+    seeds: list[int]
+    metrics: list[str]
+    record: Record | None
+    threads: int | None
+    on_error: str
+
+
+@dataclass
+class _ChunkOut:
+    rows: list[dict[str, Any]]
+    traces: dict[str, np.ndarray] | None = None
+    lengths: list[int] = field(default_factory=list)
+
+
+def _native(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _metric_row(result: Result | None, metrics: Sequence[str]) -> dict[str, Any]:
+    if result is None:
+        return dict.fromkeys(metrics)
+    m = result.metrics() if result.dimension == 2 else result.metrics_3d()
+    return {k: m.get(k) for k in metrics}
+
+
+def _run_chunk(task: _Task) -> _ChunkOut:
+    """Run one chunk (module level: executors pickle it by name)."""
+    n = len(task.run_ids)
+    scenarios: list[Scenario | None] = [None] * n
+    failures: dict[int, tuple[str, str]] = {}
+    notes: dict[int, str] = {}
+    builts: dict[int, Any] = {}
+    for i, (row, seed) in enumerate(zip(task.rows, task.seeds, strict=True)):
+        try:
+            # A run's warnings (q bounds that miss a misestimated model's q, ...)
+            # go to its message: a sweep of 1,000 runs does not print 1,000 of them.
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", AuvPathWarning)
+                scenarios[i] = load_scenario(task.scenario, **row, **{"simulation.seed": seed})
+                builts[i] = scenarios[i].build()  # type: ignore[union-attr]
+            texts = [str(w.message) for w in caught if issubclass(w.category, AuvPathWarning)]
+            for w in caught:
+                if not issubclass(w.category, AuvPathWarning):
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            if texts:
+                notes[i] = "warning: " + "; ".join(dict.fromkeys(texts))
+        except ConfigError as e:
+            if task.on_error == "raise":
+                raise
+            failures[i] = ("config_error", str(e))
+    outputs: list[dict[str, Any] | None] = [None] * n
+    batch = [i for i, sc in enumerate(scenarios) if sc is not None and sc.dimension == 2]
+    if batch:
+        built = [builts[i] for i in batch]
+        sims = [scenarios[i]["simulation"] for i in batch]  # type: ignore[index]
+        out = _core.simulate_batch_2d(
+            [b.plant for b in built],  # type: ignore[misc]
+            [b.controller for b in built],  # type: ignore[misc]
+            [b.initial for b in built],  # type: ignore[misc]
+            [s["dt"] for s in sims],
+            [s["duration"] for s in sims],
+            [s["substeps"] for s in sims],
+            threads=task.threads,
+        )
+        off = out["offsets"]
+        for j, i in enumerate(batch):
+            a, b = int(off[j]), int(off[j + 1])
+            d: dict[str, Any] = {k: out[k][a:b] for k in _core.COLUMNS_2D}
+            if out["switches"][j] is not None:
+                for k in ("q_hat", "p_hat", "d_hat"):
+                    d[k] = out[k][a:b]
+                d["switches"] = list(out["switches"][j])
+            d.update(
+                status=out["status"][j],
+                message=out["message"][j],
+                fail_step=out["fail_step"][j],
+                psi_wraps=out["psi_wraps"][j],
+            )
+            outputs[i] = d
+    for i, sc in enumerate(scenarios):
+        if sc is not None and sc.dimension == 3:
+            built3 = builts[i]
+            s = sc["simulation"]
+            outputs[i] = _core.simulate_3d(
+                built3.plant,  # type: ignore[arg-type]
+                built3.controller,  # type: ignore[arg-type]
+                built3.initial,
+                s["dt"],
+                s["duration"],
+                s["substeps"],
+            )
+    rows = []
+    keep = task.record
+    traces: dict[str, list[np.ndarray]] = {k: [] for k in keep.keys} if keep else {}
+    lengths = []
+    for i in range(n):
+        result = None if outputs[i] is None else Result.from_core(outputs[i], scenario=scenarios[i])  # type: ignore[arg-type]
+        if i in failures:
+            status, message = failures[i]
+        else:
+            assert result is not None
+            status, message = result.status, result.message
+            if i in notes:
+                message = f"{message}; {notes[i]}" if message else notes[i]
+            if status != "ok" and task.on_error == "raise":
+                raise SimulationError(f"run {task.run_ids[i]}: {message}", status)
+        row = {"run_id": task.run_ids[i], **task.rows[i], "seed": task.seeds[i], "status": status, "message": message}
+        row.update(_metric_row(result, task.metrics))
+        rows.append(row)
+        if keep:
+            length = 0
+            for k in keep.keys:
+                if result is None:
+                    values = np.empty(0)
+                else:
+                    try:
+                        values = getattr(result, k)[:: keep.every]
+                    except AttributeError:
+                        raise ConfigError(f"record: {k!r} is not an array of the runs", key="record") from None
+                    if values.ndim != 1:
+                        raise ConfigError(f"record: {k!r} is not a 1-D array", key="record")
+                traces[k].append(np.asarray(values, dtype=np.float64))
+                length = len(values)
+            lengths.append(length)
+    stacked = None
+    if keep:
+        width = max(lengths, default=0)
+        stacked = {}
+        for k, arrays in traces.items():
+            block = np.full((n, width), np.nan)
+            for i, v in enumerate(arrays):
+                block[i, : len(v)] = v
+            stacked[k] = block
+    return _ChunkOut(rows=rows, traces=stacked, lengths=lengths)
+
+
+# ---------------------------------------------------------------- tables
+
+
+def _table(rows: list[dict[str, Any]], design_columns: Sequence[str], metrics: Sequence[str]) -> pd.DataFrame:
+    """The table of a sweep from its rows (any order): sorted by run_id, the
+    columns in a fixed order, dtypes from the values (the same table
+    whatever the chunking)."""
+    rows = sorted(rows, key=lambda r: int(r["run_id"]))
+    order = ["run_id", *design_columns, "seed", "status", "message", *metrics]
+    data: dict[str, Any] = {}
+    for col in order:
+        values = [_native(r.get(col)) for r in rows]
+        present = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
+        if col in ("run_id", "seed"):
+            data[col] = np.array(values, dtype=np.int64)
+        elif col in ("status", "message"):
+            data[col] = pd.array([str(v) for v in values], dtype="string")
+        elif present and all(isinstance(v, bool) for v in present):
+            data[col] = pd.array(values, dtype="boolean")
+        elif all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
+            data[col] = np.array([np.nan if v is None else float(v) for v in values], dtype=np.float64)
+        else:
+            data[col] = pd.array([None if v is None else v for v in values], dtype=object)
+    return pd.DataFrame(data, columns=order)
+
+
+def _design(design: Any) -> pd.DataFrame:
+    if isinstance(design, pd.DataFrame):
+        frame = design.reset_index(drop=True)
+    elif isinstance(design, Mapping):
+        frame = pd.DataFrame(dict(design))
+    else:
+        frame = pd.DataFrame(list(design))
+    for col in frame.columns:
+        if not isinstance(col, str) or not col or col in FIXED_COLUMNS:
+            raise ConfigError(f"design column {col!r}: expected a dotted scenario key", key="design")
+    return frame
+
+
+def _design_rows(frame: pd.DataFrame) -> list[dict[str, Any]]:
+    return [{k: _native(v) for k, v in row.items()} for row in frame.to_dict("records")]
+
+
+def default_metrics(scenario: Scenario) -> list[str]:
+    """The scalar metrics of ``scenario``'s runs (the keys of
+    :meth:`Result.metrics`, or ``metrics_3d`` in 3-D, besides ``status``)."""
+    dt = scenario["simulation"]["dt"]
+    probe = simulate(scenario, **{"simulation.duration": dt})
+    m = probe.metrics() if probe.dimension == 2 else probe.metrics_3d()
+    return [k for k, v in m.items() if k != "status" and not isinstance(v, (list, tuple, dict))]
+
+
+# ---------------------------------------------------------------- results
+
+
+class SweepResult:
+    """The outcome of :func:`run`: the table (:attr:`table`), the recorded
+    traces (:attr:`traces`) and the means to rerun any run in full."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        design: pd.DataFrame,
+        table: pd.DataFrame,
+        seed: int,
+        traces: Any = None,
+    ) -> None:
+        self.scenario = scenario
+        self.design = design
+        self.table = table
+        self.seed = seed
+        self._traces = traces
+
+    @property
+    def traces(self) -> Any:
+        """An :class:`xarray.Dataset` with dims ``(run, time)`` of the recorded
+        keys (``None`` without ``record``); a failed run's missing samples are
+        NaN. ``time`` is the base scenario's ``dt`` times the decimation."""
+        return self._traces
+
+    @property
+    def failures(self) -> pd.DataFrame:
+        """The rows whose status is not ``"ok"``."""
+        return self.table[self.table["status"] != "ok"]
+
+    def overrides(self, i: int) -> dict[str, Any]:
+        """Run ``i``'s overrides, with its ``simulation.seed``."""
+        row = _design_rows(self.design.iloc[[i]])[0]
+        return {**row, "simulation.seed": int(self.table["seed"].iloc[i])}
+
+    def rerun(self, i: int) -> Result:
+        """Run ``i`` again alone, as a full :class:`~auvpath.Result`: the same
+        arrays and metrics as the sweep's run ``i``."""
+        return simulate(self.scenario, **self.overrides(i))
+
+    def plot(self, metric: str, by: str | Sequence[str] | None = None) -> Any:
+        """A figure of ``metric``: its histogram and ECDF (``by=None``), a
+        scatter against one design column, or a heat map (a grid design) /
+        coloured scatter against two."""
+        import matplotlib.pyplot as plt
+
+        ok = self.table[self.table["status"] == "ok"]
+        values = pd.to_numeric(ok[metric], errors="coerce").to_numpy(dtype=float)
+        if by is None:
+            fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.5))
+            finite = values[np.isfinite(values)]
+            ax1.hist(finite, bins=max(5, min(50, int(np.sqrt(max(len(finite), 1))))))
+            ax1.set_xlabel(metric)
+            ax1.set_ylabel("runs")
+            xs = np.sort(finite)
+            ax2.step(xs, np.arange(1, len(xs) + 1) / max(len(xs), 1), where="post")
+            ax2.set_xlabel(metric)
+            ax2.set_ylabel("ECDF")
+            failed = len(self.table) - len(ok)
+            fig.suptitle(f"{metric}: {len(ok)} runs ok, {failed} failed")
+            fig.tight_layout()
+            return fig
+        cols = [by] if isinstance(by, str) else list(by)
+        fig, ax = plt.subplots(figsize=(5.5, 4.2))
+        if len(cols) == 1:
+            ax.scatter(ok[cols[0]], values, s=12)
+            ax.set_xlabel(cols[0])
+            ax.set_ylabel(metric)
+        elif len(cols) == 2:
+            a, b = cols
+            grid = ok.assign(_v=values).pivot_table(index=b, columns=a, values="_v", aggfunc="mean")
+            if grid.size == len(ok) and grid.notna().all().all():
+                mesh = ax.pcolormesh(
+                    grid.columns.to_numpy(float), grid.index.to_numpy(float), grid.to_numpy(), shading="nearest"
+                )
+            else:
+                mesh = ax.scatter(ok[a], ok[b], c=values, s=14)
+            fig.colorbar(mesh, ax=ax, label=metric)
+            ax.set_xlabel(a)
+            ax.set_ylabel(b)
+        else:
+            raise ValueError("plot: by is one design column or two")
+        fig.tight_layout()
+        return fig
+
+
+# ---------------------------------------------------------------- running
+
+
+def _workers(executor: Any) -> int:
+    """How many workers an executor has (a guess when it does not say)."""
+    for attr in ("_max_workers", "num_workers"):
+        value = getattr(executor, attr, None)
+        if isinstance(value, int) and value > 0:
+            return value
+    client = getattr(executor, "_client", None)
+    if client is not None:
+        with contextlib.suppress(Exception):  # any client failure: fall back to the cores
+            return max(1, sum(client.nthreads().values()))
+    return os.cpu_count() or 1
+
+
+def auto_chunk_size(scenario: Scenario, n: int, workers: int) -> int:
+    """About :data:`CHUNK_SECONDS` of one core's work per chunk (from the run's ticks),
+    at most :data:`CHUNK_BYTES` of arrays, and at least four chunks per
+    worker when there are enough runs."""
+    sim = scenario["simulation"]
+    ticks = max(1, round(sim["duration"] / sim["dt"])) * sim["substeps"]
+    per_run = ticks * TICK_SECONDS
+    size = max(1, int(CHUNK_SECONDS / per_run))
+    size = min(size, max(1, CHUNK_BYTES // ((ticks + 1) * 8 * 31)))
+    return max(1, min(size, math.ceil(n / (4 * max(1, workers)))))
+
+
+def _hash(value: Any) -> str:
+    return hashlib.sha256(json.dumps(value, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("auvpath")
+    except metadata.PackageNotFoundError:  # running from a source tree
+        return "0+unknown"
+
+
+class _Store:
+    """``out=dir``: a manifest, one Parquet part per finished chunk (written
+    then renamed: whole or absent) and the chunk's traces beside it."""
+
+    def __init__(self, root: Path, manifest: dict[str, Any], resume: bool) -> None:
+        self.root = root
+        root.mkdir(parents=True, exist_ok=True)
+        path = root / "manifest.json"
+        if path.exists():
+            old = json.loads(path.read_text(encoding="utf-8"))
+            if not resume:
+                raise ConfigError(
+                    f"out = {str(root)!r}: holds a sweep; pass resume=True or another directory", key="out"
+                )
+            diff = [k for k in manifest if old.get(k) != manifest[k]]
+            if diff:
+                raise ConfigError(
+                    f"out = {str(root)!r}: its manifest does not match this sweep ({', '.join(diff)} differ); "
+                    "resume only the same scenario, design, seed, metrics, records and version",
+                    key="out",
+                )
+        else:
+            tmp = root / "manifest.json.tmp"
+            tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True), encoding="utf-8")
+            tmp.replace(path)
+
+    def parts(self) -> list[Path]:
+        return sorted((self.root / "parts").glob("part-*.parquet"))
+
+    def load(self) -> tuple[list[dict[str, Any]], dict[int, dict[str, np.ndarray]]]:
+        rows: list[dict[str, Any]] = []
+        traces: dict[int, dict[str, np.ndarray]] = {}
+        for part in self.parts():
+            frame = pd.read_parquet(part)
+            chunk_rows = [{k: _from_parquet(v) for k, v in r.items()} for r in frame.to_dict("records")]
+            rows.extend(chunk_rows)
+            npz = part.with_suffix(".npz")
+            if npz.exists():
+                with np.load(npz) as z:
+                    for j, r in enumerate(chunk_rows):
+                        traces[int(r["run_id"])] = {k: z[k][j] for k in z.files}
+        return rows, traces
+
+    def write(self, index: int, out: _ChunkOut, columns: Sequence[str]) -> None:
+        parts = self.root / "parts"
+        parts.mkdir(exist_ok=True)
+        first = int(out.rows[0]["run_id"])
+        name = f"part-{first:09d}-{index:06d}"
+        frame = pd.DataFrame([{c: _native(r.get(c)) for c in columns} for r in out.rows], columns=list(columns))
+        for c in frame.columns:
+            if frame[c].dtype == object:
+                frame[c] = frame[c].map(
+                    lambda v: v if v is None or isinstance(v, (bool, int, float, str)) else json.dumps(v)
+                )
+        if out.traces is not None:
+            tmp = parts / f"{name}.npz.tmp"
+            with open(tmp, "wb") as f:
+                np.savez(f, **out.traces)
+            tmp.replace(parts / f"{name}.npz")
+        tmp = parts / f"{name}.parquet.tmp"
+        frame.to_parquet(tmp, index=False)
+        tmp.replace(parts / f"{name}.parquet")
+
+
+def _from_parquet(value: Any) -> Any:
+    value = _native(value)
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    if value is pd.NA:
+        return None
+    return value
+
+
+def _progress(progress: bool | Callable[[int, int, int], Any], total: int, done: int, failed: int) -> Any:
+    """The tqdm bar (or ``None``); a callable is called instead."""
+    if progress is True:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            return None
+        bar = tqdm(total=total, initial=done, unit="run", desc="sweep")
+        bar.set_postfix(failed=failed)
+        return bar
+    return None
+
+
+def run(
+    scenario: str | Path | Mapping[str, Any] | Scenario,
+    design: pd.DataFrame | Mapping[str, Sequence[Any]] | Iterable[Mapping[str, Any]],
+    metrics: Sequence[str] | None = None,
+    record: Record | Iterable[str] | str | None = None,
+    seed: int = 0,
+    executor: cf.Executor | None = None,
+    chunk_size: int | str = "auto",
+    threads: int | None = None,
+    out: str | os.PathLike[str] | None = None,
+    resume: bool = True,
+    progress: bool | Callable[[int, int, int], Any] = True,
+    on_error: str = "record",
+) -> SweepResult:
+    """Run every row of ``design`` on ``scenario``.
+
+    Parameters
+    ----------
+    scenario:
+        The base scenario (a :class:`~auvpath.Scenario`, a TOML path, a
+        bundled name or a dict).
+    design:
+        One row per run, columns named by dotted scenario keys (a
+        DataFrame, a dict of columns or a list of dicts; :func:`sample`).
+    metrics:
+        Names of :meth:`~auvpath.Result.metrics` to keep (default: all its
+        scalar metrics).
+    record:
+        Arrays to keep per run (:class:`Record`, or names: every sample).
+    seed:
+        The root seed (see the module's docstring).
+    executor:
+        ``None``: in this process, on ``threads`` cores (all by default, or
+        ``AUVPATH_NUM_THREADS``). Any :class:`concurrent.futures.Executor`
+        (a ``ProcessPoolExecutor`` with the spawn context,
+        ``dask.distributed.Client.get_executor()``, :class:`RayExecutor`,
+        ``mpi4py.futures``): each chunk is one task of
+        ``auvpath.study.sweep._run_chunk`` using ``threads`` threads (1 by
+        default).
+    chunk_size:
+        Runs per chunk, or ``"auto"`` (about a second of work).
+    out:
+        A directory: manifest, one Parquet part per finished chunk, traces.
+    resume:
+        With ``out``: skip the runs whose part is there (the manifest must
+        match this sweep).
+    progress:
+        A tqdm bar (``True``), none (``False``), or a callable
+        ``progress(done, total, failed)`` called as chunks finish.
+    on_error:
+        ``"record"``: a failing run is a row (its status, message); ``"raise"``:
+        the first failure raises.
+    """
+    if on_error not in ("record", "raise"):
+        raise ConfigError(f"on_error = {on_error!r}: allowed 'record' or 'raise'", key="on_error")
+    base = load_scenario(scenario)
+    frame = _design(design)
+    keep = _record(record)
+    chosen = list(metrics) if metrics is not None else default_metrics(base)
+    n = len(frame)
+    rows = _design_rows(frame)
+    seeds = [run_seed(seed, i) for i in range(n)]
+    workers = 1 if executor is None else _workers(executor)
+    if chunk_size == "auto":
+        size = auto_chunk_size(base, n, workers)
+    elif isinstance(chunk_size, int) and not isinstance(chunk_size, bool) and chunk_size >= 1:
+        size = chunk_size
+    else:
+        raise ConfigError(f"chunk_size = {chunk_size!r}: allowed 'auto' or an integer >= 1", key="chunk_size")
+    base_dict = base.to_dict()
+    columns = ["run_id", *frame.columns, "seed", "status", "message", *chosen]
+    done_rows: list[dict[str, Any]] = []
+    done_traces: dict[int, dict[str, np.ndarray]] = {}
+    store = None
+    if out is not None:
+        manifest = {
+            "scenario": _hash(base_dict),
+            "design": _hash(rows),
+            "seed": int(seed),
+            "n": n,
+            "metrics": chosen,
+            "record": None if keep is None else {"keys": list(keep.keys), "every": keep.every},
+            "version": _version(),
+        }
+        store = _Store(Path(out), manifest, resume)
+        done_rows, done_traces = store.load()
+    finished = {int(r["run_id"]) for r in done_rows}
+    todo = [i for i in range(n) if i not in finished]
+    task_threads = threads if executor is None else (threads or 1)
+    tasks = [
+        _Task(base_dict, ids, [rows[i] for i in ids], [seeds[i] for i in ids], chosen, keep, task_threads, on_error)
+        for ids in (todo[k : k + size] for k in range(0, len(todo), size))
+    ]
+    failed = sum(r["status"] != "ok" for r in done_rows)
+    bar = _progress(progress, n, len(done_rows), failed)
+    results: list[_ChunkOut] = []
+
+    def finish(index: int, chunk: _ChunkOut) -> None:
+        nonlocal failed
+        if store is not None:
+            store.write(index, chunk, columns)
+        results.append(chunk)
+        bad = sum(r["status"] != "ok" for r in chunk.rows)
+        failed += bad
+        if bar is not None:
+            bar.update(len(chunk.rows))
+            bar.set_postfix(failed=failed)
+        elif callable(progress) and progress is not True:
+            progress(len(done_rows) + sum(len(c.rows) for c in results), n, failed)
+
+    try:
+        if executor is None:
+            # Two chunks in flight: one's Python part (scenarios, metrics; GIL)
+            # overlaps the other's Rust part (the pool; no GIL).
+            with cf.ThreadPoolExecutor(2, thread_name_prefix="auvpath-sweep") as local:
+                _drive(local, tasks, 2, finish)
+        else:
+            _drive(executor, tasks, 4 * max(1, workers), finish)
+    finally:
+        if bar is not None:
+            bar.close()
+    all_rows = done_rows + [r for c in results for r in c.rows]
+    table = _table(all_rows, list(frame.columns), chosen)
+    traces = None
+    if keep is not None:
+        per_run = dict(done_traces)
+        for c in results:
+            assert c.traces is not None
+            for j, r in enumerate(c.rows):
+                per_run[int(r["run_id"])] = {k: c.traces[k][j] for k in keep.keys}
+        traces = _dataset(per_run, table, keep, base)
+    return SweepResult(base, frame, table, int(seed), traces)
+
+
+def _drive(executor: cf.Executor, tasks: list[_Task], limit: int, finish: Callable[[int, _ChunkOut], None]) -> None:
+    """Submit the chunks, at most ``limit`` in flight; ``finish`` each as it completes."""
+    pending: dict[cf.Future[_ChunkOut], int] = {}
+    queue = list(enumerate(tasks))
+    try:
+        while queue or pending:
+            while queue and len(pending) < limit:
+                index, task = queue.pop(0)
+                pending[executor.submit(_run_chunk, task)] = index
+            complete, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+            for fut in complete:
+                index = pending.pop(fut)
+                finish(index, fut.result())
+    finally:
+        for fut in pending:
+            fut.cancel()
+
+
+def _dataset(per_run: Mapping[int, Mapping[str, np.ndarray]], table: pd.DataFrame, keep: Record, base: Scenario) -> Any:
+    import xarray as xr
+
+    ids = [int(i) for i in table["run_id"]]
+    width = max((len(v) for r in per_run.values() for v in r.values()), default=0)
+    data = {}
+    for k in keep.keys:
+        block = np.full((len(ids), width), np.nan)
+        for row, i in enumerate(ids):
+            v = np.asarray(per_run[i][k])
+            v = v[:width]
+            block[row, : len(v)] = v
+        data[k] = (("run", "time"), block)
+    dt = base["simulation"]["dt"] * keep.every
+    return xr.Dataset(
+        data,
+        coords={"run": ids, "time": np.arange(width) * dt, "status": ("run", table["status"].to_numpy(dtype=object))},
+    )
+
+
+def evaluate(
+    scenario: str | Path | Mapping[str, Any] | Scenario,
+    X: Any,
+    names: Sequence[str],
+    metric: str,
+    **kwargs: Any,
+) -> np.ndarray:
+    """Array in, array out (SALib, Optuna and friends): the ``metric`` of
+    each row of ``X`` (shape ``(n, len(names))``; column j sets scenario key
+    ``names[j]``); NaN for a failed run. ``kwargs`` go to :func:`run`."""
+    values = np.atleast_2d(np.asarray(X, dtype=float))
+    if values.shape[1] != len(names):
+        raise ConfigError(f"X: {values.shape[1]} columns for {len(names)} names", key="X")
+    kwargs.setdefault("progress", False)
+    result = run(scenario, pd.DataFrame(values, columns=list(names)), metrics=[metric], **kwargs)
+    out = np.array(pd.to_numeric(result.table[metric], errors="coerce"), dtype=float)
+    out[result.table["status"].to_numpy() != "ok"] = np.nan
+    return out
+
+
+# ---------------------------------------------------------------- Ray
+
+
+class RayExecutor(cf.Executor):
+    """Ray as a :class:`concurrent.futures.Executor` (Ray has none): each
+    ``submit`` is one ``ray.remote`` task, its ``ObjectRef`` as a future.
+    Needs ``ray`` (the ``[ray]`` extra) and an initialised Ray
+    (``ray.init(...)``, or ``address`` here)."""
+
+    def __init__(self, address: str | None = None, num_cpus: float = 1.0, **init: Any) -> None:
+        import ray
+
+        if not ray.is_initialized():
+            ray.init(address=address, **init)
+        self._ray = ray
+        self._num_cpus = num_cpus
+        self._remote: dict[Any, Any] = {}
+        self._max_workers = max(1, int(ray.available_resources().get("CPU", 1)))
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> cf.Future[Any]:
+        remote = self._remote.get(fn)
+        if remote is None:
+            remote = self._remote[fn] = self._ray.remote(num_cpus=self._num_cpus)(fn)
+        return remote.remote(*args, **kwargs).future()  # type: ignore[no-any-return]
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        self._remote.clear()
+
+
+# ---------------------------------------------------------------- study specs
+
+#: The keys of a study spec (TOML; see docs/studies.md).
+SPEC_KEYS = (
+    "docs_n",
+    "name",
+    "description",
+    "scenario",
+    "set",
+    "space",
+    "n",
+    "method",
+    "seed",
+    "metrics",
+    "record",
+    "chunk_size",
+    "plots",
+)
+
+
+@dataclass
+class Study:
+    """A study spec: the base scenario (with ``set`` overrides), the space
+    and its draw, the metrics, the records and the summary figures."""
+
+    name: str
+    description: str
+    scenario: Scenario
+    space: dict[str, Any]
+    n: int
+    method: str
+    seed: int
+    metrics: list[str] | None
+    record: Record | None
+    chunk_size: int | str
+    plots: list[dict[str, Any]]
+    #: Runs of the documentation's figure (a small ``n``), if the spec says.
+    docs_n: int | None = None
+
+    def design(self) -> pd.DataFrame:
+        """The design the spec draws."""
+        return sample(self.space, self.n, method=self.method, seed=self.seed, scenario=self.scenario)
+
+    def run(self, **kwargs: Any) -> SweepResult:
+        """:func:`run` of the spec (``kwargs``: executor, out, threads, …)."""
+        kwargs.setdefault("chunk_size", self.chunk_size)
+        return run(self.scenario, self.design(), metrics=self.metrics, record=self.record, seed=self.seed, **kwargs)
+
+
+def _space_entry(key: str, spec: Any) -> Any:
+    if isinstance(spec, Mapping) and len(spec) == 1:
+        ((kind, value),) = spec.items()
+        if kind == "range" and isinstance(value, list) and len(value) == 2:
+            return (value[0], value[1])
+        if kind == "rel" and isinstance(value, list) and len(value) == 2:
+            return ("rel", value[0], value[1])
+        if kind == "values" and isinstance(value, list):
+            return list(value)
+    raise ConfigError(
+        f"space.{key} = {spec!r}: expected {{range = [lo, hi]}}, {{rel = [lo, hi]}} or {{values = [...]}}",
+        key=f"space.{key}",
+    )
+
+
+def bundled_studies() -> list[str]:
+    """Names of the bundled study specs."""
+    from importlib import resources
+
+    root = resources.files("auvpath").joinpath("studies")
+    return sorted(p.name.removesuffix(".toml") for p in root.iterdir() if p.name.endswith(".toml"))
+
+
+def load_study(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Study:
+    """A study spec from a TOML file, a bundled study name or a dict."""
+    import tomllib
+    from importlib import resources
+
+    where = None
+    if isinstance(spec, Mapping):
+        raw = dict(spec)
+    else:
+        path = Path(spec)
+        if not path.exists() and str(spec) in bundled_studies():
+            text = resources.files("auvpath").joinpath("studies", f"{spec}.toml").read_text(encoding="utf-8")
+            raw = tomllib.loads(text)
+            raw.setdefault("name", str(spec))
+        else:
+            try:
+                raw = tomllib.loads(path.read_text(encoding="utf-8"))
+            except FileNotFoundError:
+                raise ConfigError(
+                    f"study {str(spec)!r}: no such file or bundled study ({', '.join(bundled_studies())})", key="study"
+                ) from None
+            except tomllib.TOMLDecodeError as e:
+                raise ConfigError(f"{spec}: invalid TOML: {e}", key="study") from None
+            raw.setdefault("name", path.stem)
+            where = path.parent
+    unknown = sorted(set(raw) - set(SPEC_KEYS))
+    if unknown:
+        raise ConfigError(f"{unknown[0]}: unknown key of a study; allowed: {', '.join(SPEC_KEYS)}", key=unknown[0])
+    if "scenario" not in raw or "space" not in raw:
+        missing = "scenario" if "scenario" not in raw else "space"
+        raise ConfigError(f"{missing}: a study needs it", key=missing)
+    base_ref = raw["scenario"]
+    if where is not None and isinstance(base_ref, str) and (where / base_ref).exists():
+        base_ref = where / base_ref
+    base = load_scenario(base_ref, **dict(raw.get("set", {})))
+    space = {k: _space_entry(k, v) for k, v in dict(raw["space"]).items()}
+    rec = raw.get("record")
+    record = None if rec is None else Record(rec.get("keys", []), every=rec.get("every", 1))
+    metrics = raw.get("metrics")
+    return Study(
+        name=str(raw["name"]),
+        description=str(raw.get("description", "")),
+        scenario=base,
+        space=space,
+        n=raw.get("n", 64),
+        method=raw.get("method", "sobol"),
+        seed=raw.get("seed", 0),
+        metrics=None if metrics is None else list(metrics),
+        record=record,
+        chunk_size=raw.get("chunk_size", "auto"),
+        plots=list(raw.get("plots", [])),
+        docs_n=raw.get("docs_n"),
+    )
+
+
+def write_outputs(study: Study, result: SweepResult, out: Path, plots: bool = True) -> list[Path]:
+    """The table (``table.parquet``, ``summary.csv``: the metrics' statistics
+    over the ok runs and the failure count) and the spec's figures."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    table = out / "table.parquet"
+    result.table.to_parquet(table, index=False)
+    written.append(table)
+    summary = summary_table(result)
+    path = out / "summary.csv"
+    summary.to_csv(path)
+    written.append(path)
+    if plots:
+        import matplotlib.pyplot as plt
+
+        for spec in study.plots or [{"metric": m} for m in (study.metrics or [])[:2]]:
+            fig = result.plot(spec["metric"], by=spec.get("by"))
+            by = spec.get("by")
+            suffix = "" if by is None else "_by_" + "_".join([by] if isinstance(by, str) else by)
+            path = out / f"{spec['metric']}{suffix}.png".replace("/", "_")
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            written.append(path)
+    return written
+
+
+def summary_table(result: SweepResult) -> pd.DataFrame:
+    """Per metric: count, mean, std, min, 5 %, 50 %, 95 %, max over the ok
+    runs; and the failure rate."""
+    ok = result.table[result.table["status"] == "ok"]
+    metric_cols = list(result.table.columns[len(result.design.columns) + len(FIXED_COLUMNS) :])
+    rows = {}
+    for col in metric_cols:
+        v = pd.to_numeric(
+            ok[col].astype("float64", errors="ignore") if ok[col].dtype == "boolean" else ok[col], errors="coerce"
+        ).dropna()
+        if v.empty:
+            continue
+        rows[col] = {
+            "count": len(v),
+            "mean": v.mean(),
+            "std": v.std(),
+            "min": v.min(),
+            "p05": v.quantile(0.05),
+            "median": v.median(),
+            "p95": v.quantile(0.95),
+            "max": v.max(),
+        }
+    frame = pd.DataFrame.from_dict(rows, orient="index")
+    frame.index.name = "metric"
+    frame.attrs["failure_rate"] = float((result.table["status"] != "ok").mean())
+    return frame

@@ -154,7 +154,13 @@ fn simulate_batch_2d<'py>(
             )));
         }
     }
-    let pool = pool(thread_count(threads)?)?;
+    let threads = thread_count(threads)?;
+    // One thread: the calling thread runs the chunk (no hand-over to a worker).
+    let pool = if threads > 1 {
+        Some(pool(threads)?)
+    } else {
+        None
+    };
     // Convert everything first, with the GIL; a wrong object type is a
     // programming error (TypeError for the batch), a bad loop setting a row.
     let mut jobs = Vec::with_capacity(n);
@@ -172,8 +178,10 @@ fn simulate_batch_2d<'py>(
             },
         );
     }
-    let done: Vec<Done> =
-        py.detach(move || pool.install(|| jobs.into_par_iter().map(execute).collect()));
+    let done: Vec<Done> = py.detach(move || match pool {
+        Some(pool) => pool.install(|| jobs.into_par_iter().map(execute).collect()),
+        None => jobs.into_iter().map(execute).collect(),
+    });
     columns(py, done)
 }
 

@@ -483,7 +483,7 @@ def test_the_lj08_monte_carlo_pair_shares_its_draws():
 @pytest.mark.parametrize("config, ticks", [("lj08_fig7_14_misestimated", 15000), (BASE, 40)])
 def test_auto_chunk_size_bounds(config, ticks):
     sc = load_scenario(config)
-    # about a second of work per chunk, at most 256 MB of arrays (31 channels) ...
+    # about a second of work per chunk, at most 64 MB of arrays (31 channels) ...
     work = int(impl.CHUNK_SECONDS / (ticks * impl.TICK_SECONDS))
     memory = impl.CHUNK_BYTES // ((ticks + 1) * 8 * 31)
     assert sweep.auto_chunk_size(sc, 10**8, 1) == min(work, memory)

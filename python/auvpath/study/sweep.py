@@ -64,7 +64,7 @@ FIXED_COLUMNS = ("run_id", "seed", "status", "message")
 #: Aimed-at work per chunk (s) of the automatic chunk size, and the memory a
 #: chunk's arrays may take before metrics reduce them (bytes).
 CHUNK_SECONDS = 1.0
-CHUNK_BYTES = 256 * 2**20
+CHUNK_BYTES = 64 * 2**20
 #: Rough cost of one tick of a 2-D run in the release core (s), for the
 #: automatic chunk size only (measured by tools/bench_sweep.py).
 TICK_SECONDS = 0.35e-6

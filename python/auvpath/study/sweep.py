@@ -733,9 +733,11 @@ def run(
     try:
         if executor is None:
             # Two chunks in flight: one's Python part (scenarios, metrics; GIL)
-            # overlaps the other's Rust part (the pool; no GIL).
-            with cf.ThreadPoolExecutor(2, thread_name_prefix="auvpath-sweep") as local:
-                _drive(local, tasks, 2, finish)
+            # overlaps the other's Rust part (the pool; no GIL). With one
+            # thread, one chunk: `threads` caps the cores a sweep uses.
+            flight = 1 if _core.batch_threads(threads) == 1 else 2
+            with cf.ThreadPoolExecutor(flight, thread_name_prefix="auvpath-sweep") as local:
+                _drive(local, tasks, flight, finish)
         else:
             _drive(executor, tasks, 4 * max(1, workers), finish)
     finally:

@@ -20,6 +20,7 @@ nav:
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
   - Realistic conditions: realistic.md
   - Gallery: gallery.md
+  - Studies: studies.md
   - Python API: api.md
   - Rust crate: rust.md
 markdown_extensions:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import auvpath
 import helpers
+import numpy as np
 import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
@@ -279,6 +280,26 @@ def test_duration_at_least_dt():
 
 def test_substeps_at_least_one():
     rejects(minimal(simulation={"substeps": 0}), "simulation.substeps", "out of range", ">= 1")
+
+
+def test_seed_is_a_non_negative_integer():
+    rejects(minimal(simulation={"seed": -1}), "simulation.seed", "out of range", "[0, 2^64)")
+    rejects(minimal(simulation={"seed": 2**64}), "simulation.seed", "out of range", "[0, 2^64)")
+    rejects(minimal(simulation={"seed": 1.5}), "simulation.seed", "integer")
+    rejects(minimal(simulation={"seed": True}), "simulation.seed", "integer")
+    assert Scenario(minimal())["simulation.seed"] == 0
+    big = 2**63 - 1  # the largest run seed of auvpath.sweep (63 bits)
+    assert Scenario(minimal(simulation={"seed": big}))["simulation.seed"] == big
+
+
+def test_the_seed_does_not_change_a_deterministic_run():
+    # Without sensors (the scenario's only random element) the arrays are the
+    # same for every seed.
+    a = auvpath.simulate(minimal(simulation={"duration": 1.0}))
+    b = auvpath.simulate(minimal(simulation={"duration": 1.0, "seed": 12345}))
+    assert a.arrays.keys() == b.arrays.keys()
+    for k, v in a.arrays.items():
+        np.testing.assert_array_equal(v, b.arrays[k])
 
 
 def test_zero_initial_speed():

@@ -22,7 +22,10 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
+use pyo3::IntoPyObjectExt;
+use std::sync::Arc;
 
+mod batch;
 mod presets;
 mod realistic;
 mod three;
@@ -44,13 +47,56 @@ pub(crate) fn tick<const N: usize, C: Controller<N>>(
     Ok(cmd)
 }
 
+/// How an object was built: `functools.partial(cls, *args, **kwargs)` of
+/// its constructor's arguments, which `__reduce__` returns so that the
+/// object pickles (and crosses to a process pool, Dask or Ray).
+pub(crate) type Rebuild = Arc<Py<PyAny>>;
+
+/// `functools.partial(callable, *args, **kwargs)`.
+pub(crate) fn partial(
+    callable: &Bound<'_, PyAny>,
+    args: Vec<Bound<'_, PyAny>>,
+    kwargs: &Bound<'_, PyDict>,
+) -> PyResult<Rebuild> {
+    let py = callable.py();
+    let mut all = vec![callable.clone()];
+    all.extend(args);
+    let tuple = pyo3::types::PyTuple::new(py, all)?;
+    let p = py
+        .import("functools")?
+        .getattr("partial")?
+        .call(tuple, Some(kwargs))?;
+    Ok(Arc::new(p.unbind()))
+}
+
+/// `rebuild!(py, Class, (positional, ...), {keyword, ...})`: the
+/// [`Rebuild`] of a constructor call, from the `#[new]` arguments by name
+/// (evaluated before the body consumes them).
+macro_rules! rebuild {
+    ($py:expr, $cls:ty, ($($a:expr),*), {$($k:ident),*}) => {{
+        let kw = pyo3::types::PyDict::new($py);
+        $( kw.set_item(stringify!($k), &$k)?; )*
+        let args: Vec<Bound<'_, PyAny>> = vec![$( pyo3::IntoPyObjectExt::into_bound_py_any(&$a, $py)? ),*];
+        $crate::partial($py.get_type::<$cls>().as_any(), args, &kw)?
+    }};
+}
+pub(crate) use rebuild;
+
+/// `__reduce__` of a rebuildable object: `(partial, ())`.
+pub(crate) fn reduce<'py>(
+    py: Python<'py>,
+    r: &Rebuild,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    Ok((r.bind(py).clone(), pyo3::types::PyTuple::empty(py)))
+}
+
 /// A construction error as `ConfigError(message, key)`.
-fn config_err(e: Error) -> PyErr {
+pub(crate) fn config_err(e: Error) -> PyErr {
     ConfigError::new_err((e.to_string(), e.field()))
 }
 
 /// The status name of a run-time error (the `status` of a failed run).
-fn status_name(e: &RunError) -> &'static str {
+pub(crate) fn status_name(e: &RunError) -> &'static str {
     match e {
         RunError::NonFiniteState => "non_finite_state",
         RunError::InvalidTimeStep { .. } => "invalid_time_step",
@@ -174,11 +220,12 @@ macro_rules! controller_class {
         pub struct $rust {
             pub inner: $inner,
             last: $diag,
+            rebuild: $crate::Rebuild,
         }
 
         impl $rust {
-            fn wrap(inner: $inner) -> Self {
-                $rust { inner, last: <$diag>::default() }
+            fn wrap(inner: $inner, rebuild: $crate::Rebuild) -> Self {
+                $rust { inner, last: <$diag>::default(), rebuild }
             }
         }
 
@@ -195,6 +242,36 @@ macro_rules! controller_class {
             fn reset(&mut self) {
                 self.inner.reset();
                 self.last = <$diag>::default();
+            }
+
+            /// Pickle support: the constructor call. A controller pickles in
+            /// its initial state only (after construction or `reset()`):
+            /// the states `step` advances are not carried, so a stepped
+            /// controller refuses rather than come back silently reset.
+            fn __reduce__<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+                let mut fresh = self.inner.clone();
+                fresh.reset();
+                if fresh != self.inner || self.last != <$diag>::default() {
+                    return Err(pyo3::exceptions::PyTypeError::new_err(concat!(
+                        "a ", $name, " pickles in its initial state only: call reset() first ",
+                        "(the states step() advanced are not carried)"
+                    )));
+                }
+                $crate::reduce(py, &self.rebuild)
+            }
+
+            /// Equal: the same class, configuration and current state.
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                other
+                    .cast::<Self>()
+                    .map(|o| {
+                        let o = o.borrow();
+                        o.inner == self.inner && o.last == self.last
+                    })
+                    .unwrap_or(false)
             }
 
             $($body)*
@@ -282,6 +359,27 @@ impl PyInfante {
         )?;
         let inner = Infante::new(InfanteParams::from_array(values)).map_err(config_err)?;
         Ok(PyInfante { inner })
+    }
+
+    /// Pickle support: `Infante(**params)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![],
+            &params_dict(py, self.inner.params())?,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same parameters.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// Parameter names, in order.
@@ -399,10 +497,28 @@ pub(crate) fn named_dict<'py>(
 #[pyclass(name = "Path", module = "auvpath._core", subclass, frozen)]
 struct PyPath {
     inner: Path2,
+    rebuild: Rebuild,
 }
 
 #[pymethods]
 impl PyPath {
+    /// Pickle support: the constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same class and geometry.
+    fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> bool {
+        other.get_type().is(slf.get_type())
+            && other
+                .cast::<PyPath>()
+                .map(|o| o.get().inner == slf.get().inner)
+                .unwrap_or(false)
+    }
+
     /// (P, P′, P″, P‴) at `mu`, each an (x, y) tuple.
     #[allow(clippy::type_complexity)]
     fn point(&self, mu: f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]) {
@@ -447,9 +563,16 @@ struct PyLine;
 #[pymethods]
 impl PyLine {
     #[new]
-    fn new(start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyLine, (start, heading), {});
         let p = Line::new(start, heading).map_err(config_err)?;
-        Ok((PyLine, PyPath { inner: p.into() }))
+        Ok((
+            PyLine,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -462,9 +585,21 @@ struct PyCircle;
 impl PyCircle {
     #[new]
     #[pyo3(signature = (center, radius, clockwise = false))]
-    fn new(center: [f64; 2], radius: f64, clockwise: bool) -> PyResult<(Self, PyPath)> {
+    fn new(
+        py: Python<'_>,
+        center: [f64; 2],
+        radius: f64,
+        clockwise: bool,
+    ) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyCircle, (center, radius), { clockwise });
         let p = Circle::new(center, radius, clockwise).map_err(config_err)?;
-        Ok((PyCircle, PyPath { inner: p.into() }))
+        Ok((
+            PyCircle,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -475,9 +610,16 @@ struct PyPolynomial;
 #[pymethods]
 impl PyPolynomial {
     #[new]
-    fn new(x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyPolynomial, (x, y), {});
         let p = Polynomial::new(&x, &y).map_err(config_err)?;
-        Ok((PyPolynomial, PyPath { inner: p.into() }))
+        Ok((
+            PyPolynomial,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -491,10 +633,17 @@ struct PyWaypoints {
 #[pymethods]
 impl PyWaypoints {
     #[new]
-    fn new(points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyWaypoints, (points), {});
         let s = Spline2::new(&points).map_err(config_err)?;
         let knots = s.knots().to_vec();
-        Ok((PyWaypoints { knots }, PyPath { inner: s.into() }))
+        Ok((
+            PyWaypoints { knots },
+            PyPath {
+                inner: s.into(),
+                rebuild,
+            },
+        ))
     }
 
     /// μ at each waypoint.
@@ -531,6 +680,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -540,9 +690,10 @@ controller_class! {
             psi_a: f64,
             mu0: f64,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k_delta, psi_a, mu0 });
             let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
             Kinematic::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c, r))
                 .map_err(config_err)
         }
 
@@ -569,6 +720,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -581,9 +733,10 @@ controller_class! {
             psi_a: f64,
             mu0: f64,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0 });
             let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
             Backstepping::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c, r))
                 .map_err(config_err)
         }
 
@@ -651,6 +804,7 @@ controller_class! {
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         model: PyRef<'_, PyInfante>,
         path: PyRef<'_, PyPath>,
         u_d: f64,
@@ -676,6 +830,10 @@ controller_class! {
         d_bounds: Option<[[f64; 2]; 3]>,
         anti_windup: bool,
     ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (model, path), {
+            u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, q1, q2, q3, lambda_p, lambda_d,
+            variant, q3_rule, switching, dwell_time, hysteresis, p_bounds, d_bounds, anti_windup
+        });
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
         cfg.variant = parse_variant(variant)?;
@@ -701,7 +859,7 @@ controller_class! {
             }
         };
         Robust::new(model.inner, path.inner.clone(), cfg, mu0)
-            .map(Self::wrap)
+            .map(|c| Self::wrap(c, r))
             .map_err(config_err)
     }
 
@@ -788,6 +946,34 @@ impl PyInfanteRich {
         Ok(PyInfanteRich { inner })
     }
 
+    /// Pickle support: `InfanteRich(base, munk=…, N_rr=…, surge_coriolis=…)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let base = PyInfante {
+            inner: *self.inner.base(),
+        };
+        let kw = PyDict::new(py);
+        kw.set_item("munk", self.inner.terms().munk)?;
+        kw.set_item("N_rr", self.inner.terms().n_rr)?;
+        kw.set_item("surge_coriolis", self.inner.terms().surge_coriolis)?;
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![base.into_bound_py_any(py)?],
+            &kw,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same base model and terms.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
+    }
+
     /// The base model's parameters.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -818,7 +1004,7 @@ impl PyInfanteRich {
 
 // ---------------------------------------------------------------- whole run
 
-const COLUMNS_2D: [&str; 18] = [
+pub(crate) const COLUMNS_2D: [&str; 18] = [
     "t",
     "x",
     "y",
@@ -841,13 +1027,13 @@ const COLUMNS_2D: [&str; 18] = [
 
 /// The recorded channels of a 2-D run, each allocated once; `extra` holds
 /// the adaptive estimates of the robust controller (q̂, p̂, d̂ row-major).
-struct Record2 {
-    cols: [Vec<f64>; 18],
-    q_hat: Vec<f64>,
-    p_hat: Vec<f64>,
-    d_hat: Vec<f64>,
-    switches: [u64; 3],
-    psi_wraps: u32,
+pub(crate) struct Record2 {
+    pub(crate) cols: [Vec<f64>; 18],
+    pub(crate) q_hat: Vec<f64>,
+    pub(crate) p_hat: Vec<f64>,
+    pub(crate) d_hat: Vec<f64>,
+    pub(crate) switches: [u64; 3],
+    pub(crate) psi_wraps: u32,
 }
 
 impl Record2 {
@@ -906,7 +1092,7 @@ impl Record2 {
 
 /// The plant of a run.
 #[derive(Clone, Copy)]
-enum Plant2 {
+pub(crate) enum Plant2 {
     Base(Infante),
     Rich(InfanteRich),
 }
@@ -942,6 +1128,96 @@ where
     }
 }
 
+/// A 2-D controller converted to Rust: a clone of the Python object's.
+#[derive(Clone)]
+// One value per run, moved once: boxing would add an allocation for nothing.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Ctrl2 {
+    Kinematic(Kinematic<Path2>),
+    Dynamic(Backstepping<Path2>),
+    Robust(Robust<Path2>),
+}
+
+impl Ctrl2 {
+    /// Whether the run records the adaptive estimates (robust controller).
+    pub(crate) fn adaptive(&self) -> bool {
+        matches!(self, Ctrl2::Robust(_))
+    }
+}
+
+/// The plant and controller of a 2-D run, checked to fit each other.
+pub(crate) fn run_args_2d(
+    plant: &Bound<'_, PyAny>,
+    controller: &Bound<'_, PyAny>,
+) -> PyResult<(Plant2, Ctrl2)> {
+    let plant = plant_arg(plant)?;
+    let ctrl = if let Ok(c) = controller.cast::<PyDynamic>() {
+        Ctrl2::Dynamic(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyRobust>() {
+        Ctrl2::Robust(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyKinematic>() {
+        if !matches!(plant, Plant2::Base(_)) {
+            return Err(PyTypeError::new_err(
+                "the kinematic controller drives the Infante model only (plant: Infante)",
+            ));
+        }
+        Ctrl2::Kinematic(c.borrow().inner.clone())
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "controller: expected KinematicController, DynamicController or RobustController, got {}",
+            type_name(controller)
+        )));
+    };
+    Ok((plant, ctrl))
+}
+
+/// One whole 2-D run (no Python object touched: callable without the GIL).
+pub(crate) fn run_2d(
+    plant: Plant2,
+    ctrl: Ctrl2,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+) -> (Record2, Outcome) {
+    let n = cfg.samples();
+    match ctrl {
+        Ctrl2::Dynamic(mut ctrl) => {
+            let mut rec = Record2::new(n, false);
+            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
+            });
+            (rec, out)
+        }
+        Ctrl2::Robust(mut ctrl) => {
+            let mut rec = Record2::new(n, true);
+            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
+                rec.push_robust(s.controller);
+            });
+            (rec, out)
+        }
+        Ctrl2::Kinematic(mut ctrl) => {
+            // `run_args_2d` admits the kinematic controller on the base model only.
+            let base = match plant {
+                Plant2::Base(b) => b,
+                Plant2::Rich(r) => *r.base(),
+            };
+            let kplant = KinematicInfante(base);
+            let mut rec = Record2::new(n, false);
+            let out = run(
+                &kplant,
+                &mut ctrl,
+                x0,
+                cfg,
+                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
+                    let _: &KinematicCommand = s.command;
+                    rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
+                },
+            );
+            (rec, out)
+        }
+    }
+}
+
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64
 /// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
@@ -974,9 +1250,8 @@ fn simulate_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
-    let n = cfg.samples();
-    let plant = plant_arg(plant)?;
     if limits.is_some() || sensors.is_some() || faults.is_some() {
+        let plant = plant_arg(plant)?;
         let opts = realistic::Options::new(limits, sensors, faults, seed)?;
         let (rec, extra, outcome, adaptive) =
             realistic::simulate(py, plant, controller, &opts, x0, cfg)?;
@@ -999,55 +1274,9 @@ fn simulate_2d<'py>(
         d.set_item("faults", counts)?;
         return Ok(d);
     }
-    let mut adaptive = false;
-    let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
-            let mut rec = Record2::new(n, false);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
-                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
-            });
-            (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyRobust>() {
-        adaptive = true;
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
-            let mut rec = Record2::new(n, true);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
-                rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
-                rec.push_robust(s.controller);
-            });
-            (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyKinematic>() {
-        let Plant2::Base(base) = plant else {
-            return Err(PyTypeError::new_err(
-                "the kinematic controller drives the Infante model only (plant: Infante)",
-            ));
-        };
-        let mut ctrl = c.borrow().inner.clone();
-        let kplant = KinematicInfante(base);
-        py.detach(move || {
-            let mut rec = Record2::new(n, false);
-            let out = run(
-                &kplant,
-                &mut ctrl,
-                &x0,
-                &cfg,
-                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
-                    let _: &KinematicCommand = s.command;
-                    rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
-                },
-            );
-            (rec, out)
-        })
-    } else {
-        return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController or RobustController, got {}",
-            type_name(controller)
-        )));
-    };
+    let (plant, ctrl) = run_args_2d(plant, controller)?;
+    let adaptive = ctrl.adaptive();
+    let (rec, outcome) = py.detach(move || run_2d(plant, ctrl, &x0, &cfg));
     let rows = rec.cols[0].len();
     let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
     d.set_item("psi_wraps", rec.psi_wraps)?;
@@ -1077,5 +1306,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
+    batch::register(m)?;
     Ok(())
 }

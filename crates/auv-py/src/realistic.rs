@@ -5,7 +5,7 @@
 //! `auv_core::realistic`.
 
 use crate::{
-    check_dt, config_err, forces2, run_err, type_name, ConfigError, Plant2, PyDynamic, PyKinematic,
+    check_dt, config_err, reduce, Rebuild, forces2, run_err, type_name, ConfigError, Plant2, PyDynamic, PyKinematic,
     PyRobust, Record2,
 };
 use auv_core::control::{
@@ -313,7 +313,7 @@ pub(crate) fn simulate(
 
 // One per Python object, not in a hot path: the size difference is harmless.
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone)]
+#[derive(Clone, PartialEq)]
 enum Supervised {
     Kinematic(Supervisor<Kinematic<Path2>, 6>),
     Dynamic(Supervisor<Backstepping<Path2>, 6>),
@@ -346,6 +346,9 @@ fn kin(c: [f64; 2]) -> KinematicCommand {
 #[derive(Clone)]
 pub struct PySupervised {
     inner: Supervised,
+    /// The constructor call with a copy of the controller as it was passed
+    /// (`None` if it was not in its initial state, so cannot be rebuilt).
+    rebuild: Option<Rebuild>,
 }
 
 #[pymethods]
@@ -375,7 +378,34 @@ impl PySupervised {
                 type_name(controller)
             )));
         };
-        Ok(PySupervised { inner })
+        let py = controller.py();
+        let rebuild = match py.import("copy")?.call_method1("copy", (controller,)) {
+            Ok(copy) => Some(crate::rebuild!(py, Self, (copy), { timeout, gap_limit, safe_command })),
+            Err(_) => None,
+        };
+        Ok(PySupervised { inner, rebuild })
+    }
+
+    /// Pickles as the constructor call (its initial state only: the running
+    /// state of the policy and of the controller is not carried).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let mut fresh = self.inner.clone();
+        each!(&mut fresh, s => s.reset());
+        match &self.rebuild {
+            Some(r) if fresh == self.inner => reduce(py, r),
+            _ => Err(PyTypeError::new_err(
+                "a SupervisedController pickles in its initial state only, built from a controller \
+                 in its initial state: call reset() first",
+            )),
+        }
+    }
+
+    /// Equal: the same policy, the same controller, the same running state.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Self>().map(|o| o.borrow().inner == self.inner).unwrap_or(false)
     }
 
     /// One tick: `state` (x, y, psi, u, v, r) or `None` (no measurement)

@@ -842,6 +842,13 @@ def _substeps(value: Any) -> int:
     return n
 
 
+def _seed(value: Any) -> int:
+    n = integer(value)
+    if not 0 <= n < 2**64:
+        raise fail(f" = {n}: out of range, allowed integer in [0, 2^64)")
+    return n
+
+
 class Initial3(Section):
     """The initial state of a 3-D run."""
 
@@ -871,9 +878,9 @@ class Simulation(Section):
     substeps: Annotated[Any, PlainValidator(_substeps), WithJsonSchema({"type": "integer", "minimum": 1})] = _field(
         1, "RK4 steps per control period (integer >= 1)"
     )
-    seed: Annotated[Any, PlainValidator(_seed), WithJsonSchema({"type": "integer", "minimum": 0})] = _field(
-        0, "the one seed of the run's random stream (sensor noise, dropouts)"
-    )
+    seed: Annotated[
+        Any, PlainValidator(_seed), WithJsonSchema({"type": "integer", "minimum": 0, "maximum": 2**64 - 1})
+    ] = _field(0, "the one seed of the run: every random element draws from it (sensor noise, dropouts)")
 
     @model_validator(mode="after")
     def _duration(self) -> Simulation:
@@ -962,13 +969,6 @@ class Faults(Section):
         _FAULTS["gap_limit"], "a gap longer than this, s: integrators reset, target re-initialised (recovered)"
     )
     safe_command: vector(2) = _field([0.0, 0.0], "the command when stale: (F, Gamma), or (u, r) for the kinematic law")
-
-
-def _seed(value: Any) -> int:
-    n = integer(value)
-    if not 0 <= n < 2**64:
-        raise fail(f" = {n}: out of range, allowed integer in [0, 2^64)")
-    return n
 
 
 # ------------------------------------------------------------------ scenarios

@@ -2,7 +2,8 @@
 //!
 //! Groups:
 //! - `tick`: one control tick of each controller (law + virtual-target update);
-//! - `plant`: one RK4 step of the Infante model over dt = 0.01 s;
+//! - `plant`: one RK4 step of the Infante model over dt = 0.01 s, and of the
+//!   6-DOF REMUS 100 (`rk4_remus100_6dof`, h = 0.05 s);
 //! - `tick+rk4`: one dynamic-controller tick plus one RK4 step — the per-period
 //!   cost of a simulated control loop (budget: ≤ 1 µs on the project's 2-core
 //!   development machines; a 100 Hz loop on a microcontroller-class core at
@@ -18,7 +19,8 @@ use auv_core::control::{
     Kinematic3Config, Robust, RobustConfig,
 };
 use auv_core::model::{
-    Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, KinematicInfante, Plant,
+    Actuators, Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, KinematicInfante, Plant,
+    Remus100, State6,
 };
 use auv_core::path::{Helix, Path2, Path3, Polynomial};
 use auv_core::sim::{run, SimConfig};
@@ -143,6 +145,21 @@ fn ticks(c: &mut Criterion) {
         let k = KinematicInfante(plant);
         let kc = auv_core::model::KinematicCommand { u: 1.0, r: 0.05 };
         b.iter(|| k.step(0.0, black_box(&x), black_box(&kc), 0.01, 1))
+    });
+    // The 6-DOF REMUS 100 (MSS formulation) in a turn, with propeller, fins,
+    // cross-flow strips and a current: one RK4 step over 0.05 s (MSS's h).
+    let mut remus = Remus100::mss();
+    remus.current = nalgebra::Vector3::new(0.3, 0.2, 0.0);
+    let x6 = State6::from_iterator([
+        5.0, -3.0, 1.0, 0.02, -0.03, 0.8, 2.2, 0.15, -0.05, 0.01, 0.02, 0.15,
+    ]);
+    let a6 = Actuators {
+        rpm: 1400.0,
+        delta_r: 0.2,
+        delta_s: -0.05,
+    };
+    g.bench_function("rk4_remus100_6dof", |b| {
+        b.iter(|| remus.step(0.0, black_box(&x6), black_box(&a6), 0.05, 1))
     });
     g.finish();
 

@@ -149,3 +149,25 @@ fn robust_and_3d_ticks_do_not_allocate() {
         assert_eq!(n, 0, "{n} allocations in 1000 ticks");
     }
 }
+
+#[test]
+fn six_dof_rk4_does_not_allocate() {
+    use auv_core::model::{Actuators, Remus100, State6};
+    let mut v = Remus100::mss();
+    v.current = nalgebra::Vector3::new(0.3, 0.2, 0.05);
+    let cmd = Actuators {
+        rpm: 1400.0,
+        delta_r: 0.2,
+        delta_s: -0.05,
+    };
+    let (n, ok) = count(|| {
+        let mut x = State6::zeros();
+        x[6] = 2.0;
+        for k in 0..500 {
+            x = v.step(k as f64 * 0.05, &x, &cmd, 0.05, 1);
+        }
+        x.iter().all(|v| v.is_finite())
+    });
+    assert!(ok);
+    assert_eq!(n, 0, "{n} allocations in 500 RK4 steps");
+}

@@ -4,14 +4,20 @@
 pub mod disturbance;
 pub mod do_pan;
 pub mod infante;
+pub mod remus100;
 pub mod rich;
+pub mod six_dof;
 
 pub use disturbance::Disturbance;
 #[cfg(feature = "alloc")]
 pub use disturbance::Series;
 pub use do_pan::{DoPan, DoPanParams, DoPanPlant, Forces3, State3};
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
+pub use remus100::{Actuators, Fins, Propeller, Remus100, Remus100Params};
 pub use rich::{InfanteRich, RichTerms};
+pub use six_dof::{
+    CrossFlow, CrossFlowCd, Forces6, LiftDrag, SixDof, SixDofParams, SixDofPlant, State6, StripRule,
+};
 
 use crate::integrate::rk4_substeps;
 use nalgebra::SVector;

@@ -18,6 +18,7 @@ nav:
       - Robust (LJ08): controllers/robust.md
       - Adaptive fuzzy (Z21): controllers/fuzzy.md
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
+  - Vehicles (6-DOF, REMUS 100): vehicles.md
   - Gallery: gallery.md
   - Python API: api.md
   - Rust crate: rust.md

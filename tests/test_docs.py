@@ -22,6 +22,7 @@ BLOCKS = [
 #: Each documented block, by page and a marker only it contains.
 GETTING_STARTED = ("getting-started.md", 'auvpath.simulate("ls07_fig3_6")')
 OWN_LOOP_3D = ("controllers/fuzzy.md", "built.plant.step(")
+TURNING_CIRCLE = ("vehicles.md", 'auvpath.simulate("remus100_turning_circle")')
 
 
 def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
@@ -33,9 +34,9 @@ def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
 
 
 def test_every_python_block_is_compared_below():
-    assert len(BLOCKS) == 2
+    assert len(BLOCKS) == 3
     for page, block in BLOCKS:
-        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D)) == 1, page
+        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D, TURNING_CIRCLE)) == 1, page
 
 
 def test_getting_started(tmp_path, monkeypatch):
@@ -59,3 +60,11 @@ def test_own_loop_3d_equals_simulate_bit_for_bit(tmp_path, monkeypatch):
     assert ns["built"].controller.diagnostics["ze"] == result.ze[199]
     assert ns["res"].ok and ns["res"].t[-1] == pytest.approx(20.0)
     assert ns["res"].scenario.name == "z21_case1_a_practical"
+
+
+def test_turning_circle_block(tmp_path, monkeypatch, capsys):
+    """The vehicles page's example prints the 10 deg turning diameter its comment states (32.31 m)."""
+    ns = _run(TURNING_CIRCLE, tmp_path, monkeypatch)
+    d = ns["r"].metrics()["turning_diameter"]
+    assert float(capsys.readouterr().out) == d
+    assert round(d, 2) == 32.31

@@ -14,7 +14,9 @@ import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
 BUNDLED = sorted(auvpath.bundled_scenarios())
-BUNDLED_2D = [name for name in BUNDLED if not name.startswith("z21_")]  # the 3-D ones: tests/test_z21.py
+BUNDLED_2D = [
+    n for n in BUNDLED if not n.startswith(("z21_", "remus100_"))
+]  # 3-D: test_z21.py, 6-DOF: test_vehicles.py
 LINE = {"kind": "line", "start": [0.0, 0.0], "heading": 0.0}
 TABLE_I = {"x": [0.0, 0.866, -0.02, 1e-5, 1.5e-6], "y": [0.0, 0.5, -5e-4, 1e-5, 1e-7]}
 

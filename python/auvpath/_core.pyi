@@ -20,6 +20,7 @@ __all__ = [
     "CHANNELS_3D",
     "COLUMNS_2D",
     "COLUMNS_3D",
+    "COLUMNS_6DOF",
     "Circle",
     "Disturbance",
     "DoPan",
@@ -33,21 +34,26 @@ __all__ = [
     "KinematicController",
     "Line",
     "Line3",
+    "OpenLoop",
     "Path",
     "Path3",
     "Polynomial",
+    "Remus100",
     "RobustController",
     "Waypoints",
     "Waypoints3",
     "presets",
     "simulate_2d",
     "simulate_3d",
+    "simulate_6dof",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
 COLUMNS_2D: list[str]
 #: Names of the 1-D arrays ``simulate_3d`` returns, in order.
 COLUMNS_3D: list[str]
+#: Names of the arrays ``simulate_6dof`` returns, in order.
+COLUMNS_6DOF: list[str]
 #: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
 CHANNELS_3D: list[str]
 
@@ -575,3 +581,47 @@ def simulate_3d(
     "non_finite_estimate", ...), ``message``, ``fail_step``. A failed run
     never raises; it returns what it computed.
     """
+
+@final
+class Remus100:
+    """The REMUS 100 of MSS ``remus100.m`` (6-DOF, propeller, rudder, stern planes) in a
+    constant NED ``current`` (m/s). State (x, y, z, phi, theta, psi, u, v, w, p, q, r),
+    command (rpm, delta_r, delta_s)."""
+
+    def __new__(cls, current: Sequence[float] = ...) -> Self: ...
+    def mass_matrix(self) -> list[list[float]]:
+        """M = M_RB + M_A, 6x6, row-major."""
+    def limits(self) -> tuple[float, float]:
+        """(rpm_max, delta_max in rad)."""
+    def applied(self, command: Sequence[float]) -> tuple[float, float, float]:
+        """The command after the rpm and deflection limits."""
+    def derivative(self, state: Sequence[float], command: Sequence[float], t: float = 0.0) -> list[float]:
+        """State derivative (NaN beyond the pitch limit of 85 deg)."""
+    def step(
+        self, state: Sequence[float], command: Sequence[float], dt: float, t: float = 0.0, substeps: int = 1
+    ) -> list[float]:
+        """One control period: ``substeps`` RK4 steps over ``dt``, command held."""
+
+@final
+class OpenLoop:
+    """Open-loop actuator commands (rpm, delta_r, delta_s): constant or a time series."""
+
+    @staticmethod
+    def constant(rpm: float, delta_r: float, delta_s: float) -> OpenLoop: ...
+    @staticmethod
+    def series(t: Sequence[float], values: Sequence[Sequence[float]]) -> OpenLoop:
+        """Samples at increasing times ``t``, rows (rpm, delta_r, delta_s), interpolated linearly."""
+    def command(self, t: float) -> tuple[float, float, float]:
+        """The command at time ``t``."""
+
+def simulate_6dof(
+    plant: Remus100,
+    controller: OpenLoop,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+) -> dict[str, Any]:
+    """Whole 6-DOF open-loop run with the GIL released. ``initial`` = (x, y, z, phi, theta, psi,
+    u, v, w, p, q, r). Keys: the float64 arrays of :data:`COLUMNS_6DOF`, ``status``, ``message``,
+    ``fail_step``."""

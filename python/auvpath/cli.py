@@ -184,9 +184,26 @@ def _summary3(result: Any, m: dict[str, Any], threshold: float) -> str:
     return "\n".join(f"{label:<18} {value}" for label, value in rows)
 
 
+def _summary6(result: Any, metrics: dict[str, Any]) -> str:
+    sc = result.scenario
+    m = metrics
+    rows = [
+        ("scenario", f"{sc.name} ({sc['vehicle.model']}, open loop)"),
+        ("status", result.status + (f": {result.message}" if result.message else "")),
+        ("samples", f"{len(result)}" + (f" (t = 0 .. {result.t[-1]:g} s)" if len(result) else "")),
+        ("steady speed", _fmt(m["steady_speed"], "m/s", ".4f")),
+        ("turning diameter", _fmt(m["turning_diameter"], "m", ".2f")),
+        ("max |phi|, |theta|", f"{_fmt(m['max_abs_roll'], 'rad', '.3f')}, {_fmt(m['max_abs_pitch'], 'rad', '.3f')}"),
+        ("saturated share", _fmt(m["saturated_share"], "", ".3f")),
+    ]
+    return "\n".join(f"{label:<18} {value}" for label, value in rows)
+
+
 def _summary(result: Any, metrics: dict[str, Any], threshold: float) -> str:
     if result.dimension == 3:
         return _summary3(result, metrics, threshold)
+    if result.dimension == 6:
+        return _summary6(result, metrics)
     sc = result.scenario
     m = metrics
     rows = [
@@ -222,7 +239,9 @@ def _run(args: argparse.Namespace) -> int:
     overrides = dict(_parse_override(text) for text in args.overrides)
     scenario = load_scenario(args.scenario, **overrides)
     _check_threshold(args.threshold)
-    threshold = DEFAULT_THRESHOLD[scenario.dimension] if args.threshold is None else args.threshold
+    # (a 6-DOF open-loop run has no settling band: its metrics ignore the threshold)
+    default = DEFAULT_THRESHOLD.get(scenario.dimension, DEFAULT_THRESHOLD[3])
+    threshold = default if args.threshold is None else args.threshold
     out = args.out if args.out is not None else Path("auvpath-out") / _safe_dirname(scenario.name)
 
     result = simulate(scenario)
@@ -302,6 +321,9 @@ def _validate(args: argparse.Namespace) -> int:
 
     sc = load_scenario(args.scenario)
     sim = sc["simulation"]
+    if sc.dimension == 6:
+        print(f"ok: {sc.name}: {sc['vehicle.model']} open loop, {sim['duration']:g} s at dt = {sim['dt']:g} s")
+        return EXIT_OK
     kind = sc["controller.kind"] + (f" ({sc['controller.config']})" if sc.dimension == 3 else "")
     print(
         f"ok: {sc.name}: {kind} controller on a {sc['path.kind']} path, {sim['duration']:g} s at dt = {sim['dt']:g} s"

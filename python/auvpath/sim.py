@@ -33,7 +33,8 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     Result
         The time series (``round(duration/dt) + 1`` samples for a complete
         run): those of ``_core.simulate_2d``, or for a 3-D scenario
-        (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``. A run that
+        (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``, for a 6-DOF
+        open-loop scenario (``vehicle.model = "remus100"``) of ``_core.simulate_6dof``. A run that
         fails (non-finite state or estimate, vanishing speed or denominator,
         irregular path, pitch beyond the limit) is **not** an exception: ``result.ok``
         is ``False`` and ``result.status`` / ``result.message`` say why; the
@@ -47,7 +48,7 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sc = load_scenario(scenario, **overrides)
     built = sc.build()
     sim = sc["simulation"]
-    run = _core.simulate_3d if sc.dimension == 3 else _core.simulate_2d
+    run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
     try:
         output = run(
             built.plant,  # type: ignore[arg-type]

@@ -24,6 +24,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
 mod presets;
+mod six;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -1034,5 +1035,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
+    six::register(m)?;
     Ok(())
 }

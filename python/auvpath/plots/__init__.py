@@ -19,7 +19,7 @@ estimate histories are drawn at full resolution with thin lines, so the
 chattering of the switching law shows.
 
 Modules: :mod:`~auvpath.plots.two_d`, :mod:`~auvpath.plots.three_d`,
-:mod:`~auvpath.plots.compare` (several runs overlaid), :mod:`~auvpath.plots.save`
+:mod:`~auvpath.plots.six_dof`, :mod:`~auvpath.plots.compare` (several runs overlaid), :mod:`~auvpath.plots.save`
 (PNG files); they import nothing from :mod:`auvpath` above :mod:`auvpath.scenario`.
 matplotlib is imported when a figure function is first looked up (PEP 562),
 so :mod:`auvpath.plots.names` is importable without it.
@@ -35,12 +35,16 @@ _WHERE = {
     "ESTIMATE_FIGURES": "two_d",
     "FIGURES": "two_d",
     "FIGURES_3D": "three_d",
+    "FIGURES_6DOF": "six_dof",
     "QUANTITIES": "names",
     "QUANTITIES_3D": "names",
     "THIN": "_common",
+    "plot_actuators6": "six_dof",
     "plot_adaptive": "three_d",
     "plot_all": "two_d",
     "plot_all3d": "three_d",
+    "plot_all6": "six_dof",
+    "plot_attitude6": "six_dof",
     "plot_comparison": "compare",
     "plot_controls": "two_d",
     "plot_controls3d": "three_d",
@@ -52,9 +56,11 @@ _WHERE = {
     "plot_projections": "three_d",
     "plot_q_hat": "two_d",
     "plot_trajectory": "two_d",
+    "plot_track6": "six_dof",
     "plot_trajectory3d": "three_d",
     "plot_velocities": "two_d",
     "plot_velocities3d": "three_d",
+    "plot_velocities6": "six_dof",
     "save_figures": "save",
 }
 
@@ -76,12 +82,16 @@ __all__ = [
     "ESTIMATE_FIGURES",
     "FIGURES",
     "FIGURES_3D",
+    "FIGURES_6DOF",
     "QUANTITIES",
     "QUANTITIES_3D",
     "THIN",
+    "plot_actuators6",
     "plot_adaptive",
     "plot_all",
     "plot_all3d",
+    "plot_all6",
+    "plot_attitude6",
     "plot_comparison",
     "plot_controls",
     "plot_controls3d",
@@ -92,9 +102,11 @@ __all__ = [
     "plot_p_hat",
     "plot_projections",
     "plot_q_hat",
+    "plot_track6",
     "plot_trajectory",
     "plot_trajectory3d",
     "plot_velocities",
     "plot_velocities3d",
+    "plot_velocities6",
     "save_figures",
 ]

@@ -285,6 +285,10 @@ def plot_all(result: Result) -> Figure:
         from auvpath.plots.three_d import plot_all3d
 
         return plot_all3d(result)
+    if result.dimension == 6:
+        from auvpath.plots.six_dof import plot_all6
+
+        return plot_all6(result)
     rows = 3 if _has_estimates(result) else 2
     fig = plt.figure(figsize=(16, 4.5 * rows), layout="constrained")
     grid = fig.add_gridspec(rows, 3)

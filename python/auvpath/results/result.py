@@ -101,6 +101,21 @@ class Result:
     and ``fuzzy`` (the approximation xi-hat^T S) of the adaptive fuzzy
     controller, or ``rho`` (rho-hat = xi-hat^T S) of the fuzzy SMC.
 
+    A 6-DOF open-loop run (``vehicle.model = "remus100"``, :attr:`dimension` 6)
+    has the arrays of ``_core.COLUMNS_6DOF``:
+
+    ==================  ======  ================================================
+    t                   s       sample time
+    x, y, z             m       position (NED: north, east, depth)
+    phi, theta, psi     rad     roll, pitch, yaw
+    u, v, w             m/s     surge, sway, heave (body axes, over ground)
+    p, q, r             rad/s   roll, pitch, yaw rates
+    rpm                 rpm     propeller speed as commanded
+    delta_r, delta_s    rad     rudder and stern-plane angles as commanded
+    *_applied           —       the same after the plant's limits (what acts)
+    speed               m/s     sqrt(u^2 + v^2 + w^2), over ground
+    ==================  ======  ================================================
+
     A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
     the last sample computed; :attr:`status` and :attr:`message` say why.
     Whatever else the simulator reports that is not a time series (such as
@@ -179,7 +194,10 @@ class Result:
 
     @property
     def dimension(self) -> int:
-        """3 for a 3-D run (it has the path-frame errors ``ze``), else 2."""
+        """6 for a 6-DOF run (it has ``rpm_applied``), 3 for a 3-D run (it has the
+        path-frame errors ``ze``), else 2."""
+        if "rpm_applied" in self._arrays:
+            return 6
         return 3 if "ze" in self._arrays else 2
 
     @property
@@ -238,7 +256,8 @@ class Result:
     def metrics(self, threshold: float | None = None) -> dict[str, Any]:
         """Summary statistics of the run (statistics of the arrays, no model).
 
-        A 3-D run has its own set, see :meth:`metrics_3d`; the 2-D set follows.
+        A 3-D run has its own set, see :meth:`metrics_3d`, a 6-DOF open-loop
+        run too, see :meth:`metrics_6dof`; the 2-D set follows.
 
         Parameters
         ----------
@@ -287,6 +306,8 @@ class Result:
         """
         if self.dimension == 3:
             return self.metrics_3d(threshold)
+        if self.dimension == 6:
+            return self.metrics_6dof()
         threshold = _threshold(threshold, 2)
         n = len(self)
         a = self._arrays
@@ -347,6 +368,68 @@ class Result:
             "denominators_positive": min_den is not None and min_den > 0,
             "psi_wraps": self.info.get("psi_wraps"),
         }
+
+    def metrics_6dof(self) -> dict[str, Any]:
+        """Manoeuvring metrics of a 6-DOF open-loop run (statistics of the arrays).
+
+        Returns
+        -------
+        dict
+            ``steady_speed`` (m/s)
+                Mean of ``speed`` over the last 10 % of the samples (a speed trial's result).
+            ``final_u`` (m/s), ``final_r`` (rad/s)
+                Surge and yaw rate at the last sample.
+            ``turning_diameter`` (m)
+                MSS's measure of a turning circle: the mean of the north and east
+                extents, ``((max x - min x) + (max y - min y)) / 2``, over the samples
+                with ``t >= (t_0 + t_end)/2``; ``None`` unless the yaw turned by at
+                least 2 pi over those samples (a complete circle).
+            ``max_abs_roll``, ``max_abs_pitch`` (rad), ``depth_change`` (m)
+                Largest ``|phi|``, ``|theta|``, and ``z_end - z_0``.
+            ``saturated_share``
+                Share of the samples where any command differs from its applied value.
+            ``status``, ``samples``
+                The run's status and number of samples.
+        """
+        if self.dimension != 6:
+            raise ValueError("metrics_6dof: for 6-DOF runs (vehicle.model = 'remus100')")
+        a = self._arrays
+        n = len(self)
+        out: dict[str, Any] = {"status": self.status, "samples": n}
+        if not n:
+            out.update(
+                steady_speed=None,
+                final_u=None,
+                final_r=None,
+                turning_diameter=None,
+                max_abs_roll=None,
+                max_abs_pitch=None,
+                depth_change=None,
+                saturated_share=None,
+            )
+            return out
+        tail = a["speed"][-max(1, n // 10) :]
+        t = a["t"]
+        half = t >= 0.5 * (t[0] + t[-1])
+        psi = np.unwrap(a["psi"][half])
+        diameter = None
+        if psi.size and abs(psi[-1] - psi[0]) >= 2 * np.pi:
+            x, y = a["x"][half], a["y"][half]
+            diameter = float(0.5 * ((x.max() - x.min()) + (y.max() - y.min())))
+        saturated = np.zeros(n, dtype=bool)
+        for name in ("rpm", "delta_r", "delta_s"):
+            saturated |= a[name] != a[f"{name}_applied"]
+        out.update(
+            steady_speed=float(np.mean(tail)),
+            final_u=float(a["u"][-1]),
+            final_r=float(a["r"][-1]),
+            turning_diameter=diameter,
+            max_abs_roll=float(np.max(np.abs(a["phi"]))),
+            max_abs_pitch=float(np.max(np.abs(a["theta"]))),
+            depth_change=float(a["z"][-1] - a["z"][0]),
+            saturated_share=float(np.mean(saturated)),
+        )
+        return out
 
     def metrics_3d(self, threshold: float | None = None) -> dict[str, Any]:
         """Summary statistics of a 3-D run (statistics of the arrays, no model).
@@ -476,7 +559,7 @@ class Result:
 
         Returns ``None`` without a scenario or samples, and for a 3-D run.
         """
-        if self.scenario is None or not len(self) or self.dimension == 3:
+        if self.scenario is None or not len(self) or self.dimension != 2:
             return None
         true = self.scenario.parameter_groups("vehicle")
         fixed = None
@@ -541,12 +624,16 @@ class Result:
         ``"q_hat"``, ``"p_hat"``, ``"d_hat"``; for a 3-D run ``"all"``,
         ``"trajectory3d"``, ``"projections"``, ``"errors3d"``,
         ``"velocities"``, ``"controls"``, ``"adaptive"``
-        (:data:`auvpath.plots.FIGURES_3D`). Returns the figure.
+        (:data:`auvpath.plots.FIGURES_3D`); for a 6-DOF run ``"all"``,
+        ``"track"``, ``"velocities"``, ``"attitude"``, ``"actuators"``
+        (:data:`auvpath.plots.FIGURES_6DOF`). Returns the figure.
         """
         from auvpath import plots as plotting  # matplotlib: only when a figure is made
 
         functions: dict[str, Callable[..., Figure]]
-        if self.dimension == 3:
+        if self.dimension == 6:
+            functions = dict(plotting.FIGURES_6DOF)
+        elif self.dimension == 3:
             functions = dict(plotting.FIGURES_3D)
         else:
             functions = {

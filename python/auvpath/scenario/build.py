@@ -23,7 +23,7 @@ from typing import Any, NamedTuple, TypeVar
 from auvpath import _core
 from auvpath.errors import AuvPathWarning, ConfigError
 from auvpath.scenario.issues import combine
-from auvpath.scenario.schema import DO_PAN_KEYS, INFANTE_KEYS, Q_NAMES, VEHICLE_3D
+from auvpath.scenario.schema import DO_PAN_KEYS, INFANTE_KEYS, Q_NAMES, STATE_KEYS_6DOF, VEHICLE_3D, VEHICLES_6DOF
 
 __all__ = ["PARAMETER_GROUPS", "Built", "build", "q_bounds", "requalify"]
 
@@ -44,22 +44,25 @@ class Built(NamedTuple):
     #: The simulated plant: ``Infante``, ``InfanteRich`` (``vehicle.model =
     #: "infante_rich"``) or, in 3-D, ``DoPanPlant`` (the vehicle with its
     #: saturation and ``[disturbance]``).
-    plant: _core.Infante | _core.InfanteRich | _core.DoPanPlant
-    path: _core.Path | _core.Path3
+    plant: _core.Infante | _core.InfanteRich | _core.DoPanPlant | _core.Remus100
+    #: None for an open-loop 6-DOF scenario
+    path: _core.Path | _core.Path3 | None
     controller: (
         _core.KinematicController
         | _core.DynamicController
         | _core.RobustController
         | _core.FuzzyController
         | _core.FsmcController
+        | _core.OpenLoop
     )
-    #: (x, y, psi, u, v, r); in 3-D (x, y, z, theta, psi, u, v, w, q, r)
+    #: (x, y, psi, u, v, r); in 3-D (x, y, z, theta, psi, u, v, w, q, r); 6-DOF
+    #: (x, y, z, phi, theta, psi, u, v, w, p, q, r)
     initial: tuple[float, ...]
     #: The controller's own model ([controller.model] and [controller.model_error]
     #: applied to the plant's parameters): an ``Infante``, or a ``DoPan`` in 3-D
     #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
-    #: ``units = "acceleration"``).
-    model: _core.Infante | _core.DoPan
+    #: ``units = "acceleration"``); None for an open-loop 6-DOF scenario.
+    model: _core.Infante | _core.DoPan | None
 
 
 def requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
@@ -354,6 +357,23 @@ def _build3(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     return Built(plant, path, controller, tuple(data["initial"][k] for k in STATE_KEYS_3D), model)
 
 
+def _openloop(ctrl: Mapping[str, Any]) -> _core.OpenLoop:
+    if ctrl.get("t") is None:
+        return _core.OpenLoop.constant(ctrl["rpm"], ctrl["delta_r"], ctrl["delta_s"])
+    channels = [
+        v if isinstance(v, list) else [v] * len(ctrl["t"]) for v in (ctrl["rpm"], ctrl["delta_r"], ctrl["delta_s"])
+    ]
+    return _core.OpenLoop.series(ctrl["t"], [list(row) for row in zip(*channels, strict=True)])
+
+
+def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    plant = errors.attempt(lambda: _core.Remus100(current=data["vehicle"]["current"]))
+    controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
+    if plant is None or controller is None:
+        return None
+    return Built(plant, None, controller, tuple(data["initial"][k] for k in STATE_KEYS_6DOF), None)
+
+
 def build(data: Mapping[str, Any]) -> Built:
     """The core objects of a validated scenario (its normalised dict).
 
@@ -363,8 +383,9 @@ def build(data: Mapping[str, Any]) -> Built:
         Every constructor's rejection, under the scenario keys.
     """
     errors = _Errors()
-    three_d = data["vehicle"]["model"] == VEHICLE_3D
-    built = (_build3 if three_d else _build2)(data, errors)
+    model = data["vehicle"]["model"]
+    make = _build6 if model in VEHICLES_6DOF else _build3 if model == VEHICLE_3D else _build2
+    built = make(data, errors)
     errors.raise_any()
     assert built is not None
     return built

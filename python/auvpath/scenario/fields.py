@@ -30,6 +30,7 @@ __all__ = [
     "Integer",
     "Interval",
     "Number",
+    "NumberOrNumbers",
     "Numbers",
     "Point2",
     "Point3",
@@ -227,6 +228,18 @@ Numbers = _type(
     _list_of(lambda v, at: _number(v, at), "a list of numbers"),
     _array(_NUMBER_SCHEMA),
 )
+
+
+def _number_or_numbers(value: Any) -> float | list[float]:
+    if isinstance(value, (list, tuple)):
+        return [_number(v, f"[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise _wrong_type(value, "a finite number or a list of numbers")
+    return _number(value)
+
+
+#: A number, or a list of numbers (a time series).
+NumberOrNumbers = _type(_number_or_numbers, {"anyOf": [_NUMBER_SCHEMA, _array(_NUMBER_SCHEMA)]})
 
 
 def choice(*allowed: str) -> Any:

@@ -188,7 +188,7 @@ class Scenario:
         data = validate(config, default_name)
         raw = copy.deepcopy(dict(config))
         built = build(data)  # the Rust constructors validate the ranges
-        if data["vehicle"]["model"] != schema.VEHICLE_3D:
+        if data["vehicle"]["model"] not in (schema.VEHICLE_3D, *schema.VEHICLES_6DOF):
             warn_unbracketed(data["controller"], built.model)  # type: ignore[arg-type]
         if "name" not in raw:
             raw["name"] = data["name"]
@@ -208,8 +208,10 @@ class Scenario:
 
     @property
     def dimension(self) -> int:
-        """3 for the 3-D vehicle (``vehicle.model = "do_pan"``), else 2."""
-        return 3 if self._data["vehicle"]["model"] == schema.VEHICLE_3D else 2
+        """6 for a 6-DOF vehicle (``vehicle.model = "remus100"``), 3 for the 5-DOF vehicle
+        (``"do_pan"``), else 2."""
+        model = self._data["vehicle"]["model"]
+        return 6 if model in schema.VEHICLES_6DOF else 3 if model == schema.VEHICLE_3D else 2
 
     @property
     def source(self) -> str | None:
@@ -270,7 +272,7 @@ class Scenario:
             ``{"q": [q1, q2, q3], "p": [7 values], "d": [m_u, X_uu, X_vv]}``,
             computed by the core (:meth:`auvpath.RobustController.p_of`, ``d_of``).
         """
-        if self.dimension == 3:
+        if self.dimension != 2:
             raise ValueError("parameter_groups: the q, p, d groups belong to the 2-D Infante model")
         if of == "vehicle":
             model = _model(self._data["vehicle"], "vehicle")
@@ -305,6 +307,11 @@ class Scenario:
     def __repr__(self) -> str:
         d = self._data
         sim = d["simulation"]
+        if self.dimension == 6:
+            return (
+                f"<Scenario {self.name!r}: {d['vehicle']['model']} open loop, "
+                f"{sim['duration']:g} s at dt = {sim['dt']:g} s>"
+            )
         kind = d["controller"]["kind"] + (f" ({d['controller']['config']})" if self.dimension == 3 else "")
         return (
             f"<Scenario {self.name!r}: {kind} controller, {d['path']['kind']} path, "

@@ -48,6 +48,7 @@ from auvpath.scenario.fields import (
     Coefficients,
     Interval,
     Number,
+    NumberOrNumbers,
     Numbers,
     Point2,
     Point3,
@@ -74,6 +75,8 @@ _ROBUST = _CONTROLLERS["robust"]
 
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
+#: The 6-DOF vehicle models (open-loop runs).
+VEHICLES_6DOF = ("remus100",)
 INFANTE_KEYS: tuple[str, ...] = tuple(_core.Infante.PARAMETER_NAMES)
 DO_PAN_KEYS: tuple[str, ...] = tuple(_core.DoPan.PARAMETER_NAMES)
 #: The terms of the richer plant besides the Infante parameters.
@@ -859,6 +862,69 @@ class Simulation(Section):
         return self
 
 
+# ------------------------------------------------------------------ 6-DOF open-loop scenarios
+
+
+class Remus100Vehicle(Section):
+    """The REMUS 100 of MSS ``remus100.m`` (6-DOF, Allen, Vorus & Prestero 2000 calibration)
+    with its propeller, rudder and stern planes (docs: Vehicles)."""
+
+    what = " for model = 'remus100'"
+    model: Literal["remus100"] = _field(..., "vehicle model: the 6-DOF REMUS 100")
+    current: Point3 = _field([0.0, 0.0, 0.0], "constant current [north, east, down], NED, m/s")
+
+
+class OpenLoopController(Section):
+    """Open-loop actuator commands: constant (numbers), or a time series (``t`` and lists of the
+    same length, linearly interpolated, held outside); the plant saturates them."""
+
+    what = " for kind = 'open_loop'"
+    kind: Literal["open_loop"] = _field("open_loop", "controller kind")
+    rpm: NumberOrNumbers = _field(0.0, "propeller speed, rpm (limit 1525)")
+    delta_r: NumberOrNumbers = _field(0.0, "rudder angle, rad (limit 20 deg = 0.349 rad; > 0 turns to starboard)")
+    delta_s: NumberOrNumbers = _field(0.0, "stern-plane angle, rad (limit 0.349 rad; > 0 pitches nose down)")
+    t: Numbers | None = _field(None, "sample times of a time series, s (increasing)")
+
+    @model_validator(mode="after")
+    def _series(self) -> OpenLoopController:
+        channels = ("rpm", "delta_r", "delta_s")
+        if self.t is None:
+            for key in channels:
+                if isinstance(getattr(self, key), list):
+                    raise fail(": a list needs the sample times controller.t; give a number or add t", at=f".{key}")
+            return self
+        for key in channels:
+            value = getattr(self, key)
+            if isinstance(value, list) and len(value) != len(self.t):
+                raise fail(f": has {len(value)} entries, controller.t has {len(self.t)}", at=f".{key}")
+        return self
+
+
+class Initial6(Section):
+    """The initial state of a 6-DOF run (velocities over ground, body axes)."""
+
+    what = " for a 6-DOF scenario (vehicle.model = 'remus100')"
+    x: Number = _field(0.0, "north, m")
+    y: Number = _field(0.0, "east, m")
+    z: Number = _field(0.0, "depth, m")
+    phi: Number = _field(0.0, "roll, rad")
+    theta: Annotated[
+        Any,
+        PlainValidator(_pitch),
+        WithJsonSchema({"type": "number", "exclusiveMinimum": -math.pi / 2, "exclusiveMaximum": math.pi / 2}),
+    ] = _field(0.0, "pitch, rad")
+    psi: Number = _field(0.0, "yaw, rad")
+    u: Number = _field(0.0, "surge, m/s")
+    v: Number = _field(0.0, "sway, m/s")
+    w: Number = _field(0.0, "heave, m/s")
+    p: Number = _field(0.0, "roll rate, rad/s")
+    q: Number = _field(0.0, "pitch rate, rad/s")
+    r: Number = _field(0.0, "yaw rate, rad/s")
+
+
+STATE_KEYS_6DOF = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+
+
 # ------------------------------------------------------------------ scenarios
 
 TOP_KEYS = ("name", "description")
@@ -935,17 +1001,41 @@ class Scenario3D(_Scenario):
         return self
 
 
+class Scenario6DOF(_Scenario):
+    """A 6-DOF open-loop scenario: the REMUS 100 under actuator commands (manoeuvring tests)."""
+
+    vehicle: Remus100Vehicle = Field(description="the plant: vehicle.model = 'remus100'")
+    controller: OpenLoopController = Field(default_factory=OpenLoopController, description="the actuator commands")
+    initial: Initial6 = Field(default_factory=Initial6, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("path", "disturbance"):
+            return (
+                f": not a section of open-loop 6-DOF scenarios (vehicle.model = 'remus100'); "
+                f"the current is vehicle.current; remove [{key}]"
+            )
+        return super().unknown_key(key, value)
+
+
 TAGGED["=2d"] = Scenario2D
 TAGGED["=3d"] = Scenario3D
+TAGGED["=6dof"] = Scenario6DOF
 
 
 def _dimension(value: Any) -> str:
     vehicle = value.get("vehicle") if isinstance(value, Mapping) else None
-    return "=3d" if isinstance(vehicle, Mapping) and vehicle.get("model") == VEHICLE_3D else "=2d"
+    model = vehicle.get("model") if isinstance(vehicle, Mapping) else None
+    if model in VEHICLES_6DOF:
+        return "=6dof"
+    return "=3d" if model == VEHICLE_3D else "=2d"
 
 
 #: The whole scenario format.
 Scenario = Annotated[
-    Union[Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")]],  # noqa: UP007
+    Union[  # noqa: UP007
+        Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")], Annotated[Scenario6DOF, Tag("=6dof")]
+    ],
     Discriminator(_dimension),
 ]

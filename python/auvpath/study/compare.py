@@ -139,6 +139,8 @@ class Comparison:
                 "a comparison holds runs of one dimension: these mix 2-D and 3-D runs (their metrics differ)"
             )
         self.dimension = dimensions.pop()
+        if self.dimension == 6:
+            raise ValueError("a comparison of path-following runs: 6-DOF open-loop runs have no path errors to compare")
         if threshold is None:
             threshold = DEFAULT_THRESHOLD[self.dimension]
         if labels is None:
@@ -426,6 +428,12 @@ def compare(
         described = ", ".join(f"{sc.name} ({sc.dimension}-D)" for sc in runs)
         raise ConfigError(
             f"compare: the runs mix 2-D and 3-D scenarios ({described}); compare runs of one dimension", key=None
+        )
+    if dimensions == {6}:
+        raise ConfigError(
+            "compare: path-following runs only; 6-DOF open-loop scenarios (vehicle.model = 'remus100') "
+            "have no path errors to compare",
+            key=None,
         )
     results = [simulate(sc) for sc in runs]
     return Comparison(results, labels if labels is not None else names, threshold=threshold)

@@ -8,6 +8,7 @@ pub mod fsmc;
 pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
+pub mod open_loop;
 pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
@@ -17,6 +18,7 @@ pub use kinematic::{Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
+pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};

@@ -519,7 +519,8 @@ mod tests {
         assert!((m[(0, 4)] - 0.638).abs() < 2e-3 && (m[(4, 0)] - 0.638).abs() < 2e-3);
         assert!((m[(1, 3)] + 0.638).abs() < 2e-3 && (m[(3, 1)] + 0.638).abs() < 2e-3);
         let p = v.body().params();
-        assert!((p.mass - 31.90).abs() < 0.05, "m = {}", p.mass);
+        // PARAMETERS.md's 31.90 kg is 4/3 π ρ a b² with ρ = 1025; with its ρ = 1026, 31.93.
+        assert!((p.mass - 31.932).abs() < 1e-3, "m = {}", p.mass);
         let dl = [1.638, 3.110, 3.110, 0.611, 11.21, 7.815];
         for (i, d) in dl.iter().enumerate() {
             let rel = (p.linear_damping[i] - d).abs() / d;

@@ -1,0 +1,107 @@
+"""Figures of a 6-DOF open-loop run (the REMUS 100): the track in the
+horizontal plane (north up, east right) and the depth, the velocities and
+rates, the attitude, and the actuator commands against the applied
+(saturated) values."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+
+from auvpath.plots._common import _axes, _AxesArg, _finish, _title
+
+if TYPE_CHECKING:
+    from auvpath.results import Result
+
+
+def _require_6dof(result: Result, what: str) -> None:
+    if result.dimension != 6:
+        raise ValueError(f"{what}: a 6-DOF plot, for runs of a 6-DOF vehicle (vehicle.model = 'remus100')")
+
+
+def plot_track6(result: Result, ax: _AxesArg = None) -> Figure:
+    """The plan view (east right, north up, equal axes) and the depth z(t) (down)."""
+    _require_6dof(result, "plot_track6")
+    if ax is None:
+        _, (plan, depth) = plt.subplots(1, 2, figsize=(12, 5), layout="constrained")
+    else:
+        axes = _axes(ax, 2)
+        plan, depth = axes[0], axes[1] if len(axes) > 1 else None  # type: ignore[assignment]
+    plan.plot(result.y, result.x, lw=1.5, label="vehicle")
+    if len(result):
+        plan.plot(result.y[:1], result.x[:1], "o", color="tab:green", label="start")
+        plan.plot(result.y[-1:], result.x[-1:], "s", color="tab:red", label="end")
+    plan.set_aspect("equal", adjustable="datalim")
+    _finish(plan, "north x [m]", _title(result, "track"), xlabel="east y [m]")
+    if depth is not None:
+        depth.plot(result.t, result.z, lw=1.2)
+        depth.invert_yaxis()
+        _finish(depth, "depth z [m]", "depth")
+    return plan.figure  # type: ignore[return-value]
+
+
+def plot_velocities6(result: Result, ax: _AxesArg = None) -> Figure:
+    """Surge, sway, heave and the speed over ground; the angular rates p, q, r."""
+    _require_6dof(result, "plot_velocities6")
+    axes = _axes(ax, 2)
+    for name in ("u", "v", "w", "speed"):
+        axes[0].plot(result.t, result.arrays[name], lw=1.2, label=name)
+    _finish(axes[0], "m/s", _title(result, "velocities"))
+    if len(axes) > 1:
+        for name in ("p", "q", "r"):
+            axes[1].plot(result.t, result.arrays[name], lw=1.2, label=name)
+        _finish(axes[1], "rad/s")
+    return axes[0].figure  # type: ignore[return-value]
+
+
+def plot_attitude6(result: Result, ax: _AxesArg = None) -> Figure:
+    """Roll, pitch (deg) and the unwrapped yaw (deg)."""
+    _require_6dof(result, "plot_attitude6")
+    axes = _axes(ax, 2)
+    axes[0].plot(result.t, np.degrees(result.phi), lw=1.2, label="φ (roll)")
+    axes[0].plot(result.t, np.degrees(result.theta), lw=1.2, label="θ (pitch)")
+    _finish(axes[0], "deg", _title(result, "attitude"))
+    if len(axes) > 1:
+        axes[1].plot(result.t, np.degrees(np.unwrap(result.psi)), lw=1.2, label="ψ (yaw, unwrapped)")
+        _finish(axes[1], "deg")
+    return axes[0].figure  # type: ignore[return-value]
+
+
+def plot_actuators6(result: Result, ax: _AxesArg = None) -> Figure:
+    """The commanded and applied (saturated) propeller speed and fin angles."""
+    _require_6dof(result, "plot_actuators6")
+    axes = _axes(ax, 2)
+    axes[0].plot(result.t, result.rpm, "--", lw=1.0, label="rpm commanded")
+    axes[0].plot(result.t, result.rpm_applied, lw=1.4, label="rpm applied")
+    _finish(axes[0], "rpm", _title(result, "actuators"))
+    if len(axes) > 1:
+        for name, label in (("delta_r", "δ_r"), ("delta_s", "δ_s")):
+            axes[1].plot(result.t, np.degrees(result.arrays[name]), "--", lw=1.0, label=f"{label} commanded")
+            axes[1].plot(result.t, np.degrees(result.arrays[f"{name}_applied"]), lw=1.4, label=f"{label} applied")
+        _finish(axes[1], "deg")
+    return axes[0].figure  # type: ignore[return-value]
+
+
+#: Figure name -> function, for a 6-DOF run.
+FIGURES_6DOF: dict[str, Callable[..., Figure]] = {
+    "track": plot_track6,
+    "velocities": plot_velocities6,
+    "attitude": plot_attitude6,
+    "actuators": plot_actuators6,
+}
+
+
+def plot_all6(result: Result) -> Figure:
+    """One figure with the track, the velocities, the attitude and the actuators."""
+    _require_6dof(result, "plot_all6")
+    fig = plt.figure(figsize=(16, 9), layout="constrained")
+    grid = fig.add_gridspec(2, 4)
+    plot_track6(result, [fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[1, 0])])
+    plot_velocities6(result, [fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[1, 1])])
+    plot_attitude6(result, [fig.add_subplot(grid[0, 2]), fig.add_subplot(grid[1, 2])])
+    plot_actuators6(result, [fig.add_subplot(grid[0, 3]), fig.add_subplot(grid[1, 3])])
+    return fig

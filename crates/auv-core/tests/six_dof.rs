@@ -241,3 +241,38 @@ fn derivative_of_the_kinematics_matches_finite_differences() {
     let expect = rot(x[3], x[4], x[5]) * auv_core::model::six_dof::skew(&w);
     assert!((rdot - expect).norm() < 1e-8, "{}", (rdot - expect).norm());
 }
+
+/// The horizontal-plane reduction on the same turns: turning diameter within
+/// 2 % of the full 6-DOF model's (issue 12), by MSS's measure.
+#[test]
+fn horizontal_reduction_turns_within_2_percent() {
+    use auv_core::model::remus100::Horizontal3;
+    let full = Remus100::mss();
+    let planar = Horizontal3::new(full);
+    for deg in [5.0, 10.0, 15.0] {
+        let (d6, _) = turning_diameter(&full, deg);
+        let cmd = Actuators {
+            rpm: 1525.0,
+            delta_r: f64::to_radians(deg),
+            delta_s: 0.0,
+        };
+        let mut x = nalgebra::Vector6::new(0.0, 0.0, 0.0, 2.54, 0.0, 0.0);
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for k in 0..6000 {
+            x = planar.step(k as f64 * 0.05, &x, &cmd, 0.05, 1);
+            if (k + 1) as f64 * 0.05 >= 150.0 {
+                xmin = xmin.min(x[0]);
+                xmax = xmax.max(x[0]);
+                ymin = ymin.min(x[1]);
+                ymax = ymax.max(x[1]);
+            }
+        }
+        let d3 = 0.5 * ((xmax - xmin) + (ymax - ymin));
+        let rel = (d3 - d6) / d6;
+        println!(
+            "delta_r = {deg} deg: 3-DOF D = {d3:.3} m, 6-DOF {d6:.3} m ({:+.2} %)",
+            100.0 * rel
+        );
+        assert!(rel.abs() <= 0.02, "{deg}: {d3} vs {d6}");
+    }
+}

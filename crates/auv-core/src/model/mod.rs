@@ -13,7 +13,7 @@ pub use disturbance::Disturbance;
 pub use disturbance::Series;
 pub use do_pan::{DoPan, DoPanParams, DoPanPlant, Forces3, State3};
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
-pub use remus100::{Actuators, Fins, Propeller, Remus100, Remus100Params};
+pub use remus100::{Actuators, Fins, Horizontal3, Propeller, Remus100, Remus100Params};
 pub use rich::{InfanteRich, RichTerms};
 pub use six_dof::{
     CrossFlow, CrossFlowCd, Forces6, LiftDrag, SixDof, SixDofParams, SixDofPlant, State6, StripRule,

@@ -503,6 +503,91 @@ impl Plant<12> for Remus100<f64> {
     }
 }
 
+/// The horizontal-plane reduction of a [`Remus100`]: the surge, sway and yaw
+/// rows of the same 6-DOF model with w = p = q = 0 and φ = θ = 0 held (the
+/// depth fixed), state `[x, y, ψ, u, v, r]` (the 2-D layout), input the same
+/// [`Actuators`] (δ_s acts only through its drag).
+///
+/// ```text
+/// ν_h = (u, v, r),  ν = (u, v, 0, 0, 0, r)
+/// M_h ν̇_h = S (f(ν_r) + τ(ν_r)),   M_h = S M Sᵀ,  S = the rows (1, 2, 6) of I₆
+/// ẋ = u cos ψ − v sin ψ + V_cx,   ẏ = u sin ψ + v cos ψ + V_cy,   ψ̇ = r
+/// ```
+///
+/// Every force is the 6-DOF model's (`SixDof::hydrodynamics` and
+/// `Remus100::actuator_forces`): no equation is written twice. It drops the
+/// roll and pitch the turn induces and the coupling through M's off-diagonal
+/// m z_G terms; the turning diameter it gives is within 2 % of the full model's
+/// (`tests/six_dof.rs`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Horizontal3<T = f64> {
+    vehicle: Remus100<T>,
+    m_inv: nalgebra::Matrix3<T>,
+}
+
+impl<T: Real> Horizontal3<T> {
+    /// The reduction of `vehicle` (M_h is a principal sub-block of a positive
+    /// definite M, hence positive definite).
+    pub fn new(vehicle: Remus100<T>) -> Self {
+        let m = vehicle.body().mass_matrix();
+        let idx = [0usize, 1, 5];
+        let mh = nalgebra::Matrix3::from_fn(|i, j| m[(idx[i], idx[j])]);
+        let m_inv = match nalgebra::Cholesky::new(mh) {
+            Some(c) => c.inverse(),
+            None => unreachable!("a principal sub-block of a positive definite M"),
+        };
+        Horizontal3 { vehicle, m_inv }
+    }
+
+    /// The full vehicle.
+    pub fn vehicle(&self) -> &Remus100<T> {
+        &self.vehicle
+    }
+
+    /// ẋ of the reduced state `[x, y, ψ, u, v, r]` under the commanded actuators.
+    #[inline]
+    pub fn derivative6(
+        &self,
+        x: &nalgebra::Vector6<T>,
+        cmd: &Actuators<T>,
+    ) -> nalgebra::Vector6<T> {
+        let z = T::zero();
+        let (psi, u, v, r) = (x[2], x[3], x[4], x[5]);
+        let c = self.vehicle.current;
+        let (s, co) = psi.sin_cos();
+        // ν_c = R_z(ψ)ᵀ V_c (horizontal part; the vertical current is dropped in the plane).
+        let (uc, vc) = (co * c[0] + s * c[1], -s * c[0] + co * c[1]);
+        let nu_r = Vector6::new(u - uc, v - vc, z, z, z, r);
+        let applied = self.vehicle.applied(cmd);
+        let f = self.vehicle.body().hydrodynamics(z, z, &nu_r)
+            + self.vehicle.actuator_forces(&nu_r, &applied);
+        let acc = self.m_inv * nalgebra::Vector3::new(f[0], f[1], f[5]);
+        // ν̇_c = −ω × ν_c with ω = (0, 0, r).
+        nalgebra::Vector6::new(
+            u * co - v * s,
+            u * s + v * co,
+            r,
+            acc[0] + r * vc,
+            acc[1] - r * uc,
+            acc[2],
+        )
+    }
+}
+
+impl Plant<6> for Horizontal3<f64> {
+    type Input = Actuators<f64>;
+
+    #[inline]
+    fn derivative(
+        &self,
+        _t: f64,
+        x: &nalgebra::Vector6<f64>,
+        cmd: &Actuators<f64>,
+    ) -> nalgebra::Vector6<f64> {
+        self.derivative6(x, cmd)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

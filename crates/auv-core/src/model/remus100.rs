@@ -492,14 +492,14 @@ impl<T: Real> Remus100<T> {
     }
 }
 
-impl Plant<12> for Remus100<f64> {
-    type Input = Actuators<f64>;
+impl<T: Real> Plant<12, T> for Remus100<T> {
+    type Input = Actuators<T>;
 
     /// Non-finite beyond the pitch limit (see [`SixDof::check_attitude`]).
     #[inline]
-    fn derivative(&self, _t: f64, x: &State6, cmd: &Actuators<f64>) -> State6 {
+    fn derivative(&self, _t: T, x: &State6<T>, cmd: &Actuators<T>) -> State6<T> {
         self.try_derivative(x, cmd)
-            .unwrap_or_else(|_| State6::from_element(f64::NAN))
+            .unwrap_or_else(|_| State6::from_element(T::c(f64::NAN)))
     }
 }
 
@@ -574,16 +574,16 @@ impl<T: Real> Horizontal3<T> {
     }
 }
 
-impl Plant<6> for Horizontal3<f64> {
-    type Input = Actuators<f64>;
+impl<T: Real> Plant<6, T> for Horizontal3<T> {
+    type Input = Actuators<T>;
 
     #[inline]
     fn derivative(
         &self,
-        _t: f64,
-        x: &nalgebra::Vector6<f64>,
-        cmd: &Actuators<f64>,
-    ) -> nalgebra::Vector6<f64> {
+        _t: T,
+        x: &nalgebra::Vector6<T>,
+        cmd: &Actuators<T>,
+    ) -> nalgebra::Vector6<T> {
         self.derivative6(x, cmd)
     }
 }
@@ -690,6 +690,18 @@ mod tests {
             delta_r: 0.1,
             delta_s: -0.05,
         };
+        // One f32 RK4 step through the generic Plant impl agrees with f64's.
+        let s64 = v64.step(0.0, &x64, &cmd, 0.05, 1);
+        let s32 = v32.step(0.0f32, &x32, &c32, 0.05, 1);
+        for i in 0..12 {
+            let tol = 1e-5 * (1.0 + s64[i].abs());
+            assert!(
+                (s32[i] as f64 - s64[i]).abs() < tol,
+                "step {i}: {} vs {}",
+                s32[i],
+                s64[i]
+            );
+        }
         let d64 = v64.try_derivative(&x64, &cmd).unwrap();
         let d32 = v32.try_derivative(&x32, &c32).unwrap();
         for i in 0..12 {

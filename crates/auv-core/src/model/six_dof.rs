@@ -40,8 +40,8 @@
 //! w + x q with M = −Σ x Z_k: on stations symmetric about the CO the two give
 //! the same Z and M.
 //!
-//! Everything is generic over the scalar [`Real`] (f32 or f64); the [`Plant`]
-//! implementation (RK4 through [`crate::integrate`]) is the `f64` one.
+//! Everything is generic over the scalar [`Real`] (f32 or f64), the [`Plant`]
+//! implementations (RK4 through [`crate::integrate`]) included.
 //! Construction validates every parameter (M symmetric positive definite,
 //! the masks 0/1 and symmetric, damping ≥ 0, …) and precomputes M⁻¹. The step
 //! allocates nothing (stack matrices only).
@@ -704,18 +704,18 @@ pub struct SixDofPlant<T = f64> {
     pub current: Vector3<T>,
 }
 
-impl Plant<12> for SixDofPlant<f64> {
-    type Input = Forces6<f64>;
+impl<T: Real> Plant<12, T> for SixDofPlant<T> {
+    type Input = Forces6<T>;
 
     /// Non-finite beyond the pitch limit (see [`SixDof::check_attitude`]).
     #[inline]
-    fn derivative(&self, _t: f64, x: &State6, input: &Forces6<f64>) -> State6 {
+    fn derivative(&self, _t: T, x: &State6<T>, input: &Forces6<T>) -> State6<T> {
         match self
             .body
             .try_derivative(x, &self.current, |_| Vector6::from(input.0))
         {
             Ok(d) => d,
-            Err(_) => State6::from_element(f64::NAN),
+            Err(_) => State6::from_element(T::c(f64::NAN)),
         }
     }
 }

@@ -19,6 +19,7 @@ nav:
       - Adaptive fuzzy (Z21): controllers/fuzzy.md
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
   - Realistic conditions: realistic.md
+  - Vehicles (6-DOF, REMUS 100): vehicles.md
   - Gallery: gallery.md
   - Studies: studies.md
   - Python API: api.md

@@ -24,6 +24,7 @@ GETTING_STARTED = ("getting-started.md", 'auvpath.simulate("ls07_fig3_6")')
 OWN_LOOP_3D = ("controllers/fuzzy.md", "built.plant.step(")
 SWEEP = ("studies.md", "sweep.Record(")
 SWEEP_POOL = ("studies.md", "ThreadPoolExecutor")
+TURNING_CIRCLE = ("vehicles.md", 'auvpath.simulate("remus100_turning_circle")')
 
 
 def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
@@ -35,9 +36,9 @@ def _run(which: tuple[str, str], tmp_path, monkeypatch) -> dict:
 
 
 def test_every_python_block_is_compared_below():
-    assert len(BLOCKS) == 4
+    assert len(BLOCKS) == 5
     for page, block in BLOCKS:
-        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D, SWEEP, SWEEP_POOL)) == 1, page
+        assert sum(p == page and m in block for p, m in (GETTING_STARTED, OWN_LOOP_3D, SWEEP, SWEEP_POOL, TURNING_CIRCLE)) == 1, page
 
 
 def test_getting_started(tmp_path, monkeypatch):
@@ -80,3 +81,11 @@ def test_the_studies_page_executor(tmp_path, monkeypatch):
     import pandas as pd
 
     pd.testing.assert_frame_equal(ns["on_pool"].table, ns["in_process"].table, check_exact=True)
+
+
+def test_turning_circle_block(tmp_path, monkeypatch, capsys):
+    """The vehicles page's example prints the 10 deg turning diameter its comment states (32.31 m)."""
+    ns = _run(TURNING_CIRCLE, tmp_path, monkeypatch)
+    d = ns["r"].metrics()["turning_diameter"]
+    assert float(capsys.readouterr().out) == d
+    assert round(d, 2) == 32.31

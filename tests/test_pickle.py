@@ -59,6 +59,11 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
         lambda: _core.SupervisedController(_core.DynamicController(_core.Infante(), _line(), k3=2.0), timeout=2.0),
         lambda: _core.SupervisedController(_core.DynamicController(_core.Infante(), _line(), k3=2.0)),
     ),
+    "Remus100": (lambda: _core.Remus100(current=[0.2, 0.1, 0.0]), lambda: _core.Remus100()),
+    "OpenLoop": (
+        lambda: _core.OpenLoop.series([0.0, 10.0], [[1000.0, 0.1, 0.0], [1200.0, 0.0, 0.05]]),
+        lambda: _core.OpenLoop.constant(1000.0, 0.1, 0.0),
+    ),
     "DoPan": (lambda: _core.DoPan(m11=210.0), lambda: _core.DoPan()),
     "Disturbance": (
         lambda: _core.Disturbance.series([0.0, 1.0], [[0.0] * 5, [1.0, 2.0, 3.0, 4.0, 5.0]]),

@@ -28,6 +28,7 @@ use std::sync::Arc;
 mod batch;
 mod presets;
 mod realistic;
+mod six;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -1307,5 +1308,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
     batch::register(m)?;
+    six::register(m)?;
     Ok(())
 }

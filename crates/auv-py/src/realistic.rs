@@ -5,8 +5,8 @@
 //! `auv_core::realistic`.
 
 use crate::{
-    check_dt, config_err, reduce, Rebuild, forces2, run_err, type_name, ConfigError, Plant2, PyDynamic, PyKinematic,
-    PyRobust, Record2,
+    check_dt, config_err, forces2, reduce, run_err, type_name, ConfigError, Plant2, PyDynamic,
+    PyKinematic, PyRobust, Rebuild, Record2,
 };
 use auv_core::control::{
     Backstepping, Controller, Diagnostics2, FaultCounts, FaultPolicy, Kinematic, Robust, Status,
@@ -380,7 +380,9 @@ impl PySupervised {
         };
         let py = controller.py();
         let rebuild = match py.import("copy")?.call_method1("copy", (controller,)) {
-            Ok(copy) => Some(crate::rebuild!(py, Self, (copy), { timeout, gap_limit, safe_command })),
+            Ok(copy) => {
+                Some(crate::rebuild!(py, Self, (copy), { timeout, gap_limit, safe_command }))
+            }
             Err(_) => None,
         };
         Ok(PySupervised { inner, rebuild })
@@ -405,7 +407,10 @@ impl PySupervised {
 
     /// Equal: the same policy, the same controller, the same running state.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.cast::<Self>().map(|o| o.borrow().inner == self.inner).unwrap_or(false)
+        other
+            .cast::<Self>()
+            .map(|o| o.borrow().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// One tick: `state` (x, y, psi, u, v, r) or `None` (no measurement)

@@ -237,7 +237,7 @@ def _native(value: Any) -> Any:
 def _metric_row(result: Result | None, metrics: Sequence[str]) -> dict[str, Any]:
     if result is None:
         return dict.fromkeys(metrics)
-    m = result.metrics() if result.dimension == 2 else result.metrics_3d()
+    m = result.metrics_3d() if result.dimension == 3 else result.metrics()
     return {k: m.get(k) for k in metrics}
 
 
@@ -300,10 +300,10 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             )
             outputs[i] = d
     for i, sc in enumerate(scenarios):
-        if sc is not None and (sc.dimension == 3 or extras.get(i)):
+        if sc is not None and (sc.dimension != 2 or extras.get(i)):
             one = builts[i]
             s = sc["simulation"]
-            single = _core.simulate_3d if sc.dimension == 3 else _core.simulate_2d
+            single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
             outputs[i] = single(
                 one.plant,  # type: ignore[arg-type]
                 one.controller,  # type: ignore[arg-type]

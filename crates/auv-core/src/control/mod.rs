@@ -8,6 +8,7 @@ pub mod fsmc;
 pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
+pub mod open_loop;
 pub mod robust;
 pub mod supervisor;
 
@@ -18,6 +19,7 @@ pub use kinematic::{Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Geometry3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
+pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
 

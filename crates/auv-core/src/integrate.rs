@@ -55,6 +55,16 @@ where
     F: FnMut(T) -> T,
 {
     let k1 = f(x);
+    rk4_scalar_from(f, x, k1, h)
+}
+
+/// [`rk4_scalar`] given its first stage k1 = f(x), when the caller already
+/// holds it (the virtual target's |P′(μ)| is known from the path frame).
+#[inline]
+pub fn rk4_scalar_from<T: Real, F>(mut f: F, x: T, k1: T, h: T) -> T
+where
+    F: FnMut(T) -> T,
+{
     let k2 = f(x + T::c(0.5) * h * k1);
     let k3 = f(x + T::c(0.5) * h * k2);
     let k4 = f(x + h * k3);

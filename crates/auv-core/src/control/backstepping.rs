@@ -32,7 +32,7 @@
 use super::kinematic::{layer1, Layer1};
 use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
 use crate::error::{Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target_at, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use crate::Real;
@@ -183,7 +183,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
         check_input(x, dt)?;
         let (cmd, s) = self.law(x, self.mu)?;
         let mu = self.mu;
-        self.mu = advance_target(&self.path, mu, s.l1.sdot, dt)?;
+        self.mu = advance_target_at(&self.path, mu, s.l1.speed, s.l1.sdot, dt)?;
         Ok((
             cmd,
             Diagnostics2 {

@@ -17,7 +17,7 @@ use super::{
     MIN_SPEED,
 };
 use crate::error::{Error, RunError};
-use crate::guidance::{advance_target, errors2, ApproachAngle};
+use crate::guidance::{advance_target_at, errors2, ApproachAngle};
 use crate::model::{Infante, KinematicCommand};
 use crate::path::{Frame2, Path};
 use crate::Real;
@@ -27,10 +27,11 @@ use nalgebra::Vector6;
 /// rate, approach angle and their first derivatives at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Layer1<T: Real = f64> {
-    /// Path frame at the target: ψ_F, c_c, g_c, |P′|.
+    /// Path frame at the target: ψ_F, c_c, g_c, |P′| (`speed`).
     pub psi_f: T,
     pub cc: T,
     pub gc: T,
+    pub speed: T,
     pub s1: T,
     pub y1: T,
     /// ψ (wrapped), and its sine and cosine.
@@ -105,6 +106,7 @@ pub(crate) fn layer1<T: Real, P: Path<2, T> + ?Sized>(
         psi_f: frame.psi_f,
         cc,
         gc: frame.gc,
+        speed: frame.speed,
         s1: e.s1,
         y1: e.y1,
         psi: e.psi,
@@ -253,7 +255,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Kinematic<P, T> {
         check_input(x, dt)?;
         let (cmd, l) = self.law(x, self.mu)?;
         let mu = self.mu;
-        self.mu = advance_target(&self.path, mu, l.sdot, dt)?;
+        self.mu = advance_target_at(&self.path, mu, l.speed, l.sdot, dt)?;
         let e = l.psi - l.delta;
         Ok((
             cmd,

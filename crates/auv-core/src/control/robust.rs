@@ -54,7 +54,7 @@ use super::{
     check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
 };
 use crate::error::{finite, Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target_at, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use crate::Real;
@@ -559,7 +559,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
             return Err(RunError::NonFiniteEstimate);
         }
         let mu = self.mu;
-        self.mu = advance_target(&self.path, mu, rf.sdot, dt)?;
+        self.mu = advance_target_at(&self.path, mu, l.speed, rf.sdot, dt)?;
         self.p_hat = p;
         self.d_hat = d;
         self.t += dt;

@@ -18,7 +18,7 @@
 //! update of μ leaves one of ≈1e−5 m at dt = 0.01 s).
 
 use crate::error::{finite, Error, RunError};
-use crate::integrate::rk4_scalar;
+use crate::integrate::rk4_scalar_from;
 use crate::math;
 use crate::path::{Frame2, Path};
 use crate::Real;
@@ -43,7 +43,8 @@ pub struct Errors2<T: Real = f64> {
 /// Errors of the vehicle at `(x, y, ψ_B, u, v)` with respect to `frame`.
 #[inline]
 pub fn errors2<T: Real>(x: T, y: T, psi_b: T, u: T, v: T, frame: &Frame2<T>) -> Errors2<T> {
-    let (sf, cf) = math::sin_cos(frame.psi_f);
+    // (cos ψ_F, sin ψ_F) = P′/|P′|: the identity saves a sin/cos of ψ_F.
+    let (cf, sf) = (frame.tangent[0], frame.tangent[1]);
     let dx = x - frame.p[0];
     let dy = y - frame.p[1];
     let beta = math::atan2(v, u);
@@ -52,7 +53,9 @@ pub fn errors2<T: Real>(x: T, y: T, psi_b: T, u: T, v: T, frame: &Frame2<T>) -> 
         y1: -sf * dx + cf * dy,
         psi: math::wrap_angle(psi_b + beta - frame.psi_f),
         beta,
-        vt: math::hypot(u, v),
+        // √(u² + v²) directly: no overflow is possible at vehicle speeds
+        // (hypot's scaling costs about as much as the rest of this function).
+        vt: math::sqrt(u * u + v * v),
     }
 }
 
@@ -102,7 +105,21 @@ pub fn advance_target<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
     sdot: T,
     dt: T,
 ) -> Result<T, RunError> {
-    let next = rk4_scalar(|m| sdot / path.speed(m), mu, dt);
+    advance_target_at(path, mu, path.speed(mu), sdot, dt)
+}
+
+/// [`advance_target`] given |P′(μ)| at the current target (the frame's
+/// `speed`, already computed by the tick), which is the RK4's first stage:
+/// three path evaluations instead of four.
+#[inline]
+pub fn advance_target_at<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
+    path: &P,
+    mu: T,
+    speed: T,
+    sdot: T,
+    dt: T,
+) -> Result<T, RunError> {
+    let next = rk4_scalar_from(|m| sdot / path.speed(m), mu, sdot / speed, dt);
     if next.is_finite() {
         Ok(next)
     } else {

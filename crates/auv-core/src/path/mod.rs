@@ -6,7 +6,7 @@
 //! once, in [`Frame2::from_point`]:
 //!
 //! ```text
-//! ψ_F = atan2(y′, x′)
+//! ψ_F = atan2(y′, x′),   (cos ψ_F, sin ψ_F) = P′/|P′|
 //! c_c = (x′y″ − y′x″) / |P′|³                       signed curvature
 //! g_c = dc_c/ds = (dc_c/dμ) / |P′|
 //! dc_c/dμ = (x′y‴ − y′x‴)/|P′|³ − 3 (x′y″ − y′x″)(x′x″ + y′y″)/|P′|⁵
@@ -75,6 +75,9 @@ pub struct Frame2<T: Real = f64> {
     pub gc: T,
     /// |P′(μ)| = ds/dμ.
     pub speed: T,
+    /// The unit tangent P′/|P′| = (cos ψ_F, sin ψ_F): the rotation R(ψ_F) of
+    /// the errors without a sin/cos of ψ_F.
+    pub tangent: Vector2<T>,
 }
 
 impl<T: Real> Frame2<T> {
@@ -99,6 +102,7 @@ impl<T: Real> Frame2<T> {
             cc,
             gc: dcc_dmu / speed,
             speed,
+            tangent: Vector2::new(x1 / speed, y1 / speed),
         })
     }
 }
@@ -123,6 +127,16 @@ impl<T: Real> Path<2, T> for Path2<T> {
             Path2::Polynomial(p) => p.point(mu),
             #[cfg(feature = "alloc")]
             Path2::Spline(p) => p.point(mu),
+        }
+    }
+    #[inline]
+    fn speed(&self, mu: T) -> T {
+        match self {
+            Path2::Line(p) => p.speed(mu),
+            Path2::Circle(p) => p.speed(mu),
+            Path2::Polynomial(p) => p.speed(mu),
+            #[cfg(feature = "alloc")]
+            Path2::Spline(p) => p.speed(mu),
         }
     }
 }
@@ -153,5 +167,9 @@ impl<const D: usize, T: Real, Q: Path<D, T> + ?Sized> Path<D, T> for &Q {
     #[inline]
     fn point(&self, mu: T) -> PathPoint<D, T> {
         (**self).point(mu)
+    }
+    #[inline]
+    fn speed(&self, mu: T) -> T {
+        (**self).speed(mu)
     }
 }

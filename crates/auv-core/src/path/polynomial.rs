@@ -72,25 +72,58 @@ impl<T: Real> Polynomial<T> {
     }
 }
 
+/// One step of Horner's scheme for the value and first three derivatives:
+/// the derivatives of (p · μ + cᵢ) are p3 ← p3 μ + 3 p2, p2 ← p2 μ + 2 p1,
+/// p1 ← p1 μ + p0.
+#[inline(always)]
+fn horner_step<T: Real>(p: &mut [T; 4], mu: T, ci: T) {
+    p[3] = p[3] * mu + T::c(3.0) * p[2];
+    p[2] = p[2] * mu + T::c(2.0) * p[1];
+    p[1] = p[1] * mu + p[0];
+    p[0] = p[0] * mu + ci;
+}
+
 /// Value and first three derivatives of Σ cᵢ μⁱ by Horner's scheme.
-#[inline]
+#[cfg(test)]
 fn horner<T: Real>(c: &[T], mu: T) -> [T; 4] {
-    let (mut p0, mut p1, mut p2, mut p3) = (T::c(0.0), T::c(0.0), T::c(0.0), T::c(0.0));
+    let mut p = [T::c(0.0); 4];
     for &ci in c.iter().rev() {
-        // Derivatives of (p · μ + cᵢ): p3 ← p3 μ + 3 p2, p2 ← p2 μ + 2 p1, p1 ← p1 μ + p0.
-        p3 = p3 * mu + T::c(3.0) * p2;
-        p2 = p2 * mu + T::c(2.0) * p1;
-        p1 = p1 * mu + p0;
-        p0 = p0 * mu + ci;
+        horner_step(&mut p, mu, ci);
     }
-    [p0, p1, p2, p3]
+    p
+}
+
+/// [`horner`] of both coordinates in one loop: (x, x′, x″, x‴), (y, …).
+#[inline]
+fn horner2<T: Real>(a: &[T], b: &[T], mu: T) -> ([T; 4], [T; 4]) {
+    let (mut x, mut y) = ([T::c(0.0); 4], [T::c(0.0); 4]);
+    for (&ai, &bi) in a.iter().rev().zip(b.iter().rev()) {
+        horner_step(&mut x, mu, ai);
+        horner_step(&mut y, mu, bi);
+    }
+    (x, y)
+}
+
+/// (x′(μ), y′(μ)) alone, by the same recursion as [`horner_step`] without its
+/// p2, p3 lines (bit for bit `horner(·, mu)[1]`), both coordinates in one
+/// loop.
+#[inline]
+fn horner_d1<T: Real>(a: &[T], b: &[T], mu: T) -> (T, T) {
+    let zero = T::c(0.0);
+    let (mut x0, mut x1, mut y0, mut y1) = (zero, zero, zero, zero);
+    for (&ai, &bi) in a.iter().rev().zip(b.iter().rev()) {
+        x1 = x1 * mu + x0;
+        x0 = x0 * mu + ai;
+        y1 = y1 * mu + y0;
+        y0 = y0 * mu + bi;
+    }
+    (x1, y1)
 }
 
 impl<T: Real> Path<2, T> for Polynomial<T> {
     #[inline]
     fn point(&self, mu: T) -> PathPoint<2, T> {
-        let x = horner(&self.a[..self.n], mu);
-        let y = horner(&self.b[..self.n], mu);
+        let (x, y) = horner2(&self.a[..self.n], &self.b[..self.n], mu);
         PathPoint {
             p: Vector2::new(x[0], y[0]),
             d1: Vector2::new(x[1], y[1]),
@@ -98,11 +131,75 @@ impl<T: Real> Path<2, T> for Polynomial<T> {
             d3: Vector2::new(x[3], y[3]),
         }
     }
+
+    /// |P′(μ)| from P′ alone (the virtual-target update evaluates it in each
+    /// of its four RK4 stages and needs neither P nor P″, P‴).
+    #[inline]
+    fn speed(&self, mu: T) -> T {
+        let (x1, y1) = horner_d1(&self.a[..self.n], &self.b[..self.n], mu);
+        Vector2::new(x1, y1).norm()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `point` (both coordinates in one loop) is, bit for bit, the
+    /// one-coordinate scheme applied to each list, also when the lists differ
+    /// in length (the shorter is zero-padded).
+    #[test]
+    fn point_is_horner_of_each_coordinate() {
+        let x = [1.0, -2.0, 0.5, 3.0, -0.25];
+        let y = [0.3, 0.7];
+        let p = Polynomial::<f64>::new(&x, &y).unwrap();
+        for k in -8..=8 {
+            let mu = 0.9 * k as f64;
+            let pt = p.point(mu);
+            let (hx, hy) = (horner(&x, mu), horner(&y, mu));
+            for (i, d) in [pt.p, pt.d1, pt.d2, pt.d3].iter().enumerate() {
+                assert_eq!(d[0].to_bits(), hx[i].to_bits(), "x, derivative {i}");
+                assert_eq!(d[1].to_bits(), hy[i].to_bits(), "y, derivative {i}");
+            }
+        }
+    }
+
+    /// The frame's unit tangent is (cos ψ_F, sin ψ_F) to rounding (a few ε).
+    #[test]
+    fn frame_tangent_is_cos_sin_of_psi_f() {
+        let p = Polynomial::<f64>::table_i();
+        for k in -10..=30 {
+            let f = super::super::Frame2::from_point(&p.point(3.7 * k as f64)).unwrap();
+            let (s, c) = f.psi_f.sin_cos();
+            assert!((f.tangent[0] - c).abs() < 4.0 * f64::EPSILON, "{k}");
+            assert!((f.tangent[1] - s).abs() < 4.0 * f64::EPSILON, "{k}");
+        }
+    }
+
+    /// `speed` is |P′| of the full evaluation (bit for bit: the same
+    /// recursion) and the rate of arc length: a central difference of the
+    /// chord length over ±h matches it to O(h²).
+    #[test]
+    fn speed_matches_full_evaluation_and_finite_differences() {
+        let p = Polynomial::<f64>::table_i();
+        for k in -10..=30 {
+            let mu = 2.5 * k as f64;
+            let full = p.point(mu).d1.norm();
+            assert_eq!(p.speed(mu).to_bits(), full.to_bits(), "mu = {mu}");
+            let h = 1e-4;
+            let chord = (p.point(mu + h).p - p.point(mu - h).p).norm() / (2.0 * h);
+            assert!((p.speed(mu) - chord).abs() < 1e-7 * full, "mu = {mu}");
+        }
+        // f32: the same recursion, so again bit for bit.
+        let p32 = Polynomial::<f32>::table_i();
+        for k in -10..=30 {
+            let mu = 2.5 * k as f32;
+            assert_eq!(p32.speed(mu).to_bits(), p32.point(mu).d1.norm().to_bits());
+        }
+        // A negative control: the speed of a different curve differs.
+        let q = Polynomial::<f64>::new(&[0.0, 1.0], &[0.0, 0.0, 0.1]).unwrap();
+        assert!((q.speed(3.0) - (1.0f64 + 0.36).sqrt()).abs() < 1e-15);
+    }
 
     #[test]
     fn horner_matches_direct_derivatives() {

@@ -54,7 +54,7 @@ use super::{
     check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
 };
 use crate::error::{finite, Error, RunError};
-use crate::guidance::{advance_target, project_target, ApproachAngle};
+use crate::guidance::{advance_target_at, project_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use crate::Real;
@@ -590,7 +590,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
             return Err(RunError::NonFiniteEstimate);
         }
         let mu = self.mu;
-        self.mu = advance_target(&self.path, mu, rf.sdot, dt)?;
+        self.mu = advance_target_at(&self.path, mu, l.speed, rf.sdot, dt)?;
         self.p_prev = self.p_hat;
         self.d_prev = self.d_hat;
         self.p_hat = p;

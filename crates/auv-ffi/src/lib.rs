@@ -1,0 +1,170 @@
+//! # auv-ffi: the C API of auv-core
+//!
+//! For vehicle firmware and software-in-the-loop tests in C: the 2-D dynamic
+//! (backstepping, LS07 Prop. 2) and robust (LJ08) controllers, the 3-D
+//! adaptive fuzzy controller (Z21, practical configuration by default), and
+//! the plants they are tested on (Infante, Do & Pan; RK4 with the input held).
+//! The header `include/auvpath.h` is generated from this crate by cbindgen
+//! (`tests/header.rs` fails when it is stale).
+//!
+//! ## Conventions (`docs/firmware.md`)
+//! * **Caller-owned state.** Every object is an opaque, 8-byte-aligned block
+//!   of `uint64_t` words ([`AuvDynamicF64`], …) that the caller allocates
+//!   (static, stack or pool): its size is the compile-time constant
+//!   `AUV_*_WORDS` × 8, also returned by `auv_*_size()`. Nothing allocates.
+//! * **Life cycle.** `auv_*_init` (once, before anything else) →
+//!   `auv_*_configure` (validates everything; on a bad parameter it returns
+//!   [`AUV_E_CONFIG`], names the parameter in `auv_*_error_field` and keeps
+//!   the previous configuration and state) → `auv_*_step` per tick →
+//!   `auv_*_reset` (back to the configured initial state) →
+//!   `auv_*_diagnostics` (what the last successful tick computed).
+//! * **Status codes** are `uint32_t` constants (`AUV_OK`, `AUV_E_*`), not C
+//!   enums (ARM GCC's short enums would change the ABI).
+//! * **Failures never panic.** A failed step writes no command, leaves the
+//!   controller's state as it was, and returns the cause.
+//!
+//! Every equation lives in auv-core; this crate converts only.
+#![no_std]
+#![allow(non_snake_case)] // parameter names follow the papers (X_udot, Iz, …)
+
+// On a hosted target the staticlib links std, which brings the panic handler
+// and the unwinding runtime a C program linking it needs. On bare metal
+// (`target_os = "none"`) nothing is linked: the handler below hands over to
+// the firmware's C side. auv-core has no panic handler of its own.
+#[cfg(not(target_os = "none"))]
+extern crate std;
+
+/// Bare metal: a panic calls the firmware's `void auv_panic(void)`, which
+/// must not return. No code path of the API panics — the images
+/// tools/firmware links contain no panic symbol (it checks), because the
+/// linker drops this handler when nothing refers to it.
+#[cfg(all(target_os = "none", not(test)))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    extern "C" {
+        fn auv_panic() -> !;
+    }
+    // SAFETY: auv_panic takes no arguments and never returns (the C side's
+    // contract, docs/firmware.md).
+    unsafe { auv_panic() }
+}
+
+pub mod config;
+pub mod dynamic;
+pub mod fuzzy;
+pub mod plant;
+pub mod robust;
+mod state;
+
+pub use config::*;
+pub use dynamic::*;
+pub use fuzzy::*;
+pub use plant::*;
+pub use robust::*;
+
+use auv_core::RunError;
+
+/// Success.
+pub const AUV_OK: u32 = 0;
+/// A required pointer argument is NULL.
+pub const AUV_E_NULL: u32 = 1;
+/// The state storage is not 8-byte aligned.
+pub const AUV_E_ALIGN: u32 = 2;
+/// The state storage was not initialised by its `auv_*_init`.
+pub const AUV_E_UNINIT: u32 = 3;
+/// `auv_*_step` or `auv_*_reset` before a successful `auv_*_configure`.
+pub const AUV_E_NOT_CONFIGURED: u32 = 4;
+/// A configuration parameter was rejected (named by `auv_*_error_field`);
+/// the previous configuration and state are kept.
+pub const AUV_E_CONFIG: u32 = 5;
+/// The time step is not a finite positive number (or `substeps` is 0).
+pub const AUV_E_TIME_STEP: u32 = 6;
+/// The measurement (or the integrated plant state) holds a NaN or infinity.
+pub const AUV_E_NON_FINITE_STATE: u32 = 7;
+/// The law produced a non-finite command or internal state.
+pub const AUV_E_NON_FINITE_COMMAND: u32 = 8;
+/// An adaptive estimate went non-finite.
+pub const AUV_E_NON_FINITE_ESTIMATE: u32 = 9;
+/// The total speed is too low for the 2-D laws (β, ψ undefined at v_t = 0).
+pub const AUV_E_SPEED_TOO_LOW: u32 = 10;
+/// The denominator of the solved yaw law vanished.
+pub const AUV_E_SINGULAR: u32 = 11;
+/// |P′| vanished at the virtual target (the path is not regular there).
+pub const AUV_E_PATH_NOT_REGULAR: u32 = 12;
+/// The pitch angle reached the configured limit (3-D).
+pub const AUV_E_PITCH_LIMIT: u32 = 13;
+/// A run-time failure this version of the API does not name.
+pub const AUV_E_OTHER: u32 = 14;
+
+/// The status code of a run-time failure of the core.
+pub(crate) fn run_status(e: RunError) -> u32 {
+    match e {
+        RunError::NonFiniteState => AUV_E_NON_FINITE_STATE,
+        RunError::InvalidTimeStep { .. } => AUV_E_TIME_STEP,
+        RunError::NonFiniteCommand => AUV_E_NON_FINITE_COMMAND,
+        RunError::NonFiniteEstimate => AUV_E_NON_FINITE_ESTIMATE,
+        RunError::SpeedTooLow { .. } => AUV_E_SPEED_TOO_LOW,
+        RunError::SingularDenominator { .. } => AUV_E_SINGULAR,
+        RunError::PathNotRegular { .. } => AUV_E_PATH_NOT_REGULAR,
+        RunError::PitchLimit { .. } => AUV_E_PITCH_LIMIT,
+        _ => AUV_E_OTHER,
+    }
+}
+
+/// A NUL-terminated, static, human-readable name of a status code
+/// ("ok", "null pointer", …; "unknown status" for other values).
+#[no_mangle]
+pub extern "C" fn auv_status_name(status: u32) -> *const core::ffi::c_char {
+    let s: &'static core::ffi::CStr = match status {
+        AUV_OK => c"ok",
+        AUV_E_NULL => c"null pointer",
+        AUV_E_ALIGN => c"state storage not 8-byte aligned",
+        AUV_E_UNINIT => c"state storage not initialised (auv_*_init)",
+        AUV_E_NOT_CONFIGURED => c"not configured",
+        AUV_E_CONFIG => c"configuration parameter rejected",
+        AUV_E_TIME_STEP => c"time step not finite positive (or substeps = 0)",
+        AUV_E_NON_FINITE_STATE => c"non-finite state",
+        AUV_E_NON_FINITE_COMMAND => c"non-finite command",
+        AUV_E_NON_FINITE_ESTIMATE => c"non-finite adaptive estimate",
+        AUV_E_SPEED_TOO_LOW => c"total speed too low",
+        AUV_E_SINGULAR => c"singular yaw-law denominator",
+        AUV_E_PATH_NOT_REGULAR => c"path not regular at the virtual target",
+        AUV_E_PITCH_LIMIT => c"pitch beyond limit",
+        AUV_E_OTHER => c"run-time failure",
+        _ => c"unknown status",
+    };
+    s.as_ptr()
+}
+
+/// Sizes of the Rust objects behind the opaque blocks (for the size tests).
+#[doc(hidden)]
+pub fn object_sizes() -> [(&'static str, usize, usize); 5] {
+    use core::mem::size_of;
+    [
+        (
+            "dynamic",
+            size_of::<state::State<dynamic::DynamicSlot>>(),
+            size_of::<AuvDynamicF64>(),
+        ),
+        (
+            "robust",
+            size_of::<state::State<robust::RobustSlot>>(),
+            size_of::<AuvRobustF64>(),
+        ),
+        (
+            "fuzzy",
+            size_of::<state::State<fuzzy::FuzzySlot>>(),
+            size_of::<AuvFuzzyF64>(),
+        ),
+        (
+            "infante",
+            size_of::<state::State<plant::InfanteSlot>>(),
+            size_of::<AuvInfanteF64>(),
+        ),
+        (
+            "do_pan",
+            size_of::<state::State<plant::DoPanSlot>>(),
+            size_of::<AuvDoPanF64>(),
+        ),
+    ]
+}

@@ -1,0 +1,344 @@
+//! The plants, for software-in-the-loop tests: one control period of RK4
+//! with the command held (the core's `Plant::step`).
+
+use crate::config::{AuvDoPanParamsF64, AuvForces2F64, AuvForces3F64, AuvInfanteParamsF64};
+use crate::state::{self, part, Rejected, Slot};
+use crate::{
+    AUV_E_CONFIG, AUV_E_NON_FINITE_STATE, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_E_TIME_STEP, AUV_OK,
+};
+use auv_core::model::{
+    Disturbance, DoPan, DoPanParams, DoPanPlant, Forces2, Forces3, Infante, InfanteParams, Plant,
+};
+use auv_core::Error;
+use core::ffi::c_char;
+use core::mem::{align_of, size_of};
+use nalgebra::SVector;
+
+/// Words of [`AuvInfanteF64`].
+pub const AUV_INFANTE_F64_WORDS: usize = 32;
+
+/// Caller-owned storage of the Infante plant (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvInfanteF64 {
+    /// Opaque.
+    pub opaque: [u64; AUV_INFANTE_F64_WORDS],
+}
+
+pub(crate) struct InfanteSlot(Infante);
+impl Slot for InfanteSlot {
+    const TAG: u64 = 0x21;
+}
+const _: () = assert!(size_of::<state::State<InfanteSlot>>() <= size_of::<AuvInfanteF64>());
+const _: () = assert!(align_of::<state::State<InfanteSlot>>() <= align_of::<AuvInfanteF64>());
+
+/// `disturbance`: none.
+pub const AUV_DISTURBANCE_NONE: u32 = 0;
+/// `disturbance`: Z21 eq. 42 without the sudden part.
+pub const AUV_DISTURBANCE_Z21: u32 = 1;
+/// `disturbance`: Z21 eq. 42 with the sudden part on 100–105 s.
+pub const AUV_DISTURBANCE_Z21_SUDDEN: u32 = 2;
+/// `disturbance`: a constant ocean current `current` (inertial NED, m/s).
+pub const AUV_DISTURBANCE_CURRENT: u32 = 3;
+
+/// Configuration of the Do & Pan plant.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AuvDoPanConfigF64 {
+    /// The vehicle.
+    pub params: AuvDoPanParamsF64,
+    /// The current (m/s) with `AUV_DISTURBANCE_CURRENT`.
+    pub current: [f64; 3],
+    /// `AUV_DISTURBANCE_*`.
+    pub disturbance: u32,
+    /// Reserved, 0.
+    pub reserved: u32,
+}
+
+/// Words of [`AuvDoPanF64`].
+pub const AUV_DO_PAN_F64_WORDS: usize = 40;
+
+/// Caller-owned storage of the Do & Pan plant (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvDoPanF64 {
+    /// Opaque.
+    pub opaque: [u64; AUV_DO_PAN_F64_WORDS],
+}
+
+pub(crate) struct DoPanSlot(DoPanPlant);
+impl Slot for DoPanSlot {
+    const TAG: u64 = 0x22;
+}
+const _: () = assert!(size_of::<state::State<DoPanSlot>>() <= size_of::<AuvDoPanF64>());
+const _: () = assert!(align_of::<state::State<DoPanSlot>>() <= align_of::<AuvDoPanF64>());
+
+/// Size in bytes of [`AuvInfanteF64`].
+#[no_mangle]
+pub extern "C" fn auv_infante_f64_size() -> usize {
+    size_of::<AuvInfanteF64>()
+}
+
+/// The Infante preset (PARAMETERS.md).
+///
+/// # Safety
+/// `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_infante_f64_default_params(out: *mut AuvInfanteParamsF64) -> u32 {
+    if out.is_null() {
+        return AUV_E_NULL;
+    }
+    // SAFETY: out non-NULL and writable by the caller's contract.
+    unsafe { state::write_opt(out, InfanteParams::INFANTE.into()) };
+    AUV_OK
+}
+
+/// Initialise the storage: an unconfigured plant.
+///
+/// # Safety
+/// `p` NULL or an `AuvInfanteF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_infante_f64_init(p: *mut AuvInfanteF64) -> u32 {
+    // SAFETY: the caller's contract; AuvInfanteF64 holds a State<InfanteSlot>.
+    unsafe { state::init::<InfanteSlot, _>(p) }
+}
+
+/// Configure the plant (validated; on `AUV_E_CONFIG` the previous one is kept).
+///
+/// # Safety
+/// `p` initialised; `params` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_infante_f64_configure(
+    p: *mut AuvInfanteF64,
+    params: *const AuvInfanteParamsF64,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<InfanteSlot, _>(p) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let params = match unsafe { state::read(params) } {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    match Infante::new(params.into()) {
+        Ok(m) => {
+            s.value = Some(InfanteSlot(m));
+            s.field = [0; state::FIELD_LEN];
+            AUV_OK
+        }
+        Err(e) => {
+            s.reject(("", e));
+            AUV_E_CONFIG
+        }
+    }
+}
+
+fn check_period(dt: f64, substeps: u32) -> Result<(), u32> {
+    if dt > 0.0 && dt.is_finite() && substeps > 0 {
+        Ok(())
+    } else {
+        Err(AUV_E_TIME_STEP)
+    }
+}
+
+/// Integrate `x` = [x, y, ψ, u, v, r] in place over `dt` with `cmd` held
+/// (`substeps` RK4 steps). A non-finite result leaves `x` unchanged and
+/// returns `AUV_E_NON_FINITE_STATE`.
+///
+/// # Safety
+/// `p` initialised; `x` NULL or 6 writable doubles; `cmd` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_infante_f64_step(
+    p: *const AuvInfanteF64,
+    x: *mut f64,
+    cmd: *const AuvForces2F64,
+    dt: f64,
+    substeps: u32,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get::<InfanteSlot, _>(p) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (x0, cmd) = match unsafe { (state::read_array::<f64, 6>(x), state::read(cmd)) } {
+        (Ok(x0), Ok(c)) => (x0, Forces2::from(c)),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(InfanteSlot(plant)) = s.value.as_ref() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    if let Err(e) = check_period(dt, substeps) {
+        return e;
+    }
+    let next = plant.step(0.0, &SVector::from(x0), &cmd, dt, substeps);
+    if !next.iter().all(|v| v.is_finite()) {
+        return AUV_E_NON_FINITE_STATE;
+    }
+    // SAFETY: x non-NULL (read above) and writable by the caller's contract.
+    unsafe { state::write_array::<f64, 6>(x, next.into()) };
+    AUV_OK
+}
+
+/// Size in bytes of [`AuvDoPanF64`].
+#[no_mangle]
+pub extern "C" fn auv_do_pan_f64_size() -> usize {
+    size_of::<AuvDoPanF64>()
+}
+
+/// The Do & Pan preset under the Z21 disturbance without its sudden part.
+///
+/// # Safety
+/// `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_default_config(out: *mut AuvDoPanConfigF64) -> u32 {
+    if out.is_null() {
+        return AUV_E_NULL;
+    }
+    let cfg = AuvDoPanConfigF64 {
+        params: DoPanParams::DO_PAN.into(),
+        current: [0.0; 3],
+        disturbance: AUV_DISTURBANCE_Z21,
+        reserved: 0,
+    };
+    // SAFETY: out non-NULL and writable by the caller's contract.
+    unsafe { state::write_opt(out, cfg) };
+    AUV_OK
+}
+
+/// Initialise the storage: an unconfigured plant.
+///
+/// # Safety
+/// `p` NULL or an `AuvDoPanF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_init(p: *mut AuvDoPanF64) -> u32 {
+    // SAFETY: the caller's contract; AuvDoPanF64 holds a State<DoPanSlot>.
+    unsafe { state::init::<DoPanSlot, _>(p) }
+}
+
+impl AuvDoPanConfigF64 {
+    fn build(&self) -> Result<DoPanPlant, Rejected> {
+        let vehicle = part("params.", DoPan::new(self.params.into()))?;
+        let disturbance = match self.disturbance {
+            AUV_DISTURBANCE_NONE => Disturbance::None,
+            AUV_DISTURBANCE_Z21 => Disturbance::Z21 { sudden: false },
+            AUV_DISTURBANCE_Z21_SUDDEN => Disturbance::Z21 { sudden: true },
+            AUV_DISTURBANCE_CURRENT => Disturbance::Current {
+                velocity: self.current,
+            },
+            v => {
+                return Err((
+                    "",
+                    Error::OutOfRange {
+                        field: "disturbance",
+                        value: v as f64,
+                        allowed: "one of the AUV_DISTURBANCE_* constants",
+                    },
+                ))
+            }
+        };
+        part("", DoPanPlant::new(vehicle, disturbance))
+    }
+}
+
+/// Configure the plant (validated; on `AUV_E_CONFIG` the previous one is kept).
+///
+/// # Safety
+/// `p` initialised; `cfg` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_configure(
+    p: *mut AuvDoPanF64,
+    cfg: *const AuvDoPanConfigF64,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<DoPanSlot, _>(p) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let cfg = match unsafe { state::read(cfg) } {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    match cfg.build() {
+        Ok(plant) => {
+            s.value = Some(DoPanSlot(plant));
+            s.field = [0; state::FIELD_LEN];
+            AUV_OK
+        }
+        Err(e) => {
+            s.reject(e);
+            AUV_E_CONFIG
+        }
+    }
+}
+
+/// Integrate `x` = [x, y, z, θ, ψ, u, v, w, q, r] in place from time `t`
+/// over `dt` with the commanded `cmd` held (saturated by the plant;
+/// `substeps` RK4 steps); the applied forces go to `applied` if not NULL.
+/// A non-finite result leaves `x` unchanged and returns `AUV_E_NON_FINITE_STATE`.
+///
+/// # Safety
+/// `p` initialised; `x` NULL or 10 writable doubles; `cmd` NULL or valid;
+/// `applied` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_step(
+    p: *const AuvDoPanF64,
+    t: f64,
+    x: *mut f64,
+    cmd: *const AuvForces3F64,
+    dt: f64,
+    substeps: u32,
+    applied: *mut AuvForces3F64,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get::<DoPanSlot, _>(p) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (x0, cmd) = match unsafe { (state::read_array::<f64, 10>(x), state::read(cmd)) } {
+        (Ok(x0), Ok(c)) => (x0, Forces3::from(c)),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(DoPanSlot(plant)) = s.value.as_ref() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    if let Err(e) = check_period(dt, substeps) {
+        return e;
+    }
+    if !t.is_finite() {
+        return AUV_E_TIME_STEP;
+    }
+    let next = plant.step(t, &SVector::from(x0), &cmd, dt, substeps);
+    if !next.iter().all(|v| v.is_finite()) {
+        return AUV_E_NON_FINITE_STATE;
+    }
+    // SAFETY: x non-NULL (read above) and writable, applied NULL or
+    // writable: the caller's contract.
+    unsafe {
+        state::write_array::<f64, 10>(x, next.into());
+        state::write_opt(applied, plant.applied(&cmd).into());
+    }
+    AUV_OK
+}
+
+/// The parameter the last rejected plant configuration named ("" if none).
+///
+/// # Safety
+/// `p` NULL or an `AuvInfanteF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_infante_f64_error_field(p: *const AuvInfanteF64) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<InfanteSlot, _>(p) }
+}
+
+/// The parameter the last rejected plant configuration named ("" if none).
+///
+/// # Safety
+/// `p` NULL or an `AuvDoPanF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_error_field(p: *const AuvDoPanF64) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<DoPanSlot, _>(p) }
+}

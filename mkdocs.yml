@@ -21,6 +21,7 @@ nav:
   - Gallery: gallery.md
   - Python API: api.md
   - Rust crate: rust.md
+  - Firmware and C API: firmware.md
 markdown_extensions:
   - tables
   - admonition

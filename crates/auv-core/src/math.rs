@@ -137,6 +137,21 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+/// `x` limited to [lo, hi], NaN staying NaN: `f64::clamp` (the same result
+/// for lo ≤ hi, which the constructors check) without its panic on bad
+/// bounds, so that no panic path reaches a control tick (a firmware image
+/// links none: tools/firmware counts them).
+#[inline]
+pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
 /// sech²(x) = 1 − tanh²(x), computed from tanh for accuracy at large |x|.
 #[inline]
 pub fn sech2(x: f64) -> f64 {
@@ -160,5 +175,24 @@ mod tests {
         assert_eq!(wrap_angle(PI), PI);
         assert_eq!(wrap_angle(-PI), PI);
         assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn clamp_is_f64_clamp_for_ordered_bounds() {
+        for x in [
+            -3.0,
+            -1.0,
+            -0.5,
+            0.0,
+            0.5,
+            1.0,
+            3.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(clamp(x, -1.0, 1.0), x.clamp(-1.0, 1.0));
+            assert_eq!(clamp(x, 0.5, 0.5), x.clamp(0.5, 0.5));
+        }
+        assert!(clamp(f64::NAN, -1.0, 1.0).is_nan());
     }
 }

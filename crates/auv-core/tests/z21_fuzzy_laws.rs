@@ -647,3 +647,17 @@ fn rate_hooks_reach_the_kinematic_layer() {
     assert_ne!(a, b, "the observed rates do not reach the command");
     assert_ne!(a, command(None));
 }
+
+/// A channel index past the three channels is a NaN law (the tick then
+/// reports a non-finite command), never a panic.
+#[test]
+fn channel_law_past_the_channels_is_nan() {
+    let cfg = FuzzyConfig::PRACTICAL;
+    let c = channel(0, 0.3);
+    let s = SVector::repeat(1.0 / 7.0);
+    for i in [3, 7, usize::MAX] {
+        let law = cfg.channel_law(i, &s, &c, 0.5);
+        assert!(law.tau.is_nan() && law.g_rate.is_nan() && law.xi_rate.iter().all(|v| v.is_nan()));
+    }
+    assert!(cfg.channel_law(2, &s, &c, 0.5).tau.is_finite());
+}

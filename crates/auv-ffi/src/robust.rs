@@ -164,7 +164,11 @@ pub unsafe extern "C" fn auv_robust_f64_default_config(out: *mut AuvRobustConfig
     if out.is_null() {
         return AUV_E_NULL;
     }
-    let model = Infante::infante();
+    // Infante::new rather than the preset's `infante()`, whose `expect` would
+    // leave a panic path in the image.
+    let Ok(model) = Infante::new(InfanteParams::INFANTE) else {
+        return crate::AUV_E_OTHER;
+    };
     let p0 = Robust::<Path2Ffi>::p_of(&model);
     let d0 = Robust::<Path2Ffi>::d_of(&model);
     let around = |x: f64| {

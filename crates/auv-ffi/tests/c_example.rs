@@ -53,4 +53,12 @@ fn c_example_runs_a_converging_closed_loop() {
     println!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "the C closed loop failed");
     assert!(stdout.contains("ticks 6000"), "{stdout}");
+    // docs/firmware.md: below 1e-6 m over the last 10 s.
+    let worst: f64 = stdout
+        .rsplit("last 10 s ")
+        .next()
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("the example prints its late |y1|");
+    assert!(worst < 1e-6, "max |y1| over the last 10 s = {worst} m");
 }

@@ -324,7 +324,7 @@ impl Channel {
         Channel {
             xi: self.xi + law.xi_rate * dt,
             d: self.d + law.d_rate * dt,
-            g: g_max.map_or(g, |m| g.clamp(0.0, m)),
+            g: g_max.map_or(g, |m| math::clamp(g, 0.0, m)),
             approx: law.approx,
             adaptive: law.adaptive,
         }
@@ -362,6 +362,23 @@ impl FuzzyConfig {
         c: &Channel,
         e: f64,
     ) -> ChannelLaw {
+        if i >= 3 {
+            // Not a channel: a NaN law (the tick reports a non-finite
+            // command) rather than an index panic — and with this test the
+            // compiler drops every bounds check below, so no panic path
+            // reaches a firmware image.
+            let nan = f64::NAN;
+            return ChannelLaw {
+                tau: nan,
+                adaptive: nan,
+                tbar: nan,
+                approx: nan,
+                adapt_error: nan,
+                xi_rate: SVector::repeat(nan),
+                d_rate: nan,
+                g_rate: nan,
+            };
+        }
         let approx = c.xi.dot(s);
         let tbar = approx.abs() + c.d + self.k[i] * e.abs();
         // −sign(e)·k|e| = −k e is continuous: only the bound terms are

@@ -328,7 +328,7 @@ impl<P: Path<3>> Kinematic3<P> {
             - c.k3 * (e.psi_e - psi_app)
             - ye * vt * cos_y * sin_difference_quotient(e.psi_e, psi_app) / c.gamma;
         let lim = |w: f64| match c.rate_limit {
-            Some(l) => w.clamp(-l, l),
+            Some(l) => math::clamp(w, -l, l),
             None => w,
         };
         let q_d = -alphadot + frame.c2 * sdot + lim(omega_theta);

@@ -55,6 +55,7 @@ use super::{
 };
 use crate::error::{finite, Error, RunError};
 use crate::guidance::{advance_target, ApproachAngle};
+use crate::math;
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use nalgebra::{SVector, Vector6};
@@ -537,10 +538,10 @@ impl<P: Path<2>> Controller<6> for Robust<P> {
         let mut d = self.d_hat + d_rate * dt;
         if let Some(proj) = &self.cfg.projection {
             for i in 0..7 {
-                p[i] = p[i].clamp(proj.p[i][0], proj.p[i][1]);
+                p[i] = math::clamp(p[i], proj.p[i][0], proj.p[i][1]);
             }
             for i in 0..3 {
-                d[i] = d[i].clamp(proj.d[i][0], proj.d[i][1]);
+                d[i] = math::clamp(d[i], proj.d[i][0], proj.d[i][1]);
             }
         }
         if !(p.iter().chain(d.iter()).all(|v| v.is_finite())) {

@@ -297,9 +297,9 @@ impl DoPan {
     pub fn saturate(&self, forces: &Forces3) -> Forces3 {
         let p = &self.params;
         Forces3 {
-            tau_u: forces.tau_u.clamp(-p.tau_u_max, p.tau_u_max),
-            tau_q: forces.tau_q.clamp(-p.tau_q_max, p.tau_q_max),
-            tau_r: forces.tau_r.clamp(-p.tau_r_max, p.tau_r_max),
+            tau_u: math::clamp(forces.tau_u, -p.tau_u_max, p.tau_u_max),
+            tau_q: math::clamp(forces.tau_q, -p.tau_q_max, p.tau_q_max),
+            tau_r: math::clamp(forces.tau_r, -p.tau_r_max, p.tau_r_max),
         }
     }
 

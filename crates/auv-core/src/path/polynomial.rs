@@ -42,8 +42,10 @@ impl Polynomial {
         }
         let mut a = [0.0; MAX_COEFFS];
         let mut b = [0.0; MAX_COEFFS];
-        a[..x.len()].copy_from_slice(x);
-        b[..y.len()].copy_from_slice(y);
+        // Element-wise copies: no slice bound the compiler cannot see checked
+        // (no panic path in the firmware image).
+        a.iter_mut().zip(x).for_each(|(d, s)| *d = *s);
+        b.iter_mut().zip(y).for_each(|(d, s)| *d = *s);
         let n = x.len().max(y.len());
         if a[1..].iter().chain(b[1..].iter()).all(|&c| c == 0.0) {
             return Err(Error::DegeneratePath {
@@ -82,8 +84,10 @@ fn horner(c: &[f64], mu: f64) -> [f64; 4] {
 impl Path<2> for Polynomial {
     #[inline]
     fn point(&self, mu: f64) -> PathPoint<2> {
-        let x = horner(&self.a[..self.n], mu);
-        let y = horner(&self.b[..self.n], mu);
+        // n ≤ MAX_COEFFS by construction; `get` keeps a panic path out of
+        // the tick (a firmware image links none).
+        let x = horner(self.a.get(..self.n).unwrap_or(&self.a), mu);
+        let y = horner(self.b.get(..self.n).unwrap_or(&self.b), mu);
         PathPoint {
             p: Vector2::new(x[0], y[0]),
             d1: Vector2::new(x[1], y[1]),

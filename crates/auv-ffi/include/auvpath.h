@@ -76,6 +76,9 @@
 // Words of [`AuvDynamicF64`].
 #define AUV_DYNAMIC_F64_WORDS 96
 
+// Words of [`AuvDynamicF32`].
+#define AUV_DYNAMIC_F32_WORDS 56
+
 // `law`: Z21 eq. 30–32 as printed (sign(), ĝ unbounded).
 #define AUV_FUZZY_LAW_PAPER 0
 
@@ -94,8 +97,14 @@
 // Words of [`AuvFuzzyF64`].
 #define AUV_FUZZY_F64_WORDS 200
 
+// Words of [`AuvFuzzyF32`].
+#define AUV_FUZZY_F32_WORDS 112
+
 // Words of [`AuvInfanteF64`].
 #define AUV_INFANTE_F64_WORDS 32
+
+// Words of [`AuvInfanteF32`].
+#define AUV_INFANTE_F32_WORDS 16
 
 // `disturbance`: none.
 #define AUV_DISTURBANCE_NONE 0
@@ -112,6 +121,9 @@
 // Words of [`AuvDoPanF64`].
 #define AUV_DO_PAN_F64_WORDS 40
 
+// Words of [`AuvDoPanF32`].
+#define AUV_DO_PAN_F32_WORDS 24
+
 // `variant`: LJ08 as published, f1 = R0 − k3 ε̃ − k5(ψ−δ).
 #define AUV_ROBUST_VARIANT_PAPER 0
 
@@ -126,6 +138,9 @@
 
 // Words of [`AuvRobustF64`].
 #define AUV_ROBUST_F64_WORDS 192
+
+// Words of [`AuvRobustF32`].
+#define AUV_ROBUST_F32_WORDS 112
 
 // Gains of the 2-D controllers (LS07 Table III by default).
 typedef struct {
@@ -145,7 +160,7 @@ typedef struct {
   double k_delta;
   // Approach angle ψ_a, rad, in (0, π/2).
   double psi_a;
-} AuvGains2F64;
+} AuvGains2_f64;
 
 // Parameters of the 2-D Infante model (SPEC §1; PARAMETERS.md), the
 // scenario keys of `[vehicle]`.
@@ -176,7 +191,7 @@ typedef struct {
   double N_vv;
   // Yaw damping N_r, kg m.
   double N_r;
-} AuvInfanteParamsF64;
+} AuvInfanteParams_f64;
 
 // A planar path: `kind` selects which fields are read.
 typedef struct {
@@ -198,25 +213,122 @@ typedef struct {
   double x[AUV_MAX_COEFFS];
   // Polynomial coefficients of y, lowest power first.
   double y[AUV_MAX_COEFFS];
-} AuvPath2F64;
+} AuvPath2_f64;
 
 // Configuration of the dynamic controller.
 typedef struct {
   // Gains (u_d, k1..k5, k_δ, ψ_a).
-  AuvGains2F64 gains;
+  AuvGains2_f64 gains;
   // The controller's own model of the vehicle.
-  AuvInfanteParamsF64 model;
+  AuvInfanteParams_f64 model;
   // The path followed.
-  AuvPath2F64 path;
+  AuvPath2_f64 path;
   // Initial virtual-target parameter μ₀.
   double mu0;
-} AuvDynamicConfigF64;
+} AuvDynamicConfig_f64;
 
-// Caller-owned storage of a dynamic controller (opaque; 8-byte aligned).
+// `AuvDynamicConfig` in f64.
+typedef AuvDynamicConfig_f64 AuvDynamicConfigF64;
+
+// Gains of the 2-D controllers (LS07 Table III by default).
+typedef struct {
+  // Desired surge speed u_d, m/s.
+  float u_d;
+  // Heading-error gain k1, 1/s.
+  float k1;
+  // Virtual-target gain k2, 1/s.
+  float k2;
+  // Yaw-rate error gain k3, 1/s.
+  float k3;
+  // Surge-speed error gain k4, 1/s.
+  float k4;
+  // Backstepping coupling weight k5, 1/s².
+  float k5;
+  // Approach-angle gain k_δ, 1/m.
+  float k_delta;
+  // Approach angle ψ_a, rad, in (0, π/2).
+  float psi_a;
+} AuvGains2_f32;
+
+// Parameters of the 2-D Infante model (SPEC §1; PARAMETERS.md), the
+// scenario keys of `[vehicle]`.
+typedef struct {
+  // Mass m, kg.
+  float m;
+  // Yaw moment of inertia I_z, kg m².
+  float Iz;
+  // Added mass X_u̇, kg.
+  float X_udot;
+  // Added mass Y_v̇, kg.
+  float Y_vdot;
+  // Added inertia N_ṙ, kg m².
+  float N_rdot;
+  // Quadratic surge drag X_uu, kg/m.
+  float X_uu;
+  // Surge drag due to sway X_vv, kg/m.
+  float X_vv;
+  // Linear sway damping Y_v, kg/m.
+  float Y_v;
+  // Quadratic sway damping Y_v|v|, kg/m.
+  float Y_vv;
+  // Sway force due to yaw rate Y_r, kg.
+  float Y_r;
+  // Munk-type yaw moment N_v, kg.
+  float N_v;
+  // Quadratic yaw moment N_v|v|, kg.
+  float N_vv;
+  // Yaw damping N_r, kg m.
+  float N_r;
+} AuvInfanteParams_f32;
+
+// A planar path: `kind` selects which fields are read.
+typedef struct {
+  // `AUV_PATH_LINE`, `AUV_PATH_CIRCLE` or `AUV_PATH_POLYNOMIAL`.
+  uint32_t kind;
+  // Polynomial: number of coefficients used in `x` and `y` (1..=16).
+  uint32_t n_coeffs;
+  // Circle: non-zero for clockwise.
+  uint32_t clockwise;
+  // Reserved, 0.
+  uint32_t reserved;
+  // Line: start point; circle: centre (m).
+  float point[2];
+  // Line: heading from the x axis (rad).
+  float heading;
+  // Circle: radius (m).
+  float radius;
+  // Polynomial coefficients of x, lowest power first.
+  float x[AUV_MAX_COEFFS];
+  // Polynomial coefficients of y, lowest power first.
+  float y[AUV_MAX_COEFFS];
+} AuvPath2_f32;
+
+// Configuration of the dynamic controller.
+typedef struct {
+  // Gains (u_d, k1..k5, k_δ, ψ_a).
+  AuvGains2_f32 gains;
+  // The controller's own model of the vehicle.
+  AuvInfanteParams_f32 model;
+  // The path followed.
+  AuvPath2_f32 path;
+  // Initial virtual-target parameter μ₀.
+  float mu0;
+} AuvDynamicConfig_f32;
+
+// `AuvDynamicConfig` in f32.
+typedef AuvDynamicConfig_f32 AuvDynamicConfigF32;
+
+// Caller-owned storage of an f64 dynamic controller (opaque; 8-byte aligned).
 typedef struct {
   // Opaque.
   uint64_t opaque[AUV_DYNAMIC_F64_WORDS];
 } AuvDynamicF64;
+
+// Caller-owned storage of an f32 dynamic controller (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_DYNAMIC_F32_WORDS];
+} AuvDynamicF32;
 
 // Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
 typedef struct {
@@ -224,7 +336,10 @@ typedef struct {
   double f;
   // Yaw torque Γ, N m.
   double gamma;
-} AuvForces2F64;
+} AuvForces2_f64;
+
+// `AuvForces2` in f64.
+typedef AuvForces2_f64 AuvForces2F64;
 
 // What a 2-D controller computed at its last successful tick.
 typedef struct {
@@ -252,7 +367,52 @@ typedef struct {
   uint32_t psi_wraps;
   // Successful ticks since configure or reset.
   uint32_t ticks;
-} AuvDiagnostics2F64;
+} AuvDiagnostics2_f64;
+
+// `AuvDiagnostics2` in f64.
+typedef AuvDiagnostics2_f64 AuvDiagnostics2F64;
+
+// Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
+typedef struct {
+  // Surge force F, N.
+  float f;
+  // Yaw torque Γ, N m.
+  float gamma;
+} AuvForces2_f32;
+
+// `AuvForces2` in f32.
+typedef AuvForces2_f32 AuvForces2F32;
+
+// What a 2-D controller computed at its last successful tick.
+typedef struct {
+  // Virtual-target parameter μ used in the tick.
+  float mu;
+  // Along-track error s1, m.
+  float s1;
+  // Cross-track error y1, m.
+  float y1;
+  // Velocity-to-tangent angle ψ, rad.
+  float psi_e;
+  // Approach angle δ(y1), rad.
+  float delta;
+  // Backstepping error ε, rad/s.
+  float eps;
+  // Lyapunov value V2.
+  float lyapunov;
+  // Virtual-target arc-length rate ṡ, m/s.
+  float sdot;
+  // Total speed v_t, m/s.
+  float vt;
+  // Denominator of the solved yaw law.
+  float denominator;
+  // Wraps of ψ across ±π so far.
+  uint32_t psi_wraps;
+  // Successful ticks since configure or reset.
+  uint32_t ticks;
+} AuvDiagnostics2_f32;
+
+// `AuvDiagnostics2` in f32.
+typedef AuvDiagnostics2_f32 AuvDiagnostics2F32;
 
 // A path in space (NED, z down): `kind` selects which fields are read.
 typedef struct {
@@ -274,13 +434,13 @@ typedef struct {
   double z0;
   // Helix: depth rate (m per unit ϖ).
   double dz;
-} AuvPath3F64;
+} AuvPath3_f64;
 
 // Configuration of the 3-D fuzzy controller (defaults: the `practical`
 // configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
 typedef struct {
   // The path followed.
-  AuvPath3F64 path;
+  AuvPath3_f64 path;
   // Initial virtual-target parameter ϖ₀.
   double varpi0;
   // Kinematic layer: desired surge speed u_d, m/s.
@@ -337,13 +497,110 @@ typedef struct {
   uint32_t has_rate_limit;
   // Non-zero: cosθ_e on the y_e cross term (exact cancellation).
   uint32_t cos_theta_e;
-} AuvFuzzyConfigF64;
+} AuvFuzzyConfig_f64;
+
+// `AuvFuzzyConfig` in f64.
+typedef AuvFuzzyConfig_f64 AuvFuzzyConfigF64;
+
+// A path in space (NED, z down): `kind` selects which fields are read.
+typedef struct {
+  // `AUV_PATH_LINE` or `AUV_PATH_HELIX`.
+  uint32_t kind;
+  // Reserved, 0.
+  uint32_t reserved;
+  // Line: start point (m).
+  float start[3];
+  // Line: direction (any non-zero length).
+  float direction[3];
+  // Helix: axis position (m).
+  float center[2];
+  // Helix: radius R > 0 (m).
+  float radius;
+  // Helix: angular rate c ≠ 0 (rad per unit ϖ).
+  float c;
+  // Helix: depth at ϖ = 0 (m).
+  float z0;
+  // Helix: depth rate (m per unit ϖ).
+  float dz;
+} AuvPath3_f32;
+
+// Configuration of the 3-D fuzzy controller (defaults: the `practical`
+// configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
+typedef struct {
+  // The path followed.
+  AuvPath3_f32 path;
+  // Initial virtual-target parameter ϖ₀.
+  float varpi0;
+  // Kinematic layer: desired surge speed u_d, m/s.
+  float u_d;
+  // Kinematic layer: virtual-target gain k1, elevation gain k2, azimuth gain k3 (1/s).
+  float k1;
+  // See `k1`.
+  float k2;
+  // See `k1`.
+  float k3;
+  // Approach angles ψ_a, θ_a ∈ (0, π/2], rad.
+  float psi_a;
+  // See `psi_a`.
+  float theta_a;
+  // Approach-angle gains k_ψ, k_θ, 1/m.
+  float k_psi;
+  // See `k_psi`.
+  float k_theta;
+  // Position weight γ in V1, m².
+  float gamma;
+  // Bound L on the flight-path-rate parts, rad/s (used when `has_rate_limit` ≠ 0).
+  float rate_limit;
+  // Filter time constant T_f of α̇, β̇, s (`AUV_FLOW_RATES_FILTERED`).
+  float t_f;
+  // |θ| at which a step fails with `AUV_E_PITCH_LIMIT`, rad, in (0, π/2).
+  float pitch_limit;
+  // Proportional gains k4, k5, k6 per channel [u, q, r].
+  float k[3];
+  // Adaptation gains ζ_ξ per channel.
+  float zeta_xi[3];
+  // Adaptation gains ζ_D per channel.
+  float zeta_d[3];
+  // Adaptation gains ζ_g per channel.
+  float zeta_g[3];
+  // Initial ĝ per channel.
+  float g0[3];
+  // Initial D̂ per channel.
+  float d0[3];
+  // Fuzzy input spans per channel.
+  float span[3];
+  // Output scale b per channel (1: SI; the nominal inertia: acceleration units).
+  float scale[3];
+  // Boundary layers ϵ per channel (practical and certainty-equivalent laws).
+  float boundary[3];
+  // Dead zones δ per channel (certainty-equivalent law).
+  float dead_zone[3];
+  // Projection bound of ĝ (practical and certainty-equivalent laws).
+  float g_max;
+  // `AUV_FUZZY_LAW_*`.
+  uint32_t law;
+  // `AUV_FLOW_RATES_*`.
+  uint32_t flow_rates;
+  // Non-zero: bound the flight-path-rate parts by `rate_limit`.
+  uint32_t has_rate_limit;
+  // Non-zero: cosθ_e on the y_e cross term (exact cancellation).
+  uint32_t cos_theta_e;
+} AuvFuzzyConfig_f32;
+
+// `AuvFuzzyConfig` in f32.
+typedef AuvFuzzyConfig_f32 AuvFuzzyConfigF32;
 
 // Caller-owned storage of a fuzzy controller (opaque; 8-byte aligned).
 typedef struct {
   // Opaque.
   uint64_t opaque[AUV_FUZZY_F64_WORDS];
 } AuvFuzzyF64;
+
+// Caller-owned storage of an f32 fuzzy controller (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_FUZZY_F32_WORDS];
+} AuvFuzzyF32;
 
 // Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
 typedef struct {
@@ -353,7 +610,10 @@ typedef struct {
   double tau_q;
   // Yaw moment τ_r, N m.
   double tau_r;
-} AuvForces3F64;
+} AuvForces3_f64;
+
+// `AuvForces3` in f64.
+typedef AuvForces3_f64 AuvForces3F64;
 
 // What the fuzzy controller computed at its last successful tick.
 typedef struct {
@@ -401,13 +661,92 @@ typedef struct {
   uint32_t ticks;
   // Reserved.
   uint32_t reserved;
-} AuvFuzzyDiagnosticsF64;
+} AuvFuzzyDiagnostics_f64;
+
+// `AuvFuzzyDiagnostics` in f64.
+typedef AuvFuzzyDiagnostics_f64 AuvFuzzyDiagnosticsF64;
+
+// Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
+typedef struct {
+  // Surge force τ_u, N.
+  float tau_u;
+  // Pitch moment τ_q, N m.
+  float tau_q;
+  // Yaw moment τ_r, N m.
+  float tau_r;
+} AuvForces3_f32;
+
+// `AuvForces3` in f32.
+typedef AuvForces3_f32 AuvForces3F32;
+
+// What the fuzzy controller computed at its last successful tick.
+typedef struct {
+  // Path parameter ϖ used in the tick.
+  float varpi;
+  // Errors x_e, y_e, z_e in the path frame, m.
+  float d_e[3];
+  // ψ_e, θ_e, ψ_app, θ_app, rad.
+  float psi_e;
+  // See `psi_e`.
+  float theta_e;
+  // See `psi_e`.
+  float psi_app;
+  // See `psi_e`.
+  float theta_app;
+  // Flow angles α, β (rad) and their rate estimates (rad/s).
+  float alpha;
+  // See `alpha`.
+  float beta;
+  // See `alpha`.
+  float alphadot;
+  // See `alpha`.
+  float betadot;
+  // Total speed, virtual-target rate ṡ, m/s.
+  float vt;
+  // See `vt`.
+  float sdot;
+  // Virtual inputs u_d (m/s), q_d, r_d (rad/s).
+  float u_d;
+  // See `u_d`.
+  float q_d;
+  // See `u_d`.
+  float r_d;
+  // Lyapunov value V1.
+  float lyapunov;
+  // Velocity errors u_e, q_e, r_e.
+  float errors[3];
+  // ĝ per channel after the tick.
+  float g_hat[3];
+  // D̂ per channel after the tick.
+  float d_hat[3];
+  // ξ̂ᵀS per channel at the tick.
+  float approx[3];
+  // Successful ticks since configure or reset.
+  uint32_t ticks;
+  // Reserved.
+  uint32_t reserved;
+} AuvFuzzyDiagnostics_f32;
+
+// `AuvFuzzyDiagnostics` in f32.
+typedef AuvFuzzyDiagnostics_f32 AuvFuzzyDiagnosticsF32;
+
+// `AuvInfanteParams` in f64.
+typedef AuvInfanteParams_f64 AuvInfanteParamsF64;
+
+// `AuvInfanteParams` in f32.
+typedef AuvInfanteParams_f32 AuvInfanteParamsF32;
 
 // Caller-owned storage of the Infante plant (opaque; 8-byte aligned).
 typedef struct {
   // Opaque.
   uint64_t opaque[AUV_INFANTE_F64_WORDS];
 } AuvInfanteF64;
+
+// Caller-owned storage of the f32 Infante plant (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_INFANTE_F32_WORDS];
+} AuvInfanteF32;
 
 // Parameters of the 5-DOF Do & Pan vehicle (Z21; PARAMETERS.md), in the
 // order of the core's `DoPanParams::NAMES`.
@@ -416,19 +755,46 @@ typedef struct {
   // d_u2, d_v2, d_v3, d_w2, d_w3, W (N), GM_L (m), tau_u_max (N),
   // tau_q_max, tau_r_max (N m): see `DoPanParams` for each.
   double values[20];
-} AuvDoPanParamsF64;
+} AuvDoPanParams_f64;
 
 // Configuration of the Do & Pan plant.
 typedef struct {
   // The vehicle.
-  AuvDoPanParamsF64 params;
+  AuvDoPanParams_f64 params;
   // The current (m/s) with `AUV_DISTURBANCE_CURRENT`.
   double current[3];
   // `AUV_DISTURBANCE_*`.
   uint32_t disturbance;
   // Reserved, 0.
   uint32_t reserved;
-} AuvDoPanConfigF64;
+} AuvDoPanConfig_f64;
+
+// `AuvDoPanConfig` in f64.
+typedef AuvDoPanConfig_f64 AuvDoPanConfigF64;
+
+// Parameters of the 5-DOF Do & Pan vehicle (Z21; PARAMETERS.md), in the
+// order of the core's `DoPanParams::NAMES`.
+typedef struct {
+  // m11, m22, m33 (kg), m55, m66 (kg m²), d11, d22, d33, d55, d66,
+  // d_u2, d_v2, d_v3, d_w2, d_w3, W (N), GM_L (m), tau_u_max (N),
+  // tau_q_max, tau_r_max (N m): see `DoPanParams` for each.
+  float values[20];
+} AuvDoPanParams_f32;
+
+// Configuration of the Do & Pan plant.
+typedef struct {
+  // The vehicle.
+  AuvDoPanParams_f32 params;
+  // The current (m/s) with `AUV_DISTURBANCE_CURRENT`.
+  float current[3];
+  // `AUV_DISTURBANCE_*`.
+  uint32_t disturbance;
+  // Reserved, 0.
+  uint32_t reserved;
+} AuvDoPanConfig_f32;
+
+// `AuvDoPanConfig` in f32.
+typedef AuvDoPanConfig_f32 AuvDoPanConfigF32;
 
 // Caller-owned storage of the Do & Pan plant (opaque; 8-byte aligned).
 typedef struct {
@@ -436,15 +802,21 @@ typedef struct {
   uint64_t opaque[AUV_DO_PAN_F64_WORDS];
 } AuvDoPanF64;
 
+// Caller-owned storage of the f32 Do & Pan plant (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_DO_PAN_F32_WORDS];
+} AuvDoPanF32;
+
 // Configuration of the robust controller (the defaults: LJ08's law with
 // LS07 gains, u_d = 2 m/s, the LJ08 switching bounds, λ_p = 30, λ_d = 100).
 typedef struct {
   // Gains (u_d, k1..k5, k_δ, ψ_a).
-  AuvGains2F64 gains;
+  AuvGains2_f64 gains;
   // The controller's model (initial p̂, d̂ and the fixed q̂ without switching).
-  AuvInfanteParamsF64 model;
+  AuvInfanteParams_f64 model;
   // The path followed.
-  AuvPath2F64 path;
+  AuvPath2_f64 path;
   // Initial virtual-target parameter μ₀.
   double mu0;
   // Switching bounds [lo, hi] of q1, q2, q3.
@@ -469,7 +841,48 @@ typedef struct {
   uint32_t switching;
   // Non-zero: project p̂, d̂ onto `p_bounds`, `d_bounds`.
   uint32_t projection;
-} AuvRobustConfigF64;
+} AuvRobustConfig_f64;
+
+// `AuvRobustConfig` in f64.
+typedef AuvRobustConfig_f64 AuvRobustConfigF64;
+
+// Configuration of the robust controller (the defaults: LJ08's law with
+// LS07 gains, u_d = 2 m/s, the LJ08 switching bounds, λ_p = 30, λ_d = 100).
+typedef struct {
+  // Gains (u_d, k1..k5, k_δ, ψ_a).
+  AuvGains2_f32 gains;
+  // The controller's model (initial p̂, d̂ and the fixed q̂ without switching).
+  AuvInfanteParams_f32 model;
+  // The path followed.
+  AuvPath2_f32 path;
+  // Initial virtual-target parameter μ₀.
+  float mu0;
+  // Switching bounds [lo, hi] of q1, q2, q3.
+  float q_bounds[3][2];
+  // Adaptation gains of p̂ (≥ 0).
+  float lambda_p[7];
+  // Adaptation gains of d̂ (≥ 0).
+  float lambda_d[3];
+  // Shortest time between two switches of one q̂ᵢ, s (0: none).
+  float dwell_time;
+  // Hysteresis band of each switching function (0: none).
+  float hysteresis[3];
+  // Projection intervals [lo, hi] of the seven p̂ (when `projection` ≠ 0).
+  float p_bounds[7][2];
+  // Projection intervals [lo, hi] of the three d̂ (when `projection` ≠ 0).
+  float d_bounds[3][2];
+  // `AUV_ROBUST_VARIANT_*`.
+  uint32_t variant;
+  // `AUV_ROBUST_Q3_*`.
+  uint32_t q3_rule;
+  // Non-zero: q̂ switches; 0: q̂ fixed at the model's q.
+  uint32_t switching;
+  // Non-zero: project p̂, d̂ onto `p_bounds`, `d_bounds`.
+  uint32_t projection;
+} AuvRobustConfig_f32;
+
+// `AuvRobustConfig` in f32.
+typedef AuvRobustConfig_f32 AuvRobustConfigF32;
 
 // Caller-owned storage of a robust controller (opaque; 8-byte aligned).
 typedef struct {
@@ -477,10 +890,16 @@ typedef struct {
   uint64_t opaque[AUV_ROBUST_F64_WORDS];
 } AuvRobustF64;
 
+// Caller-owned storage of an f32 robust controller (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_ROBUST_F32_WORDS];
+} AuvRobustF32;
+
 // What the robust controller computed at its last successful tick.
 typedef struct {
   // The 2-D diagnostics (errors, ṡ, V, …).
-  AuvDiagnostics2F64 base;
+  AuvDiagnostics2_f64 base;
   // Switched estimates q̂1, q̂2, q̂3.
   double q_hat[3];
   // Adapted p̂ = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r].
@@ -489,7 +908,27 @@ typedef struct {
   double d_hat[3];
   // Switches of each q̂ᵢ so far.
   uint64_t switches[3];
-} AuvRobustDiagnosticsF64;
+} AuvRobustDiagnostics_f64;
+
+// `AuvRobustDiagnostics` in f64.
+typedef AuvRobustDiagnostics_f64 AuvRobustDiagnosticsF64;
+
+// What the robust controller computed at its last successful tick.
+typedef struct {
+  // The 2-D diagnostics (errors, ṡ, V, …).
+  AuvDiagnostics2_f32 base;
+  // Switched estimates q̂1, q̂2, q̂3.
+  float q_hat[3];
+  // Adapted p̂ = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r].
+  float p_hat[7];
+  // Adapted d̂ = [m_u, X_uu, X_vv].
+  float d_hat[3];
+  // Switches of each q̂ᵢ so far.
+  uint64_t switches[3];
+} AuvRobustDiagnostics_f32;
+
+// `AuvRobustDiagnostics` in f32.
+typedef AuvRobustDiagnostics_f32 AuvRobustDiagnosticsF32;
 
 #ifdef __cplusplus
 extern "C" {
@@ -502,6 +941,9 @@ const char *auv_status_name(uint32_t status);
 // Size in bytes of [`AuvDynamicF64`].
 size_t auv_dynamic_f64_size(void);
 
+// Size in bytes of [`AuvDynamicF32`].
+size_t auv_dynamic_f32_size(void);
+
 // The default configuration: LS07 Table III gains (u_d = 1 m/s), the
 // Infante model, the Table I polynomial path, μ₀ = 0.
 //
@@ -509,11 +951,23 @@ size_t auv_dynamic_f64_size(void);
 // `out` is NULL or points to writable memory for an `AuvDynamicConfigF64`.
 uint32_t auv_dynamic_f64_default_config(AuvDynamicConfigF64 *out);
 
+// [`auv_dynamic_f64_default_config`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_default_config`].
+uint32_t auv_dynamic_f32_default_config(AuvDynamicConfigF32 *out);
+
 // Initialise the storage: an unconfigured controller.
 //
 // # Safety
 // `c` is NULL or points to an `AuvDynamicF64` not used elsewhere during the call.
 uint32_t auv_dynamic_f64_init(AuvDynamicF64 *c);
+
+// [`auv_dynamic_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_init`].
+uint32_t auv_dynamic_f32_init(AuvDynamicF32 *c);
 
 // Configure (validating every parameter) and start from μ₀. On
 // `AUV_E_CONFIG` the previous configuration and state are kept and
@@ -522,6 +976,12 @@ uint32_t auv_dynamic_f64_init(AuvDynamicF64 *c);
 // # Safety
 // `c` as for [`auv_dynamic_f64_init`], initialised; `cfg` NULL or valid.
 uint32_t auv_dynamic_f64_configure(AuvDynamicF64 *c, const AuvDynamicConfigF64 *cfg);
+
+// [`auv_dynamic_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_configure`].
+uint32_t auv_dynamic_f32_configure(AuvDynamicF32 *c, const AuvDynamicConfigF32 *cfg);
 
 // One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
 // `dt` seconds: writes the command (F, Γ) to `cmd` and, if `diag` is not
@@ -537,17 +997,39 @@ uint32_t auv_dynamic_f64_step(AuvDynamicF64 *c,
                               AuvForces2F64 *cmd,
                               AuvDiagnostics2F64 *diag);
 
+// [`auv_dynamic_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_step`].
+uint32_t auv_dynamic_f32_step(AuvDynamicF32 *c,
+                              const float *x,
+                              float dt,
+                              AuvForces2F32 *cmd,
+                              AuvDiagnostics2F32 *diag);
+
 // Back to the configured initial state (μ = μ₀, no wraps, zeroed diagnostics).
 //
 // # Safety
 // `c` initialised.
 uint32_t auv_dynamic_f64_reset(AuvDynamicF64 *c);
 
+// [`auv_dynamic_f64_reset`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_reset`].
+uint32_t auv_dynamic_f32_reset(AuvDynamicF32 *c);
+
 // The diagnostics of the last successful tick (zeros before the first).
 //
 // # Safety
 // `c` initialised; `out` NULL or writable.
 uint32_t auv_dynamic_f64_diagnostics(const AuvDynamicF64 *c, AuvDiagnostics2F64 *out);
+
+// [`auv_dynamic_f64_diagnostics`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_diagnostics`].
+uint32_t auv_dynamic_f32_diagnostics(const AuvDynamicF32 *c, AuvDiagnostics2F32 *out);
 
 // The parameter the last rejected configuration named (NUL-terminated,
 // static storage inside `c`; "" if none or `c` is invalid).
@@ -556,8 +1038,17 @@ uint32_t auv_dynamic_f64_diagnostics(const AuvDynamicF64 *c, AuvDiagnostics2F64 
 // `c` NULL or an `AuvDynamicF64`.
 const char *auv_dynamic_f64_error_field(const AuvDynamicF64 *c);
 
+// [`auv_dynamic_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_error_field`].
+const char *auv_dynamic_f32_error_field(const AuvDynamicF32 *c);
+
 // Size in bytes of [`AuvFuzzyF64`].
 size_t auv_fuzzy_f64_size(void);
+
+// Size in bytes of [`AuvFuzzyF32`].
+size_t auv_fuzzy_f32_size(void);
 
 // The default configuration: `practical` (SPEC §8–9; the core's
 // `FuzzyConfig::PRACTICAL`) on the Z21 Case 1 line (y = 5 m, z = 50 m
@@ -567,11 +1058,23 @@ size_t auv_fuzzy_f64_size(void);
 // `out` is NULL or points to writable memory for an `AuvFuzzyConfigF64`.
 uint32_t auv_fuzzy_f64_default_config(AuvFuzzyConfigF64 *out);
 
+// [`auv_fuzzy_f64_default_config`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_default_config`].
+uint32_t auv_fuzzy_f32_default_config(AuvFuzzyConfigF32 *out);
+
 // Initialise the storage: an unconfigured controller.
 //
 // # Safety
 // `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
 uint32_t auv_fuzzy_f64_init(AuvFuzzyF64 *c);
+
+// [`auv_fuzzy_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_init`].
+uint32_t auv_fuzzy_f32_init(AuvFuzzyF32 *c);
 
 // Configure (validating every parameter) and start from ϖ₀. On
 // `AUV_E_CONFIG` the previous configuration and state are kept and
@@ -581,12 +1084,24 @@ uint32_t auv_fuzzy_f64_init(AuvFuzzyF64 *c);
 // `c` initialised; `cfg` NULL or valid.
 uint32_t auv_fuzzy_f64_configure(AuvFuzzyF64 *c, const AuvFuzzyConfigF64 *cfg);
 
+// [`auv_fuzzy_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_configure`].
+uint32_t auv_fuzzy_f32_configure(AuvFuzzyF32 *c, const AuvFuzzyConfigF32 *cfg);
+
 // With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
 // accelerations and angular rates) at the coming tick's measurement.
 //
 // # Safety
 // `c` initialised; `xdot` NULL or 10 readable doubles.
 uint32_t auv_fuzzy_f64_observe_rates(AuvFuzzyF64 *c, const double *xdot);
+
+// [`auv_fuzzy_f64_observe_rates`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_observe_rates`].
+uint32_t auv_fuzzy_f32_observe_rates(AuvFuzzyF32 *c, const float *xdot);
 
 // One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
 // q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
@@ -602,17 +1117,39 @@ uint32_t auv_fuzzy_f64_step(AuvFuzzyF64 *c,
                             AuvForces3F64 *cmd,
                             AuvFuzzyDiagnosticsF64 *diag);
 
+// [`auv_fuzzy_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_step`].
+uint32_t auv_fuzzy_f32_step(AuvFuzzyF32 *c,
+                            const float *x,
+                            float dt,
+                            AuvForces3F32 *cmd,
+                            AuvFuzzyDiagnosticsF32 *diag);
+
 // Back to the configured initial state (ϖ₀, filters empty, initial estimates).
 //
 // # Safety
 // `c` initialised.
 uint32_t auv_fuzzy_f64_reset(AuvFuzzyF64 *c);
 
+// [`auv_fuzzy_f64_reset`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_reset`].
+uint32_t auv_fuzzy_f32_reset(AuvFuzzyF32 *c);
+
 // The diagnostics of the last successful tick (zeros before the first).
 //
 // # Safety
 // `c` initialised; `out` NULL or writable.
 uint32_t auv_fuzzy_f64_diagnostics(const AuvFuzzyF64 *c, AuvFuzzyDiagnosticsF64 *out);
+
+// [`auv_fuzzy_f64_diagnostics`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_diagnostics`].
+uint32_t auv_fuzzy_f32_diagnostics(const AuvFuzzyF32 *c, AuvFuzzyDiagnosticsF32 *out);
 
 // The parameter the last rejected configuration named (NUL-terminated,
 // inside `c`; "" if none or `c` is invalid).
@@ -621,8 +1158,17 @@ uint32_t auv_fuzzy_f64_diagnostics(const AuvFuzzyF64 *c, AuvFuzzyDiagnosticsF64 
 // `c` NULL or an `AuvFuzzyF64`.
 const char *auv_fuzzy_f64_error_field(const AuvFuzzyF64 *c);
 
+// [`auv_fuzzy_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_error_field`].
+const char *auv_fuzzy_f32_error_field(const AuvFuzzyF32 *c);
+
 // Size in bytes of [`AuvInfanteF64`].
 size_t auv_infante_f64_size(void);
+
+// Size in bytes of [`AuvInfanteF32`].
+size_t auv_infante_f32_size(void);
 
 // The Infante preset (PARAMETERS.md).
 //
@@ -630,17 +1176,35 @@ size_t auv_infante_f64_size(void);
 // `out` NULL or writable.
 uint32_t auv_infante_f64_default_params(AuvInfanteParamsF64 *out);
 
+// [`auv_infante_f64_default_params`] in `f32`.
+//
+// # Safety
+// As [`auv_infante_f64_default_params`].
+uint32_t auv_infante_f32_default_params(AuvInfanteParamsF32 *out);
+
 // Initialise the storage: an unconfigured plant.
 //
 // # Safety
 // `p` NULL or an `AuvInfanteF64` not used elsewhere during the call.
 uint32_t auv_infante_f64_init(AuvInfanteF64 *p);
 
+// [`auv_infante_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_infante_f64_init`].
+uint32_t auv_infante_f32_init(AuvInfanteF32 *p);
+
 // Configure the plant (validated; on `AUV_E_CONFIG` the previous one is kept).
 //
 // # Safety
 // `p` initialised; `params` NULL or valid.
 uint32_t auv_infante_f64_configure(AuvInfanteF64 *p, const AuvInfanteParamsF64 *params);
+
+// [`auv_infante_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_infante_f64_configure`].
+uint32_t auv_infante_f32_configure(AuvInfanteF32 *p, const AuvInfanteParamsF32 *params);
 
 // Integrate `x` = [x, y, ψ, u, v, r] in place over `dt` with `cmd` held
 // (`substeps` RK4 steps). A non-finite result leaves `x` unchanged and
@@ -654,8 +1218,21 @@ uint32_t auv_infante_f64_step(const AuvInfanteF64 *p,
                               double dt,
                               uint32_t substeps);
 
+// [`auv_infante_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_infante_f64_step`].
+uint32_t auv_infante_f32_step(const AuvInfanteF32 *p,
+                              float *x,
+                              const AuvForces2F32 *cmd,
+                              float dt,
+                              uint32_t substeps);
+
 // Size in bytes of [`AuvDoPanF64`].
 size_t auv_do_pan_f64_size(void);
+
+// Size in bytes of [`AuvDoPanF32`].
+size_t auv_do_pan_f32_size(void);
 
 // The Do & Pan preset under the Z21 disturbance without its sudden part.
 //
@@ -663,17 +1240,35 @@ size_t auv_do_pan_f64_size(void);
 // `out` NULL or writable.
 uint32_t auv_do_pan_f64_default_config(AuvDoPanConfigF64 *out);
 
+// [`auv_do_pan_f64_default_config`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_default_config`].
+uint32_t auv_do_pan_f32_default_config(AuvDoPanConfigF32 *out);
+
 // Initialise the storage: an unconfigured plant.
 //
 // # Safety
 // `p` NULL or an `AuvDoPanF64` not used elsewhere during the call.
 uint32_t auv_do_pan_f64_init(AuvDoPanF64 *p);
 
+// [`auv_do_pan_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_init`].
+uint32_t auv_do_pan_f32_init(AuvDoPanF32 *p);
+
 // Configure the plant (validated; on `AUV_E_CONFIG` the previous one is kept).
 //
 // # Safety
 // `p` initialised; `cfg` NULL or valid.
 uint32_t auv_do_pan_f64_configure(AuvDoPanF64 *p, const AuvDoPanConfigF64 *cfg);
+
+// [`auv_do_pan_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_configure`].
+uint32_t auv_do_pan_f32_configure(AuvDoPanF32 *p, const AuvDoPanConfigF32 *cfg);
 
 // Integrate `x` = [x, y, z, θ, ψ, u, v, w, q, r] in place from time `t`
 // over `dt` with the commanded `cmd` held (saturated by the plant;
@@ -691,11 +1286,29 @@ uint32_t auv_do_pan_f64_step(const AuvDoPanF64 *p,
                              uint32_t substeps,
                              AuvForces3F64 *applied);
 
+// [`auv_do_pan_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_step`].
+uint32_t auv_do_pan_f32_step(const AuvDoPanF32 *p,
+                             float t,
+                             float *x,
+                             const AuvForces3F32 *cmd,
+                             float dt,
+                             uint32_t substeps,
+                             AuvForces3F32 *applied);
+
 // The parameter the last rejected plant configuration named ("" if none).
 //
 // # Safety
 // `p` NULL or an `AuvInfanteF64`.
 const char *auv_infante_f64_error_field(const AuvInfanteF64 *p);
+
+// [`auv_infante_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_infante_f64_error_field`].
+const char *auv_infante_f32_error_field(const AuvInfanteF32 *p);
 
 // The parameter the last rejected plant configuration named ("" if none).
 //
@@ -703,8 +1316,17 @@ const char *auv_infante_f64_error_field(const AuvInfanteF64 *p);
 // `p` NULL or an `AuvDoPanF64`.
 const char *auv_do_pan_f64_error_field(const AuvDoPanF64 *p);
 
+// [`auv_do_pan_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_error_field`].
+const char *auv_do_pan_f32_error_field(const AuvDoPanF32 *p);
+
 // Size in bytes of [`AuvRobustF64`].
 size_t auv_robust_f64_size(void);
+
+// Size in bytes of [`AuvRobustF32`].
+size_t auv_robust_f32_size(void);
 
 // The default configuration: LJ08's law (paper variant, derived q̂3 rule,
 // switching on, no dwell, no hysteresis, no projection), LS07 gains with
@@ -716,11 +1338,23 @@ size_t auv_robust_f64_size(void);
 // `out` is NULL or points to writable memory for an `AuvRobustConfigF64`.
 uint32_t auv_robust_f64_default_config(AuvRobustConfigF64 *out);
 
+// [`auv_robust_f64_default_config`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_default_config`].
+uint32_t auv_robust_f32_default_config(AuvRobustConfigF32 *out);
+
 // Initialise the storage: an unconfigured controller.
 //
 // # Safety
 // `c` is NULL or points to an `AuvRobustF64` not used elsewhere during the call.
 uint32_t auv_robust_f64_init(AuvRobustF64 *c);
+
+// [`auv_robust_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_init`].
+uint32_t auv_robust_f32_init(AuvRobustF32 *c);
 
 // Configure (validating every parameter) and start from μ₀ with the
 // model's p̂, d̂. On `AUV_E_CONFIG` the previous configuration and state
@@ -729,6 +1363,12 @@ uint32_t auv_robust_f64_init(AuvRobustF64 *c);
 // # Safety
 // `c` initialised; `cfg` NULL or valid.
 uint32_t auv_robust_f64_configure(AuvRobustF64 *c, const AuvRobustConfigF64 *cfg);
+
+// [`auv_robust_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_configure`].
+uint32_t auv_robust_f32_configure(AuvRobustF32 *c, const AuvRobustConfigF32 *cfg);
 
 // One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
 // `dt` seconds: writes (F, Γ) to `cmd` and, if `diag` is not NULL, the
@@ -744,11 +1384,27 @@ uint32_t auv_robust_f64_step(AuvRobustF64 *c,
                              AuvForces2F64 *cmd,
                              AuvRobustDiagnosticsF64 *diag);
 
+// [`auv_robust_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_step`].
+uint32_t auv_robust_f32_step(AuvRobustF32 *c,
+                             const float *x,
+                             float dt,
+                             AuvForces2F32 *cmd,
+                             AuvRobustDiagnosticsF32 *diag);
+
 // Back to the configured initial state (μ₀, the model's p̂, d̂, no switches).
 //
 // # Safety
 // `c` initialised.
 uint32_t auv_robust_f64_reset(AuvRobustF64 *c);
+
+// [`auv_robust_f64_reset`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_reset`].
+uint32_t auv_robust_f32_reset(AuvRobustF32 *c);
 
 // The diagnostics of the last successful tick (before the first: zeros and
 // the initial estimates).
@@ -757,12 +1413,24 @@ uint32_t auv_robust_f64_reset(AuvRobustF64 *c);
 // `c` initialised; `out` NULL or writable.
 uint32_t auv_robust_f64_diagnostics(const AuvRobustF64 *c, AuvRobustDiagnosticsF64 *out);
 
+// [`auv_robust_f64_diagnostics`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_diagnostics`].
+uint32_t auv_robust_f32_diagnostics(const AuvRobustF32 *c, AuvRobustDiagnosticsF32 *out);
+
 // The parameter the last rejected configuration named (NUL-terminated,
 // inside `c`; "" if none or `c` is invalid).
 //
 // # Safety
 // `c` NULL or an `AuvRobustF64`.
 const char *auv_robust_f64_error_field(const AuvRobustF64 *c);
+
+// [`auv_robust_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_error_field`].
+const char *auv_robust_f32_error_field(const AuvRobustF32 *c);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -1,10 +1,13 @@
 //! The 2-D dynamic (backstepping) controller, LS07 Prop. 2 (SPEC §5).
 
-use crate::config::{AuvForces2F64, AuvGains2F64, AuvInfanteParamsF64, AuvPath2F64, Path2Ffi};
+use crate::config::{
+    AuvForces2, AuvForces2F32, AuvForces2F64, AuvGains2, AuvInfanteParams, AuvPath2, Path2Ffi,
+};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_OK};
+use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_OK};
 use auv_core::control::{Backstepping, Controller, Diagnostics2, Gains2};
 use auv_core::model::{Infante, InfanteParams};
+use auv_core::Real;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 use nalgebra::Vector6;
@@ -12,50 +15,50 @@ use nalgebra::Vector6;
 /// Configuration of the dynamic controller.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvDynamicConfigF64 {
+pub struct AuvDynamicConfig<T: Real> {
     /// Gains (u_d, k1..k5, k_δ, ψ_a).
-    pub gains: AuvGains2F64,
+    pub gains: AuvGains2<T>,
     /// The controller's own model of the vehicle.
-    pub model: AuvInfanteParamsF64,
+    pub model: AuvInfanteParams<T>,
     /// The path followed.
-    pub path: AuvPath2F64,
+    pub path: AuvPath2<T>,
     /// Initial virtual-target parameter μ₀.
-    pub mu0: f64,
+    pub mu0: T,
 }
 
 /// What a 2-D controller computed at its last successful tick.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvDiagnostics2F64 {
+pub struct AuvDiagnostics2<T: Real> {
     /// Virtual-target parameter μ used in the tick.
-    pub mu: f64,
+    pub mu: T,
     /// Along-track error s1, m.
-    pub s1: f64,
+    pub s1: T,
     /// Cross-track error y1, m.
-    pub y1: f64,
+    pub y1: T,
     /// Velocity-to-tangent angle ψ, rad.
-    pub psi_e: f64,
+    pub psi_e: T,
     /// Approach angle δ(y1), rad.
-    pub delta: f64,
+    pub delta: T,
     /// Backstepping error ε, rad/s.
-    pub eps: f64,
+    pub eps: T,
     /// Lyapunov value V2.
-    pub lyapunov: f64,
+    pub lyapunov: T,
     /// Virtual-target arc-length rate ṡ, m/s.
-    pub sdot: f64,
+    pub sdot: T,
     /// Total speed v_t, m/s.
-    pub vt: f64,
+    pub vt: T,
     /// Denominator of the solved yaw law.
-    pub denominator: f64,
+    pub denominator: T,
     /// Wraps of ψ across ±π so far.
     pub psi_wraps: u32,
     /// Successful ticks since configure or reset.
     pub ticks: u32,
 }
 
-impl AuvDiagnostics2F64 {
-    pub(crate) fn from_core(d: &Diagnostics2, ticks: u32) -> Self {
-        AuvDiagnostics2F64 {
+impl<T: Real> AuvDiagnostics2<T> {
+    pub(crate) fn from_core(d: &Diagnostics2<T>, ticks: u32) -> Self {
+        AuvDiagnostics2 {
             mu: d.mu,
             s1: d.s1,
             y1: d.y1,
@@ -75,25 +78,37 @@ impl AuvDiagnostics2F64 {
 /// Words of [`AuvDynamicF64`].
 pub const AUV_DYNAMIC_F64_WORDS: usize = 96;
 
-/// Caller-owned storage of a dynamic controller (opaque; 8-byte aligned).
+/// Caller-owned storage of an f64 dynamic controller (opaque; 8-byte aligned).
 #[repr(C)]
 pub struct AuvDynamicF64 {
     /// Opaque.
     pub opaque: [u64; AUV_DYNAMIC_F64_WORDS],
 }
 
-pub(crate) struct DynamicSlot {
-    ctrl: Backstepping<Path2Ffi>,
-    diag: AuvDiagnostics2F64,
-}
-impl Slot for DynamicSlot {
-    const TAG: u64 = 0x11;
-}
-const _: () = assert!(size_of::<state::State<DynamicSlot>>() <= size_of::<AuvDynamicF64>());
-const _: () = assert!(align_of::<state::State<DynamicSlot>>() <= align_of::<AuvDynamicF64>());
+/// Words of [`AuvDynamicF32`].
+pub const AUV_DYNAMIC_F32_WORDS: usize = 56;
 
-impl AuvDynamicConfigF64 {
-    fn build(&self) -> Result<Backstepping<Path2Ffi>, Rejected> {
+/// Caller-owned storage of an f32 dynamic controller (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvDynamicF32 {
+    /// Opaque.
+    pub opaque: [u64; AUV_DYNAMIC_F32_WORDS],
+}
+
+pub(crate) struct DynamicSlot<T: Prec> {
+    ctrl: Backstepping<Path2Ffi<T>, T>,
+    diag: AuvDiagnostics2<T>,
+}
+impl<T: Prec> Slot for DynamicSlot<T> {
+    const TAG: u64 = 0x11 | T::TAG;
+}
+const _: () = assert!(size_of::<state::State<DynamicSlot<f64>>>() <= size_of::<AuvDynamicF64>());
+const _: () = assert!(align_of::<state::State<DynamicSlot<f64>>>() <= align_of::<AuvDynamicF64>());
+const _: () = assert!(size_of::<state::State<DynamicSlot<f32>>>() <= size_of::<AuvDynamicF32>());
+const _: () = assert!(align_of::<state::State<DynamicSlot<f32>>>() <= align_of::<AuvDynamicF32>());
+
+impl<T: Prec> AuvDynamicConfig<T> {
+    fn build(&self) -> Result<Backstepping<Path2Ffi<T>, T>, Rejected> {
         let model = part("model.", Infante::new(self.model.into()))?;
         let path = part("path.", self.path.build())?;
         part(
@@ -103,27 +118,20 @@ impl AuvDynamicConfigF64 {
     }
 }
 
-/// Size in bytes of [`AuvDynamicF64`].
-#[no_mangle]
-pub extern "C" fn auv_dynamic_f64_size() -> usize {
-    size_of::<AuvDynamicF64>()
-}
-
 /// The default configuration: LS07 Table III gains (u_d = 1 m/s), the
 /// Infante model, the Table I polynomial path, μ₀ = 0.
 ///
 /// # Safety
-/// `out` is NULL or points to writable memory for an `AuvDynamicConfigF64`.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_default_config(out: *mut AuvDynamicConfigF64) -> u32 {
+/// `out` is NULL or points to writable memory for an `AuvDynamicConfig<T>`.
+pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvDynamicConfig<T>) -> u32 {
     if out.is_null() {
         return crate::AUV_E_NULL;
     }
-    let cfg = AuvDynamicConfigF64 {
-        gains: Gains2::LS07.into(),
-        model: InfanteParams::INFANTE.into(),
-        path: AuvPath2F64::table_i(),
-        mu0: 0.0,
+    let cfg = AuvDynamicConfig {
+        gains: Gains2::LS07.cast::<T>().into(),
+        model: InfanteParams::INFANTE.cast::<T>().into(),
+        path: AuvPath2::table_i(),
+        mu0: T::c(0.0),
     };
     // SAFETY: out is non-NULL and, by the caller's contract, writable.
     unsafe { state::write_opt(out, cfg) };
@@ -134,10 +142,9 @@ pub unsafe extern "C" fn auv_dynamic_f64_default_config(out: *mut AuvDynamicConf
 ///
 /// # Safety
 /// `c` is NULL or points to an `AuvDynamicF64` not used elsewhere during the call.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_init(c: *mut AuvDynamicF64) -> u32 {
+pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract; AuvDynamicF64 holds a State<DynamicSlot>.
-    unsafe { state::init::<DynamicSlot, _>(c) }
+    unsafe { state::init::<DynamicSlot<T>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from μ₀. On
@@ -146,13 +153,9 @@ pub unsafe extern "C" fn auv_dynamic_f64_init(c: *mut AuvDynamicF64) -> u32 {
 ///
 /// # Safety
 /// `c` as for [`auv_dynamic_f64_init`], initialised; `cfg` NULL or valid.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_configure(
-    c: *mut AuvDynamicF64,
-    cfg: *const AuvDynamicConfigF64,
-) -> u32 {
+pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvDynamicConfig<T>) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -165,7 +168,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_configure(
         Ok(ctrl) => {
             s.value = Some(DynamicSlot {
                 ctrl,
-                diag: AuvDiagnostics2F64::default(),
+                diag: AuvDiagnostics2::<T>::default(),
             });
             s.field = [0; state::FIELD_LEN];
             AUV_OK
@@ -185,21 +188,20 @@ pub unsafe extern "C" fn auv_dynamic_f64_configure(
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
 /// `diag` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_step(
-    c: *mut AuvDynamicF64,
-    x: *const f64,
-    dt: f64,
-    cmd: *mut AuvForces2F64,
-    diag: *mut AuvDiagnostics2F64,
+pub(crate) unsafe fn step<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    dt: T,
+    cmd: *mut AuvForces2<T>,
+    diag: *mut AuvDiagnostics2<T>,
 ) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<f64, 6>(x) } {
+    let x = match unsafe { state::read_array::<T, 6>(x) } {
         Ok(v) => Vector6::from(v),
         Err(e) => return e,
     };
@@ -211,7 +213,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_step(
     };
     match slot.ctrl.step(&x, dt) {
         Ok((f, d)) => {
-            slot.diag = AuvDiagnostics2F64::from_core(&d, slot.diag.ticks.wrapping_add(1));
+            slot.diag = AuvDiagnostics2::from_core(&d, slot.diag.ticks.wrapping_add(1));
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
@@ -228,10 +230,9 @@ pub unsafe extern "C" fn auv_dynamic_f64_step(
 ///
 /// # Safety
 /// `c` initialised.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
+pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -239,7 +240,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
         return AUV_E_NOT_CONFIGURED;
     };
     slot.ctrl.reset();
-    slot.diag = AuvDiagnostics2F64::default();
+    slot.diag = AuvDiagnostics2::<T>::default();
     AUV_OK
 }
 
@@ -247,13 +248,9 @@ pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
 ///
 /// # Safety
 /// `c` initialised; `out` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_dynamic_f64_diagnostics(
-    c: *const AuvDynamicF64,
-    out: *mut AuvDiagnostics2F64,
-) -> u32 {
+pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvDiagnostics2<T>) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<DynamicSlot, _>(c) } {
+    let s = match unsafe { state::get::<DynamicSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -273,8 +270,203 @@ pub unsafe extern "C" fn auv_dynamic_f64_diagnostics(
 ///
 /// # Safety
 /// `c` NULL or an `AuvDynamicF64`.
+pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<DynamicSlot<T>, _>(c) }
+}
+
+// ---- the extern "C" functions, f64 and f32 ----
+
+/// Size in bytes of [`AuvDynamicF64`].
+#[no_mangle]
+pub extern "C" fn auv_dynamic_f64_size() -> usize {
+    size_of::<AuvDynamicF64>()
+}
+
+/// Size in bytes of [`AuvDynamicF32`].
+#[no_mangle]
+pub extern "C" fn auv_dynamic_f32_size() -> usize {
+    size_of::<AuvDynamicF32>()
+}
+
+/// The default configuration: LS07 Table III gains (u_d = 1 m/s), the
+/// Infante model, the Table I polynomial path, μ₀ = 0.
+///
+/// # Safety
+/// `out` is NULL or points to writable memory for an `AuvDynamicConfigF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_default_config(out: *mut AuvDynamicConfigF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f64>(out) }
+}
+
+/// [`auv_dynamic_f64_default_config`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_default_config`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_default_config(out: *mut AuvDynamicConfigF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f32>(out) }
+}
+
+/// Initialise the storage: an unconfigured controller.
+///
+/// # Safety
+/// `c` is NULL or points to an `AuvDynamicF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_init(c: *mut AuvDynamicF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f64, _>(c) }
+}
+
+/// [`auv_dynamic_f64_init`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_init`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_init(c: *mut AuvDynamicF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f32, _>(c) }
+}
+
+/// Configure (validating every parameter) and start from μ₀. On
+/// `AUV_E_CONFIG` the previous configuration and state are kept and
+/// [`auv_dynamic_f64_error_field`] names the parameter.
+///
+/// # Safety
+/// `c` as for [`auv_dynamic_f64_init`], initialised; `cfg` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_configure(
+    c: *mut AuvDynamicF64,
+    cfg: *const AuvDynamicConfigF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f64, _>(c, cfg) }
+}
+
+/// [`auv_dynamic_f64_configure`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_configure`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_configure(
+    c: *mut AuvDynamicF32,
+    cfg: *const AuvDynamicConfigF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f32, _>(c, cfg) }
+}
+
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
+/// `dt` seconds: writes the command (F, Γ) to `cmd` and, if `diag` is not
+/// NULL, the diagnostics. On failure nothing is written and the controller's
+/// state is unchanged.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
+/// `diag` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_step(
+    c: *mut AuvDynamicF64,
+    x: *const f64,
+    dt: f64,
+    cmd: *mut AuvForces2F64,
+    diag: *mut AuvDiagnostics2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+}
+
+/// [`auv_dynamic_f64_step`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_step`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_step(
+    c: *mut AuvDynamicF32,
+    x: *const f32,
+    dt: f32,
+    cmd: *mut AuvForces2F32,
+    diag: *mut AuvDiagnostics2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+}
+
+/// Back to the configured initial state (μ = μ₀, no wraps, zeroed diagnostics).
+///
+/// # Safety
+/// `c` initialised.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f64, _>(c) }
+}
+
+/// [`auv_dynamic_f64_reset`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_reset`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_reset(c: *mut AuvDynamicF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f32, _>(c) }
+}
+
+/// The diagnostics of the last successful tick (zeros before the first).
+///
+/// # Safety
+/// `c` initialised; `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_diagnostics(
+    c: *const AuvDynamicF64,
+    out: *mut AuvDiagnostics2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f64, _>(c, out) }
+}
+
+/// [`auv_dynamic_f64_diagnostics`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_diagnostics`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_diagnostics(
+    c: *const AuvDynamicF32,
+    out: *mut AuvDiagnostics2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f32, _>(c, out) }
+}
+
+/// The parameter the last rejected configuration named (NUL-terminated,
+/// static storage inside `c`; "" if none or `c` is invalid).
+///
+/// # Safety
+/// `c` NULL or an `AuvDynamicF64`.
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f64_error_field(c: *const AuvDynamicF64) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<DynamicSlot, _>(c) }
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f64, _>(c) }
 }
+
+/// [`auv_dynamic_f64_error_field`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_error_field`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_error_field(c: *const AuvDynamicF32) -> *const c_char {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f32, _>(c) }
+}
+
+/// `AuvDynamicConfig` in f64.
+pub type AuvDynamicConfigF64 = AuvDynamicConfig<f64>;
+/// `AuvDynamicConfig` in f32.
+pub type AuvDynamicConfigF32 = AuvDynamicConfig<f32>;
+
+/// `AuvDiagnostics2` in f64.
+pub type AuvDiagnostics2F64 = AuvDiagnostics2<f64>;
+/// `AuvDiagnostics2` in f32.
+pub type AuvDiagnostics2F32 = AuvDiagnostics2<f32>;

@@ -1,13 +1,13 @@
 //! The 3-D adaptive fuzzy controller with saturation, Z21 (SPEC §8–9), on
 //! its kinematic (guidance) layer.
 
-use crate::config::{AuvForces3F64, AuvPath3F64, Path3Ffi};
+use crate::config::{AuvForces3, AuvForces3F32, AuvForces3F64, AuvPath3, Path3Ffi};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw, Kinematic3Config,
 };
-use auv_core::Error;
+use auv_core::{Error, Real};
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 use nalgebra::SVector;
@@ -27,57 +27,57 @@ pub const AUV_FLOW_RATES_IMU: u32 = 1;
 /// configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvFuzzyConfigF64 {
+pub struct AuvFuzzyConfig<T: Real> {
     /// The path followed.
-    pub path: AuvPath3F64,
+    pub path: AuvPath3<T>,
     /// Initial virtual-target parameter ϖ₀.
-    pub varpi0: f64,
+    pub varpi0: T,
     /// Kinematic layer: desired surge speed u_d, m/s.
-    pub u_d: f64,
+    pub u_d: T,
     /// Kinematic layer: virtual-target gain k1, elevation gain k2, azimuth gain k3 (1/s).
-    pub k1: f64,
+    pub k1: T,
     /// See `k1`.
-    pub k2: f64,
+    pub k2: T,
     /// See `k1`.
-    pub k3: f64,
+    pub k3: T,
     /// Approach angles ψ_a, θ_a ∈ (0, π/2], rad.
-    pub psi_a: f64,
+    pub psi_a: T,
     /// See `psi_a`.
-    pub theta_a: f64,
+    pub theta_a: T,
     /// Approach-angle gains k_ψ, k_θ, 1/m.
-    pub k_psi: f64,
+    pub k_psi: T,
     /// See `k_psi`.
-    pub k_theta: f64,
+    pub k_theta: T,
     /// Position weight γ in V1, m².
-    pub gamma: f64,
+    pub gamma: T,
     /// Bound L on the flight-path-rate parts, rad/s (used when `has_rate_limit` ≠ 0).
-    pub rate_limit: f64,
+    pub rate_limit: T,
     /// Filter time constant T_f of α̇, β̇, s (`AUV_FLOW_RATES_FILTERED`).
-    pub t_f: f64,
+    pub t_f: T,
     /// |θ| at which a step fails with `AUV_E_PITCH_LIMIT`, rad, in (0, π/2).
-    pub pitch_limit: f64,
+    pub pitch_limit: T,
     /// Proportional gains k4, k5, k6 per channel [u, q, r].
-    pub k: [f64; 3],
+    pub k: [T; 3],
     /// Adaptation gains ζ_ξ per channel.
-    pub zeta_xi: [f64; 3],
+    pub zeta_xi: [T; 3],
     /// Adaptation gains ζ_D per channel.
-    pub zeta_d: [f64; 3],
+    pub zeta_d: [T; 3],
     /// Adaptation gains ζ_g per channel.
-    pub zeta_g: [f64; 3],
+    pub zeta_g: [T; 3],
     /// Initial ĝ per channel.
-    pub g0: [f64; 3],
+    pub g0: [T; 3],
     /// Initial D̂ per channel.
-    pub d0: [f64; 3],
+    pub d0: [T; 3],
     /// Fuzzy input spans per channel.
-    pub span: [f64; 3],
+    pub span: [T; 3],
     /// Output scale b per channel (1: SI; the nominal inertia: acceleration units).
-    pub scale: [f64; 3],
+    pub scale: [T; 3],
     /// Boundary layers ϵ per channel (practical and certainty-equivalent laws).
-    pub boundary: [f64; 3],
+    pub boundary: [T; 3],
     /// Dead zones δ per channel (certainty-equivalent law).
-    pub dead_zone: [f64; 3],
+    pub dead_zone: [T; 3],
     /// Projection bound of ĝ (practical and certainty-equivalent laws).
-    pub g_max: f64,
+    pub g_max: T,
     /// `AUV_FUZZY_LAW_*`.
     pub law: u32,
     /// `AUV_FLOW_RATES_*`.
@@ -91,47 +91,47 @@ pub struct AuvFuzzyConfigF64 {
 /// What the fuzzy controller computed at its last successful tick.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvFuzzyDiagnosticsF64 {
+pub struct AuvFuzzyDiagnostics<T: Real> {
     /// Path parameter ϖ used in the tick.
-    pub varpi: f64,
+    pub varpi: T,
     /// Errors x_e, y_e, z_e in the path frame, m.
-    pub d_e: [f64; 3],
+    pub d_e: [T; 3],
     /// ψ_e, θ_e, ψ_app, θ_app, rad.
-    pub psi_e: f64,
+    pub psi_e: T,
     /// See `psi_e`.
-    pub theta_e: f64,
+    pub theta_e: T,
     /// See `psi_e`.
-    pub psi_app: f64,
+    pub psi_app: T,
     /// See `psi_e`.
-    pub theta_app: f64,
+    pub theta_app: T,
     /// Flow angles α, β (rad) and their rate estimates (rad/s).
-    pub alpha: f64,
+    pub alpha: T,
     /// See `alpha`.
-    pub beta: f64,
+    pub beta: T,
     /// See `alpha`.
-    pub alphadot: f64,
+    pub alphadot: T,
     /// See `alpha`.
-    pub betadot: f64,
+    pub betadot: T,
     /// Total speed, virtual-target rate ṡ, m/s.
-    pub vt: f64,
+    pub vt: T,
     /// See `vt`.
-    pub sdot: f64,
+    pub sdot: T,
     /// Virtual inputs u_d (m/s), q_d, r_d (rad/s).
-    pub u_d: f64,
+    pub u_d: T,
     /// See `u_d`.
-    pub q_d: f64,
+    pub q_d: T,
     /// See `u_d`.
-    pub r_d: f64,
+    pub r_d: T,
     /// Lyapunov value V1.
-    pub lyapunov: f64,
+    pub lyapunov: T,
     /// Velocity errors u_e, q_e, r_e.
-    pub errors: [f64; 3],
+    pub errors: [T; 3],
     /// ĝ per channel after the tick.
-    pub g_hat: [f64; 3],
+    pub g_hat: [T; 3],
     /// D̂ per channel after the tick.
-    pub d_hat: [f64; 3],
+    pub d_hat: [T; 3],
     /// ξ̂ᵀS per channel at the tick.
-    pub approx: [f64; 3],
+    pub approx: [T; 3],
     /// Successful ticks since configure or reset.
     pub ticks: u32,
     /// Reserved.
@@ -148,23 +148,40 @@ pub struct AuvFuzzyF64 {
     pub opaque: [u64; AUV_FUZZY_F64_WORDS],
 }
 
-pub(crate) struct FuzzySlot {
-    ctrl: AdaptiveFuzzy<Path3Ffi>,
-    diag: AuvFuzzyDiagnosticsF64,
-}
-impl Slot for FuzzySlot {
-    const TAG: u64 = 0x13;
-}
-const _: () = assert!(size_of::<state::State<FuzzySlot>>() <= size_of::<AuvFuzzyF64>());
-const _: () = assert!(align_of::<state::State<FuzzySlot>>() <= align_of::<AuvFuzzyF64>());
+/// Words of [`AuvFuzzyF32`].
+pub const AUV_FUZZY_F32_WORDS: usize = 112;
 
-impl AuvFuzzyConfigF64 {
-    fn from_core(c: &FuzzyConfig, path: AuvPath3F64, varpi0: f64) -> Self {
+/// Caller-owned storage of an f32 fuzzy controller (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvFuzzyF32 {
+    /// Opaque.
+    pub opaque: [u64; AUV_FUZZY_F32_WORDS],
+}
+
+pub(crate) struct FuzzySlot<T: Prec> {
+    ctrl: AdaptiveFuzzy<Path3Ffi<T>, T>,
+    diag: AuvFuzzyDiagnostics<T>,
+}
+impl<T: Prec> Slot for FuzzySlot<T> {
+    const TAG: u64 = 0x13 | T::TAG;
+}
+const _: () = assert!(size_of::<state::State<FuzzySlot<f64>>>() <= size_of::<AuvFuzzyF64>());
+const _: () = assert!(align_of::<state::State<FuzzySlot<f64>>>() <= align_of::<AuvFuzzyF64>());
+const _: () = assert!(size_of::<state::State<FuzzySlot<f32>>>() <= size_of::<AuvFuzzyF32>());
+const _: () = assert!(align_of::<state::State<FuzzySlot<f32>>>() <= align_of::<AuvFuzzyF32>());
+
+impl<T: Prec> AuvFuzzyConfig<T> {
+    fn from_core(c: &FuzzyConfig<T>, path: AuvPath3<T>, varpi0: T) -> Self {
         let k = &c.kinematic;
         let (law, boundary, g_max, dead_zone) = match c.law {
-            FuzzyLaw::Paper => (AUV_FUZZY_LAW_PAPER, [0.1; 3], 1.0, [0.0; 3]),
+            FuzzyLaw::Paper => (
+                AUV_FUZZY_LAW_PAPER,
+                [T::c(0.1); 3],
+                T::c(1.0),
+                [T::c(0.0); 3],
+            ),
             FuzzyLaw::Practical { boundary, g_max } => {
-                (AUV_FUZZY_LAW_PRACTICAL, boundary, g_max, [0.0; 3])
+                (AUV_FUZZY_LAW_PRACTICAL, boundary, g_max, [T::c(0.0); 3])
             }
             FuzzyLaw::CertaintyEquivalent {
                 boundary,
@@ -179,9 +196,9 @@ impl AuvFuzzyConfigF64 {
         };
         let (flow_rates, t_f) = match k.flow_rates {
             FlowRates::Filtered { t_f } => (AUV_FLOW_RATES_FILTERED, t_f),
-            FlowRates::Imu => (AUV_FLOW_RATES_IMU, 0.1),
+            FlowRates::Imu => (AUV_FLOW_RATES_IMU, T::c(0.1)),
         };
-        AuvFuzzyConfigF64 {
+        AuvFuzzyConfig {
             path,
             varpi0,
             u_d: k.u_d,
@@ -193,7 +210,7 @@ impl AuvFuzzyConfigF64 {
             k_psi: k.k_psi,
             k_theta: k.k_theta,
             gamma: k.gamma,
-            rate_limit: k.rate_limit.unwrap_or(0.4),
+            rate_limit: k.rate_limit.unwrap_or(T::c(0.4)),
             t_f,
             pitch_limit: k.pitch_limit,
             k: c.k,
@@ -214,7 +231,7 @@ impl AuvFuzzyConfigF64 {
         }
     }
 
-    fn build(&self) -> Result<AdaptiveFuzzy<Path3Ffi>, Rejected> {
+    fn build(&self) -> Result<AdaptiveFuzzy<Path3Ffi<T>, T>, Rejected> {
         let path = part("path.", self.path.build())?;
         let enum_error = |field, value: u32| {
             Err((
@@ -274,14 +291,14 @@ impl AuvFuzzyConfigF64 {
     }
 }
 
-fn diagnostics(
-    c: &AdaptiveFuzzy<Path3Ffi>,
-    d: &Diagnostics3,
+fn make_diagnostics<T: Prec>(
+    c: &AdaptiveFuzzy<Path3Ffi<T>, T>,
+    d: &Diagnostics3<T>,
     ticks: u32,
-) -> AuvFuzzyDiagnosticsF64 {
+) -> AuvFuzzyDiagnostics<T> {
     let k = &d.kin;
     let ch = c.channels();
-    AuvFuzzyDiagnosticsF64 {
+    AuvFuzzyDiagnostics {
         varpi: k.varpi,
         d_e: [k.xe, k.ye, k.ze],
         psi_e: k.psi_e,
@@ -307,24 +324,21 @@ fn diagnostics(
     }
 }
 
-/// Size in bytes of [`AuvFuzzyF64`].
-#[no_mangle]
-pub extern "C" fn auv_fuzzy_f64_size() -> usize {
-    size_of::<AuvFuzzyF64>()
-}
-
 /// The default configuration: `practical` (SPEC §8–9; the core's
 /// `FuzzyConfig::PRACTICAL`) on the Z21 Case 1 line (y = 5 m, z = 50 m
 /// along x), ϖ₀ = 0.
 ///
 /// # Safety
-/// `out` is NULL or points to writable memory for an `AuvFuzzyConfigF64`.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_default_config(out: *mut AuvFuzzyConfigF64) -> u32 {
+/// `out` is NULL or points to writable memory for an `AuvFuzzyConfig<T>`.
+pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvFuzzyConfig<T>) -> u32 {
     if out.is_null() {
         return AUV_E_NULL;
     }
-    let cfg = AuvFuzzyConfigF64::from_core(&FuzzyConfig::PRACTICAL, AuvPath3F64::z21_case1(), 0.0);
+    let cfg = AuvFuzzyConfig::from_core(
+        &FuzzyConfig::PRACTICAL.cast::<T>(),
+        AuvPath3::z21_case1(),
+        T::c(0.0),
+    );
     // SAFETY: out is non-NULL and, by the caller's contract, writable.
     unsafe { state::write_opt(out, cfg) };
     AUV_OK
@@ -334,10 +348,9 @@ pub unsafe extern "C" fn auv_fuzzy_f64_default_config(out: *mut AuvFuzzyConfigF6
 ///
 /// # Safety
 /// `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
+pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract; AuvFuzzyF64 holds a State<FuzzySlot>.
-    unsafe { state::init::<FuzzySlot, _>(c) }
+    unsafe { state::init::<FuzzySlot<T>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from ϖ₀. On
@@ -346,13 +359,9 @@ pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
 ///
 /// # Safety
 /// `c` initialised; `cfg` NULL or valid.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_configure(
-    c: *mut AuvFuzzyF64,
-    cfg: *const AuvFuzzyConfigF64,
-) -> u32 {
+pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvFuzzyConfig<T>) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -365,7 +374,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_configure(
         Ok(ctrl) => {
             s.value = Some(FuzzySlot {
                 ctrl,
-                diag: AuvFuzzyDiagnosticsF64::default(),
+                diag: AuvFuzzyDiagnostics::<T>::default(),
             });
             s.field = [0; state::FIELD_LEN];
             AUV_OK
@@ -382,16 +391,15 @@ pub unsafe extern "C" fn auv_fuzzy_f64_configure(
 ///
 /// # Safety
 /// `c` initialised; `xdot` NULL or 10 readable doubles.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_observe_rates(c: *mut AuvFuzzyF64, xdot: *const f64) -> u32 {
+pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let xdot = match unsafe { state::read_array::<f64, 10>(xdot) } {
-        Ok(v) => SVector::<f64, 10>::from(v),
+    let xdot = match unsafe { state::read_array::<T, 10>(xdot) } {
+        Ok(v) => SVector::<T, 10>::from(v),
         Err(e) => return e,
     };
     let Some(slot) = s.value.as_mut() else {
@@ -409,22 +417,21 @@ pub unsafe extern "C" fn auv_fuzzy_f64_observe_rates(c: *mut AuvFuzzyF64, xdot: 
 /// # Safety
 /// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
 /// `diag` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_step(
-    c: *mut AuvFuzzyF64,
-    x: *const f64,
-    dt: f64,
-    cmd: *mut AuvForces3F64,
-    diag: *mut AuvFuzzyDiagnosticsF64,
+pub(crate) unsafe fn step<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    dt: T,
+    cmd: *mut AuvForces3<T>,
+    diag: *mut AuvFuzzyDiagnostics<T>,
 ) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<f64, 10>(x) } {
-        Ok(v) => SVector::<f64, 10>::from(v),
+    let x = match unsafe { state::read_array::<T, 10>(x) } {
+        Ok(v) => SVector::<T, 10>::from(v),
         Err(e) => return e,
     };
     if cmd.is_null() {
@@ -435,7 +442,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_step(
     };
     match slot.ctrl.step(&x, dt) {
         Ok((f, d)) => {
-            slot.diag = diagnostics(&slot.ctrl, &d, slot.diag.ticks.wrapping_add(1));
+            slot.diag = make_diagnostics(&slot.ctrl, &d, slot.diag.ticks.wrapping_add(1));
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
@@ -452,10 +459,9 @@ pub unsafe extern "C" fn auv_fuzzy_f64_step(
 ///
 /// # Safety
 /// `c` initialised.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
+pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -463,7 +469,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
         return AUV_E_NOT_CONFIGURED;
     };
     slot.ctrl.reset();
-    slot.diag = AuvFuzzyDiagnosticsF64::default();
+    slot.diag = AuvFuzzyDiagnostics::<T>::default();
     AUV_OK
 }
 
@@ -471,13 +477,9 @@ pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
 ///
 /// # Safety
 /// `c` initialised; `out` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_fuzzy_f64_diagnostics(
-    c: *const AuvFuzzyF64,
-    out: *mut AuvFuzzyDiagnosticsF64,
-) -> u32 {
+pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvFuzzyDiagnostics<T>) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<FuzzySlot, _>(c) } {
+    let s = match unsafe { state::get::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -497,8 +499,225 @@ pub unsafe extern "C" fn auv_fuzzy_f64_diagnostics(
 ///
 /// # Safety
 /// `c` NULL or an `AuvFuzzyF64`.
+pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<FuzzySlot<T>, _>(c) }
+}
+
+// ---- the extern "C" functions, f64 and f32 ----
+
+/// Size in bytes of [`AuvFuzzyF64`].
+#[no_mangle]
+pub extern "C" fn auv_fuzzy_f64_size() -> usize {
+    size_of::<AuvFuzzyF64>()
+}
+
+/// Size in bytes of [`AuvFuzzyF32`].
+#[no_mangle]
+pub extern "C" fn auv_fuzzy_f32_size() -> usize {
+    size_of::<AuvFuzzyF32>()
+}
+
+/// The default configuration: `practical` (SPEC §8–9; the core's
+/// `FuzzyConfig::PRACTICAL`) on the Z21 Case 1 line (y = 5 m, z = 50 m
+/// along x), ϖ₀ = 0.
+///
+/// # Safety
+/// `out` is NULL or points to writable memory for an `AuvFuzzyConfigF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_default_config(out: *mut AuvFuzzyConfigF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f64>(out) }
+}
+
+/// [`auv_fuzzy_f64_default_config`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_default_config`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_default_config(out: *mut AuvFuzzyConfigF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f32>(out) }
+}
+
+/// Initialise the storage: an unconfigured controller.
+///
+/// # Safety
+/// `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f64, _>(c) }
+}
+
+/// [`auv_fuzzy_f64_init`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_init`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_init(c: *mut AuvFuzzyF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f32, _>(c) }
+}
+
+/// Configure (validating every parameter) and start from ϖ₀. On
+/// `AUV_E_CONFIG` the previous configuration and state are kept and
+/// [`auv_fuzzy_f64_error_field`] names the parameter.
+///
+/// # Safety
+/// `c` initialised; `cfg` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_configure(
+    c: *mut AuvFuzzyF64,
+    cfg: *const AuvFuzzyConfigF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f64, _>(c, cfg) }
+}
+
+/// [`auv_fuzzy_f64_configure`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_configure`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_configure(
+    c: *mut AuvFuzzyF32,
+    cfg: *const AuvFuzzyConfigF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f32, _>(c, cfg) }
+}
+
+/// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
+/// accelerations and angular rates) at the coming tick's measurement.
+///
+/// # Safety
+/// `c` initialised; `xdot` NULL or 10 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_observe_rates(c: *mut AuvFuzzyF64, xdot: *const f64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_rates::<f64, _>(c, xdot) }
+}
+
+/// [`auv_fuzzy_f64_observe_rates`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_observe_rates`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_observe_rates(c: *mut AuvFuzzyF32, xdot: *const f32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_rates::<f32, _>(c, xdot) }
+}
+
+/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
+/// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
+/// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
+/// On failure no command is written.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
+/// `diag` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_step(
+    c: *mut AuvFuzzyF64,
+    x: *const f64,
+    dt: f64,
+    cmd: *mut AuvForces3F64,
+    diag: *mut AuvFuzzyDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+}
+
+/// [`auv_fuzzy_f64_step`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_step`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_step(
+    c: *mut AuvFuzzyF32,
+    x: *const f32,
+    dt: f32,
+    cmd: *mut AuvForces3F32,
+    diag: *mut AuvFuzzyDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+}
+
+/// Back to the configured initial state (ϖ₀, filters empty, initial estimates).
+///
+/// # Safety
+/// `c` initialised.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f64, _>(c) }
+}
+
+/// [`auv_fuzzy_f64_reset`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_reset`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_reset(c: *mut AuvFuzzyF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f32, _>(c) }
+}
+
+/// The diagnostics of the last successful tick (zeros before the first).
+///
+/// # Safety
+/// `c` initialised; `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_diagnostics(
+    c: *const AuvFuzzyF64,
+    out: *mut AuvFuzzyDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f64, _>(c, out) }
+}
+
+/// [`auv_fuzzy_f64_diagnostics`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_diagnostics`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_diagnostics(
+    c: *const AuvFuzzyF32,
+    out: *mut AuvFuzzyDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f32, _>(c, out) }
+}
+
+/// The parameter the last rejected configuration named (NUL-terminated,
+/// inside `c`; "" if none or `c` is invalid).
+///
+/// # Safety
+/// `c` NULL or an `AuvFuzzyF64`.
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f64_error_field(c: *const AuvFuzzyF64) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<FuzzySlot, _>(c) }
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f64, _>(c) }
 }
+
+/// [`auv_fuzzy_f64_error_field`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_error_field`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_error_field(c: *const AuvFuzzyF32) -> *const c_char {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f32, _>(c) }
+}
+
+/// `AuvFuzzyConfig` in f64.
+pub type AuvFuzzyConfigF64 = AuvFuzzyConfig<f64>;
+/// `AuvFuzzyConfig` in f32.
+pub type AuvFuzzyConfigF32 = AuvFuzzyConfig<f32>;
+
+/// `AuvFuzzyDiagnostics` in f64.
+pub type AuvFuzzyDiagnosticsF64 = AuvFuzzyDiagnostics<f64>;
+/// `AuvFuzzyDiagnostics` in f32.
+pub type AuvFuzzyDiagnosticsF32 = AuvFuzzyDiagnostics<f32>;

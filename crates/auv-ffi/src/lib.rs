@@ -62,7 +62,20 @@ pub use fuzzy::*;
 pub use plant::*;
 pub use robust::*;
 
-use auv_core::RunError;
+use auv_core::{Real, RunError};
+
+/// The precisions of the API, `f32` and `f64`: the core's scalar and a bit
+/// that tells apart the state blocks of the two (their magic numbers).
+pub trait Prec: Real {
+    /// Or-ed into an object's type tag.
+    const TAG: u64;
+}
+impl Prec for f64 {
+    const TAG: u64 = 0;
+}
+impl Prec for f32 {
+    const TAG: u64 = 0x100;
+}
 
 /// Success.
 pub const AUV_OK: u32 = 0;
@@ -138,33 +151,59 @@ pub extern "C" fn auv_status_name(status: u32) -> *const core::ffi::c_char {
 
 /// Sizes of the Rust objects behind the opaque blocks (for the size tests).
 #[doc(hidden)]
-pub fn object_sizes() -> [(&'static str, usize, usize); 5] {
+pub fn object_sizes() -> [(&'static str, usize, usize); 10] {
     use core::mem::size_of;
+    use state::State;
     [
         (
-            "dynamic",
-            size_of::<state::State<dynamic::DynamicSlot>>(),
+            "dynamic f64",
+            size_of::<State<dynamic::DynamicSlot<f64>>>(),
             size_of::<AuvDynamicF64>(),
         ),
         (
-            "robust",
-            size_of::<state::State<robust::RobustSlot>>(),
+            "dynamic f32",
+            size_of::<State<dynamic::DynamicSlot<f32>>>(),
+            size_of::<AuvDynamicF32>(),
+        ),
+        (
+            "robust f64",
+            size_of::<State<robust::RobustSlot<f64>>>(),
             size_of::<AuvRobustF64>(),
         ),
         (
-            "fuzzy",
-            size_of::<state::State<fuzzy::FuzzySlot>>(),
+            "robust f32",
+            size_of::<State<robust::RobustSlot<f32>>>(),
+            size_of::<AuvRobustF32>(),
+        ),
+        (
+            "fuzzy f64",
+            size_of::<State<fuzzy::FuzzySlot<f64>>>(),
             size_of::<AuvFuzzyF64>(),
         ),
         (
-            "infante",
-            size_of::<state::State<plant::InfanteSlot>>(),
+            "fuzzy f32",
+            size_of::<State<fuzzy::FuzzySlot<f32>>>(),
+            size_of::<AuvFuzzyF32>(),
+        ),
+        (
+            "infante f64",
+            size_of::<State<plant::InfanteSlot<f64>>>(),
             size_of::<AuvInfanteF64>(),
         ),
         (
-            "do_pan",
-            size_of::<state::State<plant::DoPanSlot>>(),
+            "infante f32",
+            size_of::<State<plant::InfanteSlot<f32>>>(),
+            size_of::<AuvInfanteF32>(),
+        ),
+        (
+            "do_pan f64",
+            size_of::<State<plant::DoPanSlot<f64>>>(),
             size_of::<AuvDoPanF64>(),
+        ),
+        (
+            "do_pan f32",
+            size_of::<State<plant::DoPanSlot<f32>>>(),
+            size_of::<AuvDoPanF32>(),
         ),
     ]
 }

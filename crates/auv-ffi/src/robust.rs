@@ -1,13 +1,15 @@
 //! The 2-D robust hybrid adaptive/switching controller, LJ08 §III-D (SPEC §6).
 
-use crate::config::{AuvForces2F64, AuvGains2F64, AuvInfanteParamsF64, AuvPath2F64, Path2Ffi};
-use crate::dynamic::AuvDiagnostics2F64;
+use crate::config::{
+    AuvForces2, AuvForces2F32, AuvForces2F64, AuvGains2, AuvInfanteParams, AuvPath2, Path2Ffi,
+};
+use crate::dynamic::AuvDiagnostics2;
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{Controller, Gains2, Projection, Q3Rule, Robust, RobustConfig, Variant};
 use auv_core::model::{Infante, InfanteParams};
-use auv_core::Error;
+use auv_core::{cast_array, Error, Real};
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 use nalgebra::Vector6;
@@ -25,29 +27,29 @@ pub const AUV_ROBUST_Q3_LJ08_PRINTED: u32 = 1;
 /// LS07 gains, u_d = 2 m/s, the LJ08 switching bounds, λ_p = 30, λ_d = 100).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvRobustConfigF64 {
+pub struct AuvRobustConfig<T: Real> {
     /// Gains (u_d, k1..k5, k_δ, ψ_a).
-    pub gains: AuvGains2F64,
+    pub gains: AuvGains2<T>,
     /// The controller's model (initial p̂, d̂ and the fixed q̂ without switching).
-    pub model: AuvInfanteParamsF64,
+    pub model: AuvInfanteParams<T>,
     /// The path followed.
-    pub path: AuvPath2F64,
+    pub path: AuvPath2<T>,
     /// Initial virtual-target parameter μ₀.
-    pub mu0: f64,
+    pub mu0: T,
     /// Switching bounds [lo, hi] of q1, q2, q3.
-    pub q_bounds: [[f64; 2]; 3],
+    pub q_bounds: [[T; 2]; 3],
     /// Adaptation gains of p̂ (≥ 0).
-    pub lambda_p: [f64; 7],
+    pub lambda_p: [T; 7],
     /// Adaptation gains of d̂ (≥ 0).
-    pub lambda_d: [f64; 3],
+    pub lambda_d: [T; 3],
     /// Shortest time between two switches of one q̂ᵢ, s (0: none).
-    pub dwell_time: f64,
+    pub dwell_time: T,
     /// Hysteresis band of each switching function (0: none).
-    pub hysteresis: [f64; 3],
+    pub hysteresis: [T; 3],
     /// Projection intervals [lo, hi] of the seven p̂ (when `projection` ≠ 0).
-    pub p_bounds: [[f64; 2]; 7],
+    pub p_bounds: [[T; 2]; 7],
     /// Projection intervals [lo, hi] of the three d̂ (when `projection` ≠ 0).
-    pub d_bounds: [[f64; 2]; 3],
+    pub d_bounds: [[T; 2]; 3],
     /// `AUV_ROBUST_VARIANT_*`.
     pub variant: u32,
     /// `AUV_ROBUST_Q3_*`.
@@ -61,15 +63,15 @@ pub struct AuvRobustConfigF64 {
 /// What the robust controller computed at its last successful tick.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AuvRobustDiagnosticsF64 {
+pub struct AuvRobustDiagnostics<T: Real> {
     /// The 2-D diagnostics (errors, ṡ, V, …).
-    pub base: AuvDiagnostics2F64,
+    pub base: AuvDiagnostics2<T>,
     /// Switched estimates q̂1, q̂2, q̂3.
-    pub q_hat: [f64; 3],
+    pub q_hat: [T; 3],
     /// Adapted p̂ = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r].
-    pub p_hat: [f64; 7],
+    pub p_hat: [T; 7],
     /// Adapted d̂ = [m_u, X_uu, X_vv].
-    pub d_hat: [f64; 3],
+    pub d_hat: [T; 3],
     /// Switches of each q̂ᵢ so far.
     pub switches: [u64; 3],
 }
@@ -84,15 +86,27 @@ pub struct AuvRobustF64 {
     pub opaque: [u64; AUV_ROBUST_F64_WORDS],
 }
 
-pub(crate) struct RobustSlot {
-    ctrl: Robust<Path2Ffi>,
-    diag: AuvRobustDiagnosticsF64,
+/// Words of [`AuvRobustF32`].
+pub const AUV_ROBUST_F32_WORDS: usize = 112;
+
+/// Caller-owned storage of an f32 robust controller (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvRobustF32 {
+    /// Opaque.
+    pub opaque: [u64; AUV_ROBUST_F32_WORDS],
 }
-impl Slot for RobustSlot {
-    const TAG: u64 = 0x12;
+
+pub(crate) struct RobustSlot<T: Prec> {
+    ctrl: Robust<Path2Ffi<T>, T>,
+    diag: AuvRobustDiagnostics<T>,
 }
-const _: () = assert!(size_of::<state::State<RobustSlot>>() <= size_of::<AuvRobustF64>());
-const _: () = assert!(align_of::<state::State<RobustSlot>>() <= align_of::<AuvRobustF64>());
+impl<T: Prec> Slot for RobustSlot<T> {
+    const TAG: u64 = 0x12 | T::TAG;
+}
+const _: () = assert!(size_of::<state::State<RobustSlot<f64>>>() <= size_of::<AuvRobustF64>());
+const _: () = assert!(align_of::<state::State<RobustSlot<f64>>>() <= align_of::<AuvRobustF64>());
+const _: () = assert!(size_of::<state::State<RobustSlot<f32>>>() <= size_of::<AuvRobustF32>());
+const _: () = assert!(align_of::<state::State<RobustSlot<f32>>>() <= align_of::<AuvRobustF32>());
 
 fn enum_error(field: &'static str, value: u32) -> Error {
     Error::OutOfRange {
@@ -102,8 +116,8 @@ fn enum_error(field: &'static str, value: u32) -> Error {
     }
 }
 
-impl AuvRobustConfigF64 {
-    fn build(&self) -> Result<Robust<Path2Ffi>, Rejected> {
+impl<T: Prec> AuvRobustConfig<T> {
+    fn build(&self) -> Result<Robust<Path2Ffi<T>, T>, Rejected> {
         let model = part("model.", Infante::new(self.model.into()))?;
         let path = part("path.", self.path.build())?;
         let variant = match self.variant {
@@ -135,20 +149,17 @@ impl AuvRobustConfigF64 {
     }
 }
 
-fn diagnostics(c: &Robust<Path2Ffi>, base: AuvDiagnostics2F64) -> AuvRobustDiagnosticsF64 {
-    AuvRobustDiagnosticsF64 {
+fn make_diagnostics<T: Prec>(
+    c: &Robust<Path2Ffi<T>, T>,
+    base: AuvDiagnostics2<T>,
+) -> AuvRobustDiagnostics<T> {
+    AuvRobustDiagnostics {
         base,
         q_hat: c.q_hat(),
         p_hat: c.p_hat(),
         d_hat: c.d_hat(),
         switches: c.switches(),
     }
-}
-
-/// Size in bytes of [`AuvRobustF64`].
-#[no_mangle]
-pub extern "C" fn auv_robust_f64_size() -> usize {
-    size_of::<AuvRobustF64>()
 }
 
 /// The default configuration: LJ08's law (paper variant, derived q̂3 rule,
@@ -158,37 +169,37 @@ pub extern "C" fn auv_robust_f64_size() -> usize {
 /// about the model's p, d (used only when `projection` is set).
 ///
 /// # Safety
-/// `out` is NULL or points to writable memory for an `AuvRobustConfigF64`.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_default_config(out: *mut AuvRobustConfigF64) -> u32 {
+/// `out` is NULL or points to writable memory for an `AuvRobustConfig<T>`.
+pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvRobustConfig<T>) -> u32 {
     if out.is_null() {
         return AUV_E_NULL;
     }
     // Infante::new rather than the preset's `infante()`, whose `expect` would
     // leave a panic path in the image.
-    let Ok(model) = Infante::new(InfanteParams::INFANTE) else {
+    let params = InfanteParams::INFANTE.cast::<T>();
+    let Ok(model) = Infante::new(params) else {
         return crate::AUV_E_OTHER;
     };
-    let p0 = Robust::<Path2Ffi>::p_of(&model);
-    let d0 = Robust::<Path2Ffi>::d_of(&model);
-    let around = |x: f64| {
-        let (a, b) = (0.5 * x, 1.5 * x);
+    let p0 = Robust::<Path2Ffi<T>, T>::p_of(&model);
+    let d0 = Robust::<Path2Ffi<T>, T>::d_of(&model);
+    let around = |x: T| {
+        let (a, b) = (T::c(0.5) * x, T::c(1.5) * x);
         [a.min(b), a.max(b)]
     };
-    let cfg = AuvRobustConfigF64 {
-        gains: Gains2 {
-            u_d: 2.0,
-            ..Gains2::LS07
-        }
-        .into(),
-        model: InfanteParams::INFANTE.into(),
-        path: AuvPath2F64::table_i(),
-        mu0: 0.0,
-        q_bounds: LJ08_Q_BOUNDS,
-        lambda_p: DEFAULT_LAMBDA_P,
-        lambda_d: DEFAULT_LAMBDA_D,
-        dwell_time: 0.0,
-        hysteresis: [0.0; 3],
+    let gains = Gains2 {
+        u_d: 2.0,
+        ..Gains2::LS07
+    };
+    let cfg = AuvRobustConfig {
+        gains: gains.cast::<T>().into(),
+        model: params.into(),
+        path: AuvPath2::table_i(),
+        mu0: T::c(0.0),
+        q_bounds: LJ08_Q_BOUNDS.map(cast_array),
+        lambda_p: cast_array(DEFAULT_LAMBDA_P),
+        lambda_d: cast_array(DEFAULT_LAMBDA_D),
+        dwell_time: T::c(0.0),
+        hysteresis: [T::c(0.0); 3],
         p_bounds: p0.map(around),
         d_bounds: d0.map(around),
         variant: AUV_ROBUST_VARIANT_PAPER,
@@ -205,10 +216,9 @@ pub unsafe extern "C" fn auv_robust_f64_default_config(out: *mut AuvRobustConfig
 ///
 /// # Safety
 /// `c` is NULL or points to an `AuvRobustF64` not used elsewhere during the call.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_init(c: *mut AuvRobustF64) -> u32 {
+pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract; AuvRobustF64 holds a State<RobustSlot>.
-    unsafe { state::init::<RobustSlot, _>(c) }
+    unsafe { state::init::<RobustSlot<T>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from μ₀ with the
@@ -217,13 +227,9 @@ pub unsafe extern "C" fn auv_robust_f64_init(c: *mut AuvRobustF64) -> u32 {
 ///
 /// # Safety
 /// `c` initialised; `cfg` NULL or valid.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_configure(
-    c: *mut AuvRobustF64,
-    cfg: *const AuvRobustConfigF64,
-) -> u32 {
+pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvRobustConfig<T>) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -234,7 +240,7 @@ pub unsafe extern "C" fn auv_robust_f64_configure(
     };
     match cfg.build() {
         Ok(ctrl) => {
-            let diag = diagnostics(&ctrl, AuvDiagnostics2F64::default());
+            let diag = make_diagnostics(&ctrl, AuvDiagnostics2::<T>::default());
             s.value = Some(RobustSlot { ctrl, diag });
             s.field = [0; state::FIELD_LEN];
             AUV_OK
@@ -254,21 +260,20 @@ pub unsafe extern "C" fn auv_robust_f64_configure(
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
 /// `diag` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_step(
-    c: *mut AuvRobustF64,
-    x: *const f64,
-    dt: f64,
-    cmd: *mut AuvForces2F64,
-    diag: *mut AuvRobustDiagnosticsF64,
+pub(crate) unsafe fn step<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    dt: T,
+    cmd: *mut AuvForces2<T>,
+    diag: *mut AuvRobustDiagnostics<T>,
 ) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<f64, 6>(x) } {
+    let x = match unsafe { state::read_array::<T, 6>(x) } {
         Ok(v) => Vector6::from(v),
         Err(e) => return e,
     };
@@ -281,7 +286,7 @@ pub unsafe extern "C" fn auv_robust_f64_step(
     match slot.ctrl.step(&x, dt) {
         Ok((f, d)) => {
             let ticks = slot.diag.base.ticks.wrapping_add(1);
-            slot.diag = diagnostics(&slot.ctrl, AuvDiagnostics2F64::from_core(&d, ticks));
+            slot.diag = make_diagnostics(&slot.ctrl, AuvDiagnostics2::from_core(&d, ticks));
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
@@ -298,10 +303,9 @@ pub unsafe extern "C" fn auv_robust_f64_step(
 ///
 /// # Safety
 /// `c` initialised.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
+pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot, _>(c) } {
+    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -309,7 +313,7 @@ pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
         return AUV_E_NOT_CONFIGURED;
     };
     slot.ctrl.reset();
-    slot.diag = diagnostics(&slot.ctrl, AuvDiagnostics2F64::default());
+    slot.diag = make_diagnostics(&slot.ctrl, AuvDiagnostics2::<T>::default());
     AUV_OK
 }
 
@@ -318,13 +322,12 @@ pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
 ///
 /// # Safety
 /// `c` initialised; `out` NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn auv_robust_f64_diagnostics(
-    c: *const AuvRobustF64,
-    out: *mut AuvRobustDiagnosticsF64,
+pub(crate) unsafe fn diagnostics<T: Prec, W>(
+    c: *const W,
+    out: *mut AuvRobustDiagnostics<T>,
 ) -> u32 {
     // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<RobustSlot, _>(c) } {
+    let s = match unsafe { state::get::<RobustSlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
@@ -344,8 +347,207 @@ pub unsafe extern "C" fn auv_robust_f64_diagnostics(
 ///
 /// # Safety
 /// `c` NULL or an `AuvRobustF64`.
+pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<RobustSlot<T>, _>(c) }
+}
+
+// ---- the extern "C" functions, f64 and f32 ----
+
+/// Size in bytes of [`AuvRobustF64`].
+#[no_mangle]
+pub extern "C" fn auv_robust_f64_size() -> usize {
+    size_of::<AuvRobustF64>()
+}
+
+/// Size in bytes of [`AuvRobustF32`].
+#[no_mangle]
+pub extern "C" fn auv_robust_f32_size() -> usize {
+    size_of::<AuvRobustF32>()
+}
+
+/// The default configuration: LJ08's law (paper variant, derived q̂3 rule,
+/// switching on, no dwell, no hysteresis, no projection), LS07 gains with
+/// u_d = 2 m/s, the Infante model, the Table I path, μ₀ = 0, the LJ08
+/// switching bounds, λ_p = 30, λ_d = 100. `p_bounds`, `d_bounds` are ±50 %
+/// about the model's p, d (used only when `projection` is set).
+///
+/// # Safety
+/// `out` is NULL or points to writable memory for an `AuvRobustConfigF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_default_config(out: *mut AuvRobustConfigF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f64>(out) }
+}
+
+/// [`auv_robust_f64_default_config`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_default_config`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_default_config(out: *mut AuvRobustConfigF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f32>(out) }
+}
+
+/// Initialise the storage: an unconfigured controller.
+///
+/// # Safety
+/// `c` is NULL or points to an `AuvRobustF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_init(c: *mut AuvRobustF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f64, _>(c) }
+}
+
+/// [`auv_robust_f64_init`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_init`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_init(c: *mut AuvRobustF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f32, _>(c) }
+}
+
+/// Configure (validating every parameter) and start from μ₀ with the
+/// model's p̂, d̂. On `AUV_E_CONFIG` the previous configuration and state
+/// are kept and [`auv_robust_f64_error_field`] names the parameter.
+///
+/// # Safety
+/// `c` initialised; `cfg` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_configure(
+    c: *mut AuvRobustF64,
+    cfg: *const AuvRobustConfigF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f64, _>(c, cfg) }
+}
+
+/// [`auv_robust_f64_configure`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_configure`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_configure(
+    c: *mut AuvRobustF32,
+    cfg: *const AuvRobustConfigF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f32, _>(c, cfg) }
+}
+
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
+/// `dt` seconds: writes (F, Γ) to `cmd` and, if `diag` is not NULL, the
+/// diagnostics. On failure no command is written (a non-finite measurement
+/// or dt leaves every state unchanged).
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
+/// `diag` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_step(
+    c: *mut AuvRobustF64,
+    x: *const f64,
+    dt: f64,
+    cmd: *mut AuvForces2F64,
+    diag: *mut AuvRobustDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+}
+
+/// [`auv_robust_f64_step`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_step`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_step(
+    c: *mut AuvRobustF32,
+    x: *const f32,
+    dt: f32,
+    cmd: *mut AuvForces2F32,
+    diag: *mut AuvRobustDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+}
+
+/// Back to the configured initial state (μ₀, the model's p̂, d̂, no switches).
+///
+/// # Safety
+/// `c` initialised.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f64, _>(c) }
+}
+
+/// [`auv_robust_f64_reset`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_reset`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_reset(c: *mut AuvRobustF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f32, _>(c) }
+}
+
+/// The diagnostics of the last successful tick (before the first: zeros and
+/// the initial estimates).
+///
+/// # Safety
+/// `c` initialised; `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_diagnostics(
+    c: *const AuvRobustF64,
+    out: *mut AuvRobustDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f64, _>(c, out) }
+}
+
+/// [`auv_robust_f64_diagnostics`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_diagnostics`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_diagnostics(
+    c: *const AuvRobustF32,
+    out: *mut AuvRobustDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f32, _>(c, out) }
+}
+
+/// The parameter the last rejected configuration named (NUL-terminated,
+/// inside `c`; "" if none or `c` is invalid).
+///
+/// # Safety
+/// `c` NULL or an `AuvRobustF64`.
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f64_error_field(c: *const AuvRobustF64) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<RobustSlot, _>(c) }
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f64, _>(c) }
 }
+
+/// [`auv_robust_f64_error_field`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_error_field`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_error_field(c: *const AuvRobustF32) -> *const c_char {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f32, _>(c) }
+}
+
+/// `AuvRobustConfig` in f64.
+pub type AuvRobustConfigF64 = AuvRobustConfig<f64>;
+/// `AuvRobustConfig` in f32.
+pub type AuvRobustConfigF32 = AuvRobustConfig<f32>;
+
+/// `AuvRobustDiagnostics` in f64.
+pub type AuvRobustDiagnosticsF64 = AuvRobustDiagnostics<f64>;
+/// `AuvRobustDiagnostics` in f32.
+pub type AuvRobustDiagnosticsF32 = AuvRobustDiagnostics<f32>;

@@ -315,3 +315,42 @@ fn fuzzy_and_do_pan_steps_are_the_core_steps() {
         );
     }
 }
+
+/// The f32 API is the core's f32 controller, and an f32 block is not an f64 one.
+#[test]
+fn f32_dynamic_steps_are_the_core_f32_steps() {
+    let mut cfg = MaybeUninit::uninit();
+    let mut c = Box::new(AuvDynamicF32 {
+        opaque: [0; AUV_DYNAMIC_F32_WORDS],
+    });
+    let plant = Infante::<f32>::new(auv_core::model::InfanteParams::INFANTE.cast()).unwrap();
+    let path = Polynomial::<f32>::new(
+        &[0.0, 0.866, -0.02, 1e-5, 1.5e-6],
+        &[0.0, 0.5, -5e-4, 1e-5, 1e-7],
+    )
+    .unwrap();
+    let mut core = Backstepping::new(plant, path, Gains2::LS07.cast(), 0.0).unwrap();
+    // SAFETY: valid storage and pointers.
+    unsafe {
+        assert_eq!(auv_dynamic_f32_default_config(cfg.as_mut_ptr()), AUV_OK);
+        let cfg = cfg.assume_init();
+        assert_eq!(auv_dynamic_f32_init(&mut *c), AUV_OK);
+        assert_eq!(auv_dynamic_f32_configure(&mut *c, &cfg), AUV_OK);
+        assert_eq!(
+            auv_dynamic_f64_reset((&mut *c as *mut AuvDynamicF32).cast()),
+            AUV_E_UNINIT
+        );
+        let mut x: nalgebra::Vector6<f32> = nalgebra::Vector6::from(X0.map(|v| v as f32));
+        for k in 0..300 {
+            let mut cmd = AuvForces2F32::default();
+            let xa: [f32; 6] = x.into();
+            let st =
+                auv_dynamic_f32_step(&mut *c, xa.as_ptr(), 0.01, &mut cmd, std::ptr::null_mut());
+            assert_eq!(st, AUV_OK);
+            let (want, _) = core.step(&x, 0.01).unwrap();
+            assert_eq!(Forces2::from(cmd), want, "tick {k}");
+            x = plant.step(0.0, &x, &want, 0.01, 1);
+        }
+        assert!(x.iter().all(|v| v.is_finite()));
+    }
+}

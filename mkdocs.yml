@@ -24,6 +24,7 @@ nav:
   - Studies: studies.md
   - Python API: api.md
   - Rust crate: rust.md
+  - Firmware and C API: firmware.md
 markdown_extensions:
   - tables
   - admonition

@@ -43,8 +43,10 @@ impl<T: Real> Polynomial<T> {
         }
         let mut a = [T::c(0.0); MAX_COEFFS];
         let mut b = [T::c(0.0); MAX_COEFFS];
-        a[..x.len()].copy_from_slice(x);
-        b[..y.len()].copy_from_slice(y);
+        // Element-wise copies: no slice bound the compiler cannot see checked
+        // (no panic path in the firmware image).
+        a.iter_mut().zip(x).for_each(|(d, s)| *d = *s);
+        b.iter_mut().zip(y).for_each(|(d, s)| *d = *s);
         let n = x.len().max(y.len());
         if a[1..].iter().chain(b[1..].iter()).all(|&c| c == T::c(0.0)) {
             return Err(Error::DegeneratePath {
@@ -123,7 +125,13 @@ fn horner_d1<T: Real>(a: &[T], b: &[T], mu: T) -> (T, T) {
 impl<T: Real> Path<2, T> for Polynomial<T> {
     #[inline]
     fn point(&self, mu: T) -> PathPoint<2, T> {
-        let (x, y) = horner2(&self.a[..self.n], &self.b[..self.n], mu);
+        // n ≤ MAX_COEFFS by construction; `get` keeps a panic path out of
+        // the tick (a firmware image links none).
+        let (a, b) = (
+            self.a.get(..self.n).unwrap_or(&self.a),
+            self.b.get(..self.n).unwrap_or(&self.b),
+        );
+        let (x, y) = horner2(a, b, mu);
         PathPoint {
             p: Vector2::new(x[0], y[0]),
             d1: Vector2::new(x[1], y[1]),
@@ -136,7 +144,11 @@ impl<T: Real> Path<2, T> for Polynomial<T> {
     /// of its four RK4 stages and needs neither P nor P″, P‴).
     #[inline]
     fn speed(&self, mu: T) -> T {
-        let (x1, y1) = horner_d1(&self.a[..self.n], &self.b[..self.n], mu);
+        let (a, b) = (
+            self.a.get(..self.n).unwrap_or(&self.a),
+            self.b.get(..self.n).unwrap_or(&self.b),
+        );
+        let (x1, y1) = horner_d1(a, b, mu);
         Vector2::new(x1, y1).norm()
     }
 }

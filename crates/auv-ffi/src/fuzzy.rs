@@ -1,0 +1,723 @@
+//! The 3-D adaptive fuzzy controller with saturation, Z21 (SPEC §8–9), on
+//! its kinematic (guidance) layer.
+
+use crate::config::{AuvForces3, AuvForces3F32, AuvForces3F64, AuvPath3, Path3Ffi};
+use crate::state::{self, part, Rejected, Slot};
+use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use auv_core::control::{
+    AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw, Kinematic3Config,
+};
+use auv_core::{Error, Real};
+use core::ffi::c_char;
+use core::mem::{align_of, size_of};
+use nalgebra::SVector;
+
+/// `law`: Z21 eq. 30–32 as printed (sign(), ĝ unbounded).
+pub const AUV_FUZZY_LAW_PAPER: u32 = 0;
+/// `law`: the bound form with boundary layers and ĝ ∈ [0, g_max] (`practical_si`).
+pub const AUV_FUZZY_LAW_PRACTICAL: u32 = 1;
+/// `law`: certainty-equivalent, dead zone, ĝ ∈ [0, g_max] (`practical`, the default).
+pub const AUV_FUZZY_LAW_CERTAINTY_EQUIVALENT: u32 = 2;
+/// `flow_rates`: α̇, β̇ by a filtered derivative with time constant `t_f`.
+pub const AUV_FLOW_RATES_FILTERED: u32 = 0;
+/// `flow_rates`: α̇, β̇ from the IMU (`auv_fuzzy_f64_observe_rates` before each step).
+pub const AUV_FLOW_RATES_IMU: u32 = 1;
+
+/// Configuration of the 3-D fuzzy controller (defaults: the `practical`
+/// configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AuvFuzzyConfig<T: Real> {
+    /// The path followed.
+    pub path: AuvPath3<T>,
+    /// Initial virtual-target parameter ϖ₀.
+    pub varpi0: T,
+    /// Kinematic layer: desired surge speed u_d, m/s.
+    pub u_d: T,
+    /// Kinematic layer: virtual-target gain k1, elevation gain k2, azimuth gain k3 (1/s).
+    pub k1: T,
+    /// See `k1`.
+    pub k2: T,
+    /// See `k1`.
+    pub k3: T,
+    /// Approach angles ψ_a, θ_a ∈ (0, π/2], rad.
+    pub psi_a: T,
+    /// See `psi_a`.
+    pub theta_a: T,
+    /// Approach-angle gains k_ψ, k_θ, 1/m.
+    pub k_psi: T,
+    /// See `k_psi`.
+    pub k_theta: T,
+    /// Position weight γ in V1, m².
+    pub gamma: T,
+    /// Bound L on the flight-path-rate parts, rad/s (used when `has_rate_limit` ≠ 0).
+    pub rate_limit: T,
+    /// Filter time constant T_f of α̇, β̇, s (`AUV_FLOW_RATES_FILTERED`).
+    pub t_f: T,
+    /// |θ| at which a step fails with `AUV_E_PITCH_LIMIT`, rad, in (0, π/2).
+    pub pitch_limit: T,
+    /// Proportional gains k4, k5, k6 per channel [u, q, r].
+    pub k: [T; 3],
+    /// Adaptation gains ζ_ξ per channel.
+    pub zeta_xi: [T; 3],
+    /// Adaptation gains ζ_D per channel.
+    pub zeta_d: [T; 3],
+    /// Adaptation gains ζ_g per channel.
+    pub zeta_g: [T; 3],
+    /// Initial ĝ per channel.
+    pub g0: [T; 3],
+    /// Initial D̂ per channel.
+    pub d0: [T; 3],
+    /// Fuzzy input spans per channel.
+    pub span: [T; 3],
+    /// Output scale b per channel (1: SI; the nominal inertia: acceleration units).
+    pub scale: [T; 3],
+    /// Boundary layers ϵ per channel (practical and certainty-equivalent laws).
+    pub boundary: [T; 3],
+    /// Dead zones δ per channel (certainty-equivalent law).
+    pub dead_zone: [T; 3],
+    /// Projection bound of ĝ (practical and certainty-equivalent laws).
+    pub g_max: T,
+    /// `AUV_FUZZY_LAW_*`.
+    pub law: u32,
+    /// `AUV_FLOW_RATES_*`.
+    pub flow_rates: u32,
+    /// Non-zero: bound the flight-path-rate parts by `rate_limit`.
+    pub has_rate_limit: u32,
+    /// Non-zero: cosθ_e on the y_e cross term (exact cancellation).
+    pub cos_theta_e: u32,
+}
+
+/// What the fuzzy controller computed at its last successful tick.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AuvFuzzyDiagnostics<T: Real> {
+    /// Path parameter ϖ used in the tick.
+    pub varpi: T,
+    /// Errors x_e, y_e, z_e in the path frame, m.
+    pub d_e: [T; 3],
+    /// ψ_e, θ_e, ψ_app, θ_app, rad.
+    pub psi_e: T,
+    /// See `psi_e`.
+    pub theta_e: T,
+    /// See `psi_e`.
+    pub psi_app: T,
+    /// See `psi_e`.
+    pub theta_app: T,
+    /// Flow angles α, β (rad) and their rate estimates (rad/s).
+    pub alpha: T,
+    /// See `alpha`.
+    pub beta: T,
+    /// See `alpha`.
+    pub alphadot: T,
+    /// See `alpha`.
+    pub betadot: T,
+    /// Total speed, virtual-target rate ṡ, m/s.
+    pub vt: T,
+    /// See `vt`.
+    pub sdot: T,
+    /// Virtual inputs u_d (m/s), q_d, r_d (rad/s).
+    pub u_d: T,
+    /// See `u_d`.
+    pub q_d: T,
+    /// See `u_d`.
+    pub r_d: T,
+    /// Lyapunov value V1.
+    pub lyapunov: T,
+    /// Velocity errors u_e, q_e, r_e.
+    pub errors: [T; 3],
+    /// ĝ per channel after the tick.
+    pub g_hat: [T; 3],
+    /// D̂ per channel after the tick.
+    pub d_hat: [T; 3],
+    /// ξ̂ᵀS per channel at the tick.
+    pub approx: [T; 3],
+    /// Successful ticks since configure or reset.
+    pub ticks: u32,
+    /// Reserved.
+    pub reserved: u32,
+}
+
+/// Words of [`AuvFuzzyF64`].
+pub const AUV_FUZZY_F64_WORDS: usize = 200;
+
+/// Caller-owned storage of a fuzzy controller (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvFuzzyF64 {
+    /// Opaque.
+    pub opaque: [u64; AUV_FUZZY_F64_WORDS],
+}
+
+/// Words of [`AuvFuzzyF32`].
+pub const AUV_FUZZY_F32_WORDS: usize = 112;
+
+/// Caller-owned storage of an f32 fuzzy controller (opaque; 8-byte aligned).
+#[repr(C)]
+pub struct AuvFuzzyF32 {
+    /// Opaque.
+    pub opaque: [u64; AUV_FUZZY_F32_WORDS],
+}
+
+pub(crate) struct FuzzySlot<T: Prec> {
+    ctrl: AdaptiveFuzzy<Path3Ffi<T>, T>,
+    diag: AuvFuzzyDiagnostics<T>,
+}
+impl<T: Prec> Slot for FuzzySlot<T> {
+    const TAG: u64 = 0x13 | T::TAG;
+}
+const _: () = assert!(size_of::<state::State<FuzzySlot<f64>>>() <= size_of::<AuvFuzzyF64>());
+const _: () = assert!(align_of::<state::State<FuzzySlot<f64>>>() <= align_of::<AuvFuzzyF64>());
+const _: () = assert!(size_of::<state::State<FuzzySlot<f32>>>() <= size_of::<AuvFuzzyF32>());
+const _: () = assert!(align_of::<state::State<FuzzySlot<f32>>>() <= align_of::<AuvFuzzyF32>());
+
+impl<T: Prec> AuvFuzzyConfig<T> {
+    fn from_core(c: &FuzzyConfig<T>, path: AuvPath3<T>, varpi0: T) -> Self {
+        let k = &c.kinematic;
+        let (law, boundary, g_max, dead_zone) = match c.law {
+            FuzzyLaw::Paper => (
+                AUV_FUZZY_LAW_PAPER,
+                [T::c(0.1); 3],
+                T::c(1.0),
+                [T::c(0.0); 3],
+            ),
+            FuzzyLaw::Practical { boundary, g_max } => {
+                (AUV_FUZZY_LAW_PRACTICAL, boundary, g_max, [T::c(0.0); 3])
+            }
+            FuzzyLaw::CertaintyEquivalent {
+                boundary,
+                g_max,
+                dead_zone,
+            } => (
+                AUV_FUZZY_LAW_CERTAINTY_EQUIVALENT,
+                boundary,
+                g_max,
+                dead_zone,
+            ),
+        };
+        let (flow_rates, t_f) = match k.flow_rates {
+            FlowRates::Filtered { t_f } => (AUV_FLOW_RATES_FILTERED, t_f),
+            FlowRates::Imu => (AUV_FLOW_RATES_IMU, T::c(0.1)),
+        };
+        AuvFuzzyConfig {
+            path,
+            varpi0,
+            u_d: k.u_d,
+            k1: k.k1,
+            k2: k.k2,
+            k3: k.k3,
+            psi_a: k.psi_a,
+            theta_a: k.theta_a,
+            k_psi: k.k_psi,
+            k_theta: k.k_theta,
+            gamma: k.gamma,
+            rate_limit: k.rate_limit.unwrap_or(T::c(0.4)),
+            t_f,
+            pitch_limit: k.pitch_limit,
+            k: c.k,
+            zeta_xi: c.zeta_xi,
+            zeta_d: c.zeta_d,
+            zeta_g: c.zeta_g,
+            g0: c.g0,
+            d0: c.d0,
+            span: c.span,
+            scale: c.scale,
+            boundary,
+            dead_zone,
+            g_max,
+            law,
+            flow_rates,
+            has_rate_limit: k.rate_limit.is_some() as u32,
+            cos_theta_e: k.cos_theta_e as u32,
+        }
+    }
+
+    fn build(&self) -> Result<AdaptiveFuzzy<Path3Ffi<T>, T>, Rejected> {
+        let path = part("path.", self.path.build())?;
+        let enum_error = |field, value: u32| {
+            Err((
+                "",
+                Error::OutOfRange {
+                    field,
+                    value: value as f64,
+                    allowed: "one of its AUV_* constants",
+                },
+            ))
+        };
+        let flow_rates = match self.flow_rates {
+            AUV_FLOW_RATES_FILTERED => FlowRates::Filtered { t_f: self.t_f },
+            AUV_FLOW_RATES_IMU => FlowRates::Imu,
+            v => return enum_error("flow_rates", v),
+        };
+        let law = match self.law {
+            AUV_FUZZY_LAW_PAPER => FuzzyLaw::Paper,
+            AUV_FUZZY_LAW_PRACTICAL => FuzzyLaw::Practical {
+                boundary: self.boundary,
+                g_max: self.g_max,
+            },
+            AUV_FUZZY_LAW_CERTAINTY_EQUIVALENT => FuzzyLaw::CertaintyEquivalent {
+                boundary: self.boundary,
+                g_max: self.g_max,
+                dead_zone: self.dead_zone,
+            },
+            v => return enum_error("law", v),
+        };
+        let cfg = FuzzyConfig {
+            kinematic: Kinematic3Config {
+                u_d: self.u_d,
+                k1: self.k1,
+                k2: self.k2,
+                k3: self.k3,
+                psi_a: self.psi_a,
+                theta_a: self.theta_a,
+                k_psi: self.k_psi,
+                k_theta: self.k_theta,
+                gamma: self.gamma,
+                rate_limit: (self.has_rate_limit != 0).then_some(self.rate_limit),
+                cos_theta_e: self.cos_theta_e != 0,
+                flow_rates,
+                pitch_limit: self.pitch_limit,
+            },
+            k: self.k,
+            zeta_xi: self.zeta_xi,
+            zeta_d: self.zeta_d,
+            zeta_g: self.zeta_g,
+            g0: self.g0,
+            d0: self.d0,
+            span: self.span,
+            scale: self.scale,
+            law,
+        };
+        part("", AdaptiveFuzzy::new(path, cfg, self.varpi0))
+    }
+}
+
+fn make_diagnostics<T: Prec>(
+    c: &AdaptiveFuzzy<Path3Ffi<T>, T>,
+    d: &Diagnostics3<T>,
+    ticks: u32,
+) -> AuvFuzzyDiagnostics<T> {
+    let k = &d.kin;
+    let ch = c.channels();
+    AuvFuzzyDiagnostics {
+        varpi: k.varpi,
+        d_e: [k.xe, k.ye, k.ze],
+        psi_e: k.psi_e,
+        theta_e: k.theta_e,
+        psi_app: k.psi_app,
+        theta_app: k.theta_app,
+        alpha: k.alpha,
+        beta: k.beta,
+        alphadot: k.alphadot,
+        betadot: k.betadot,
+        vt: k.vt,
+        sdot: k.sdot,
+        u_d: k.u_d,
+        q_d: k.q_d,
+        r_d: k.r_d,
+        lyapunov: k.lyapunov,
+        errors: d.errors,
+        g_hat: [ch[0].g, ch[1].g, ch[2].g],
+        d_hat: [ch[0].d, ch[1].d, ch[2].d],
+        approx: [ch[0].approx, ch[1].approx, ch[2].approx],
+        ticks,
+        reserved: 0,
+    }
+}
+
+/// The default configuration: `practical` (SPEC §8–9; the core's
+/// `FuzzyConfig::PRACTICAL`) on the Z21 Case 1 line (y = 5 m, z = 50 m
+/// along x), ϖ₀ = 0.
+///
+/// # Safety
+/// `out` is NULL or points to writable memory for an `AuvFuzzyConfig<T>`.
+pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvFuzzyConfig<T>) -> u32 {
+    if out.is_null() {
+        return AUV_E_NULL;
+    }
+    let cfg = AuvFuzzyConfig::from_core(
+        &FuzzyConfig::PRACTICAL.cast::<T>(),
+        AuvPath3::z21_case1(),
+        T::c(0.0),
+    );
+    // SAFETY: out is non-NULL and, by the caller's contract, writable.
+    unsafe { state::write_opt(out, cfg) };
+    AUV_OK
+}
+
+/// Initialise the storage: an unconfigured controller.
+///
+/// # Safety
+/// `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
+pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
+    // SAFETY: the caller's contract; AuvFuzzyF64 holds a State<FuzzySlot>.
+    unsafe { state::init::<FuzzySlot<T>, _>(c) }
+}
+
+/// Configure (validating every parameter) and start from ϖ₀. On
+/// `AUV_E_CONFIG` the previous configuration and state are kept and
+/// [`auv_fuzzy_f64_error_field`] names the parameter.
+///
+/// # Safety
+/// `c` initialised; `cfg` NULL or valid.
+pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvFuzzyConfig<T>) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let cfg = match unsafe { state::read(cfg) } {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    match cfg.build() {
+        Ok(ctrl) => {
+            s.value = Some(FuzzySlot {
+                ctrl,
+                diag: AuvFuzzyDiagnostics::<T>::default(),
+            });
+            s.field = [0; state::FIELD_LEN];
+            AUV_OK
+        }
+        Err(e) => {
+            s.reject(e);
+            AUV_E_CONFIG
+        }
+    }
+}
+
+/// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
+/// accelerations and angular rates) at the coming tick's measurement.
+///
+/// # Safety
+/// `c` initialised; `xdot` NULL or 10 readable doubles.
+pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let xdot = match unsafe { state::read_array::<T, 10>(xdot) } {
+        Ok(v) => SVector::<T, 10>::from(v),
+        Err(e) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    slot.ctrl.observe_rates(&xdot);
+    AUV_OK
+}
+
+/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
+/// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
+/// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
+/// On failure no command is written.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
+/// `diag` NULL or writable.
+pub(crate) unsafe fn step<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    dt: T,
+    cmd: *mut AuvForces3<T>,
+    diag: *mut AuvFuzzyDiagnostics<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let x = match unsafe { state::read_array::<T, 10>(x) } {
+        Ok(v) => SVector::<T, 10>::from(v),
+        Err(e) => return e,
+    };
+    if cmd.is_null() {
+        return AUV_E_NULL;
+    }
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    match slot.ctrl.step(&x, dt) {
+        Ok((f, d)) => {
+            slot.diag = make_diagnostics(&slot.ctrl, &d, slot.diag.ticks.wrapping_add(1));
+            // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
+            // caller's contract.
+            unsafe {
+                state::write_opt(cmd, f.into());
+                state::write_opt(diag, slot.diag);
+            }
+            AUV_OK
+        }
+        Err(e) => run_status(e),
+    }
+}
+
+/// Back to the configured initial state (ϖ₀, filters empty, initial estimates).
+///
+/// # Safety
+/// `c` initialised.
+pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    slot.ctrl.reset();
+    slot.diag = AuvFuzzyDiagnostics::<T>::default();
+    AUV_OK
+}
+
+/// The diagnostics of the last successful tick (zeros before the first).
+///
+/// # Safety
+/// `c` initialised; `out` NULL or writable.
+pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvFuzzyDiagnostics<T>) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    if out.is_null() {
+        return AUV_E_NULL;
+    }
+    let Some(slot) = s.value.as_ref() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    // SAFETY: out non-NULL and writable by the caller's contract.
+    unsafe { state::write_opt(out, slot.diag) };
+    AUV_OK
+}
+
+/// The parameter the last rejected configuration named (NUL-terminated,
+/// inside `c`; "" if none or `c` is invalid).
+///
+/// # Safety
+/// `c` NULL or an `AuvFuzzyF64`.
+pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
+    // SAFETY: the caller's contract.
+    unsafe { state::field::<FuzzySlot<T>, _>(c) }
+}
+
+// ---- the extern "C" functions, f64 and f32 ----
+
+/// Size in bytes of [`AuvFuzzyF64`].
+#[no_mangle]
+pub extern "C" fn auv_fuzzy_f64_size() -> usize {
+    size_of::<AuvFuzzyF64>()
+}
+
+/// Size in bytes of [`AuvFuzzyF32`].
+#[no_mangle]
+pub extern "C" fn auv_fuzzy_f32_size() -> usize {
+    size_of::<AuvFuzzyF32>()
+}
+
+/// The default configuration: `practical` (SPEC §8–9; the core's
+/// `FuzzyConfig::PRACTICAL`) on the Z21 Case 1 line (y = 5 m, z = 50 m
+/// along x), ϖ₀ = 0.
+///
+/// # Safety
+/// `out` is NULL or points to writable memory for an `AuvFuzzyConfigF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_default_config(out: *mut AuvFuzzyConfigF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f64>(out) }
+}
+
+/// [`auv_fuzzy_f64_default_config`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_default_config`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_default_config(out: *mut AuvFuzzyConfigF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { default_config::<f32>(out) }
+}
+
+/// Initialise the storage: an unconfigured controller.
+///
+/// # Safety
+/// `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f64, _>(c) }
+}
+
+/// [`auv_fuzzy_f64_init`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_init`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_init(c: *mut AuvFuzzyF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { init::<f32, _>(c) }
+}
+
+/// Configure (validating every parameter) and start from ϖ₀. On
+/// `AUV_E_CONFIG` the previous configuration and state are kept and
+/// [`auv_fuzzy_f64_error_field`] names the parameter.
+///
+/// # Safety
+/// `c` initialised; `cfg` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_configure(
+    c: *mut AuvFuzzyF64,
+    cfg: *const AuvFuzzyConfigF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f64, _>(c, cfg) }
+}
+
+/// [`auv_fuzzy_f64_configure`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_configure`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_configure(
+    c: *mut AuvFuzzyF32,
+    cfg: *const AuvFuzzyConfigF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { configure::<f32, _>(c, cfg) }
+}
+
+/// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
+/// accelerations and angular rates) at the coming tick's measurement.
+///
+/// # Safety
+/// `c` initialised; `xdot` NULL or 10 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_observe_rates(c: *mut AuvFuzzyF64, xdot: *const f64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_rates::<f64, _>(c, xdot) }
+}
+
+/// [`auv_fuzzy_f64_observe_rates`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_observe_rates`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_observe_rates(c: *mut AuvFuzzyF32, xdot: *const f32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_rates::<f32, _>(c, xdot) }
+}
+
+/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
+/// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
+/// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
+/// On failure no command is written.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
+/// `diag` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_step(
+    c: *mut AuvFuzzyF64,
+    x: *const f64,
+    dt: f64,
+    cmd: *mut AuvForces3F64,
+    diag: *mut AuvFuzzyDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+}
+
+/// [`auv_fuzzy_f64_step`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_step`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_step(
+    c: *mut AuvFuzzyF32,
+    x: *const f32,
+    dt: f32,
+    cmd: *mut AuvForces3F32,
+    diag: *mut AuvFuzzyDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+}
+
+/// Back to the configured initial state (ϖ₀, filters empty, initial estimates).
+///
+/// # Safety
+/// `c` initialised.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f64, _>(c) }
+}
+
+/// [`auv_fuzzy_f64_reset`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_reset`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_reset(c: *mut AuvFuzzyF32) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { reset::<f32, _>(c) }
+}
+
+/// The diagnostics of the last successful tick (zeros before the first).
+///
+/// # Safety
+/// `c` initialised; `out` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_diagnostics(
+    c: *const AuvFuzzyF64,
+    out: *mut AuvFuzzyDiagnosticsF64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f64, _>(c, out) }
+}
+
+/// [`auv_fuzzy_f64_diagnostics`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_diagnostics`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_diagnostics(
+    c: *const AuvFuzzyF32,
+    out: *mut AuvFuzzyDiagnosticsF32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { diagnostics::<f32, _>(c, out) }
+}
+
+/// The parameter the last rejected configuration named (NUL-terminated,
+/// inside `c`; "" if none or `c` is invalid).
+///
+/// # Safety
+/// `c` NULL or an `AuvFuzzyF64`.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_error_field(c: *const AuvFuzzyF64) -> *const c_char {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f64, _>(c) }
+}
+
+/// [`auv_fuzzy_f64_error_field`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_error_field`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_error_field(c: *const AuvFuzzyF32) -> *const c_char {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { error_field::<f32, _>(c) }
+}
+
+/// `AuvFuzzyConfig` in f64.
+pub type AuvFuzzyConfigF64 = AuvFuzzyConfig<f64>;
+/// `AuvFuzzyConfig` in f32.
+pub type AuvFuzzyConfigF32 = AuvFuzzyConfig<f32>;
+
+/// `AuvFuzzyDiagnostics` in f64.
+pub type AuvFuzzyDiagnosticsF64 = AuvFuzzyDiagnostics<f64>;
+/// `AuvFuzzyDiagnostics` in f32.
+pub type AuvFuzzyDiagnosticsF32 = AuvFuzzyDiagnostics<f32>;

@@ -144,6 +144,9 @@ impl<T: Prec> AuvRobustConfig<T> {
                 p: self.p_bounds,
                 d: self.d_bounds,
             }),
+            // Conditional integration while an input saturates (the core's
+            // default; the C caller reports the applied command).
+            anti_windup: true,
         };
         part("", Robust::new(model, path, cfg, self.mu0))
     }

@@ -3,8 +3,9 @@
  * the dynamic (backstepping) controller of LS07 Prop. 2 steering the Infante
  * plant onto the LS07 Table I path from (-20, 30) m, at 100 Hz for 60 s, as
  * the bundled scenario ls07_fig3_6 starts. Exits 0 when the cross-track
- * error has converged (|y1| < 0.1 m over the last 10 s) and a rejected
- * configuration kept the previous one; prints the final errors.
+ * error has converged (|y1| < 0.1 m over the last 10 s), a rejected
+ * configuration kept the previous one, and the fault policy held the last
+ * command for a dropped (NULL) and a NaN measurement; prints the final errors.
  *
  * Build (what crates/auv-ffi/tests/c_example.rs does):
  *   cargo build -p auv-ffi
@@ -53,16 +54,37 @@ int main(void) {
         fprintf(stderr, "k1 = -1 not rejected as k1 (status %u)\n", (unsigned)status);
         return 1;
     }
+    /* So is a bad fault policy. */
+    bad = cfg;
+    bad.timeout = -1.0;
+    status = auv_dynamic_f64_configure(&ctrl, &bad);
+    if (status != AUV_E_CONFIG || strcmp(auv_dynamic_f64_error_field(&ctrl), "timeout") != 0) {
+        fprintf(stderr, "timeout = -1 not rejected as timeout (status %u)\n", (unsigned)status);
+        return 1;
+    }
 
     const double dt = 0.01;
     const int ticks = 6000;
     double x[6] = {-20.0, 30.0, 0.0, 0.5, 0.0, 0.0}; /* x, y, psi, u, v, r */
+    const int dropped = 1000; /* this tick's measurement never arrives */
     double worst_late = 0.0;
     AuvDiagnostics2F64 diag;
+    AuvForces2F64 last = {0.0, 0.0};
     for (int k = 0; k < ticks; ++k) {
         AuvForces2F64 cmd;
-        if (check(auv_dynamic_f64_step(&ctrl, x, dt, &cmd, &diag), "step") ||
-            check(auv_infante_f64_step(&plant, x, &cmd, dt, 1), "plant step")) {
+        if (k == dropped) {
+            /* A dropped measurement: the last command is held (AUV_HOLD). */
+            status = auv_dynamic_f64_step(&ctrl, NULL, dt, &cmd, &diag);
+            if (status != AUV_HOLD || cmd.f != last.f || cmd.gamma != last.gamma) {
+                fprintf(stderr, "dropped measurement not held (status %u)\n", (unsigned)status);
+                return 1;
+            }
+        } else if (check(auv_dynamic_f64_step(&ctrl, x, dt, &cmd, &diag), "step")) {
+            fprintf(stderr, "at tick %d\n", k);
+            return 1;
+        }
+        last = cmd;
+        if (check(auv_infante_f64_step(&plant, x, &cmd, dt, 1), "plant step")) {
             fprintf(stderr, "at tick %d\n", k);
             return 1;
         }
@@ -70,18 +92,26 @@ int main(void) {
             worst_late = fabs(diag.y1);
         }
     }
-    /* A non-finite measurement is refused and writes no command. */
+    /* A non-finite measurement: the last command held too. */
     double nan_x[6] = {NAN, 0.0, 0.0, 1.0, 0.0, 0.0};
+    AuvForces2F64 held = {123.0, 456.0};
+    status = auv_dynamic_f64_step(&ctrl, nan_x, dt, &held, NULL);
+    if (status != AUV_HOLD || held.f != last.f || held.gamma != last.gamma) {
+        fprintf(stderr, "NaN measurement not held (status %u)\n", (unsigned)status);
+        return 1;
+    }
+    /* A time step of 0 is an error and writes no command. */
     AuvForces2F64 untouched = {123.0, 456.0};
-    status = auv_dynamic_f64_step(&ctrl, nan_x, dt, &untouched, NULL);
-    if (status != AUV_E_NON_FINITE_STATE || untouched.f != 123.0) {
-        fprintf(stderr, "NaN measurement not refused (status %u)\n", (unsigned)status);
+    status = auv_dynamic_f64_step(&ctrl, x, 0.0, &untouched, NULL);
+    if (status != AUV_E_TIME_STEP || untouched.f != 123.0) {
+        fprintf(stderr, "dt = 0 not refused (status %u)\n", (unsigned)status);
         return 1;
     }
 
     printf("ticks %u  final y1 %.3e m  s1 %.3e m  max |y1| over the last 10 s %.3e m\n",
            (unsigned)diag.ticks, diag.y1, diag.s1, worst_late);
-    if (!(worst_late < 0.1) || diag.ticks != (uint32_t)ticks) {
+    /* The law ran on every tick but the dropped one. */
+    if (!(worst_late < 0.1) || diag.ticks != (uint32_t)(ticks - 1)) {
         fprintf(stderr, "did not converge\n");
         return 1;
     }

@@ -57,6 +57,24 @@
 // A run-time failure this version of the API does not name.
 #define AUV_E_OTHER 14
 
+// Bit set in the status of a tick that wrote a command other than the law's
+// ordinary one ([`AUV_HOLD`], [`AUV_STALE`], [`AUV_RECOVERED`]): a step wrote
+// a command iff it returned [`AUV_OK`] or a status with this bit.
+#define AUV_TICK_FLAG 256
+
+// The measurement was missing (NULL) or non-finite: the last command is
+// held and the controller's states are untouched.
+#define AUV_HOLD (AUV_TICK_FLAG | 1)
+
+// No valid measurement for longer than the configured `timeout`: the
+// configured `safe_command`; states untouched.
+#define AUV_STALE (AUV_TICK_FLAG | 2)
+
+// A valid measurement after a gap longer than `gap_limit`: the controller
+// recovered (integrators reset, virtual target re-initialised from the
+// position), then the law's command.
+#define AUV_RECOVERED (AUV_TICK_FLAG | 3)
+
 // Path kind: a straight line (2-D: `point` = start, `heading`; 3-D:
 // `start`, `direction`).
 #define AUV_PATH_LINE 1
@@ -74,10 +92,10 @@
 #define AUV_MAX_COEFFS 16
 
 // Words of [`AuvDynamicF64`].
-#define AUV_DYNAMIC_F64_WORDS 96
+#define AUV_DYNAMIC_F64_WORDS 112
 
 // Words of [`AuvDynamicF32`].
-#define AUV_DYNAMIC_F32_WORDS 56
+#define AUV_DYNAMIC_F32_WORDS 64
 
 // `law`: Z21 eq. 30–32 as printed (sign(), ĝ unbounded).
 #define AUV_FUZZY_LAW_PAPER 0
@@ -95,10 +113,10 @@
 #define AUV_FLOW_RATES_IMU 1
 
 // Words of [`AuvFuzzyF64`].
-#define AUV_FUZZY_F64_WORDS 200
+#define AUV_FUZZY_F64_WORDS 232
 
 // Words of [`AuvFuzzyF32`].
-#define AUV_FUZZY_F32_WORDS 112
+#define AUV_FUZZY_F32_WORDS 124
 
 // Words of [`AuvInfanteF64`].
 #define AUV_INFANTE_F64_WORDS 32
@@ -137,10 +155,10 @@
 #define AUV_ROBUST_Q3_LJ08_PRINTED 1
 
 // Words of [`AuvRobustF64`].
-#define AUV_ROBUST_F64_WORDS 192
+#define AUV_ROBUST_F64_WORDS 216
 
 // Words of [`AuvRobustF32`].
-#define AUV_ROBUST_F32_WORDS 112
+#define AUV_ROBUST_F32_WORDS 120
 
 // Gains of the 2-D controllers (LS07 Table III by default).
 typedef struct {
@@ -215,6 +233,14 @@ typedef struct {
   double y[AUV_MAX_COEFFS];
 } AuvPath2_f64;
 
+// Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
+typedef struct {
+  // Surge force F, N.
+  double f;
+  // Yaw torque Γ, N m.
+  double gamma;
+} AuvForces2_f64;
+
 // Configuration of the dynamic controller.
 typedef struct {
   // Gains (u_d, k1..k5, k_δ, ψ_a).
@@ -225,6 +251,14 @@ typedef struct {
   AuvPath2_f64 path;
   // Initial virtual-target parameter μ₀.
   double mu0;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  double timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  double gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f64 safe_command;
 } AuvDynamicConfig_f64;
 
 // `AuvDynamicConfig` in f64.
@@ -303,6 +337,14 @@ typedef struct {
   float y[AUV_MAX_COEFFS];
 } AuvPath2_f32;
 
+// Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
+typedef struct {
+  // Surge force F, N.
+  float f;
+  // Yaw torque Γ, N m.
+  float gamma;
+} AuvForces2_f32;
+
 // Configuration of the dynamic controller.
 typedef struct {
   // Gains (u_d, k1..k5, k_δ, ψ_a).
@@ -313,6 +355,14 @@ typedef struct {
   AuvPath2_f32 path;
   // Initial virtual-target parameter μ₀.
   float mu0;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  float timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  float gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f32 safe_command;
 } AuvDynamicConfig_f32;
 
 // `AuvDynamicConfig` in f32.
@@ -329,14 +379,6 @@ typedef struct {
   // Opaque.
   uint64_t opaque[AUV_DYNAMIC_F32_WORDS];
 } AuvDynamicF32;
-
-// Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
-typedef struct {
-  // Surge force F, N.
-  double f;
-  // Yaw torque Γ, N m.
-  double gamma;
-} AuvForces2_f64;
 
 // `AuvForces2` in f64.
 typedef AuvForces2_f64 AuvForces2F64;
@@ -365,20 +407,12 @@ typedef struct {
   double denominator;
   // Wraps of ψ across ±π so far.
   uint32_t psi_wraps;
-  // Successful ticks since configure or reset.
+  // Ticks that ran the law (`AUV_OK`, `AUV_RECOVERED`) since configure or reset.
   uint32_t ticks;
 } AuvDiagnostics2_f64;
 
 // `AuvDiagnostics2` in f64.
 typedef AuvDiagnostics2_f64 AuvDiagnostics2F64;
-
-// Surge force F (N) and yaw torque Γ (N m) of the 2-D plant.
-typedef struct {
-  // Surge force F, N.
-  float f;
-  // Yaw torque Γ, N m.
-  float gamma;
-} AuvForces2_f32;
 
 // `AuvForces2` in f32.
 typedef AuvForces2_f32 AuvForces2F32;
@@ -407,7 +441,7 @@ typedef struct {
   float denominator;
   // Wraps of ψ across ±π so far.
   uint32_t psi_wraps;
-  // Successful ticks since configure or reset.
+  // Ticks that ran the law (`AUV_OK`, `AUV_RECOVERED`) since configure or reset.
   uint32_t ticks;
 } AuvDiagnostics2_f32;
 
@@ -435,6 +469,16 @@ typedef struct {
   // Helix: depth rate (m per unit ϖ).
   double dz;
 } AuvPath3_f64;
+
+// Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
+typedef struct {
+  // Surge force τ_u, N.
+  double tau_u;
+  // Pitch moment τ_q, N m.
+  double tau_q;
+  // Yaw moment τ_r, N m.
+  double tau_r;
+} AuvForces3_f64;
 
 // Configuration of the 3-D fuzzy controller (defaults: the `practical`
 // configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
@@ -489,6 +533,14 @@ typedef struct {
   double dead_zone[3];
   // Projection bound of ĝ (practical and certainty-equivalent laws).
   double g_max;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  double timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  double gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces3_f64 safe_command;
   // `AUV_FUZZY_LAW_*`.
   uint32_t law;
   // `AUV_FLOW_RATES_*`.
@@ -523,6 +575,16 @@ typedef struct {
   // Helix: depth rate (m per unit ϖ).
   float dz;
 } AuvPath3_f32;
+
+// Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
+typedef struct {
+  // Surge force τ_u, N.
+  float tau_u;
+  // Pitch moment τ_q, N m.
+  float tau_q;
+  // Yaw moment τ_r, N m.
+  float tau_r;
+} AuvForces3_f32;
 
 // Configuration of the 3-D fuzzy controller (defaults: the `practical`
 // configuration of SPEC §8–9 on the Z21 Case 1 line, u_d = 4 m/s).
@@ -577,6 +639,14 @@ typedef struct {
   float dead_zone[3];
   // Projection bound of ĝ (practical and certainty-equivalent laws).
   float g_max;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  float timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  float gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces3_f32 safe_command;
   // `AUV_FUZZY_LAW_*`.
   uint32_t law;
   // `AUV_FLOW_RATES_*`.
@@ -601,16 +671,6 @@ typedef struct {
   // Opaque.
   uint64_t opaque[AUV_FUZZY_F32_WORDS];
 } AuvFuzzyF32;
-
-// Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
-typedef struct {
-  // Surge force τ_u, N.
-  double tau_u;
-  // Pitch moment τ_q, N m.
-  double tau_q;
-  // Yaw moment τ_r, N m.
-  double tau_r;
-} AuvForces3_f64;
 
 // `AuvForces3` in f64.
 typedef AuvForces3_f64 AuvForces3F64;
@@ -665,16 +725,6 @@ typedef struct {
 
 // `AuvFuzzyDiagnostics` in f64.
 typedef AuvFuzzyDiagnostics_f64 AuvFuzzyDiagnosticsF64;
-
-// Surge force τ_u (N), pitch and yaw moments τ_q, τ_r (N m) of the 3-D plant.
-typedef struct {
-  // Surge force τ_u, N.
-  float tau_u;
-  // Pitch moment τ_q, N m.
-  float tau_q;
-  // Yaw moment τ_r, N m.
-  float tau_r;
-} AuvForces3_f32;
 
 // `AuvForces3` in f32.
 typedef AuvForces3_f32 AuvForces3F32;
@@ -833,6 +883,14 @@ typedef struct {
   double p_bounds[7][2];
   // Projection intervals [lo, hi] of the three d̂ (when `projection` ≠ 0).
   double d_bounds[3][2];
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  double timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  double gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f64 safe_command;
   // `AUV_ROBUST_VARIANT_*`.
   uint32_t variant;
   // `AUV_ROBUST_Q3_*`.
@@ -841,6 +899,11 @@ typedef struct {
   uint32_t switching;
   // Non-zero: project p̂, d̂ onto `p_bounds`, `d_bounds`.
   uint32_t projection;
+  // 1: conditional integration — a tick whose applied Γ
+  // (`auv_robust_*_observe_applied`) differs from the commanded one undoes
+  // its adaptation of p̂, an applied F that differs that of d̂; 0:
+  // unprotected adaptation. Default 1.
+  uint32_t anti_windup;
 } AuvRobustConfig_f64;
 
 // `AuvRobustConfig` in f64.
@@ -871,6 +934,14 @@ typedef struct {
   float p_bounds[7][2];
   // Projection intervals [lo, hi] of the three d̂ (when `projection` ≠ 0).
   float d_bounds[3][2];
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  float timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  float gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f32 safe_command;
   // `AUV_ROBUST_VARIANT_*`.
   uint32_t variant;
   // `AUV_ROBUST_Q3_*`.
@@ -879,6 +950,11 @@ typedef struct {
   uint32_t switching;
   // Non-zero: project p̂, d̂ onto `p_bounds`, `d_bounds`.
   uint32_t projection;
+  // 1: conditional integration — a tick whose applied Γ
+  // (`auv_robust_*_observe_applied`) differs from the commanded one undoes
+  // its adaptation of p̂, an applied F that differs that of d̂; 0:
+  // unprotected adaptation. Default 1.
+  uint32_t anti_windup;
 } AuvRobustConfig_f32;
 
 // `AuvRobustConfig` in f32.
@@ -945,7 +1021,8 @@ size_t auv_dynamic_f64_size(void);
 size_t auv_dynamic_f32_size(void);
 
 // The default configuration: LS07 Table III gains (u_d = 1 m/s), the
-// Infante model, the Table I polynomial path, μ₀ = 0.
+// Infante model, the Table I polynomial path, μ₀ = 0; the fault policy's
+// defaults (timeout 1 s, gap limit 0.5 s, zero safe command).
 //
 // # Safety
 // `out` is NULL or points to writable memory for an `AuvDynamicConfigF64`.
@@ -983,10 +1060,14 @@ uint32_t auv_dynamic_f64_configure(AuvDynamicF64 *c, const AuvDynamicConfigF64 *
 // As [`auv_dynamic_f64_configure`].
 uint32_t auv_dynamic_f32_configure(AuvDynamicF32 *c, const AuvDynamicConfigF32 *cfg);
 
-// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-// `dt` seconds: writes the command (F, Γ) to `cmd` and, if `diag` is not
-// NULL, the diagnostics. On failure nothing is written and the controller's
-// state is unchanged.
+// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
+// no measurement arrived) after the actual `dt` seconds, under the fault
+// policy: writes the command (F, Γ) to `cmd` and, if `diag` is not NULL,
+// the diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+// of the law) nothing is written and the state is unchanged.
 //
 // # Safety
 // `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -1018,6 +1099,39 @@ uint32_t auv_dynamic_f64_reset(AuvDynamicF64 *c);
 // # Safety
 // As [`auv_dynamic_f64_reset`].
 uint32_t auv_dynamic_f32_reset(AuvDynamicF32 *c);
+
+// Anti-windup: the command the actuators applied for the last tick's
+// `commanded` (the dynamic law has no integrator: accepted, no effect).
+//
+// # Safety
+// `c` initialised; `commanded`, `applied` NULL or valid.
+uint32_t auv_dynamic_f64_observe_applied(AuvDynamicF64 *c,
+                                         const AuvForces2F64 *commanded,
+                                         const AuvForces2F64 *applied);
+
+// [`auv_dynamic_f64_observe_applied`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_observe_applied`].
+uint32_t auv_dynamic_f32_observe_applied(AuvDynamicF32 *c,
+                                         const AuvForces2F32 *commanded,
+                                         const AuvForces2F32 *applied);
+
+// Bumpless start from the current state `x` (6 values) with the actuators
+// holding `applied` (the held command from now on); a non-finite `x` or
+// `applied` is an error and changes nothing.
+//
+// # Safety
+// `c` initialised; `x` NULL or 6 readable doubles; `applied` NULL or valid.
+uint32_t auv_dynamic_f64_start_from(AuvDynamicF64 *c,
+                                    const double *x,
+                                    const AuvForces2F64 *applied);
+
+// [`auv_dynamic_f64_start_from`] in `f32`.
+//
+// # Safety
+// As [`auv_dynamic_f64_start_from`].
+uint32_t auv_dynamic_f32_start_from(AuvDynamicF32 *c, const float *x, const AuvForces2F32 *applied);
 
 // The diagnostics of the last successful tick (zeros before the first).
 //
@@ -1103,10 +1217,15 @@ uint32_t auv_fuzzy_f64_observe_rates(AuvFuzzyF64 *c, const double *xdot);
 // As [`auv_fuzzy_f64_observe_rates`].
 uint32_t auv_fuzzy_f32_observe_rates(AuvFuzzyF32 *c, const float *xdot);
 
-// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
-// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
-// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
-// On failure no command is written.
+// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no
+// measurement arrived) after the actual `dt` seconds, under the fault
+// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+// of the law) nothing is written and the state is unchanged.
+// The command is (τ_u, τ_q, τ_r) before the plant's saturation.
 //
 // # Safety
 // `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
@@ -1138,6 +1257,37 @@ uint32_t auv_fuzzy_f64_reset(AuvFuzzyF64 *c);
 // # Safety
 // As [`auv_fuzzy_f64_reset`].
 uint32_t auv_fuzzy_f32_reset(AuvFuzzyF32 *c);
+
+// Anti-windup: the command the actuators applied for the last tick's
+// `commanded` (passed to the core; the fuzzy law ignores it today).
+//
+// # Safety
+// `c` initialised; `commanded`, `applied` NULL or valid.
+uint32_t auv_fuzzy_f64_observe_applied(AuvFuzzyF64 *c,
+                                       const AuvForces3F64 *commanded,
+                                       const AuvForces3F64 *applied);
+
+// [`auv_fuzzy_f64_observe_applied`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_observe_applied`].
+uint32_t auv_fuzzy_f32_observe_applied(AuvFuzzyF32 *c,
+                                       const AuvForces3F32 *commanded,
+                                       const AuvForces3F32 *applied);
+
+// Bumpless start from the current state `x` (10 values) with the actuators
+// holding `applied` (the held command from now on); a non-finite `x` or
+// `applied` is an error and changes nothing.
+//
+// # Safety
+// `c` initialised; `x` NULL or 10 readable doubles; `applied` NULL or valid.
+uint32_t auv_fuzzy_f64_start_from(AuvFuzzyF64 *c, const double *x, const AuvForces3F64 *applied);
+
+// [`auv_fuzzy_f64_start_from`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_start_from`].
+uint32_t auv_fuzzy_f32_start_from(AuvFuzzyF32 *c, const float *x, const AuvForces3F32 *applied);
 
 // The diagnostics of the last successful tick (zeros before the first).
 //
@@ -1370,10 +1520,14 @@ uint32_t auv_robust_f64_configure(AuvRobustF64 *c, const AuvRobustConfigF64 *cfg
 // As [`auv_robust_f64_configure`].
 uint32_t auv_robust_f32_configure(AuvRobustF32 *c, const AuvRobustConfigF32 *cfg);
 
-// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-// `dt` seconds: writes (F, Γ) to `cmd` and, if `diag` is not NULL, the
-// diagnostics. On failure no command is written (a non-finite measurement
-// or dt leaves every state unchanged).
+// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL: no
+// measurement arrived) after the actual `dt` seconds, under the fault
+// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+// of the law) nothing is written and the state is unchanged.
 //
 // # Safety
 // `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -1405,6 +1559,37 @@ uint32_t auv_robust_f64_reset(AuvRobustF64 *c);
 // # Safety
 // As [`auv_robust_f64_reset`].
 uint32_t auv_robust_f32_reset(AuvRobustF32 *c);
+
+// Anti-windup: the command the actuators applied for the last tick's
+// `commanded` (with `anti_windup`: the tick's adaptation is undone when they differ).
+//
+// # Safety
+// `c` initialised; `commanded`, `applied` NULL or valid.
+uint32_t auv_robust_f64_observe_applied(AuvRobustF64 *c,
+                                        const AuvForces2F64 *commanded,
+                                        const AuvForces2F64 *applied);
+
+// [`auv_robust_f64_observe_applied`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_observe_applied`].
+uint32_t auv_robust_f32_observe_applied(AuvRobustF32 *c,
+                                        const AuvForces2F32 *commanded,
+                                        const AuvForces2F32 *applied);
+
+// Bumpless start from the current state `x` (6 values) with the actuators
+// holding `applied` (the held command from now on); a non-finite `x` or
+// `applied` is an error and changes nothing.
+//
+// # Safety
+// `c` initialised; `x` NULL or 6 readable doubles; `applied` NULL or valid.
+uint32_t auv_robust_f64_start_from(AuvRobustF64 *c, const double *x, const AuvForces2F64 *applied);
+
+// [`auv_robust_f64_start_from`] in `f32`.
+//
+// # Safety
+// As [`auv_robust_f64_start_from`].
+uint32_t auv_robust_f32_start_from(AuvRobustF32 *c, const float *x, const AuvForces2F32 *applied);
 
 // The diagnostics of the last successful tick (before the first: zeros and
 // the initial estimates).

@@ -3,9 +3,10 @@
 use crate::config::{
     AuvForces2, AuvForces2F32, AuvForces2F64, AuvGains2, AuvInfanteParams, AuvPath2, Path2Ffi,
 };
+use crate::fault;
 use crate::state::{self, part, Rejected, Slot};
 use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_OK};
-use auv_core::control::{Backstepping, Controller, Diagnostics2, Gains2};
+use auv_core::control::{supervisor, Backstepping, Diagnostics2, Gains2, Supervisor};
 use auv_core::model::{Infante, InfanteParams};
 use auv_core::Real;
 use core::ffi::c_char;
@@ -24,6 +25,14 @@ pub struct AuvDynamicConfig<T: Real> {
     pub path: AuvPath2<T>,
     /// Initial virtual-target parameter μ₀.
     pub mu0: T,
+    /// Fault policy: time without a valid measurement after which
+    /// `safe_command` replaces the held command, s (> 0; inf: never).
+    pub timeout: T,
+    /// Fault policy: measurement gap beyond which the controller recovers, s
+    /// (> 0; inf: never).
+    pub gap_limit: T,
+    /// Fault policy: the command of a stale tick (finite).
+    pub safe_command: AuvForces2<T>,
 }
 
 /// What a 2-D controller computed at its last successful tick.
@@ -52,7 +61,7 @@ pub struct AuvDiagnostics2<T: Real> {
     pub denominator: T,
     /// Wraps of ψ across ±π so far.
     pub psi_wraps: u32,
-    /// Successful ticks since configure or reset.
+    /// Ticks that ran the law (`AUV_OK`, `AUV_RECOVERED`) since configure or reset.
     pub ticks: u32,
 }
 
@@ -76,7 +85,7 @@ impl<T: Real> AuvDiagnostics2<T> {
 }
 
 /// Words of [`AuvDynamicF64`].
-pub const AUV_DYNAMIC_F64_WORDS: usize = 96;
+pub const AUV_DYNAMIC_F64_WORDS: usize = 112;
 
 /// Caller-owned storage of an f64 dynamic controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -86,7 +95,7 @@ pub struct AuvDynamicF64 {
 }
 
 /// Words of [`AuvDynamicF32`].
-pub const AUV_DYNAMIC_F32_WORDS: usize = 56;
+pub const AUV_DYNAMIC_F32_WORDS: usize = 64;
 
 /// Caller-owned storage of an f32 dynamic controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -96,7 +105,7 @@ pub struct AuvDynamicF32 {
 }
 
 pub(crate) struct DynamicSlot<T: Prec> {
-    ctrl: Backstepping<Path2Ffi<T>, T>,
+    ctrl: Supervisor<Backstepping<Path2Ffi<T>, T>, 6, T>,
     diag: AuvDiagnostics2<T>,
 }
 impl<T: Prec> Slot for DynamicSlot<T> {
@@ -108,18 +117,21 @@ const _: () = assert!(size_of::<state::State<DynamicSlot<f32>>>() <= size_of::<A
 const _: () = assert!(align_of::<state::State<DynamicSlot<f32>>>() <= align_of::<AuvDynamicF32>());
 
 impl<T: Prec> AuvDynamicConfig<T> {
-    fn build(&self) -> Result<Backstepping<Path2Ffi<T>, T>, Rejected> {
+    fn build(&self) -> Result<Supervisor<Backstepping<Path2Ffi<T>, T>, 6, T>, Rejected> {
         let model = part("model.", Infante::new(self.model.into()))?;
         let path = part("path.", self.path.build())?;
-        part(
+        let ctrl = part(
             "",
             Backstepping::new(model, path, self.gains.into(), self.mu0),
-        )
+        )?;
+        let policy = fault::policy(self.timeout, self.gap_limit, self.safe_command.into())?;
+        Ok(Supervisor::new(ctrl, policy))
     }
 }
 
 /// The default configuration: LS07 Table III gains (u_d = 1 m/s), the
-/// Infante model, the Table I polynomial path, μ₀ = 0.
+/// Infante model, the Table I polynomial path, μ₀ = 0; the fault policy's
+/// defaults (timeout 1 s, gap limit 0.5 s, zero safe command).
 ///
 /// # Safety
 /// `out` is NULL or points to writable memory for an `AuvDynamicConfig<T>`.
@@ -132,6 +144,9 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvDynamicConfig<T>) -> u
         model: InfanteParams::INFANTE.cast::<T>().into(),
         path: AuvPath2::table_i(),
         mu0: T::c(0.0),
+        timeout: T::c(supervisor::DEFAULT_TIMEOUT),
+        gap_limit: T::c(supervisor::DEFAULT_GAP_LIMIT),
+        safe_command: AuvForces2::default(),
     };
     // SAFETY: out is non-NULL and, by the caller's contract, writable.
     unsafe { state::write_opt(out, cfg) };
@@ -180,10 +195,14 @@ pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvDynamicConf
     }
 }
 
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-/// `dt` seconds: writes the command (F, Γ) to `cmd` and, if `diag` is not
-/// NULL, the diagnostics. On failure nothing is written and the controller's
-/// state is unchanged.
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
+/// no measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command (F, Γ) to `cmd` and, if `diag` is not NULL,
+/// the diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -201,32 +220,32 @@ pub(crate) unsafe fn step<T: Prec, W>(
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<T, 6>(x) } {
-        Ok(v) => Vector6::from(v),
-        Err(e) => return e,
-    };
+    let x = unsafe { state::read_array_opt::<T, 6>(x) }.map(Vector6::from);
     if cmd.is_null() {
         return crate::AUV_E_NULL;
     }
     let Some(slot) = s.value.as_mut() else {
         return AUV_E_NOT_CONFIGURED;
     };
-    match slot.ctrl.step(&x, dt) {
-        Ok((f, d)) => {
-            slot.diag = AuvDiagnostics2::from_core(&d, slot.diag.ticks.wrapping_add(1));
+    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
+        Ok((f, d, status)) => {
+            if let Some(d) = d {
+                slot.diag = AuvDiagnostics2::from_core(&d, slot.diag.ticks.wrapping_add(1));
+            }
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
                 state::write_opt(cmd, f.into());
                 state::write_opt(diag, slot.diag);
             }
-            AUV_OK
+            status
         }
-        Err(e) => run_status(e),
+        Err(e) => e,
     }
 }
 
-/// Back to the configured initial state (μ = μ₀, no wraps, zeroed diagnostics).
+/// Back to the configured initial state (μ = μ₀, no wraps, zeroed
+/// diagnostics, the held command the safe one).
 ///
 /// # Safety
 /// `c` initialised.
@@ -242,6 +261,66 @@ pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
     slot.ctrl.reset();
     slot.diag = AuvDiagnostics2::<T>::default();
     AUV_OK
+}
+
+/// Anti-windup: the command the actuators applied for the command of the
+/// last tick (`commanded`). The dynamic law has no integrator: accepted and
+/// ignored, so that the caller's loop is the same for every controller.
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+pub(crate) unsafe fn observe_applied<T: Prec, W>(
+    c: *mut W,
+    commanded: *const AuvForces2<T>,
+    applied: *const AuvForces2<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    slot.ctrl
+        .observe_applied(&commanded.into(), &applied.into());
+    AUV_OK
+}
+
+/// Bumpless start (switching to this controller in flight): initialise from
+/// the current state `x` (6 values) and the command the actuators hold
+/// (`applied`, which becomes the held command). A non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable values; `applied` NULL or valid.
+pub(crate) unsafe fn start_from<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    applied: *const AuvForces2<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (x, applied) = match unsafe { (state::read_array::<T, 6>(x), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (Vector6::from(a), b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    match slot.ctrl.start_from(&x, applied.into()) {
+        Ok(()) => AUV_OK,
+        Err(e) => run_status(e),
+    }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).
@@ -290,7 +369,8 @@ pub extern "C" fn auv_dynamic_f32_size() -> usize {
 }
 
 /// The default configuration: LS07 Table III gains (u_d = 1 m/s), the
-/// Infante model, the Table I polynomial path, μ₀ = 0.
+/// Infante model, the Table I polynomial path, μ₀ = 0; the fault policy's
+/// defaults (timeout 1 s, gap limit 0.5 s, zero safe command).
 ///
 /// # Safety
 /// `out` is NULL or points to writable memory for an `AuvDynamicConfigF64`.
@@ -358,10 +438,14 @@ pub unsafe extern "C" fn auv_dynamic_f32_configure(
     unsafe { configure::<f32, _>(c, cfg) }
 }
 
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-/// `dt` seconds: writes the command (F, Γ) to `cmd` and, if `diag` is not
-/// NULL, the diagnostics. On failure nothing is written and the controller's
-/// state is unchanged.
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
+/// no measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command (F, Γ) to `cmd` and, if `diag` is not NULL,
+/// the diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -412,6 +496,65 @@ pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
 pub unsafe extern "C" fn auv_dynamic_f32_reset(c: *mut AuvDynamicF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
     unsafe { reset::<f32, _>(c) }
+}
+
+/// Anti-windup: the command the actuators applied for the last tick's
+/// `commanded` (the dynamic law has no integrator: accepted, no effect).
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_observe_applied(
+    c: *mut AuvDynamicF64,
+    commanded: *const AuvForces2F64,
+    applied: *const AuvForces2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+}
+
+/// [`auv_dynamic_f64_observe_applied`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_observe_applied`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_observe_applied(
+    c: *mut AuvDynamicF32,
+    commanded: *const AuvForces2F32,
+    applied: *const AuvForces2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+}
+
+/// Bumpless start from the current state `x` (6 values) with the actuators
+/// holding `applied` (the held command from now on); a non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable doubles; `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f64_start_from(
+    c: *mut AuvDynamicF64,
+    x: *const f64,
+    applied: *const AuvForces2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f64, _>(c, x, applied) }
+}
+
+/// [`auv_dynamic_f64_start_from`] in `f32`.
+///
+/// # Safety
+/// As [`auv_dynamic_f64_start_from`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_dynamic_f32_start_from(
+    c: *mut AuvDynamicF32,
+    x: *const f32,
+    applied: *const AuvForces2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f32, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).

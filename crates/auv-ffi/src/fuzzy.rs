@@ -2,10 +2,12 @@
 //! its kinematic (guidance) layer.
 
 use crate::config::{AuvForces3, AuvForces3F32, AuvForces3F64, AuvPath3, Path3Ffi};
+use crate::fault;
 use crate::state::{self, part, Rejected, Slot};
 use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::{
-    AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw, Kinematic3Config,
+    supervisor, AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw,
+    Kinematic3Config, Supervisor,
 };
 use auv_core::{Error, Real};
 use core::ffi::c_char;
@@ -78,6 +80,14 @@ pub struct AuvFuzzyConfig<T: Real> {
     pub dead_zone: [T; 3],
     /// Projection bound of ĝ (practical and certainty-equivalent laws).
     pub g_max: T,
+    /// Fault policy: time without a valid measurement after which
+    /// `safe_command` replaces the held command, s (> 0; inf: never).
+    pub timeout: T,
+    /// Fault policy: measurement gap beyond which the controller recovers, s
+    /// (> 0; inf: never).
+    pub gap_limit: T,
+    /// Fault policy: the command of a stale tick (finite).
+    pub safe_command: AuvForces3<T>,
     /// `AUV_FUZZY_LAW_*`.
     pub law: u32,
     /// `AUV_FLOW_RATES_*`.
@@ -139,7 +149,7 @@ pub struct AuvFuzzyDiagnostics<T: Real> {
 }
 
 /// Words of [`AuvFuzzyF64`].
-pub const AUV_FUZZY_F64_WORDS: usize = 200;
+pub const AUV_FUZZY_F64_WORDS: usize = 232;
 
 /// Caller-owned storage of a fuzzy controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -149,7 +159,7 @@ pub struct AuvFuzzyF64 {
 }
 
 /// Words of [`AuvFuzzyF32`].
-pub const AUV_FUZZY_F32_WORDS: usize = 112;
+pub const AUV_FUZZY_F32_WORDS: usize = 124;
 
 /// Caller-owned storage of an f32 fuzzy controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -159,7 +169,7 @@ pub struct AuvFuzzyF32 {
 }
 
 pub(crate) struct FuzzySlot<T: Prec> {
-    ctrl: AdaptiveFuzzy<Path3Ffi<T>, T>,
+    ctrl: Supervisor<AdaptiveFuzzy<Path3Ffi<T>, T>, 10, T>,
     diag: AuvFuzzyDiagnostics<T>,
 }
 impl<T: Prec> Slot for FuzzySlot<T> {
@@ -228,10 +238,13 @@ impl<T: Prec> AuvFuzzyConfig<T> {
             flow_rates,
             has_rate_limit: k.rate_limit.is_some() as u32,
             cos_theta_e: k.cos_theta_e as u32,
+            timeout: T::c(supervisor::DEFAULT_TIMEOUT),
+            gap_limit: T::c(supervisor::DEFAULT_GAP_LIMIT),
+            safe_command: AuvForces3::default(),
         }
     }
 
-    fn build(&self) -> Result<AdaptiveFuzzy<Path3Ffi<T>, T>, Rejected> {
+    fn build(&self) -> Result<Supervisor<AdaptiveFuzzy<Path3Ffi<T>, T>, 10, T>, Rejected> {
         let path = part("path.", self.path.build())?;
         let enum_error = |field, value: u32| {
             Err((
@@ -287,7 +300,9 @@ impl<T: Prec> AuvFuzzyConfig<T> {
             scale: self.scale,
             law,
         };
-        part("", AdaptiveFuzzy::new(path, cfg, self.varpi0))
+        let ctrl = part("", AdaptiveFuzzy::new(path, cfg, self.varpi0))?;
+        let policy = fault::policy(self.timeout, self.gap_limit, self.safe_command.into())?;
+        Ok(Supervisor::new(ctrl, policy))
     }
 }
 
@@ -405,14 +420,19 @@ pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32
     let Some(slot) = s.value.as_mut() else {
         return AUV_E_NOT_CONFIGURED;
     };
-    slot.ctrl.observe_rates(&xdot);
+    slot.ctrl.inner_mut().observe_rates(&xdot);
     AUV_OK
 }
 
-/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
-/// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
-/// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
-/// On failure no command is written.
+/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no
+/// measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
+/// The command is (τ_u, τ_q, τ_r) before the plant's saturation.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
@@ -430,28 +450,28 @@ pub(crate) unsafe fn step<T: Prec, W>(
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<T, 10>(x) } {
-        Ok(v) => SVector::<T, 10>::from(v),
-        Err(e) => return e,
-    };
+    let x = unsafe { state::read_array_opt::<T, 10>(x) }.map(SVector::<T, 10>::from);
     if cmd.is_null() {
         return AUV_E_NULL;
     }
     let Some(slot) = s.value.as_mut() else {
         return AUV_E_NOT_CONFIGURED;
     };
-    match slot.ctrl.step(&x, dt) {
-        Ok((f, d)) => {
-            slot.diag = make_diagnostics(&slot.ctrl, &d, slot.diag.ticks.wrapping_add(1));
+    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
+        Ok((f, d, status)) => {
+            if let Some(d) = d {
+                let ticks = slot.diag.ticks.wrapping_add(1);
+                slot.diag = make_diagnostics(slot.ctrl.inner(), &d, ticks);
+            }
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
                 state::write_opt(cmd, f.into());
                 state::write_opt(diag, slot.diag);
             }
-            AUV_OK
+            status
         }
-        Err(e) => run_status(e),
+        Err(e) => e,
     }
 }
 
@@ -471,6 +491,66 @@ pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
     slot.ctrl.reset();
     slot.diag = AuvFuzzyDiagnostics::<T>::default();
     AUV_OK
+}
+
+/// Anti-windup: the command the actuators applied for the command of the
+/// last tick (`commanded`), passed to the core's `observe_applied` (the
+/// adaptive fuzzy law has no anti-windup of its own yet: no effect today).
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+pub(crate) unsafe fn observe_applied<T: Prec, W>(
+    c: *mut W,
+    commanded: *const AuvForces3<T>,
+    applied: *const AuvForces3<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    slot.ctrl
+        .observe_applied(&commanded.into(), &applied.into());
+    AUV_OK
+}
+
+/// Bumpless start (switching to this controller in flight): initialise from
+/// the current state `x` (10 values) and the command the actuators hold
+/// (`applied`, which becomes the held command). A non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 10 readable values; `applied` NULL or valid.
+pub(crate) unsafe fn start_from<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    applied: *const AuvForces3<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (x, applied) = match unsafe { (state::read_array::<T, 10>(x), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (SVector::<T, 10>::from(a), b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    match slot.ctrl.start_from(&x, applied.into()) {
+        Ok(()) => AUV_OK,
+        Err(e) => run_status(e),
+    }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).
@@ -609,10 +689,15 @@ pub unsafe extern "C" fn auv_fuzzy_f32_observe_rates(c: *mut AuvFuzzyF32, xdot: 
     unsafe { observe_rates::<f32, _>(c, xdot) }
 }
 
-/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w,
-/// q, r] over `dt` seconds: writes the commanded (τ_u, τ_q, τ_r) (before the
-/// plant's saturation) to `cmd` and, if `diag` is not NULL, the diagnostics.
-/// On failure no command is written.
+/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no
+/// measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
+/// The command is (τ_u, τ_q, τ_r) before the plant's saturation.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
@@ -663,6 +748,65 @@ pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
 pub unsafe extern "C" fn auv_fuzzy_f32_reset(c: *mut AuvFuzzyF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
     unsafe { reset::<f32, _>(c) }
+}
+
+/// Anti-windup: the command the actuators applied for the last tick's
+/// `commanded` (passed to the core; the fuzzy law ignores it today).
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_observe_applied(
+    c: *mut AuvFuzzyF64,
+    commanded: *const AuvForces3F64,
+    applied: *const AuvForces3F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+}
+
+/// [`auv_fuzzy_f64_observe_applied`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_observe_applied`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_observe_applied(
+    c: *mut AuvFuzzyF32,
+    commanded: *const AuvForces3F32,
+    applied: *const AuvForces3F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+}
+
+/// Bumpless start from the current state `x` (10 values) with the actuators
+/// holding `applied` (the held command from now on); a non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 10 readable doubles; `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_start_from(
+    c: *mut AuvFuzzyF64,
+    x: *const f64,
+    applied: *const AuvForces3F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f64, _>(c, x, applied) }
+}
+
+/// [`auv_fuzzy_f64_start_from`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_start_from`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_start_from(
+    c: *mut AuvFuzzyF32,
+    x: *const f32,
+    applied: *const AuvForces3F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f32, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).

@@ -22,6 +22,11 @@
 //!   enums (ARM GCC's short enums would change the ABI).
 //! * **Failures never panic.** A failed step writes no command, leaves the
 //!   controller's state as it was, and returns the cause.
+//! * **Fault policy.** Each controller is stepped through the core's
+//!   `Supervisor`: a NULL or non-finite measurement holds the last command
+//!   ([`AUV_HOLD`], states untouched), past the configured `timeout` the
+//!   `safe_command` is sent ([`AUV_STALE`]), a valid measurement after a gap
+//!   longer than `gap_limit` recovers ([`AUV_RECOVERED`]).
 //!
 //! Every equation lives in auv-core; this crate converts only.
 #![no_std]
@@ -51,6 +56,7 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 
 pub mod config;
 pub mod dynamic;
+mod fault;
 pub mod fuzzy;
 pub mod plant;
 pub mod robust;
@@ -124,6 +130,21 @@ pub(crate) fn run_status(e: RunError) -> u32 {
     }
 }
 
+/// Bit set in the status of a tick that wrote a command other than the law's
+/// ordinary one ([`AUV_HOLD`], [`AUV_STALE`], [`AUV_RECOVERED`]): a step wrote
+/// a command iff it returned [`AUV_OK`] or a status with this bit.
+pub const AUV_TICK_FLAG: u32 = 0x100;
+/// The measurement was missing (NULL) or non-finite: the last command is
+/// held and the controller's states are untouched.
+pub const AUV_HOLD: u32 = AUV_TICK_FLAG | 1;
+/// No valid measurement for longer than the configured `timeout`: the
+/// configured `safe_command`; states untouched.
+pub const AUV_STALE: u32 = AUV_TICK_FLAG | 2;
+/// A valid measurement after a gap longer than `gap_limit`: the controller
+/// recovered (integrators reset, virtual target re-initialised from the
+/// position), then the law's command.
+pub const AUV_RECOVERED: u32 = AUV_TICK_FLAG | 3;
+
 /// A NUL-terminated, static, human-readable name of a status code
 /// ("ok", "null pointer", …; "unknown status" for other values).
 #[no_mangle]
@@ -144,6 +165,9 @@ pub extern "C" fn auv_status_name(status: u32) -> *const core::ffi::c_char {
         AUV_E_PATH_NOT_REGULAR => c"path not regular at the virtual target",
         AUV_E_PITCH_LIMIT => c"pitch beyond limit",
         AUV_E_OTHER => c"run-time failure",
+        AUV_HOLD => c"hold (measurement missing or non-finite)",
+        AUV_STALE => c"stale (safe command after the timeout)",
+        AUV_RECOVERED => c"recovered after a measurement gap",
         _ => c"unknown status",
     };
     s.as_ptr()

@@ -4,10 +4,13 @@ use crate::config::{
     AuvForces2, AuvForces2F32, AuvForces2F64, AuvGains2, AuvInfanteParams, AuvPath2, Path2Ffi,
 };
 use crate::dynamic::AuvDiagnostics2;
+use crate::fault;
 use crate::state::{self, part, Rejected, Slot};
 use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
-use auv_core::control::{Controller, Gains2, Projection, Q3Rule, Robust, RobustConfig, Variant};
+use auv_core::control::{
+    supervisor, Gains2, Projection, Q3Rule, Robust, RobustConfig, Supervisor, Variant,
+};
 use auv_core::model::{Infante, InfanteParams};
 use auv_core::{cast_array, Error, Real};
 use core::ffi::c_char;
@@ -50,6 +53,14 @@ pub struct AuvRobustConfig<T: Real> {
     pub p_bounds: [[T; 2]; 7],
     /// Projection intervals [lo, hi] of the three d̂ (when `projection` ≠ 0).
     pub d_bounds: [[T; 2]; 3],
+    /// Fault policy: time without a valid measurement after which
+    /// `safe_command` replaces the held command, s (> 0; inf: never).
+    pub timeout: T,
+    /// Fault policy: measurement gap beyond which the controller recovers, s
+    /// (> 0; inf: never).
+    pub gap_limit: T,
+    /// Fault policy: the command of a stale tick (finite).
+    pub safe_command: AuvForces2<T>,
     /// `AUV_ROBUST_VARIANT_*`.
     pub variant: u32,
     /// `AUV_ROBUST_Q3_*`.
@@ -58,6 +69,11 @@ pub struct AuvRobustConfig<T: Real> {
     pub switching: u32,
     /// Non-zero: project p̂, d̂ onto `p_bounds`, `d_bounds`.
     pub projection: u32,
+    /// 1: conditional integration — a tick whose applied Γ
+    /// (`auv_robust_*_observe_applied`) differs from the commanded one undoes
+    /// its adaptation of p̂, an applied F that differs that of d̂; 0:
+    /// unprotected adaptation. Default 1.
+    pub anti_windup: u32,
 }
 
 /// What the robust controller computed at its last successful tick.
@@ -77,7 +93,7 @@ pub struct AuvRobustDiagnostics<T: Real> {
 }
 
 /// Words of [`AuvRobustF64`].
-pub const AUV_ROBUST_F64_WORDS: usize = 192;
+pub const AUV_ROBUST_F64_WORDS: usize = 216;
 
 /// Caller-owned storage of a robust controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -87,7 +103,7 @@ pub struct AuvRobustF64 {
 }
 
 /// Words of [`AuvRobustF32`].
-pub const AUV_ROBUST_F32_WORDS: usize = 112;
+pub const AUV_ROBUST_F32_WORDS: usize = 120;
 
 /// Caller-owned storage of an f32 robust controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -97,7 +113,7 @@ pub struct AuvRobustF32 {
 }
 
 pub(crate) struct RobustSlot<T: Prec> {
-    ctrl: Robust<Path2Ffi<T>, T>,
+    ctrl: Supervisor<Robust<Path2Ffi<T>, T>, 6, T>,
     diag: AuvRobustDiagnostics<T>,
 }
 impl<T: Prec> Slot for RobustSlot<T> {
@@ -117,7 +133,7 @@ fn enum_error(field: &'static str, value: u32) -> Error {
 }
 
 impl<T: Prec> AuvRobustConfig<T> {
-    fn build(&self) -> Result<Robust<Path2Ffi<T>, T>, Rejected> {
+    fn build(&self) -> Result<Supervisor<Robust<Path2Ffi<T>, T>, 6, T>, Rejected> {
         let model = part("model.", Infante::new(self.model.into()))?;
         let path = part("path.", self.path.build())?;
         let variant = match self.variant {
@@ -144,11 +160,26 @@ impl<T: Prec> AuvRobustConfig<T> {
                 p: self.p_bounds,
                 d: self.d_bounds,
             }),
-            // Conditional integration while an input saturates (the core's
-            // default; the C caller reports the applied command).
-            anti_windup: true,
+            // Conditional integration while an input saturates (the C
+            // caller reports the applied command).
+            anti_windup: match self.anti_windup {
+                0 => false,
+                1 => true,
+                v => {
+                    return Err((
+                        "",
+                        Error::OutOfRange {
+                            field: "anti_windup",
+                            value: v as f64,
+                            allowed: "0 or 1",
+                        },
+                    ))
+                }
+            },
         };
-        part("", Robust::new(model, path, cfg, self.mu0))
+        let ctrl = part("", Robust::new(model, path, cfg, self.mu0))?;
+        let policy = fault::policy(self.timeout, self.gap_limit, self.safe_command.into())?;
+        Ok(Supervisor::new(ctrl, policy))
     }
 }
 
@@ -209,6 +240,10 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvRobustConfig<T>) -> u3
         q3_rule: AUV_ROBUST_Q3_DERIVED,
         switching: 1,
         projection: 0,
+        anti_windup: 1,
+        timeout: T::c(supervisor::DEFAULT_TIMEOUT),
+        gap_limit: T::c(supervisor::DEFAULT_GAP_LIMIT),
+        safe_command: AuvForces2::default(),
     };
     // SAFETY: out is non-NULL and, by the caller's contract, writable.
     unsafe { state::write_opt(out, cfg) };
@@ -243,7 +278,7 @@ pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvRobustConfi
     };
     match cfg.build() {
         Ok(ctrl) => {
-            let diag = make_diagnostics(&ctrl, AuvDiagnostics2::<T>::default());
+            let diag = make_diagnostics(ctrl.inner(), AuvDiagnostics2::<T>::default());
             s.value = Some(RobustSlot { ctrl, diag });
             s.field = [0; state::FIELD_LEN];
             AUV_OK
@@ -255,10 +290,14 @@ pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvRobustConfi
     }
 }
 
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-/// `dt` seconds: writes (F, Γ) to `cmd` and, if `diag` is not NULL, the
-/// diagnostics. On failure no command is written (a non-finite measurement
-/// or dt leaves every state unchanged).
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL: no
+/// measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -276,29 +315,29 @@ pub(crate) unsafe fn step<T: Prec, W>(
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let x = match unsafe { state::read_array::<T, 6>(x) } {
-        Ok(v) => Vector6::from(v),
-        Err(e) => return e,
-    };
+    let x = unsafe { state::read_array_opt::<T, 6>(x) }.map(Vector6::from);
     if cmd.is_null() {
         return AUV_E_NULL;
     }
     let Some(slot) = s.value.as_mut() else {
         return AUV_E_NOT_CONFIGURED;
     };
-    match slot.ctrl.step(&x, dt) {
-        Ok((f, d)) => {
-            let ticks = slot.diag.base.ticks.wrapping_add(1);
-            slot.diag = make_diagnostics(&slot.ctrl, AuvDiagnostics2::from_core(&d, ticks));
+    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
+        Ok((f, d, status)) => {
+            if let Some(d) = d {
+                let ticks = slot.diag.base.ticks.wrapping_add(1);
+                slot.diag =
+                    make_diagnostics(slot.ctrl.inner(), AuvDiagnostics2::from_core(&d, ticks));
+            }
             // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
             // caller's contract.
             unsafe {
                 state::write_opt(cmd, f.into());
                 state::write_opt(diag, slot.diag);
             }
-            AUV_OK
+            status
         }
-        Err(e) => run_status(e),
+        Err(e) => e,
     }
 }
 
@@ -316,8 +355,68 @@ pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
         return AUV_E_NOT_CONFIGURED;
     };
     slot.ctrl.reset();
-    slot.diag = make_diagnostics(&slot.ctrl, AuvDiagnostics2::<T>::default());
+    slot.diag = make_diagnostics(slot.ctrl.inner(), AuvDiagnostics2::<T>::default());
     AUV_OK
+}
+
+/// Anti-windup: the command the actuators applied for the command of the
+/// last tick (`commanded`): with `anti_windup`, a differing Γ undoes the
+/// tick's adaptation of p̂, a differing F that of d̂ (conditional integration).
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+pub(crate) unsafe fn observe_applied<T: Prec, W>(
+    c: *mut W,
+    commanded: *const AuvForces2<T>,
+    applied: *const AuvForces2<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    slot.ctrl
+        .observe_applied(&commanded.into(), &applied.into());
+    AUV_OK
+}
+
+/// Bumpless start (switching to this controller in flight): initialise from
+/// the current state `x` (6 values) and the command the actuators hold
+/// (`applied`, which becomes the held command). A non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable values; `applied` NULL or valid.
+pub(crate) unsafe fn start_from<T: Prec, W>(
+    c: *mut W,
+    x: *const T,
+    applied: *const AuvForces2<T>,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let (x, applied) = match unsafe { (state::read_array::<T, 6>(x), state::read(applied)) } {
+        (Ok(a), Ok(b)) => (Vector6::from(a), b),
+        (Err(e), _) | (_, Err(e)) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    match slot.ctrl.start_from(&x, applied.into()) {
+        Ok(()) => AUV_OK,
+        Err(e) => run_status(e),
+    }
 }
 
 /// The diagnostics of the last successful tick (before the first: zeros and
@@ -441,10 +540,14 @@ pub unsafe extern "C" fn auv_robust_f32_configure(
     unsafe { configure::<f32, _>(c, cfg) }
 }
 
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] over
-/// `dt` seconds: writes (F, Γ) to `cmd` and, if `diag` is not NULL, the
-/// diagnostics. On failure no command is written (a non-finite measurement
-/// or dt leaves every state unchanged).
+/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL: no
+/// measurement arrived) after the actual `dt` seconds, under the fault
+/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
+/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
+/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+/// of the law) nothing is written and the state is unchanged.
 ///
 /// # Safety
 /// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
@@ -495,6 +598,65 @@ pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
 pub unsafe extern "C" fn auv_robust_f32_reset(c: *mut AuvRobustF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
     unsafe { reset::<f32, _>(c) }
+}
+
+/// Anti-windup: the command the actuators applied for the last tick's
+/// `commanded` (with `anti_windup`: the tick's adaptation is undone when they differ).
+///
+/// # Safety
+/// `c` initialised; `commanded`, `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_observe_applied(
+    c: *mut AuvRobustF64,
+    commanded: *const AuvForces2F64,
+    applied: *const AuvForces2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+}
+
+/// [`auv_robust_f64_observe_applied`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_observe_applied`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_observe_applied(
+    c: *mut AuvRobustF32,
+    commanded: *const AuvForces2F32,
+    applied: *const AuvForces2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+}
+
+/// Bumpless start from the current state `x` (6 values) with the actuators
+/// holding `applied` (the held command from now on); a non-finite `x` or
+/// `applied` is an error and changes nothing.
+///
+/// # Safety
+/// `c` initialised; `x` NULL or 6 readable doubles; `applied` NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f64_start_from(
+    c: *mut AuvRobustF64,
+    x: *const f64,
+    applied: *const AuvForces2F64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f64, _>(c, x, applied) }
+}
+
+/// [`auv_robust_f64_start_from`] in `f32`.
+///
+/// # Safety
+/// As [`auv_robust_f64_start_from`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_robust_f32_start_from(
+    c: *mut AuvRobustF32,
+    x: *const f32,
+    applied: *const AuvForces2F32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { start_from::<f32, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (before the first: zeros and

@@ -147,6 +147,15 @@ pub(crate) unsafe fn read_array<T: Copy, const N: usize>(p: *const T) -> Result<
     unsafe { read(p.cast::<[T; N]>()) }
 }
 
+/// Read `N` values from a C array that may be NULL (a missing measurement).
+///
+/// # Safety
+/// `p` is NULL or points to `N` readable, aligned `T`s.
+pub(crate) unsafe fn read_array_opt<T: Copy, const N: usize>(p: *const T) -> Option<[T; N]> {
+    // SAFETY: forwarded from the caller's contract.
+    unsafe { read_array::<T, N>(p) }.ok()
+}
+
 /// Write `N` values to a C array (`double *`), which must not be NULL.
 ///
 /// # Safety

@@ -1,10 +1,13 @@
 //! The C API's contract, exercised from Rust: statuses for NULL, misaligned,
 //! uninitialised and unconfigured storage; configuration rejected with the
 //! parameter named and the previous configuration kept; steps identical to
-//! the core's; reset back to the initial state.
+//! the core's; reset back to the initial state; the fault policy (hold,
+//! stale, recovered, bumpless start, anti-windup) identical to the core's
+//! `Supervisor`, in f32 and f64.
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    AdaptiveFuzzy, Backstepping, Controller, FuzzyConfig, Gains2, Robust, RobustConfig,
+    AdaptiveFuzzy, Backstepping, Controller, FaultPolicy, FuzzyConfig, Gains2, Robust,
+    RobustConfig, Status, Supervisor,
 };
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, Plant};
 use auv_core::path::{Line3, Polynomial};
@@ -76,9 +79,11 @@ fn storage_errors_are_statuses() {
         assert_eq!(auv_robust_f64_reset(c.cast()), AUV_E_UNINIT);
         assert_eq!(auv_dynamic_f64_configure(c, std::ptr::null()), AUV_E_NULL);
         assert_eq!(auv_dynamic_f64_configure(c, &cfg), AUV_OK);
+        // No measurement is not an error but a held command (the fault
+        // policy; tested below).
         assert_eq!(
             auv_dynamic_f64_step(c, std::ptr::null(), 0.01, &mut cmd, std::ptr::null_mut()),
-            AUV_E_NULL
+            AUV_HOLD
         );
         assert_eq!(
             auv_dynamic_f64_step(
@@ -352,5 +357,407 @@ fn f32_dynamic_steps_are_the_core_f32_steps() {
             x = plant.step(0.0, &x, &want, 0.01, 1);
         }
         assert!(x.iter().all(|v| v.is_finite()));
+    }
+}
+
+/// The C status of a core tick status.
+fn c_status(s: Status) -> u32 {
+    match s {
+        Status::Ok => AUV_OK,
+        Status::Hold => AUV_HOLD,
+        Status::Stale => AUV_STALE,
+        Status::Recovered => AUV_RECOVERED,
+    }
+}
+
+/// The fault policy of the C API against the core's `Supervisor` around the
+/// same controller, for one controller and precision: a NULL and a NaN
+/// measurement hold the last command and leave the states untouched (the
+/// next valid tick equals the supervisor's, which saw the same gap); past
+/// the timeout the safe command (stale); after a gap the controller
+/// recovers; dt ≤ 0 or NaN is an error that changes nothing; a bad policy
+/// is rejected by name keeping the previous configuration; reset, the
+/// bumpless start and the applied command act as the core's.
+macro_rules! fault_policy_test {
+    ($test:ident, $T:ty, $N:literal, $x0:expr, $Block:ident, $words:ident, $Cmd:ident,
+     $default:ident, $init:ident, $configure:ident, $step:ident, $reset:ident,
+     $observe:ident, $start:ident, $error_field:ident, $core:expr, $safe:expr, $tweak:expr, $fld:ident) => {
+        #[test]
+        fn $test() {
+            type T = $T;
+            let dt: T = 0.01;
+            // Timeout 5.5 ticks, gap limit 3.5 ticks: two missing ticks hold
+            // and the next is ordinary; six go stale, and the next recovers.
+            let policy = FaultPolicy::new(0.055 as T, 0.035 as T, $safe).unwrap();
+            let sup = std::cell::RefCell::new(Supervisor::new($core, policy));
+            let mut c = Box::new($Block {
+                opaque: [0; $words],
+            });
+            let cp: *mut $Block = &mut *c;
+            let mut cfg = MaybeUninit::uninit();
+            let n = std::ptr::null_mut();
+            // The measurement at tick k: the start, drifting.
+            let meas = |k: usize| -> [T; $N] {
+                let mut x: [T; $N] = $x0;
+                x[0] += 0.02 * k as T;
+                x[1] -= 0.01 * k as T;
+                x
+            };
+            // SAFETY: valid storage and pointers (NULL where the API allows it).
+            unsafe {
+                assert_eq!($default(cfg.as_mut_ptr()), AUV_OK);
+                let mut cfg = cfg.assume_init();
+                $tweak(&mut cfg);
+                cfg.timeout = 0.055;
+                cfg.gap_limit = 0.035;
+                cfg.safe_command = $safe.into();
+                assert_eq!($init(cp), AUV_OK);
+                assert_eq!($configure(cp, &cfg), AUV_OK);
+                let mut k = 0;
+                // One tick through both; `x` None: NULL; the API's status is
+                // the supervisor's and the command the same bits.
+                let mut tick = |x: Option<[T; $N]>, dt: T| -> (u32, $Cmd) {
+                    let mut cmd = $Cmd::default();
+                    let p = x.as_ref().map_or(std::ptr::null(), |x| x.as_ptr());
+                    let st = $step(cp, p, dt, &mut cmd, n);
+                    let want = sup
+                        .borrow_mut()
+                        .step(x.map(SVector::from).as_ref(), dt)
+                        .unwrap();
+                    assert_eq!(st, c_status(want.status), "tick {k}");
+                    assert_eq!(cmd, want.command.into(), "tick {k}");
+                    k += 1;
+                    (st, cmd)
+                };
+                for i in 0..20 {
+                    assert_eq!(tick(Some(meas(i)), dt).0, AUV_OK);
+                }
+                let (_, last) = tick(Some(meas(20)), dt);
+                // NULL, then NaN: the last command held.
+                assert_eq!(tick(None, dt), (AUV_HOLD, last));
+                let mut bad_x = meas(21);
+                bad_x[2] = T::NAN;
+                assert_eq!(tick(Some(bad_x), dt), (AUV_HOLD, last));
+                // States untouched: the next valid tick is the supervisor's.
+                assert_eq!(tick(Some(meas(22)), dt).0, AUV_OK);
+                // Six missing ticks: five held, then the safe command.
+                for _ in 0..5 {
+                    assert_eq!(tick(None, dt).0, AUV_HOLD);
+                }
+                assert_eq!(tick(None, dt), (AUV_STALE, $safe.into()));
+                // A valid measurement after the gap: recovered.
+                assert_eq!(tick(Some(meas(29)), dt).0, AUV_RECOVERED);
+                assert_eq!(tick(Some(meas(30)), dt).0, AUV_OK);
+                // An invalid time step is an error that changes nothing.
+                for bad_dt in [0.0, -dt, T::NAN, T::INFINITY] {
+                    let mut cmd = $Cmd::default();
+                    let x = meas(31);
+                    assert_eq!($step(cp, x.as_ptr(), bad_dt, &mut cmd, n), AUV_E_TIME_STEP);
+                    assert_eq!(cmd, $Cmd::default());
+                }
+                assert_eq!(tick(Some(meas(31)), dt).0, AUV_OK);
+                // A bad policy is rejected by name; the previous one is kept.
+                let mut bad = cfg;
+                bad.timeout = -1.0;
+                let mut bad_gap = cfg;
+                bad_gap.gap_limit = T::NAN;
+                let mut bad_safe = cfg;
+                let mut inf_cmd = bad_safe.safe_command;
+                inf_cmd.$fld = T::INFINITY;
+                bad_safe.safe_command = inf_cmd;
+                for (cfg, name) in [
+                    (bad, "timeout"),
+                    (bad_gap, "gap_limit"),
+                    (bad_safe, "safe_command"),
+                ] {
+                    assert_eq!($configure(cp, &cfg), AUV_E_CONFIG);
+                    assert_eq!(field($error_field(cp)), name);
+                }
+                assert_eq!(tick(Some(meas(32)), dt).0, AUV_OK);
+                for _ in 0..6 {
+                    tick(None, dt);
+                }
+                assert_eq!(tick(None, dt), (AUV_STALE, $safe.into()));
+                // Anti-windup: the applied command (here half the commanded
+                // one) reaches the controller as the core's does.
+                let (_, cmd) = tick(Some(meas(40)), dt);
+                let half = |v: T| 0.5 * v;
+                let mut applied = cmd;
+                applied.$fld = half(applied.$fld);
+                assert_eq!($observe(cp, &cmd, &applied), AUV_OK);
+                sup.borrow_mut()
+                    .observe_applied(&cmd.into(), &applied.into());
+                assert_eq!(tick(Some(meas(41)), dt).0, AUV_OK);
+                // Bumpless start: the held command is the applied one.
+                let x = meas(50);
+                assert_eq!($start(cp, x.as_ptr(), &applied), AUV_OK);
+                sup.borrow_mut()
+                    .start_from(&SVector::from(x), applied.into())
+                    .unwrap();
+                assert_eq!(tick(None, dt), (AUV_HOLD, applied));
+                assert_eq!(tick(Some(meas(51)), dt).0, AUV_OK);
+                let mut bad_x = meas(52);
+                bad_x[0] = T::NAN;
+                assert_eq!($start(cp, bad_x.as_ptr(), &applied), AUV_E_NON_FINITE_STATE);
+                assert_eq!(tick(Some(meas(52)), dt).0, AUV_OK);
+                // Reset: back to the start for both.
+                assert_eq!($reset(cp), AUV_OK);
+                sup.borrow_mut().reset();
+                assert_eq!(tick(None, dt), (AUV_HOLD, $safe.into()));
+                for i in 0..5 {
+                    assert_eq!(tick(Some(meas(i)), dt).0, AUV_OK);
+                }
+            }
+        }
+    };
+}
+
+fn dynamic_core_f64() -> Backstepping<Polynomial, f64> {
+    Backstepping::new(Infante::infante(), Polynomial::table_i(), Gains2::LS07, 0.0).unwrap()
+}
+
+fn table_i_f32() -> Polynomial<f32> {
+    Polynomial::<f32>::new(
+        &[0.0, 0.866, -0.02, 1e-5, 1.5e-6],
+        &[0.0, 0.5, -5e-4, 1e-5, 1e-7],
+    )
+    .unwrap()
+}
+
+fn infante_f32() -> Infante<f32> {
+    Infante::<f32>::new(auv_core::model::InfanteParams::INFANTE.cast()).unwrap()
+}
+
+fn dynamic_core_f32() -> Backstepping<Polynomial<f32>, f32> {
+    Backstepping::new(infante_f32(), table_i_f32(), Gains2::LS07.cast(), 0.0).unwrap()
+}
+
+fn robust_config<T: auv_core::Real>(anti_windup: bool) -> RobustConfig<T> {
+    let gains = Gains2 {
+        u_d: 2.0,
+        ..Gains2::LS07
+    };
+    let mut cfg = RobustConfig::new(
+        gains.cast(),
+        LJ08_Q_BOUNDS.map(auv_core::cast_array),
+        auv_core::cast_array(DEFAULT_LAMBDA_P),
+        auv_core::cast_array(DEFAULT_LAMBDA_D),
+    );
+    cfg.anti_windup = anti_windup;
+    cfg
+}
+
+fn fuzzy_core<T: auv_core::Real>() -> AdaptiveFuzzy<Line3<T>, T> {
+    let line = Line3::new([0.0, 5.0, 50.0].map(T::c), [1.0, 0.0, 0.0].map(T::c)).unwrap();
+    AdaptiveFuzzy::new(line, FuzzyConfig::PRACTICAL.cast(), T::c(0.0)).unwrap()
+}
+
+fn no_tweak<C>(_: &mut C) {}
+
+/// The robust controller without anti-windup (`anti_windup` = 0): the
+/// applied command is then ignored, as by the core's unprotected law.
+fn robust_no_anti_windup<T: auv_core::Real>(cfg: &mut AuvRobustConfig<T>) {
+    cfg.anti_windup = 0;
+}
+
+fault_policy_test!(
+    dynamic_f64_fault_policy_is_the_supervisors,
+    f64,
+    6,
+    X0,
+    AuvDynamicF64,
+    AUV_DYNAMIC_F64_WORDS,
+    AuvForces2F64,
+    auv_dynamic_f64_default_config,
+    auv_dynamic_f64_init,
+    auv_dynamic_f64_configure,
+    auv_dynamic_f64_step,
+    auv_dynamic_f64_reset,
+    auv_dynamic_f64_observe_applied,
+    auv_dynamic_f64_start_from,
+    auv_dynamic_f64_error_field,
+    dynamic_core_f64(),
+    Forces2 {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+fault_policy_test!(
+    dynamic_f32_fault_policy_is_the_supervisors,
+    f32,
+    6,
+    X0.map(|v| v as f32),
+    AuvDynamicF32,
+    AUV_DYNAMIC_F32_WORDS,
+    AuvForces2F32,
+    auv_dynamic_f32_default_config,
+    auv_dynamic_f32_init,
+    auv_dynamic_f32_configure,
+    auv_dynamic_f32_step,
+    auv_dynamic_f32_reset,
+    auv_dynamic_f32_observe_applied,
+    auv_dynamic_f32_start_from,
+    auv_dynamic_f32_error_field,
+    dynamic_core_f32(),
+    Forces2::<f32> {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+fault_policy_test!(
+    robust_f64_fault_policy_is_the_supervisors,
+    f64,
+    6,
+    X0,
+    AuvRobustF64,
+    AUV_ROBUST_F64_WORDS,
+    AuvForces2F64,
+    auv_robust_f64_default_config,
+    auv_robust_f64_init,
+    auv_robust_f64_configure,
+    auv_robust_f64_step,
+    auv_robust_f64_reset,
+    auv_robust_f64_observe_applied,
+    auv_robust_f64_start_from,
+    auv_robust_f64_error_field,
+    Robust::new(
+        Infante::infante(),
+        Polynomial::table_i(),
+        robust_config(true),
+        0.0
+    )
+    .unwrap(),
+    Forces2 {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+fault_policy_test!(
+    robust_f32_fault_policy_is_the_supervisors,
+    f32,
+    6,
+    X0.map(|v| v as f32),
+    AuvRobustF32,
+    AUV_ROBUST_F32_WORDS,
+    AuvForces2F32,
+    auv_robust_f32_default_config,
+    auv_robust_f32_init,
+    auv_robust_f32_configure,
+    auv_robust_f32_step,
+    auv_robust_f32_reset,
+    auv_robust_f32_observe_applied,
+    auv_robust_f32_start_from,
+    auv_robust_f32_error_field,
+    Robust::new(infante_f32(), table_i_f32(), robust_config(true), 0.0).unwrap(),
+    Forces2::<f32> {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+fault_policy_test!(
+    robust_f64_without_anti_windup_is_the_cores,
+    f64,
+    6,
+    X0,
+    AuvRobustF64,
+    AUV_ROBUST_F64_WORDS,
+    AuvForces2F64,
+    auv_robust_f64_default_config,
+    auv_robust_f64_init,
+    auv_robust_f64_configure,
+    auv_robust_f64_step,
+    auv_robust_f64_reset,
+    auv_robust_f64_observe_applied,
+    auv_robust_f64_start_from,
+    auv_robust_f64_error_field,
+    Robust::new(
+        Infante::infante(),
+        Polynomial::table_i(),
+        robust_config(false),
+        0.0
+    )
+    .unwrap(),
+    Forces2 {
+        f: 10.0,
+        gamma: -1.0
+    },
+    robust_no_anti_windup,
+    gamma
+);
+fault_policy_test!(
+    fuzzy_f64_fault_policy_is_the_supervisors,
+    f64,
+    10,
+    X0_3,
+    AuvFuzzyF64,
+    AUV_FUZZY_F64_WORDS,
+    AuvForces3F64,
+    auv_fuzzy_f64_default_config,
+    auv_fuzzy_f64_init,
+    auv_fuzzy_f64_configure,
+    auv_fuzzy_f64_step,
+    auv_fuzzy_f64_reset,
+    auv_fuzzy_f64_observe_applied,
+    auv_fuzzy_f64_start_from,
+    auv_fuzzy_f64_error_field,
+    fuzzy_core::<f64>(),
+    Forces3 {
+        tau_u: 5.0,
+        tau_q: 0.5,
+        tau_r: -0.5
+    },
+    no_tweak,
+    tau_r
+);
+fault_policy_test!(
+    fuzzy_f32_fault_policy_is_the_supervisors,
+    f32,
+    10,
+    X0_3.map(|v| v as f32),
+    AuvFuzzyF32,
+    AUV_FUZZY_F32_WORDS,
+    AuvForces3F32,
+    auv_fuzzy_f32_default_config,
+    auv_fuzzy_f32_init,
+    auv_fuzzy_f32_configure,
+    auv_fuzzy_f32_step,
+    auv_fuzzy_f32_reset,
+    auv_fuzzy_f32_observe_applied,
+    auv_fuzzy_f32_start_from,
+    auv_fuzzy_f32_error_field,
+    fuzzy_core::<f32>(),
+    Forces3::<f32> {
+        tau_u: 5.0,
+        tau_q: 0.5,
+        tau_r: -0.5
+    },
+    no_tweak,
+    tau_r
+);
+
+/// `anti_windup` takes 0 or 1; another value is rejected by name.
+#[test]
+fn robust_anti_windup_flag_is_validated() {
+    let mut cfg = MaybeUninit::uninit();
+    let mut c = Box::new(AuvRobustF64 {
+        opaque: [0; AUV_ROBUST_F64_WORDS],
+    });
+    // SAFETY: valid storage and pointers.
+    unsafe {
+        assert_eq!(auv_robust_f64_default_config(cfg.as_mut_ptr()), AUV_OK);
+        let mut cfg = cfg.assume_init();
+        assert_eq!(cfg.anti_windup, 1);
+        assert_eq!(auv_robust_f64_init(&mut *c), AUV_OK);
+        cfg.anti_windup = 2;
+        assert_eq!(auv_robust_f64_configure(&mut *c, &cfg), AUV_E_CONFIG);
+        assert_eq!(field(auv_robust_f64_error_field(&*c)), "anti_windup");
     }
 }

@@ -52,7 +52,8 @@ fn c_example_runs_a_converging_closed_loop() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     println!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "the C closed loop failed");
-    assert!(stdout.contains("ticks 6000"), "{stdout}");
+    // 6000 ticks, the law run on all but the one whose measurement dropped.
+    assert!(stdout.contains("ticks 5999"), "{stdout}");
     // docs/firmware.md: below 1e-6 m over the last 10 s.
     let worst: f64 = stdout
         .rsplit("last 10 s ")

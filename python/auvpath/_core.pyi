@@ -47,8 +47,8 @@ __all__ = [
     "presets",
     "simulate_2d",
     "simulate_3d",
-    "simulate_batch_2d",
     "simulate_6dof",
+    "simulate_batch_2d",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.

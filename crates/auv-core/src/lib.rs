@@ -157,6 +157,7 @@ mod macros {
 
 pub mod control;
 pub mod error;
+pub mod f32math;
 pub mod guidance;
 pub mod integrate;
 pub mod math;

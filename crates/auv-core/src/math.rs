@@ -6,29 +6,32 @@
 //! methods (simba): with `std` they are the inherent `f32`/`f64` methods of
 //! the standard library (so the `f64` results are bit for bit those of
 //! `x.sin()` etc.), without `std` they come from `libm` (nalgebra's `libm`
-//! feature, always enabled by this crate).
+//! feature, always enabled by this crate). In `f32`, sin, cos, sin_cos, tan
+//! and hypot are [`crate::f32math`]'s instead, on every target: `libm`'s
+//! single-precision versions compute in `f64`. Every call site of the crate
+//! goes through this module (never `x.sin()` on a generic scalar).
 
 use crate::Real;
 
 /// sin x.
 #[inline(always)]
 pub fn sin<T: Real>(x: T) -> T {
-    x.sin()
+    x.sin_r()
 }
 /// cos x.
 #[inline(always)]
 pub fn cos<T: Real>(x: T) -> T {
-    x.cos()
+    x.cos_r()
 }
 /// (sin x, cos x).
 #[inline(always)]
 pub fn sin_cos<T: Real>(x: T) -> (T, T) {
-    x.sin_cos()
+    x.sin_cos_r()
 }
 /// tan x.
 #[inline(always)]
 pub fn tan<T: Real>(x: T) -> T {
-    x.tan()
+    x.tan_r()
 }
 /// atan x.
 #[inline(always)]
@@ -48,7 +51,7 @@ pub fn sqrt<T: Real>(x: T) -> T {
 /// √(x² + y²) without overflow.
 #[inline(always)]
 pub fn hypot<T: Real>(x: T, y: T) -> T {
-    x.hypot(y)
+    x.hypot_r(y)
 }
 /// tanh x.
 #[inline(always)]

@@ -7,9 +7,12 @@
 //! Elementary functions (sin, cos, atan2, sqrt, tanh, …) come from nalgebra's
 //! [`RealField`] (simba: `std` when enabled, `libm`
 //! otherwise), so every formula is written once for both precisions and for
-//! `no_std` targets.
+//! `no_std` targets — except sin, cos, sin_cos, tan and hypot in `f32`, which
+//! are [`crate::f32math`]'s on every target (`libm`'s evaluate in `f64`,
+//! soft-float calls on a single-precision FPU). Call them through
+//! [`crate::math`].
 
-use nalgebra::RealField;
+use nalgebra::{ComplexField, RealField};
 
 mod sealed {
     pub trait Sealed {}
@@ -49,6 +52,18 @@ pub trait Real:
 
     /// Whether the value is NaN.
     fn is_nan(self) -> bool;
+
+    /// sin x: `f64` nalgebra's (std or `libm`), `f32` [`crate::f32math`]
+    /// (computed in `f32` only). Use [`crate::math::sin`].
+    fn sin_r(self) -> Self;
+    /// cos x (as [`Real::sin_r`]). Use [`crate::math::cos`].
+    fn cos_r(self) -> Self;
+    /// (sin x, cos x) (as [`Real::sin_r`]). Use [`crate::math::sin_cos`].
+    fn sin_cos_r(self) -> (Self, Self);
+    /// tan x (as [`Real::sin_r`]). Use [`crate::math::tan`].
+    fn tan_r(self) -> Self;
+    /// √(x² + y²) (as [`Real::sin_r`]). Use [`crate::math::hypot`].
+    fn hypot_r(self, y: Self) -> Self;
 }
 
 impl Real for f32 {
@@ -62,7 +77,7 @@ impl Real for f32 {
     }
     #[inline(always)]
     fn to_f64(self) -> f64 {
-        self as f64
+        widen(self)
     }
     #[inline(always)]
     fn from_count(n: usize) -> Self {
@@ -72,6 +87,56 @@ impl Real for f32 {
     fn is_nan(self) -> bool {
         f32::is_nan(self)
     }
+    #[inline(always)]
+    fn sin_r(self) -> Self {
+        crate::f32math::sin(self)
+    }
+    #[inline(always)]
+    fn cos_r(self) -> Self {
+        crate::f32math::cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_r(self) -> (Self, Self) {
+        crate::f32math::sin_cos(self)
+    }
+    #[inline(always)]
+    fn tan_r(self) -> Self {
+        crate::f32math::tan(self)
+    }
+    #[inline(always)]
+    fn hypot_r(self, y: Self) -> Self {
+        crate::f32math::hypot(self, y)
+    }
+}
+
+/// `x as f64` by integer operations on the bits (exact; a NaN quieted, its
+/// payload kept, as x86-64's and ARM's conversions do):
+/// on a single-precision FPU the cast is a call to the soft-float helper
+/// `__aeabi_f2d`, which an `f32` firmware image must not link (the error
+/// payloads of the run-time failures are `f64`).
+#[inline]
+fn widen(x: f32) -> f64 {
+    let b = x.to_bits();
+    let sign = ((b >> 31) as u64) << 63;
+    let exp = (b >> 23) & 0xff;
+    let man = (b & 0x7f_ffff) as u64;
+    let bits = if exp == 0xff {
+        // ±∞ and NaN: all-ones exponent, the payload shifted to the top,
+        // a NaN made quiet (as the hardware conversion does).
+        let quiet = if man != 0 { 1 << 51 } else { 0 };
+        sign | (0x7ff << 52) | (man << 29) | quiet
+    } else if exp != 0 {
+        sign | (((exp + 1023 - 127) as u64) << 52) | (man << 29)
+    } else if man == 0 {
+        sign
+    } else {
+        // Subnormal: x = man·2⁻¹⁴⁹, normal in f64.
+        let shift = man.leading_zeros() - 40; // puts the leading 1 at bit 23
+        let m = (man << shift) & 0x7f_ffff;
+        let e = 1023 - 126 - shift as u64;
+        sign | (e << 52) | (m << 29)
+    };
+    f64::from_bits(bits)
 }
 
 impl Real for f64 {
@@ -95,6 +160,26 @@ impl Real for f64 {
     fn is_nan(self) -> bool {
         f64::is_nan(self)
     }
+    #[inline(always)]
+    fn sin_r(self) -> Self {
+        ComplexField::sin(self)
+    }
+    #[inline(always)]
+    fn cos_r(self) -> Self {
+        ComplexField::cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_r(self) -> (Self, Self) {
+        ComplexField::sin_cos(self)
+    }
+    #[inline(always)]
+    fn tan_r(self) -> Self {
+        ComplexField::tan(self)
+    }
+    #[inline(always)]
+    fn hypot_r(self, y: Self) -> Self {
+        ComplexField::hypot(self, y)
+    }
 }
 
 /// A scalar converted to the other precision (through `f64`: exact when
@@ -115,8 +200,27 @@ mod tests {
     use super::Real;
 
     fn unit_circle<T: Real>(a: f64) -> T {
-        let (s, c) = T::c(a).sin_cos();
+        let (s, c) = crate::math::sin_cos(T::c(a));
         s * s + c * c
+    }
+
+    #[test]
+    fn widening_is_the_cast() {
+        let special = [
+            0.0_f32,
+            -0.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+        ];
+        let subnormals = (0..23).map(|k| f32::from_bits((1 << k) | 1));
+        let sweep = (0..u32::MAX).step_by(65_537).map(f32::from_bits);
+        for x in special.into_iter().chain(subnormals).chain(sweep) {
+            for y in [x, -x] {
+                assert_eq!(super::widen(y).to_bits(), (y as f64).to_bits(), "{y:e}");
+            }
+        }
     }
 
     #[test]

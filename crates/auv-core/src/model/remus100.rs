@@ -554,7 +554,7 @@ impl<T: Real> Horizontal3<T> {
         let z = T::zero();
         let (psi, u, v, r) = (x[2], x[3], x[4], x[5]);
         let c = self.vehicle.current;
-        let (s, co) = psi.sin_cos();
+        let (s, co) = crate::math::sin_cos(psi);
         // ν_c = R_z(ψ)ᵀ V_c (horizontal part; the vertical current is dropped in the plane).
         let (uc, vc) = (co * c[0] + s * c[1], -s * c[0] + co * c[1]);
         let nu_r = Vector6::new(u - uc, v - vc, z, z, z, r);

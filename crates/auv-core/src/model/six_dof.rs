@@ -63,9 +63,9 @@ pub fn skew<T: Real>(a: &Vector3<T>) -> Matrix3<T> {
 
 /// R(Θ) = R_z(ψ) R_y(θ) R_x(φ): body to NED (Fossen eq. 2.18).
 pub fn rotation<T: Real>(phi: T, theta: T, psi: T) -> Matrix3<T> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = psi.sin_cos();
+    let (sf, cf) = crate::math::sin_cos(phi);
+    let (st, ct) = crate::math::sin_cos(theta);
+    let (sp, cp) = crate::math::sin_cos(psi);
     Matrix3::new(
         cp * ct,
         -sp * cf + cp * st * sf,
@@ -107,7 +107,7 @@ impl<T: Real> LiftDrag<T> {
         let cd = self.cd0 + cl * cl / (T::pi() * self.oswald * self.aspect_ratio);
         let q = T::c(0.5) * rho * speed * speed * self.area;
         let (f_d, f_l) = (q * cd, q * cl);
-        let (sa, ca) = alpha.sin_cos();
+        let (sa, ca) = crate::math::sin_cos(alpha);
         (-ca * f_d + sa * f_l, -sa * f_d - ca * f_l)
     }
 }
@@ -571,8 +571,8 @@ impl<T: Real> SixDof<T> {
     /// g(η): restoring forces of W at r_G and B at r_B (Fossen eq. 4.6).
     pub fn restoring(&self, phi: T, theta: T) -> Vector6<T> {
         let p = &self.params;
-        let (sf, cf) = phi.sin_cos();
-        let (st, ct) = theta.sin_cos();
+        let (sf, cf) = crate::math::sin_cos(phi);
+        let (st, ct) = crate::math::sin_cos(theta);
         let (w, b) = (p.weight, p.buoyancy);
         let (g, bb) = (&p.r_g, &p.r_b);
         let mx = g[0] * w - bb[0] * b;
@@ -670,8 +670,8 @@ impl<T: Real> SixDof<T> {
         let nu_c_dot = -w.cross(&nu_c);
         let v = Vector3::new(x[6], x[7], x[8]);
         let pos = r * v;
-        let (sf, cf) = phi.sin_cos();
-        let (st, ct) = theta.sin_cos();
+        let (sf, cf) = crate::math::sin_cos(phi);
+        let (st, ct) = crate::math::sin_cos(theta);
         let (p, q, rr) = (x[9], x[10], x[11]);
         let tt = st / ct;
         let mut d = State6::zeros();

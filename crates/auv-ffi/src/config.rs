@@ -434,3 +434,39 @@ pub type AuvForces2F32 = AuvForces2<f32>;
 pub type AuvForces3F64 = AuvForces3<f64>;
 /// `AuvForces3` in f32.
 pub type AuvForces3F32 = AuvForces3<f32>;
+
+/// `v as f64` by integer arithmetic: a C option value (an unknown enum
+/// constant) reported in an error payload. On a single-precision FPU the
+/// cast is the soft-double helper `__aeabi_ui2d`, which an f32 firmware image
+/// must not link; every u32 is exact in f64, so the bits are assembled
+/// directly: exponent e = ⌊log2 v⌋, mantissa the bits below the leading one.
+pub(crate) fn u32_to_f64(v: u32) -> f64 {
+    if v == 0 {
+        return 0.0;
+    }
+    let e = 31 - v.leading_zeros(); // 0..=31
+    let mantissa = ((v as u64) << (52 - e)) & ((1u64 << 52) - 1);
+    f64::from_bits(((1023 + e as u64) << 52) | mantissa)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::u32_to_f64;
+
+    #[test]
+    fn u32_to_f64_is_the_cast() {
+        let mut v: u32 = 1;
+        for k in 0..200_000u32 {
+            for x in [
+                k,
+                v,
+                v.wrapping_sub(1),
+                u32::MAX - k,
+                k.wrapping_mul(2_654_435_761),
+            ] {
+                assert_eq!(u32_to_f64(x).to_bits(), (x as f64).to_bits(), "{x}");
+            }
+            v = v.rotate_left(1) ^ k;
+        }
+    }
+}

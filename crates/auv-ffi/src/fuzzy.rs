@@ -251,7 +251,7 @@ impl<T: Prec> AuvFuzzyConfig<T> {
                 "",
                 Error::OutOfRange {
                     field,
-                    value: value as f64,
+                    value: crate::config::u32_to_f64(value),
                     allowed: "one of its AUV_* constants",
                 },
             ))

@@ -241,7 +241,7 @@ impl<T: Prec> AuvDoPanConfig<T> {
                     "",
                     Error::OutOfRange {
                         field: "disturbance",
-                        value: v as f64,
+                        value: crate::config::u32_to_f64(v),
                         allowed: "one of the AUV_DISTURBANCE_* constants",
                     },
                 ))

@@ -127,7 +127,7 @@ const _: () = assert!(align_of::<state::State<RobustSlot<f32>>>() <= align_of::<
 fn enum_error(field: &'static str, value: u32) -> Error {
     Error::OutOfRange {
         field,
-        value: value as f64,
+        value: crate::config::u32_to_f64(value),
         allowed: "one of its AUV_ROBUST_* constants",
     }
 }
@@ -170,7 +170,7 @@ impl<T: Prec> AuvRobustConfig<T> {
                         "",
                         Error::OutOfRange {
                             field: "anti_windup",
-                            value: v as f64,
+                            value: crate::config::u32_to_f64(v),
                             allowed: "0 or 1",
                         },
                     ))

@@ -568,8 +568,8 @@ MIXED = [
     ),
     (
         {"path": {"kind": "line", "start": [0, 0], "heading": 0.0}, "disturbance": {"kind": "z21"}},
-        "disturbance",
-        "3-D scenarios",
+        "disturbance.kind",
+        "3-D plant only",
     ),
     ({"path": {"kind": "line", "start": [0, 0], "heading": 0.0}, "initial": {"z": 1.0}}, "initial.z", "do_pan"),
     (

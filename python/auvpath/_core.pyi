@@ -21,6 +21,7 @@ __all__ = [
     "COLUMNS_2D",
     "COLUMNS_3D",
     "Circle",
+    "Current",
     "Disturbance",
     "DoPan",
     "DoPanPlant",
@@ -286,6 +287,22 @@ class RobustController:
     def d_of(model: Infante) -> list[float]:
         """d = [m_u, X_uu, X_vv] of a model."""
 
+@final
+class Current:
+    """An ocean current for the 2-D plants (SPEC section 13), inertial frame, m/s:
+    the plants' u, v stay water-relative, the kinematics add the current.
+    Build with the static methods."""
+
+    @staticmethod
+    def constant(velocity: Sequence[float]) -> Current:
+        """A constant current (vx, vy), m/s."""
+    @staticmethod
+    def series(t: Sequence[float], velocity: Sequence[Sequence[float]]) -> Current:
+        """A current sampled at the times ``t`` (increasing), linearly
+        interpolated, held outside."""
+    def velocity(self, t: float) -> list[float]:
+        """V_c(t), m/s."""
+
 def simulate_2d(
     plant: Infante | InfanteRich,
     controller: KinematicController | DynamicController | RobustController,
@@ -293,8 +310,10 @@ def simulate_2d(
     dt: float,
     duration: float,
     substeps: int = 1,
+    current: Current | None = None,
 ) -> dict[str, Any]:
-    """Whole run with the GIL released.
+    """Whole run with the GIL released; in the ``current`` if given (else
+    still water).
 
     Keys: the float64 arrays of :data:`COLUMNS_2D` (t, x, y, psi, u, v, r, mu,
     s1, y1, psi_e, delta, F, Gamma, eps, V, vt, denominator), ``psi_wraps``
@@ -372,9 +391,13 @@ class Disturbance:
     def series(t: Sequence[float], values: Sequence[Sequence[float]]) -> Disturbance:
         """Generalized forces (tau_du, tau_dv, tau_dw, tau_dq, tau_dr) at the
         times ``t`` (increasing), linearly interpolated, held outside."""
+    @staticmethod
+    def current_series(t: Sequence[float], velocity: Sequence[Sequence[float]]) -> Disturbance:
+        """An ocean current (inertial NED, m/s) sampled at the times ``t``
+        (increasing), linearly interpolated, held outside."""
     @property
     def kind(self) -> str:
-        """The kind: "none", "z21", "current" or "series"."""
+        """The kind: "none", "z21", "current", "series" or "current_series"."""
     def forces(self, t: float, vehicle: DoPan) -> list[float]:
         """The five generalized disturbance forces at time ``t`` on ``vehicle``."""
 

@@ -47,16 +47,26 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sc = load_scenario(scenario, **overrides)
     built = sc.build()
     sim = sc["simulation"]
-    run = _core.simulate_3d if sc.dimension == 3 else _core.simulate_2d
     try:
-        output = run(
-            built.plant,  # type: ignore[arg-type]
-            built.controller,  # type: ignore[arg-type]
-            built.initial,
-            sim["dt"],
-            sim["duration"],
-            sim["substeps"],
-        )
+        if sc.dimension == 3:
+            output = _core.simulate_3d(
+                built.plant,  # type: ignore[arg-type]
+                built.controller,  # type: ignore[arg-type]
+                built.initial,
+                sim["dt"],
+                sim["duration"],
+                sim["substeps"],
+            )
+        else:
+            output = _core.simulate_2d(
+                built.plant,  # type: ignore[arg-type]
+                built.controller,  # type: ignore[arg-type]
+                built.initial,
+                sim["dt"],
+                sim["duration"],
+                sim["substeps"],
+                current=built.current,
+            )
     except ConfigError as e:
         raise requalify(e, "simulation") from None
     return Result.from_core(output, scenario=sc)

@@ -11,8 +11,8 @@ use auv_core::control::{
     RobustConfig, Variant,
 };
 use auv_core::model::{
-    Forces2, Infante, InfanteParams, InfanteRich, KinematicCommand, KinematicInfante, Plant,
-    RichTerms,
+    Current2, Forces2, InCurrent, Infante, InfanteParams, InfanteRich, KinematicCommand,
+    KinematicInfante, Plant, RichTerms, VelocitySeries,
 };
 use auv_core::path::{Circle, Frame2, Line, Path, Path2, Polynomial, Spline2};
 use auv_core::sim::{run, Outcome, SimConfig};
@@ -921,9 +921,68 @@ fn plant_arg(obj: &Bound<'_, PyAny>) -> PyResult<Plant2> {
     }
 }
 
+/// An ocean current for the 2-D plants (SPEC §13): inertial velocity, m/s.
+/// Build with `Current.constant(velocity)` or `Current.series(t, velocity)`.
+#[pyclass(name = "Current", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+struct PyCurrent {
+    inner: Current2,
+}
+
+#[pymethods]
+impl PyCurrent {
+    /// A constant current (V_cx, V_cy), m/s.
+    #[staticmethod]
+    fn constant(velocity: [f64; 2]) -> PyResult<Self> {
+        Ok(PyCurrent {
+            inner: Current2::constant(velocity).map_err(config_err)?,
+        })
+    }
+    /// A current sampled at times `t` (increasing), linearly interpolated, held outside.
+    #[staticmethod]
+    fn series(t: Vec<f64>, velocity: Vec<[f64; 2]>) -> PyResult<Self> {
+        let s = VelocitySeries::new(&t, &velocity).map_err(config_err)?;
+        Ok(PyCurrent {
+            inner: Current2::Series(s),
+        })
+    }
+    /// V_c(t), m/s.
+    fn velocity(&self, t: f64) -> [f64; 2] {
+        self.inner.velocity(t)
+    }
+}
+
+/// Run a controller on a plant, in the current if there is one (without
+/// one, the bare plant: bit-identical to a run before currents existed).
+fn run_in<P, C, S>(
+    plant: P,
+    current: Option<&Current2>,
+    ctrl: &mut C,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+    sink: S,
+) -> Outcome
+where
+    P: Plant<6, Input = C::Command>,
+    C: Controller<6>,
+    S: FnMut(&auv_core::sim::Sample<'_, 6, C>),
+{
+    match current {
+        None => run(&plant, ctrl, x0, cfg, sink),
+        Some(c) => {
+            let p = InCurrent {
+                plant,
+                current: c.clone(),
+            };
+            run(&p, ctrl, x0, cfg, sink)
+        }
+    }
+}
+
 /// Run a force-driven controller on either plant.
 fn run_forces<C, S>(
     plant: Plant2,
+    current: Option<&Current2>,
     ctrl: &mut C,
     x0: &Vector6<f64>,
     cfg: &SimConfig,
@@ -934,8 +993,8 @@ where
     S: FnMut(&auv_core::sim::Sample<'_, 6, C>),
 {
     match plant {
-        Plant2::Base(p) => run(&p, ctrl, x0, cfg, sink),
-        Plant2::Rich(p) => run(&p, ctrl, x0, cfg, sink),
+        Plant2::Base(p) => run_in(p, current, ctrl, x0, cfg, sink),
+        Plant2::Rich(p) => run_in(p, current, ctrl, x0, cfg, sink),
     }
 }
 
@@ -943,7 +1002,8 @@ where
 /// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
 /// The plant and controller passed in are not modified.
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None))]
+#[allow(clippy::too_many_arguments)]
 fn simulate_2d<'py>(
     py: Python<'py>,
     plant: &Bound<'py, PyAny>,
@@ -952,7 +1012,9 @@ fn simulate_2d<'py>(
     dt: f64,
     duration: f64,
     substeps: u32,
+    current: Option<PyRef<'py, PyCurrent>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let current: Option<Current2> = current.map(|c| c.inner.clone());
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
     let n = cfg.samples();
@@ -962,7 +1024,7 @@ fn simulate_2d<'py>(
         let mut ctrl = c.borrow().inner.clone();
         py.detach(move || {
             let mut rec = Record2::new(n, false);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
+            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
             });
             (rec, out)
@@ -972,7 +1034,7 @@ fn simulate_2d<'py>(
         let mut ctrl = c.borrow().inner.clone();
         py.detach(move || {
             let mut rec = Record2::new(n, true);
-            let out = run_forces(plant, &mut ctrl, &x0, &cfg, |s| {
+            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
                 rec.push_robust(s.controller);
             });
@@ -988,8 +1050,9 @@ fn simulate_2d<'py>(
         let kplant = KinematicInfante(base);
         py.detach(move || {
             let mut rec = Record2::new(n, false);
-            let out = run(
-                &kplant,
+            let out = run_in(
+                kplant,
+                current.as_ref(),
                 &mut ctrl,
                 &x0,
                 &cfg,
@@ -1021,6 +1084,7 @@ fn simulate_2d<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyInfante>()?;
+    m.add_class::<PyCurrent>()?;
     m.add_class::<PyPath>()?;
     m.add_class::<PyLine>()?;
     m.add_class::<PyCircle>()?;

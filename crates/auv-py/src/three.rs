@@ -11,7 +11,9 @@ use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
     FuzzySmc, Kinematic3Config,
 };
-use auv_core::model::{Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series};
+use auv_core::model::{
+    Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series, VelocitySeries,
+};
 use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Spline3};
 use auv_core::sim::{run, Outcome, SimConfig};
 use auv_core::RunError;
@@ -95,7 +97,8 @@ fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyD
 }
 
 /// A disturbance model of the 5-DOF plant. Build with the static methods
-/// `none()`, `z21(sudden)`, `current(velocity)`, `series(t, values)`.
+/// `none()`, `z21(sudden)`, `current(velocity)`, `series(t, values)`,
+/// `current_series(t, velocity)`.
 #[pyclass(name = "Disturbance", module = "auvpath._core", frozen)]
 #[derive(Clone)]
 pub struct PyDisturbance {
@@ -139,6 +142,15 @@ impl PyDisturbance {
         Ok(PyDisturbance {
             inner: Disturbance::Series(s),
             kind: "series",
+        })
+    }
+    /// An ocean current sampled at times `t` (inertial NED velocity rows, m/s), linearly interpolated.
+    #[staticmethod]
+    fn current_series(t: Vec<f64>, velocity: Vec<[f64; 3]>) -> PyResult<Self> {
+        let s = VelocitySeries::new(&t, &velocity).map_err(config_err)?;
+        Ok(PyDisturbance {
+            inner: Disturbance::CurrentSeries(s),
+            kind: "current_series",
         })
     }
     /// The kind name.

@@ -60,6 +60,10 @@ class Built(NamedTuple):
     #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
     #: ``units = "acceleration"``).
     model: _core.Infante | _core.DoPan
+    #: The ocean current of a 2-D run (``[disturbance] kind = "current"`` or
+    #: ``"current_series"``), or None (still water: the bare plant). In 3-D the
+    #: current is part of the plant (``DoPanPlant``).
+    current: _core.Current | None = None
 
 
 def requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
@@ -258,8 +262,22 @@ def _moving(initial: Mapping[str, float], three_d: bool) -> None:
         )
 
 
+def _current2(section: Mapping[str, Any]) -> _core.Current | None:
+    kind = section["kind"]
+
+    def make() -> _core.Current | None:
+        if kind == "current":
+            return _core.Current.constant(section["velocity"])
+        if kind == "current_series":
+            return _core.Current.series(section["t"], section["velocity"])
+        return None
+
+    return _qualified(make, "disturbance")
+
+
 def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     plant = errors.attempt(lambda: _plant2(data["vehicle"]))
+    current = errors.attempt(lambda: _current2(data["disturbance"]))
     model = errors.attempt(lambda: _model2(data))
     path = errors.attempt(lambda: _path2(data["path"]))
     controller = None
@@ -271,7 +289,7 @@ def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
         return None
     init = data["initial"]
     state = (init["x"], init["y"], init["psi"], init["u"], init["v"], init["r"])
-    return Built(plant, path, controller, state, model)
+    return Built(plant, path, controller, state, model, current)
 
 
 # ------------------------------------------------------------------ 3-D
@@ -294,6 +312,8 @@ def _disturbance(section: Mapping[str, Any]) -> _core.Disturbance:
             return _core.Disturbance.current(section["velocity"])
         if kind == "series":
             return _core.Disturbance.series(section["t"], section["values"])
+        if kind == "current_series":
+            return _core.Disturbance.current_series(section["t"], section["velocity"])
         return _core.Disturbance.none()
 
     return _qualified(make, "disturbance")

@@ -784,13 +784,67 @@ class SeriesDisturbance(_Disturbance):
     values: rows(5) = Field(description="[[tau_du, tau_dv, tau_dw, tau_dq, tau_dr], ...] at each time")
 
 
+class CurrentSeriesDisturbance(_Disturbance):
+    """An ocean current sampled over time, linearly interpolated (held outside the range)."""
+
+    noun_kind = "current_series"
+    kind: Literal["current_series"]
+    t: Numbers = Field(description="times, s (increasing)")
+    velocity: rows(3) = Field(description="[[vx, vy, vz], ...] inertial NED, m/s, at each time")
+
+
 DISTURBANCES: dict[str, type[_Disturbance]] = {
     "none": NoDisturbance,
     "z21": Z21Disturbance,
     "current": CurrentDisturbance,
     "series": SeriesDisturbance,
+    "current_series": CurrentSeriesDisturbance,
 }
-Disturbance = tagged("disturbance", "kind", DISTURBANCES)
+Disturbance = tagged(
+    "disturbance",
+    "kind",
+    DISTURBANCES,
+    elsewhere=lambda k: None,
+)
+
+
+class Current2Disturbance(_Disturbance):
+    """A constant ocean current in the plane (SPEC section 13): the plant's u, v stay
+    water-relative, the kinematics add the current."""
+
+    noun_kind = "current"
+    kind: Literal["current"]
+    velocity: Point2 = Field(description="[vx, vy], inertial frame, m/s")
+
+
+class CurrentSeries2Disturbance(_Disturbance):
+    """An ocean current in the plane sampled over time, linearly interpolated (held outside the range)."""
+
+    noun_kind = "current_series"
+    kind: Literal["current_series"]
+    t: Numbers = Field(description="times, s (increasing)")
+    velocity: rows(2) = Field(description="[[vx, vy], ...] inertial frame, m/s, at each time")
+
+
+#: The 2-D disturbances (members named ``kind/2d``: the 3-D section has its own ``current``).
+DISTURBANCES_2D: dict[str, type[_Disturbance]] = {
+    "none/2d": NoDisturbance,
+    "current/2d": Current2Disturbance,
+    "current_series/2d": CurrentSeries2Disturbance,
+}
+Disturbance2 = tagged(
+    "disturbance",
+    "kind",
+    DISTURBANCES_2D,
+    default="none",
+    elsewhere=lambda k: (
+        "a disturbance of the 3-D plant only (vehicle.model = 'do_pan'); the 2-D disturbances are "
+        "'none', 'current', 'current_series'"
+        if k in DISTURBANCES
+        else None
+    ),
+    tag=lambda value, kind: f"{kind}/2d" if f"{kind}/2d" in DISTURBANCES_2D else None,
+)
 
 # ------------------------------------------------------------------ initial state, simulation
 
@@ -893,17 +947,11 @@ class Scenario2D(_Scenario):
     vehicle: Vehicle2 = Field(default_factory=InfanteVehicle, description="the plant")
     path: Path2 = Field(description="the path to follow")
     controller: Controller2 = Field(default_factory=DynamicController, description="the controller")
+    disturbance: Disturbance2 = Field(
+        default_factory=NoDisturbance, description="the ocean current (the 2-D plants have no other disturbance)"
+    )
     initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
-
-    @classmethod
-    def unknown_key(cls, key: str, value: Any) -> str:
-        if key == "disturbance":
-            return (
-                ": a section of 3-D scenarios (vehicle.model = 'do_pan'); the 2-D plants have no "
-                "disturbance model; remove it"
-            )
-        return super().unknown_key(key, value)
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario2D:

@@ -46,6 +46,12 @@
 //!
 //! [`Series`] (feature `alloc`): the five generalized forces given at sample
 //! times, interpolated linearly and held constant outside the range.
+//! [`Disturbance::CurrentSeries`]: a current V_c(t) given the same way; the
+//! body-frame current then also changes with V_c itself:
+//!
+//! ```text
+//! ν̇_c = −ω_e × ν_c + R_IBᵀ V̇_c      (V̇_c the slope of the sampled segment)
+//! ```
 
 use super::do_pan::DoPan;
 use crate::error::{finite, Error};
@@ -53,7 +59,7 @@ use crate::math;
 use nalgebra::Vector3;
 
 #[cfg(feature = "alloc")]
-use alloc::vec::Vec;
+use super::current::{Table, VelocitySeries};
 
 /// c₀ + c₁ sin(ω t).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +114,11 @@ pub enum Disturbance {
     /// User-given generalized forces over time.
     #[cfg(feature = "alloc")]
     Series(Series),
+    /// An ocean current sampled over time (inertial NED, m/s), linearly
+    /// interpolated: as [`Disturbance::Current`] with V_c(t), and ν̇_c gains
+    /// R_IBᵀ V̇_c (see the module documentation).
+    #[cfg(feature = "alloc")]
+    CurrentSeries(VelocitySeries<3>),
 }
 
 impl Disturbance {
@@ -130,6 +141,8 @@ impl Disturbance {
     pub fn forces(&self, t: f64, vehicle: &DoPan) -> [f64; 5] {
         match self {
             Disturbance::None | Disturbance::Current { .. } => [0.0; 5],
+            #[cfg(feature = "alloc")]
+            Disturbance::CurrentSeries(_) => [0.0; 5],
             Disturbance::Z21 { sudden } => {
                 let mut d = Z21_BASE.eval(t);
                 if *sudden && t >= Z21_SUDDEN_WINDOW.0 && t <= Z21_SUDDEN_WINDOW.1 {
@@ -170,10 +183,7 @@ pub fn current_body_rate(nu_c: &Vector3<f64>, theta: f64, q: f64, r: f64) -> Vec
 /// the range. Evaluation is a binary search and does not allocate.
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug, PartialEq)]
-pub struct Series {
-    t: Vec<f64>,
-    values: Vec<[f64; 5]>,
-}
+pub struct Series(Table<5>);
 
 #[cfg(feature = "alloc")]
 impl Series {
@@ -187,66 +197,28 @@ impl Series {
     /// value; [`Error::OutOfRange`] (`"disturbance.t"`, the offending time)
     /// for times not strictly increasing.
     pub fn new(t: &[f64], values: &[[f64; 5]]) -> Result<Self, Error> {
-        if t.is_empty() {
-            return Err(Error::BadLength {
-                field: "disturbance.t",
-                len: 0,
-                allowed: "at least 1 sample",
-            });
-        }
-        if values.len() != t.len() {
-            return Err(Error::BadLength {
-                field: "disturbance.values",
-                len: values.len(),
-                allowed: "one row of 5 forces per sample time",
-            });
-        }
-        for &ti in t {
-            finite("disturbance.t", ti)?;
-        }
-        for w in t.windows(2) {
-            if !(w[1] > w[0]) {
-                return Err(Error::OutOfRange {
-                    field: "disturbance.t",
-                    value: w[1],
-                    allowed: "strictly increasing sample times",
-                });
-            }
-        }
-        for &v in values.iter().flatten() {
-            finite("disturbance.values", v)?;
-        }
-        Ok(Series {
-            t: t.to_vec(),
-            values: values.to_vec(),
-        })
+        Table::new(
+            t,
+            values,
+            "disturbance.values",
+            "one row of 5 forces per sample time",
+        )
+        .map(Series)
     }
 
     /// Sample times, s.
     pub fn times(&self) -> &[f64] {
-        &self.t
+        self.0.times()
     }
 
     /// Samples, one row per time.
     pub fn values(&self) -> &[[f64; 5]] {
-        &self.values
+        self.0.values()
     }
 
     /// The forces at time `t` (a NaN `t` gives the first sample).
     #[inline]
     pub fn eval(&self, t: f64) -> [f64; 5] {
-        let n = self.t.len();
-        if !(t > self.t[0]) {
-            return self.values[0];
-        }
-        if t >= self.t[n - 1] {
-            return self.values[n - 1];
-        }
-        // t_0 < t < t_{n−1}: the segment [t_i, t_{i+1}] holding t.
-        let i = self.t.partition_point(|&ti| ti <= t) - 1;
-        let (t0, t1) = (self.t[i], self.t[i + 1]);
-        let s = (t - t0) / (t1 - t0);
-        let (a, b) = (&self.values[i], &self.values[i + 1]);
-        core::array::from_fn(|k| a[k] + s * (b[k] - a[k]))
+        self.0.eval(t)
     }
 }

@@ -405,6 +405,16 @@ impl Plant<10> for DoPanPlant {
                 let c = current_body_rate(&nu_c, theta, q, r);
                 [a[0] + c[0], a[1] + c[1], a[2] + c[2], a[3], a[4]]
             }
+            #[cfg(feature = "alloc")]
+            Disturbance::CurrentSeries(series) => {
+                // As above with V_c(t); ν̇_c = −ω_e × ν_c + R_IBᵀ V̇_c.
+                let nu_c = current_body(&series.velocity(t), theta, psi);
+                let nu_r = [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2], q, r];
+                let a = veh.kinetics_at(theta, nu_r, &applied, &[0.0; 5]);
+                let c = current_body_rate(&nu_c, theta, q, r)
+                    + current_body(&series.acceleration(t), theta, psi);
+                [a[0] + c[0], a[1] + c[1], a[2] + c[2], a[3], a[4]]
+            }
             d => veh.kinetics_at(theta, [x[5], x[6], x[7], q, r], &applied, &d.forces(t, veh)),
         };
         let vel = veh.inertial_velocity(x);

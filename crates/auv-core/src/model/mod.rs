@@ -1,11 +1,15 @@
 //! Vehicle models (plants). A plant is pure: `derivative(&self, t, x, input)`
 //! with parameters validated at construction and inverse masses precomputed.
 
+pub mod current;
 pub mod disturbance;
 pub mod do_pan;
 pub mod infante;
 pub mod rich;
 
+#[cfg(feature = "alloc")]
+pub use current::VelocitySeries;
+pub use current::{ground_velocity_body, Current2, InCurrent};
 pub use disturbance::Disturbance;
 #[cfg(feature = "alloc")]
 pub use disturbance::Series;

@@ -1,0 +1,68 @@
+"""Ocean currents in the scenario format (SPEC section 13): ``[disturbance] kind =
+"current" | "current_series"`` in 2-D (velocity [vx, vy]) and 3-D."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from auvpath import Scenario, load_scenario, simulate
+from helpers import rejects
+
+LINE = {"kind": "line", "start": [0.0, 0.0], "heading": 0.0}
+
+
+def test_zero_current_changes_nothing():
+    """A zero current gives the arrays of the same run in still water (every
+    value equal; the plant in the current adds exactly 0 to the kinematics)."""
+    base = load_scenario("ls07_fig3_6").with_overrides(**{"simulation.duration": 20.0})
+    still = simulate(base)
+    zero = simulate(base.with_overrides(disturbance={"kind": "current", "velocity": [0.0, 0.0]}))
+    assert still.ok and zero.ok
+    for key, value in still.arrays.items():
+        np.testing.assert_array_equal(zero.arrays[key], value, err_msg=key)
+
+
+def test_a_current_moves_the_vehicle_and_a_sampled_one_matches_the_constant():
+    base = load_scenario("ls07_fig3_6").with_overrides(**{"simulation.duration": 20.0})
+    still = simulate(base)
+    cur = simulate(base.with_overrides(disturbance={"kind": "current", "velocity": [0.2, -0.1]}))
+    series = simulate(
+        base.with_overrides(
+            disturbance={"kind": "current_series", "t": [0.0, 100.0], "velocity": [[0.2, -0.1], [0.2, -0.1]]}
+        )
+    )
+    assert cur.ok and series.ok
+    assert np.max(np.abs(cur.arrays["y1"] - still.arrays["y1"])) > 1e-2
+    np.testing.assert_array_equal(series.arrays["x"], cur.arrays["x"])
+    np.testing.assert_array_equal(series.arrays["y1"], cur.arrays["y1"])
+
+
+def test_3d_current_series_runs():
+    sc = load_scenario("z21_case1_a_practical").with_overrides(
+        **{"simulation.duration": 2.0},
+        disturbance={"kind": "current_series", "t": [0.0, 10.0], "velocity": [[0.0, 0.0, 0.0], [0.0, 0.3, 0.0]]},
+    )
+    assert simulate(sc).ok
+
+
+def test_current_keys_are_checked():
+    rejects({"path": LINE, "disturbance": {"kind": "z21"}}, "disturbance.kind", "3-D plant only", "'current'")
+    rejects({"path": LINE, "disturbance": {"kind": "current", "velocity": [0.1, 0.2, 0.0]}}, "disturbance.velocity")
+    rejects(
+        {"path": LINE, "disturbance": {"kind": "current_series", "t": [0.0, 0.0], "velocity": [[0, 0], [0, 0]]}},
+        "disturbance.t",
+        "strictly increasing",
+    )
+    rejects({"path": LINE, "disturbance": {"kind": "current", "velocity": [0, 0], "speed": 1.0}}, "disturbance.speed")
+
+
+@pytest.mark.parametrize("kind", ["current", "current_series"])
+def test_current_sections_load(kind):
+    section = (
+        {"kind": kind, "velocity": [0.0, 0.3]}
+        if kind == "current"
+        else {"kind": kind, "t": [0.0, 1.0], "velocity": [[0.0, 0.3], [0.1, 0.3]]}
+    )
+    sc = Scenario({"path": LINE, "disturbance": section})
+    assert sc["disturbance.kind"] == kind
+    assert sc.build().current is not None

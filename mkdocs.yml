@@ -18,6 +18,7 @@ nav:
       - Robust (LJ08): controllers/robust.md
       - Adaptive fuzzy (Z21): controllers/fuzzy.md
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
+      - Line of sight (PLOS, ILOS, ALOS): controllers/los.md
   - Ocean currents: currents.md
   - Gallery: gallery.md
   - Python API: api.md

@@ -51,11 +51,20 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
             ('kind = "dynamic" (default)', "DynamicController"),
             ('kind = "kinematic"', "KinematicController"),
             ('kind = "robust"', "RobustController"),
+            ('kind = "los"', "LosController"),
             ("[controller.model]", "InfanteModel"),
             ("[controller.model_error]", "InfanteModelError"),
         ],
     ),
     ("[controller] (3-D)", []),  # filled from the schema: every kind and config
+    (
+        "[disturbance] (2-D)",
+        [
+            ('kind = "none" (default)', "NoDisturbance"),
+            ('kind = "current"', "Current2Disturbance"),
+            ('kind = "current_series"', "CurrentSeries2Disturbance"),
+        ],
+    ),
     (
         "[disturbance] (3-D)",
         [
@@ -63,6 +72,7 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
             ('kind = "z21"', "Z21Disturbance"),
             ('kind = "current"', "CurrentDisturbance"),
             ('kind = "series"', "SeriesDisturbance"),
+            ('kind = "current_series"', "CurrentSeriesDisturbance"),
         ],
     ),
     ("[initial]", [("2-D", "Initial2"), ("3-D", "Initial3")]),

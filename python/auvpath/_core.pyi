@@ -34,6 +34,7 @@ __all__ = [
     "KinematicController",
     "Line",
     "Line3",
+    "LosController",
     "Path",
     "Path3",
     "Polynomial",
@@ -218,6 +219,53 @@ class DynamicController:
         """Restore mu0."""
 
 @final
+class LosController:
+    """Line-of-sight guidance (SPEC section 12) with a yaw autopilot and the
+    LS07 surge law: ``step(state, dt) -> (F, Gamma)``.
+
+    ``guidance`` "plos", "ilos" or "alos"; ``form`` "heading" or "course"
+    (PLOS); ``lookahead`` Delta (m); ``kappa`` (ILOS); ``gamma`` (1/m^2),
+    ``beta_max`` (rad, ALOS); yaw autopilot ``k_psi``, ``k_r``, ``k_i``;
+    ``rate_filter`` T_f (s) of the r_d-dot filter; ``u_d``, ``k4`` (surge);
+    ``k2`` (virtual target).
+    """
+
+    def __new__(
+        cls,
+        model: Infante,
+        path: Path,
+        *,
+        guidance: str = "alos",
+        form: str = "heading",
+        lookahead: float = ...,
+        kappa: float = ...,
+        gamma: float = ...,
+        beta_max: float = ...,
+        k_psi: float = ...,
+        k_r: float = ...,
+        k_i: float = ...,
+        rate_filter: float = ...,
+        u_d: float = ...,
+        k4: float = ...,
+        k2: float = ...,
+        mu0: float = 0.0,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
+    @property
+    def diagnostics(self) -> dict[str, float]:
+        """Of the last tick: those of the other 2-D controllers (delta =
+        ssa(psi_d - psi_F), eps = r - r_d) plus psi_d, r_d, rdot_d, psi_tilde,
+        estimate."""
+    @property
+    def mu(self) -> float:
+        """The current virtual-target parameter."""
+    @property
+    def estimate(self) -> float:
+        """y_int (ILOS, m), beta_hat (ALOS, rad), 0 for PLOS."""
+    def reset(self) -> None:
+        """Restore mu0 and zero the estimate, the yaw integral and the filter."""
+
+@final
 class RobustController:
     """LJ08 robust hybrid adaptive/switching controller (SPEC section 6):
     ``step(state, dt) -> (F, Gamma)``.
@@ -305,7 +353,7 @@ class Current:
 
 def simulate_2d(
     plant: Infante | InfanteRich,
-    controller: KinematicController | DynamicController | RobustController,
+    controller: KinematicController | DynamicController | RobustController | LosController,
     initial: Sequence[float],
     dt: float,
     duration: float,
@@ -319,7 +367,9 @@ def simulate_2d(
     s1, y1, psi_e, delta, F, Gamma, eps, V, vt, denominator), ``psi_wraps``
     (int), plus ``status`` (str), ``message`` (str) and ``fail_step`` (int or
     None). With a RobustController also ``q_hat`` (N, 3), ``p_hat`` (N, 7),
-    ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
+    ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). With a
+    LosController also ``psi_d``, ``r_d`` and ``y_int`` (ILOS) or ``beta_hat``
+    (ALOS). The kinematic
     controller needs the Infante plant. A failed run never raises.
     """
 

@@ -7,8 +7,8 @@
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Projection, Q3Rule, Robust,
-    RobustConfig, Variant,
+    Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Los, LosConfig, LosDiagnostics,
+    LosGuidance, Projection, Q3Rule, Robust, RobustConfig, Variant,
 };
 use auv_core::model::{
     Current2, Forces2, InCurrent, Infante, InfanteParams, InfanteRich, KinematicCommand,
@@ -600,6 +600,110 @@ controller_class! {
     }
 }
 
+/// The LOS law from the scenario's `guidance` and (PLOS) `form`.
+fn parse_los_guidance(guidance: &str, form: &str) -> PyResult<LosGuidance> {
+    let g = match (guidance, form) {
+        ("plos", "heading") => LosGuidance::PlosHeading,
+        ("plos", "course") => LosGuidance::PlosCourse,
+        ("ilos", _) => LosGuidance::Ilos,
+        ("alos", _) => LosGuidance::Alos,
+        ("plos", _) => {
+            return Err(ConfigError::new_err((
+                format!("form = {form:?}: allowed \"heading\" or \"course\""),
+                "form",
+            )))
+        }
+        _ => {
+            return Err(ConfigError::new_err((
+                format!("guidance = {guidance:?}: allowed \"plos\", \"ilos\" or \"alos\""),
+                "guidance",
+            )))
+        }
+    };
+    Ok(g)
+}
+
+/// The name of the estimate column of a LOS run: `y_int` (ILOS), `beta_hat` (ALOS), none for PLOS.
+fn los_estimate_name(g: LosGuidance) -> Option<&'static str> {
+    match g {
+        LosGuidance::Ilos => Some("y_int"),
+        LosGuidance::Alos => Some("beta_hat"),
+        _ => None,
+    }
+}
+
+/// `LosConfig::DEFAULT`, for the signature defaults.
+const LOS: LosConfig = LosConfig::DEFAULT;
+
+controller_class! {
+    /// Line-of-sight guidance (PLOS, ILOS, ALOS; SPEC §12) with a yaw autopilot
+    /// and the surge law of LS07: `step(state, dt) -> (F, Gamma)`.
+    PyLos("LosController", Los<Path2>, LosDiagnostics, state = 6)
+    step -> (f64, f64) = |c| (c.f, c.gamma);
+    {
+        #[new]
+        #[pyo3(signature = (
+            model, path, *, guidance = "alos", form = "heading", lookahead = LOS.lookahead,
+            kappa = LOS.kappa, gamma = LOS.gamma, beta_max = LOS.beta_max, k_psi = LOS.k_psi,
+            k_r = LOS.k_r, k_i = LOS.k_i, rate_filter = LOS.rate_filter, u_d = LOS.u_d,
+            k4 = LOS.k4, k2 = LOS.k2, mu0 = 0.0
+        ))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            model: PyRef<'_, PyInfante>,
+            path: PyRef<'_, PyPath>,
+            guidance: &str,
+            form: &str,
+            lookahead: f64,
+            kappa: f64,
+            gamma: f64,
+            beta_max: f64,
+            k_psi: f64,
+            k_r: f64,
+            k_i: f64,
+            rate_filter: f64,
+            u_d: f64,
+            k4: f64,
+            k2: f64,
+            mu0: f64,
+        ) -> PyResult<Self> {
+            let cfg = LosConfig {
+                guidance: parse_los_guidance(guidance, form)?,
+                lookahead, kappa, gamma, beta_max, k_psi, k_r, k_i, rate_filter, u_d, k4, k2,
+            };
+            Los::new(model.inner, path.inner.clone(), cfg, mu0)
+                .map(Self::wrap)
+                .map_err(config_err)
+        }
+
+        /// Diagnostics of the last tick: those of every 2-D controller (`delta`
+        /// = ssa(psi_d - psi_F), `eps` = r - r_d) plus psi_d, r_d, rdot_d,
+        /// psi_tilde, estimate.
+        #[getter]
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let d = diagnostics_dict(py, &self.last.common)?;
+            d.set_item("psi_d", self.last.psi_d)?;
+            d.set_item("r_d", self.last.r_d)?;
+            d.set_item("rdot_d", self.last.rdot_d)?;
+            d.set_item("psi_tilde", self.last.psi_tilde)?;
+            d.set_item("estimate", self.last.estimate)?;
+            Ok(d)
+        }
+
+        /// The current virtual-target parameter μ.
+        #[getter]
+        fn mu(&self) -> f64 {
+            self.inner.mu()
+        }
+
+        /// y_int (ILOS, m), beta_hat (ALOS, rad), 0 for PLOS.
+        #[getter]
+        fn estimate(&self) -> f64 {
+            self.inner.estimate()
+        }
+    }
+}
+
 fn parse_variant(s: &str) -> PyResult<Variant> {
     match s {
         "paper" => Ok(Variant::Paper),
@@ -845,6 +949,8 @@ struct Record2 {
     d_hat: Vec<f64>,
     switches: [u64; 3],
     psi_wraps: u32,
+    /// ψ_d, r_d and the estimate of a LOS run (empty otherwise).
+    los: [Vec<f64>; 3],
 }
 
 impl Record2 {
@@ -863,6 +969,18 @@ impl Record2 {
             d_hat: cap(3),
             switches: [0; 3],
             psi_wraps: 0,
+            los: std::array::from_fn(|_| Vec::new()),
+        }
+    }
+    /// Reserve the LOS columns.
+    fn with_los(mut self, n: usize) -> Self {
+        self.los = std::array::from_fn(|_| Vec::with_capacity(n));
+        self
+    }
+    #[inline]
+    fn push_los(&mut self, d: &LosDiagnostics) {
+        for (c, v) in self.los.iter_mut().zip([d.psi_d, d.r_d, d.estimate]) {
+            c.push(v);
         }
     }
     #[inline]
@@ -1020,6 +1138,7 @@ fn simulate_2d<'py>(
     let n = cfg.samples();
     let plant = plant_arg(plant)?;
     let mut adaptive = false;
+    let mut los: Option<LosGuidance> = None;
     let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
         let mut ctrl = c.borrow().inner.clone();
         py.detach(move || {
@@ -1037,6 +1156,23 @@ fn simulate_2d<'py>(
             let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
                 rec.push_robust(s.controller);
+            });
+            (rec, out)
+        })
+    } else if let Ok(c) = controller.cast::<PyLos>() {
+        let mut ctrl = c.borrow().inner.clone();
+        los = Some(ctrl.config().guidance);
+        py.detach(move || {
+            let mut rec = Record2::new(n, false).with_los(n);
+            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
+                rec.push(
+                    s.t,
+                    s.state,
+                    s.command.f,
+                    s.command.gamma,
+                    &s.diagnostics.common,
+                );
+                rec.push_los(s.diagnostics);
             });
             (rec, out)
         })
@@ -1065,12 +1201,20 @@ fn simulate_2d<'py>(
         })
     } else {
         return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController or RobustController, got {}",
+            "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
             type_name(controller)
         )));
     };
     let rows = rec.cols[0].len();
+    let [psi_d, r_d, estimate] = rec.los;
     let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+    if let Some(g) = los {
+        d.set_item("psi_d", PyArray1::from_vec(py, psi_d))?;
+        d.set_item("r_d", PyArray1::from_vec(py, r_d))?;
+        if let Some(name) = los_estimate_name(g) {
+            d.set_item(name, PyArray1::from_vec(py, estimate))?;
+        }
+    }
     d.set_item("psi_wraps", rec.psi_wraps)?;
     if adaptive {
         d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
@@ -1085,6 +1229,7 @@ fn simulate_2d<'py>(
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyInfante>()?;
     m.add_class::<PyCurrent>()?;
+    m.add_class::<PyLos>()?;
     m.add_class::<PyPath>()?;
     m.add_class::<PyLine>()?;
     m.add_class::<PyCircle>()?;

@@ -8,8 +8,8 @@
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, Q3Rule, RobustConfig,
-    Variant,
+    FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, LosConfig, Q3Rule,
+    RobustConfig, Variant,
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
@@ -44,6 +44,17 @@ fn gains<'py>(py: Python<'py>, g: &Gains2) -> PyResult<Bound<'py, PyDict>> {
     Ok(dict!(py, {
         "u_d" => g.u_d, "k1" => g.k1, "k2" => g.k2, "k3" => g.k3, "k4" => g.k4, "k5" => g.k5,
         "k_delta" => g.k_delta, "psi_a" => g.psi_a,
+    }))
+}
+
+/// The 2-D LOS controller's defaults (`LosConfig::DEFAULT`).
+fn los<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let c = LosConfig::DEFAULT;
+    Ok(dict!(py, {
+        "guidance" => "alos", "form" => "heading",
+        "lookahead" => c.lookahead, "kappa" => c.kappa, "gamma" => c.gamma,
+        "beta_max" => c.beta_max, "k_psi" => c.k_psi, "k_r" => c.k_r, "k_i" => c.k_i,
+        "rate_filter" => c.rate_filter, "u_d" => c.u_d, "k4" => c.k4, "k2" => c.k2,
     }))
 }
 
@@ -197,6 +208,7 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         "controller" => dict!(py, {
             "ls07" => gains(py, &Gains2::LS07)?,
             "robust" => robust(py)?,
+            "los" => los(py)?,
             "fuzzy" => fuzzy_configs,
             "fsmc" => fsmc_configs,
         }),

@@ -72,7 +72,18 @@ class Result:
     d_hat          mixed   (N, 3) d-hat = [m_u, X_uu, X_vv]
     =============  ======  =====================================================
 
-    and the number of switches of each q-hat_i (:attr:`switches`).
+    and the number of switches of each q-hat_i (:attr:`switches`). The LOS
+    controller (``controller.kind = "los"``) adds
+
+    =============  ======  =====================================================
+    psi_d          rad     desired heading of the LOS guidance
+    r_d            rad/s   its rate psi_d-dot (analytic)
+    y_int          m       the ILOS integral state (``guidance = "ilos"``)
+    beta_hat       rad     the ALOS crab-angle estimate (``guidance = "alos"``)
+    =============  ======  =====================================================
+
+    (and ``delta`` holds ssa(psi_d - psi_F), ``eps`` r - r_d, ``V``
+    psi-tilde^2/2 + (r - r_d)^2/2).
 
     A 3-D run (``vehicle.model = "do_pan"``, :attr:`dimension` 3) has instead
     the arrays of ``_core.COLUMNS_3D``:

@@ -50,6 +50,7 @@ class Built(NamedTuple):
         _core.KinematicController
         | _core.DynamicController
         | _core.RobustController
+        | _core.LosController
         | _core.FuzzyController
         | _core.FsmcController
     )
@@ -217,12 +218,28 @@ _CONTROLLERS_2D: dict[str, Callable[..., Any]] = {
     "kinematic": _core.KinematicController,
     "dynamic": _core.DynamicController,
     "robust": _core.RobustController,
+    "los": _core.LosController,
 }
 #: The gains each 2-D kind passes to its class.
 _GAINS_2D = {
     "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a"),
     "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
     "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "los": (
+        "guidance",
+        "form",
+        "lookahead",
+        "kappa",
+        "gamma",
+        "beta_max",
+        "k_psi",
+        "k_r",
+        "k_i",
+        "rate_filter",
+        "u_d",
+        "k4",
+        "k2",
+    ),
 }
 
 

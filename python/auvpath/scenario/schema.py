@@ -71,6 +71,7 @@ _VEHICLES = PRESETS["vehicle"]
 _CONTROLLERS = PRESETS["controller"]
 _LS07 = _CONTROLLERS["ls07"]
 _ROBUST = _CONTROLLERS["robust"]
+_LOS = _CONTROLLERS["los"]
 
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
@@ -574,10 +575,38 @@ class RobustController(DynamicController):
         return self
 
 
+def _los(key: str, doc: str) -> Any:
+    return _field(_LOS[key], doc)
+
+
+class LosController(_Controller2):
+    """SPEC section 12: line-of-sight guidance (PLOS, ILOS, ALOS; Fossen 2021 ch. 12) at the
+    virtual target of SPEC section 3, a feedback-linearising yaw PID on the controller model
+    and the surge law of LS07 (F = m_u (-k4 (u - u_d)) + d_u)."""
+
+    kind: Literal["los"]
+    guidance: choice("plos", "ilos", "alos") = _los("guidance", "the LOS law")
+    form: choice("heading", "course") = _los(
+        "form", "PLOS only: 'heading' ignores the sideslip, 'course' subtracts the measured beta"
+    )
+    lookahead: Number = _los("lookahead", "lookahead distance Delta, m (about 2 vehicle lengths)")
+    kappa: Number = _los("kappa", "ILOS integral gain kappa")
+    gamma: Number = _los("gamma", "ALOS adaptation gain gamma, 1/m^2 (MSS's gamma is gamma U)")
+    beta_max: Number = _los("beta_max", "ALOS bound on |beta-hat|, rad, in (0, pi/2) (20 deg, MSS)")
+    k_psi: Number = _los("k_psi", "yaw autopilot heading gain, 1/s^2")
+    k_r: Number = _los("k_r", "yaw autopilot yaw-rate gain, 1/s")
+    k_i: Number = _los("k_i", "yaw autopilot integral gain, 1/s^3 (>= 0)")
+    rate_filter: Number = _los("rate_filter", "time constant of the filtered derivative r_d-dot, s (0: difference)")
+    u_d: Number = _los("u_d", "desired surge speed, m/s")
+    k4: Number = _los("k4", "surge-speed error gain, 1/s (LS07)")
+    k2: Number = _los("k2", "virtual-target gain, 1/s (SPEC section 3)")
+
+
 CONTROLLERS_2D: dict[str, type[_Controller2]] = {
     "dynamic": DynamicController,
     "kinematic": KinematicController,
     "robust": RobustController,
+    "los": LosController,
 }
 
 # ------------------------------------------------------------------ 3-D controllers

@@ -8,6 +8,7 @@ pub mod fsmc;
 pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
+pub mod los;
 pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
@@ -17,6 +18,7 @@ pub use kinematic::{Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
+pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};

@@ -1,0 +1,395 @@
+//! Line-of-sight guidance in the plane with a yaw autopilot (SPEC §12;
+//! Fossen 2021 ch. 12; MSS `LOSchi.m`, `ILOSpsi.m`, `ALOSpsi.m`).
+//!
+//! The errors s1, y1 (y1 > 0 left of the path) are those of SPEC §3 at the
+//! virtual target μ, which moves with ṡ = v_t cos ψ + k2 s1 (§3) so that
+//! curved paths need no projection. Guidance (Δ the lookahead distance):
+//!
+//! ```text
+//! PLOS, heading form:  ψ_d = ψ_F − atan(y1/Δ)
+//! PLOS, course form:   ψ_d = ψ_F − β − atan(y1/Δ),  β = atan2(v, u) measured
+//! ILOS:  ψ_d = ψ_F − atan((y1 + κ y_int)/Δ),  ẏ_int = Δ y1 / ((y1 + κ y_int)² + Δ²)
+//! ALOS:  ψ_d = ψ_F − β̂ − atan(y1/Δ),  β̂̇ = γ v_t Δ y1 / √(Δ² + y1²),  |β̂| ≤ β_max
+//! ```
+//!
+//! The yaw-rate reference is the exact time derivative (SPEC §12):
+//!
+//! ```text
+//! r_d = ψ̇_d = c_c ṡ − Δ ė/(Δ² + e²) − [β̇ | β̂̇ | 0]
+//! e = y1 (PLOS, ALOS) or y1 + κ y_int (ILOS),  ė = ẏ1 (+ κ ẏ_int),
+//! ẏ1 = −c_c ṡ s1 + v_t sin ψ (§3),  β̇ = (u v̇ − v u̇)/v_t² (model v̇, commanded u̇)
+//! ```
+//!
+//! Autopilots on the §1 model of the controller (feedback linearising):
+//!
+//! ```text
+//! ψ̃ = ssa(ψ_B − ψ_d),  Γ = m_r (ṙ_d − k_r (r − r_d) − k_ψ ψ̃ − k_i ∫ψ̃) + d_r
+//! F = m_u (−k4 (u − u_d)) + d_u
+//! ```
+//!
+//! ṙ_d is a filtered backward difference of r_d, s/(T_f s + 1) discretised
+//! by backward Euler (T_f = 0 gives the plain difference); the first tick
+//! uses ṙ_d = 0. With an exact model the yaw error obeys
+//! ψ̃‴ + k_r ψ̃″ + k_ψ ψ̃′ + k_i ψ̃ = (error of ṙ_d); the default gains place
+//! its three poles at −1 rad/s. The estimates (y_int, β̂) and ∫ψ̃ advance by
+//! forward Euler over the period; β̂ is then clipped to [−β_max, β_max] (its
+//! rate is 0 while it sits on a bound and the law pushes outwards). The 2-D
+//! plants have no actuator limits, so there is nothing to wind up.
+
+use super::kinematic::{layer1, Layer1};
+use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
+use crate::error::{finite, non_negative, positive, Error, RunError};
+use crate::guidance::{advance_target, ApproachAngle};
+use crate::math;
+use crate::model::{Forces2, Infante};
+use crate::path::Path;
+use core::f64::consts::FRAC_PI_2;
+use nalgebra::Vector6;
+
+/// The LOS guidance law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LosGuidance {
+    /// Proportional LOS, heading form (ignores the sideslip).
+    PlosHeading,
+    /// Proportional LOS, course form (subtracts the measured sideslip β).
+    PlosCourse,
+    /// Integral LOS (Børhaug, Pavlov & Pettersen 2008).
+    Ilos,
+    /// Adaptive LOS (Fossen, Pettersen & Galeazzi 2015).
+    Alos,
+}
+
+/// Gains of the 2-D LOS controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LosConfig {
+    /// The guidance law.
+    pub guidance: LosGuidance,
+    /// Lookahead distance Δ, m.
+    pub lookahead: f64,
+    /// ILOS integral gain κ (dimensionless).
+    pub kappa: f64,
+    /// ALOS adaptation gain γ, 1/m² (MSS's γ is γ·U).
+    pub gamma: f64,
+    /// ALOS bound β_max on |β̂|, rad, in (0, π/2).
+    pub beta_max: f64,
+    /// Yaw autopilot: heading gain k_ψ, 1/s².
+    pub k_psi: f64,
+    /// Yaw autopilot: yaw-rate gain k_r, 1/s.
+    pub k_r: f64,
+    /// Yaw autopilot: integral gain k_i, 1/s³ (≥ 0).
+    pub k_i: f64,
+    /// Time constant T_f of the ṙ_d filter, s (≥ 0; 0 = backward difference).
+    pub rate_filter: f64,
+    /// Desired surge speed u_d, m/s.
+    pub u_d: f64,
+    /// Surge-speed gain k4, 1/s (SPEC §5).
+    pub k4: f64,
+    /// Virtual-target gain k2, 1/s (SPEC §3).
+    pub k2: f64,
+}
+
+impl LosConfig {
+    /// Defaults: Δ = 10 m (≈ 2 Infante lengths, SPEC §12), κ = 0.3 and
+    /// γ = 0.002 1/m² (both give the linearised cross-track loop of a straight
+    /// line at u = 1.5 m/s real poles at −0.04 and −0.11 1/s), β_max = 20°
+    /// (MSS), autopilot poles at −1 rad/s (k_r = 3, k_ψ = 3, k_i = 1),
+    /// T_f = 0.1 s (the filter of the 3-D laws), u_d = 1 m/s and
+    /// k2 = k4 = 1 (LS07 Table III).
+    pub const DEFAULT: LosConfig = LosConfig {
+        guidance: LosGuidance::Alos,
+        lookahead: 10.0,
+        kappa: 0.3,
+        gamma: 0.002,
+        beta_max: 20.0 * core::f64::consts::PI / 180.0,
+        k_psi: 3.0,
+        k_r: 3.0,
+        k_i: 1.0,
+        rate_filter: 0.1,
+        u_d: 1.0,
+        k4: 1.0,
+        k2: 1.0,
+    };
+
+    /// Check every gain (the ones a law does not use too: they must be
+    /// valid numbers so a scenario can switch laws).
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("lookahead", self.lookahead)?;
+        positive("kappa", self.kappa)?;
+        positive("gamma", self.gamma)?;
+        finite("beta_max", self.beta_max)?;
+        if !(self.beta_max > 0.0 && self.beta_max < FRAC_PI_2) {
+            return Err(Error::OutOfRange {
+                field: "beta_max",
+                value: self.beta_max,
+                allowed: "(0, pi/2)",
+            });
+        }
+        positive("k_psi", self.k_psi)?;
+        positive("k_r", self.k_r)?;
+        non_negative("k_i", self.k_i)?;
+        non_negative("rate_filter", self.rate_filter)?;
+        positive("u_d", self.u_d)?;
+        positive("k4", self.k4)?;
+        positive("k2", self.k2)?;
+        Ok(())
+    }
+}
+
+impl Default for LosConfig {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The guidance at one instant (pure: nothing advanced).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LosSignals {
+    /// The shared kinematic layer of SPEC §3 (errors, ṡ, ẏ1, β̇, …).
+    pub l1: Layer1,
+    /// Desired heading ψ_d, rad (not wrapped: ψ_F ∈ (−π, π] minus the LOS terms).
+    pub psi_d: f64,
+    /// r_d = ψ̇_d, rad/s.
+    pub r_d: f64,
+    /// The rate of the estimate: ẏ_int (ILOS), β̂̇ (ALOS, after projection), else 0.
+    pub estimate_rate: f64,
+}
+
+/// What the LOS controller reports about one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LosDiagnostics {
+    /// The fields every 2-D controller reports; `delta` holds ssa(ψ_d − ψ_F)
+    /// (the LOS heading offset), `eps` = r − r_d, `lyapunov` = ½ψ̃² + ½(r − r_d)².
+    pub common: Diagnostics2,
+    /// ψ_d, rad.
+    pub psi_d: f64,
+    /// r_d, rad/s.
+    pub r_d: f64,
+    /// The filtered ṙ_d, rad/s².
+    pub rdot_d: f64,
+    /// ψ̃ = ssa(ψ_B − ψ_d), rad.
+    pub psi_tilde: f64,
+    /// y_int (ILOS, m) or β̂ (ALOS, rad) used in this tick; 0 for PLOS.
+    pub estimate: f64,
+}
+
+/// The 2-D LOS controller: guidance + yaw and surge autopilots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Los<P> {
+    model: Infante,
+    path: P,
+    cfg: LosConfig,
+    gains: Gains2,
+    approach: ApproachAngle,
+    mu0: f64,
+    mu: f64,
+    estimate: f64,
+    yaw_integral: f64,
+    rdot_d: f64,
+    last_r_d: Option<f64>,
+    wraps: WrapCounter,
+}
+
+impl<P: Path<2>> Los<P> {
+    /// The controller on `model` (its own model of the vehicle), following
+    /// `path` from the target parameter `mu0`; y_int = β̂ = 0 initially.
+    pub fn new(model: Infante, path: P, cfg: LosConfig, mu0: f64) -> Result<Self, Error> {
+        cfg.validate()?;
+        let mu0 = check_mu0(mu0)?;
+        // The shared layer also evaluates an approach angle, unused here.
+        let approach = ApproachAngle::new(Gains2::LS07.psi_a, Gains2::LS07.k_delta)?;
+        let gains = Gains2 {
+            u_d: cfg.u_d,
+            k2: cfg.k2,
+            k4: cfg.k4,
+            ..Gains2::LS07
+        };
+        Ok(Los {
+            model,
+            path,
+            cfg,
+            gains,
+            approach,
+            mu0,
+            mu: mu0,
+            estimate: 0.0,
+            yaw_integral: 0.0,
+            rdot_d: 0.0,
+            last_r_d: None,
+            wraps: WrapCounter::default(),
+        })
+    }
+
+    /// The virtual-target parameter μ.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+    /// y_int (ILOS, m), β̂ (ALOS, rad), 0 for PLOS.
+    pub fn estimate(&self) -> f64 {
+        self.estimate
+    }
+    /// ∫ψ̃ dt, rad s.
+    pub fn yaw_integral(&self) -> f64 {
+        self.yaw_integral
+    }
+    /// The gains.
+    pub fn config(&self) -> &LosConfig {
+        &self.cfg
+    }
+    /// The controller's model.
+    pub fn model(&self) -> &Infante {
+        &self.model
+    }
+    /// The path followed.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+
+    /// The commanded surge acceleration u̇ = −k4 (u − u_d).
+    #[inline]
+    fn udot(&self, u: f64) -> f64 {
+        -self.cfg.k4 * (u - self.cfg.u_d)
+    }
+
+    /// The rate of the estimate at cross-track error `y1` and speed `vt`
+    /// (ILOS: ẏ_int; ALOS: β̂̇ with the projection; PLOS: 0).
+    #[inline]
+    pub fn estimate_rate(&self, y1: f64, vt: f64, estimate: f64) -> f64 {
+        let d = self.cfg.lookahead;
+        match self.cfg.guidance {
+            LosGuidance::Ilos => {
+                let e = y1 + self.cfg.kappa * estimate;
+                d * y1 / (e * e + d * d)
+            }
+            LosGuidance::Alos => {
+                let rate = self.cfg.gamma * vt * d * y1 / math::hypot(d, y1);
+                let m = self.cfg.beta_max;
+                if (estimate >= m && rate > 0.0) || (estimate <= -m && rate < 0.0) {
+                    0.0
+                } else {
+                    rate
+                }
+            }
+            LosGuidance::PlosHeading | LosGuidance::PlosCourse => 0.0,
+        }
+    }
+
+    /// The guidance at state `x`, target `mu` and estimate `estimate`
+    /// (nothing advanced).
+    pub fn guidance(
+        &self,
+        x: &Vector6<f64>,
+        mu: f64,
+        estimate: f64,
+    ) -> Result<LosSignals, RunError> {
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let vdot = self.model.v_dot(u, v, r);
+        let l1 = layer1(
+            &self.path,
+            &self.gains,
+            &self.approach,
+            x,
+            mu,
+            self.model.q3(),
+            self.udot(u),
+            vdot,
+        )?;
+        let d = self.cfg.lookahead;
+        let rate = self.estimate_rate(l1.y1, l1.vt, estimate);
+        // e and ė of the LOS angle atan(e/Δ).
+        let (e, edot) = match self.cfg.guidance {
+            LosGuidance::Ilos => (
+                l1.y1 + self.cfg.kappa * estimate,
+                l1.y1dot + self.cfg.kappa * rate,
+            ),
+            _ => (l1.y1, l1.y1dot),
+        };
+        // The extra heading offset and its rate: β (course form), β̂ (ALOS).
+        let (offset, offset_rate) = match self.cfg.guidance {
+            LosGuidance::PlosCourse => (l1.beta, l1.betadot),
+            LosGuidance::Alos => (estimate, rate),
+            LosGuidance::PlosHeading | LosGuidance::Ilos => (0.0, 0.0),
+        };
+        let psi_d = l1.psi_f - offset - math::atan(e / d);
+        let r_d = l1.cc * l1.sdot - d * edot / (d * d + e * e) - offset_rate;
+        Ok(LosSignals {
+            l1,
+            psi_d,
+            r_d,
+            estimate_rate: rate,
+        })
+    }
+}
+
+impl<P: Path<2>> Controller<6> for Los<P> {
+    type Command = Forces2;
+    type Diagnostics = LosDiagnostics;
+
+    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, LosDiagnostics), RunError> {
+        check_input(x, dt)?;
+        let g = self.guidance(x, self.mu, self.estimate)?;
+        let (u, v, r) = (x[3], x[4], x[5]);
+        // Filtered backward difference of r_d: D_k = (T_f D_{k−1} + r_d,k − r_d,k−1)/(T_f + dt).
+        let rdot_d = match self.last_r_d {
+            None => 0.0,
+            Some(prev) => {
+                (self.cfg.rate_filter * self.rdot_d + (g.r_d - prev)) / (self.cfg.rate_filter + dt)
+            }
+        };
+        let psi_tilde = math::wrap_angle(x[2] - g.psi_d);
+        let c = &self.cfg;
+        let rdot_cmd =
+            rdot_d - c.k_r * (r - g.r_d) - c.k_psi * psi_tilde - c.k_i * self.yaw_integral;
+        let cmd = Forces2 {
+            f: self.model.m_u * self.udot(u) + self.model.d_u(u, v),
+            gamma: self.model.m_r * rdot_cmd + self.model.d_r(u, v, r),
+        };
+        if !(cmd.f.is_finite() && cmd.gamma.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        let estimate = self.estimate;
+        let next_estimate = match c.guidance {
+            LosGuidance::Alos => (estimate + dt * g.estimate_rate).clamp(-c.beta_max, c.beta_max),
+            _ => estimate + dt * g.estimate_rate,
+        };
+        if !next_estimate.is_finite() {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        let next_mu = advance_target(&self.path, self.mu, g.l1.sdot, dt)?;
+        let l1 = &g.l1;
+        let diag = LosDiagnostics {
+            common: Diagnostics2 {
+                mu: self.mu,
+                s1: l1.s1,
+                y1: l1.y1,
+                psi_e: l1.psi,
+                delta: math::wrap_angle(g.psi_d - l1.psi_f),
+                eps: r - g.r_d,
+                lyapunov: 0.5 * psi_tilde * psi_tilde + 0.5 * (r - g.r_d) * (r - g.r_d),
+                sdot: l1.sdot,
+                vt: l1.vt,
+                denominator: l1.denominator,
+                psi_wraps: self.wraps.update(l1.psi),
+            },
+            psi_d: g.psi_d,
+            r_d: g.r_d,
+            rdot_d,
+            psi_tilde,
+            estimate,
+        };
+        self.rdot_d = rdot_d;
+        self.last_r_d = Some(g.r_d);
+        self.yaw_integral += dt * psi_tilde;
+        self.estimate = next_estimate;
+        self.mu = next_mu;
+        Ok((cmd, diag))
+    }
+
+    fn reset(&mut self) {
+        self.mu = self.mu0;
+        self.estimate = 0.0;
+        self.yaw_integral = 0.0;
+        self.rdot_d = 0.0;
+        self.last_r_d = None;
+        self.wraps = WrapCounter::default();
+    }
+}

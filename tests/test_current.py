@@ -66,3 +66,35 @@ def test_current_sections_load(kind):
     sc = Scenario({"path": LINE, "disturbance": section})
     assert sc["disturbance.kind"] == kind
     assert sc.build().current is not None
+
+
+def _cross(controller: dict) -> object:
+    return simulate(
+        Scenario(
+            {
+                "path": LINE,
+                "controller": {"u_d": 1.5, **controller},
+                "disturbance": {"kind": "current", "velocity": [0.0, 0.3]},
+                "initial": {"y": -20.0},
+                "simulation": {"dt": 0.05, "duration": 400.0},
+            }
+        )
+    )
+
+
+def test_ground_velocity_removes_the_dynamic_controllers_offset():
+    """The issue's straight line: with the water velocity the dynamic controller
+    keeps an offset (0.565 m, predicted in crates/auv-core/tests/ground.rs); with
+    the ground velocity it converges (<= 1 cm)."""
+    water = _cross({"kind": "dynamic"})
+    ground = _cross({"kind": "dynamic", "velocity": "ground"})
+    tail = water.t >= 320.0
+    assert np.mean(water.y1[tail]) > 0.1
+    assert abs(np.mean(ground.y1[tail])) <= 0.01
+    kin = _cross({"kind": "kinematic", "velocity": "ground"})
+    assert kin.ok and abs(np.mean(kin.y1[tail])) <= 0.01
+
+
+def test_ground_velocity_is_not_offered_for_the_robust_controller():
+    rejects({"path": LINE, "controller": {"kind": "robust", "velocity": "ground"}}, "controller.velocity", "water")
+    rejects({"path": LINE, "controller": {"kind": "dynamic", "velocity": "bottom"}}, "controller.velocity")

@@ -127,7 +127,7 @@ def test_initial_u_defaults_to_u_d():
 
 def test_kinematic_defaults_have_only_its_gains():
     ctrl = Scenario(minimal(controller={"kind": "kinematic"}))["controller"]
-    assert set(ctrl) == {"kind", "u_d", "k1", "k2", "k_delta", "psi_a", "model", "model_error"}
+    assert set(ctrl) == {"kind", "u_d", "k1", "k2", "k_delta", "psi_a", "velocity", "model", "model_error"}
 
 
 def test_controller_model_overrides_apply_on_top_of_the_plant():

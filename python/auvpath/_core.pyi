@@ -178,6 +178,7 @@ class KinematicController:
         k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -207,6 +208,7 @@ class DynamicController:
         k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property

@@ -8,7 +8,7 @@
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
     Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Los, LosConfig, LosDiagnostics,
-    LosGuidance, Projection, Q3Rule, Robust, RobustConfig, Variant,
+    LosGuidance, Projection, Q3Rule, Robust, RobustConfig, Variant, VelocityRef,
 };
 use auv_core::model::{
     Current2, Forces2, InCurrent, Infante, InfanteParams, InfanteRich, KinematicCommand,
@@ -521,13 +521,25 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'p
     Ok(out)
 }
 
+/// The kinematic layer's velocity: "water" or "ground".
+fn parse_velocity(s: &str) -> PyResult<VelocityRef> {
+    match s {
+        "water" => Ok(VelocityRef::Water),
+        "ground" => Ok(VelocityRef::Ground),
+        _ => Err(ConfigError::new_err((
+            format!("velocity = {s:?}: allowed \"water\" or \"ground\""),
+            "velocity",
+        ))),
+    }
+}
+
 controller_class! {
     /// Kinematic controller (LS07 Prop. 1): `step(state, dt) -> (u_cmd, r_cmd)`.
     PyKinematic("KinematicController", Kinematic<Path2>, Diagnostics2, state = 6)
     step -> (f64, f64) = |c| (c.u, c.r);
     {
         #[new]
-        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
             model: PyRef<'_, PyInfante>,
@@ -538,10 +550,12 @@ controller_class! {
             k_delta: f64,
             psi_a: f64,
             mu0: f64,
+            velocity: &str,
         ) -> PyResult<Self> {
+            let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
             Kinematic::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c.with_velocity(velocity)))
                 .map_err(config_err)
         }
 
@@ -565,7 +579,7 @@ controller_class! {
     step -> (f64, f64) = |c| (c.f, c.gamma);
     {
         #[new]
-        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
             model: PyRef<'_, PyInfante>,
@@ -579,10 +593,12 @@ controller_class! {
             k_delta: f64,
             psi_a: f64,
             mu0: f64,
+            velocity: &str,
         ) -> PyResult<Self> {
+            let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
             Backstepping::new(model.inner, path.inner.clone(), g, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c.with_velocity(velocity)))
                 .map_err(config_err)
         }
 

@@ -222,8 +222,8 @@ _CONTROLLERS_2D: dict[str, Callable[..., Any]] = {
 }
 #: The gains each 2-D kind passes to its class.
 _GAINS_2D = {
-    "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a"),
-    "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a", "velocity"),
+    "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a", "velocity"),
     "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
     "los": (
         "guidance",

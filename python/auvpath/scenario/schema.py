@@ -489,6 +489,12 @@ class _Controller2(_Controller):
         return super().unknown_key(key, value)
 
 
+_VELOCITY_DOC = (
+    "the kinematic layer's velocity: 'water' (DVL water-track) or 'ground' (DVL bottom-lock / GNSS; "
+    "the kinetic layer stays water-relative)"
+)
+
+
 class KinematicController(_Controller2):
     """LS07 Prop. 1: the kinematic (yaw-rate) law; u and r commanded directly."""
 
@@ -498,6 +504,7 @@ class KinematicController(_Controller2):
     k2: Number = _gain("k2")
     k_delta: Number = _gain("k_delta")
     psi_a: Number = _gain("psi_a")
+    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC)
 
 
 class DynamicController(_Controller2):
@@ -512,6 +519,7 @@ class DynamicController(_Controller2):
     k5: Number = _gain("k5")
     k_delta: Number = _gain("k_delta")
     psi_a: Number = _gain("psi_a")
+    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC + "; the robust controller: 'water' only")
 
 
 def _q_doc(q: str) -> str:
@@ -544,6 +552,12 @@ class RobustController(DynamicController):
 
     @model_validator(mode="after")
     def _options(self) -> RobustController:
+        if self.velocity != "water":
+            raise fail(
+                f" = {self.velocity!r}: the robust controller uses the water-relative velocity only "
+                "(the ground-velocity law is implemented for kind = 'kinematic' and 'dynamic')",
+                at=".velocity",
+            )
         for q in Q_NAMES:
             rel = f"{q}_rel"
             if getattr(self, q) is not None and getattr(self, rel) is not None:

@@ -29,8 +29,10 @@
 //! V̇2 = −k1k5(ψ−δ)² − k3ε² − k4(u−u_d)² ≤ 0 when the law is evaluated
 //! continuously; under a zero-order hold V2 may rise briefly (by O(dt²)).
 
-use super::kinematic::{layer1, Layer1};
-use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
+use super::kinematic::{layer1, layer1_in_current, Layer1};
+use super::{
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
+};
 use crate::error::{Error, RunError};
 use crate::guidance::{advance_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
@@ -73,6 +75,7 @@ pub struct Backstepping<P> {
     mu0: f64,
     mu: f64,
     wraps: WrapCounter,
+    ground: GroundFix,
 }
 
 impl<P: Path<2>> Backstepping<P> {
@@ -89,7 +92,26 @@ impl<P: Path<2>> Backstepping<P> {
             mu0,
             mu: mu0,
             wraps: WrapCounter::default(),
+            ground: GroundFix::default(),
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`]).
+    ///
+    /// With [`VelocityRef::Ground`] the signals are those of
+    /// [`layer1_in_current`] (errors, ṡ, β, ψ, v̇_t, β̇, ψ̇ of the ground
+    /// velocity ν_g = (u, v) + (a, b)); the kinetic rows stay water-relative.
+    /// For a constant current ü_g = ü + ṙ b − r² a, v̈_g = v̈ − ṙ a − r² b, so
+    /// β̈ = β̈₀ − (1 − D) ṙ and the law is ṙ* = [ζ̇₀ − k3 ε − k5(ψ − δ)] / D,
+    /// D the denominator of [`layer1_in_current`] (1 − q3 cos²β without current).
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.ground.mode = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.ground.mode
     }
 
     /// The current virtual-target parameter μ.
@@ -113,24 +135,34 @@ impl<P: Path<2>> Backstepping<P> {
         &self.model
     }
 
-    /// The law at state `x` and target `mu`, without advancing anything.
+    /// The law at state `x` and target `mu`, without advancing anything
+    /// (ground mode: with the last ground-velocity reading, if any).
     pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(Forces2, Signals), RunError> {
+        self.law_with(x, mu, self.ground.current_body(x))
+    }
+
+    /// The law with the current `nc` = (a, b) in body axes seen through the
+    /// ground velocity ([`Self::with_velocity`]), or the water-relative law
+    /// (`None`).
+    pub fn law_with(
+        &self,
+        x: &Vector6<f64>,
+        mu: f64,
+        nc: Option<[f64; 2]>,
+    ) -> Result<(Forces2, Signals), RunError> {
         let g = &self.gains;
         let m = &self.model;
         let (u, v, r) = (x[3], x[4], x[5]);
         let ue = u - g.u_d;
         let udot = -g.k4 * ue;
         let uddot = -g.k4 * udot;
-        let l = layer1(
-            &self.path,
-            g,
-            &self.approach,
-            x,
-            mu,
-            m.q3(),
-            udot,
-            m.v_dot(u, v, r),
-        )?;
+        let vdot = m.v_dot(u, v, r);
+        let l = match nc {
+            None => layer1(&self.path, g, &self.approach, x, mu, m.q3(), udot, vdot)?,
+            Some(nc) => {
+                layer1_in_current(&self.path, g, &self.approach, x, mu, m.q3(), udot, vdot, nc)?
+            }
+        };
         let vt2 = l.vt * l.vt;
         let (sddot, y1ddot, deltaddot) = l.second_order(g.k2);
 
@@ -138,10 +170,18 @@ impl<P: Path<2>> Backstepping<P> {
         let zeta = l.deltadot - l.betadot - g.k1 * e + l.cc * l.sdot;
         let eps = r - zeta;
 
-        // v̈ and β̈ with ṙ = 0; the ṙ terms are collected in q3 cos²β ṙ.
-        let ddv = m.d_v_dot(u, v, udot, l.vdot);
+        // v̈ and β̈ with ṙ = 0; the ṙ terms are collected in q3 cos²β ṙ
+        // ((1 − D) ṙ with the ground velocity).
+        let ddv = m.d_v_dot(u, v, udot, vdot);
         let vddot0 = -(m.m_ur * udot * r + ddv) * m.inv_m_v();
-        let betaddot0 = (u * vddot0 - v * uddot) / vt2 - 2.0 * (l.vtdot / l.vt) * l.betadot;
+        let betaddot0 = match nc {
+            None => (u * vddot0 - v * uddot) / vt2 - 2.0 * (l.vtdot / l.vt) * l.betadot,
+            Some([a, b]) => {
+                let (ug, vg) = (u + a, v + b);
+                let (ugddot0, vgddot0) = (uddot - r * r * a, vddot0 - r * r * b);
+                (ug * vgddot0 - vg * ugddot0) / vt2 - 2.0 * (l.vtdot / l.vt) * l.betadot
+            }
+        };
         let zetadot0 = deltaddot - betaddot0 - g.k1 * (l.psidot - l.deltadot)
             + l.gc * l.sdot * l.sdot
             + l.cc * sddot;
@@ -178,6 +218,14 @@ impl<P: Path<2>> Controller<6> for Backstepping<P> {
     type Command = Forces2;
     type Diagnostics = Diagnostics2;
 
+    fn uses_rates(&self) -> bool {
+        self.ground.mode == VelocityRef::Ground
+    }
+
+    fn observe_rates(&mut self, xdot: &Vector6<f64>) {
+        self.ground.inertial = Some([xdot[0], xdot[1]]);
+    }
+
     fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, Diagnostics2), RunError> {
         check_input(x, dt)?;
         let (cmd, s) = self.law(x, self.mu)?;
@@ -204,5 +252,6 @@ impl<P: Path<2>> Controller<6> for Backstepping<P> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+        self.ground.inertial = None;
     }
 }

@@ -13,8 +13,8 @@
 //! V1 = ½(ψ − δ)² has V̇1 = −k1(ψ − δ)².
 
 use super::{
-    check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
-    MIN_SPEED,
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
+    MIN_DENOMINATOR, MIN_SPEED,
 };
 use crate::error::{Error, RunError};
 use crate::guidance::{advance_target, errors2, ApproachAngle};
@@ -124,6 +124,56 @@ pub(crate) fn layer1<P: Path<2> + ?Sized>(
     Ok(l)
 }
 
+/// [`Layer1`] with the **ground** velocity (SPEC §13, issue 9 item 4): the
+/// errors, ψ, β, v_t, ṡ, ẏ1 of §3 from ν_g = (u, v) + ν_c, where ν_c = (a, b)
+/// = R(ψ_B)ᵀ V_c is the current in body axes; the model's `vdot` and the
+/// commanded `udot` stay water-relative. For a constant current ν̇_c =
+/// (r b, −r a), so
+///
+/// ```text
+/// u̇_g = u̇ + r b,   v̇_g = v̇ − r a,   β̇ = (u_g v̇_g − v_g u̇_g)/v_t²,   ψ̇ = r + β̇ − c_c ṡ
+/// ```
+///
+/// and the coefficient of r in ψ̇ (through v̇ = −(m_ur u r + d_v)/m_v) is
+/// D = (u u_g (1 − q3) + v v_g)/v_t², which replaces 1 − q3 cos²β in the
+/// `denominator` (equal to it when ν_c = 0). D > 0 whenever the vehicle moves
+/// forward through the water and over the ground (u u_g > 0, small v).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn layer1_in_current<P: Path<2> + ?Sized>(
+    path: &P,
+    gains: &Gains2,
+    approach: &ApproachAngle,
+    x: &Vector6<f64>,
+    mu: f64,
+    q3: f64,
+    udot: f64,
+    vdot: f64,
+    current_body: [f64; 2],
+) -> Result<Layer1, RunError> {
+    let [a, b] = current_body;
+    let (u, v, r) = (x[3], x[4], x[5]);
+    let mut xg = *x;
+    xg[3] = u + a;
+    xg[4] = v + b;
+    let mut l = layer1(
+        path,
+        gains,
+        approach,
+        &xg,
+        mu,
+        q3,
+        udot + r * b,
+        vdot - r * a,
+    )?;
+    let denominator = (u * xg[3] * (1.0 - q3) + v * xg[4]) / (l.vt * l.vt);
+    if !(denominator > MIN_DENOMINATOR) {
+        return Err(RunError::SingularDenominator { value: denominator });
+    }
+    l.denominator = denominator;
+    Ok(l)
+}
+
 impl Layer1 {
     /// Fill the rates that depend on the sway acceleration v̇ (v̇_t, β̇, ψ̇).
     #[inline]
@@ -167,6 +217,7 @@ pub struct Kinematic<P> {
     mu0: f64,
     mu: f64,
     wraps: WrapCounter,
+    ground: GroundFix,
 }
 
 impl<P: Path<2>> Kinematic<P> {
@@ -183,7 +234,22 @@ impl<P: Path<2>> Kinematic<P> {
             mu0,
             mu: mu0,
             wraps: WrapCounter::default(),
+            ground: GroundFix::default(),
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`]).
+    /// With [`VelocityRef::Ground`] the law is that of [`layer1_in_current`]:
+    /// r = [δ̇ − k1(ψ − δ) + c_c ṡ − β̇|_{r=0}] / D, β̇|_{r=0} = −u_g d_v/(m_v v_t²)
+    /// (u̇ = 0), so that ψ̇ − δ̇ = −k1(ψ − δ) holds for the ground course.
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.ground.mode = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.ground.mode
     }
 
     /// The current virtual-target parameter μ.
@@ -203,8 +269,12 @@ impl<P: Path<2>> Kinematic<P> {
         &self.model
     }
 
-    /// The law at state `x` and target `mu`, without advancing anything.
+    /// The law at state `x` and target `mu`, without advancing anything
+    /// (ground mode: with the last ground-velocity reading, if any).
     pub fn law(&self, x: &Vector6<f64>, mu: f64) -> Result<(KinematicCommand, Layer1), RunError> {
+        if let Some(nc) = self.ground.current_body(x) {
+            return self.law_in_current(x, mu, nc);
+        }
         let (u, v, r) = (x[3], x[4], x[5]);
         let m = &self.model;
         let l = layer1(
@@ -237,9 +307,55 @@ impl<P: Path<2>> Kinematic<P> {
     }
 }
 
+impl<P: Path<2>> Kinematic<P> {
+    /// The ground-velocity law with the current `nc` = (a, b) in body axes.
+    pub fn law_in_current(
+        &self,
+        x: &Vector6<f64>,
+        mu: f64,
+        nc: [f64; 2],
+    ) -> Result<(KinematicCommand, Layer1), RunError> {
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let m = &self.model;
+        let l = layer1_in_current(
+            &self.path,
+            &self.gains,
+            &self.approach,
+            x,
+            mu,
+            m.q3(),
+            0.0,
+            m.v_dot(u, v, r),
+            nc,
+        )?;
+        // β̇ at r = 0: u̇_g = u̇ = 0, v̇_g = −d_v/m_v.
+        let betadot0 = -(u + nc[0]) * m.d_v(u, v) * m.inv_m_v() / (l.vt * l.vt);
+        let e = l.psi - l.delta;
+        let r_cmd = (l.deltadot - betadot0 - self.gains.k1 * e + l.cc * l.sdot) / l.denominator;
+        if !r_cmd.is_finite() {
+            return Err(RunError::NonFiniteCommand);
+        }
+        Ok((
+            KinematicCommand {
+                u: self.gains.u_d,
+                r: r_cmd,
+            },
+            l,
+        ))
+    }
+}
+
 impl<P: Path<2>> Controller<6> for Kinematic<P> {
     type Command = KinematicCommand;
     type Diagnostics = Diagnostics2;
+
+    fn uses_rates(&self) -> bool {
+        self.ground.mode == VelocityRef::Ground
+    }
+
+    fn observe_rates(&mut self, xdot: &Vector6<f64>) {
+        self.ground.inertial = Some([xdot[0], xdot[1]]);
+    }
 
     fn step(
         &mut self,
@@ -272,5 +388,6 @@ impl<P: Path<2>> Controller<6> for Kinematic<P> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+        self.ground.inertial = None;
     }
 }

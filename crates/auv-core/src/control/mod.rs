@@ -14,7 +14,7 @@ pub mod robust;
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
-pub use kinematic::{Kinematic, Layer1};
+pub use kinematic::{layer1_in_current, Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
@@ -57,6 +57,42 @@ pub trait Controller<const N: usize> {
     /// Receive the state derivative at the coming tick's measurement (called
     /// by [`crate::sim::run`] when [`Self::uses_rates`]).
     fn observe_rates(&mut self, _xdot: &SVector<f64, N>) {}
+}
+
+/// Which velocity the kinematic (guidance) layer of a 2-D law uses (SPEC §13).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VelocityRef {
+    /// The water-relative (u, v) of the measurement (a DVL in water-track).
+    #[default]
+    Water,
+    /// The ground velocity (a DVL in bottom-lock, GNSS at the surface), read
+    /// from the plant's (ẋ, ẏ) before each tick
+    /// ([`Controller::observe_rates`]); the kinetic layer keeps the
+    /// water-relative (u, v).
+    Ground,
+}
+
+/// The ground-velocity measurement of a 2-D controller: (ẋ, ẏ) of the last
+/// [`Controller::observe_rates`], or none yet.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct GroundFix {
+    pub(crate) mode: VelocityRef,
+    pub(crate) inertial: Option<[f64; 2]>,
+}
+
+impl GroundFix {
+    /// The current in body axes ν_c = R(ψ_B)ᵀ(ẋ, ẏ) − (u, v) (ground mode with a
+    /// reading), else `None` (water mode: the laws as before, bit for bit).
+    #[inline]
+    pub(crate) fn current_body(&self, x: &SVector<f64, 6>) -> Option<[f64; 2]> {
+        match (self.mode, self.inertial) {
+            (VelocityRef::Ground, Some([xd, yd])) => {
+                let (s, c) = crate::math::sin_cos(x[2]);
+                Some([c * xd + s * yd - x[3], -s * xd + c * yd - x[4]])
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Gains of the 2-D controllers (LS07 Table III: all 1, ψ_a = π/4).

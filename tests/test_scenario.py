@@ -10,6 +10,7 @@ from pathlib import Path
 
 import auvpath
 import helpers
+import numpy as np
 import pytest
 from auvpath import ConfigError, Scenario, load_scenario
 
@@ -453,7 +454,28 @@ def test_repr():
 # ---------------------------------------------- the bundled runs converge
 
 
-@pytest.mark.parametrize("name", BUNDLED_2D)
+#: Bundled 2-D runs in an ocean current that do not converge to the path by
+#: design (issue 9): the largest |y1| over their last 20 %, and whether they
+#: hold a constant offset there.
+OFFSET_RUNS = {
+    "line_current_plos": (2.1, True),  # PLOS keeps Delta tan(asin(V/u)) = 2.041 m
+    "line_current_dynamic_water": (0.6, True),  # the water-velocity law's equilibrium, 0.565 m
+    "table_i_current_alos": (0.05, False),  # curved path, the current's angle to it changes
+}
+
+
+@pytest.mark.parametrize("name", sorted(OFFSET_RUNS))
+def test_bundled_current_runs_hold_their_offset(name):
+    bound, constant = OFFSET_RUNS[name]
+    result = auvpath.simulate(name)
+    assert result.ok, result.message
+    tail = result.t >= 0.8 * result.t[-1]
+    assert np.max(np.abs(result.y1[tail])) < bound
+    if constant:
+        assert np.ptp(result.y1[tail]) < 1e-3 and abs(result.y1[-1]) > 0.1
+
+
+@pytest.mark.parametrize("name", [n for n in BUNDLED_2D if n not in OFFSET_RUNS])
 def test_bundled_scenarios_run_and_converge(name):
     """End to end through the core: each bundled run completes and the
     path-following errors settle (the papers' qualitative claims)."""

@@ -1,7 +1,9 @@
 //! Real-time budget of auv-core (criterion).
 //!
 //! Groups:
-//! - `tick`: one control tick of each controller (law + virtual-target update);
+//! - `tick`: one control tick of each controller (law + virtual-target update),
+//!   the LOS laws (`los_plos`, `los_ilos`, `los_alos`) beside the Lapierre ones;
+//!   `tick3d`: the 3-D laws (fuzzy, FSMC, `los3_alos`, `los3_ilos`);
 //! - `plant`: one RK4 step of the Infante model over dt = 0.01 s;
 //! - `tick+rk4`: one dynamic-controller tick plus one RK4 step — the per-period
 //!   cost of a simulated control loop (budget: ≤ 1 µs on the project's 2-core
@@ -15,7 +17,7 @@
 
 use auv_core::control::{
     AdaptiveFuzzy, Backstepping, Controller, FsmcConfig, FuzzyConfig, FuzzySmc, Gains2, Kinematic,
-    Kinematic3Config, Robust, RobustConfig,
+    Kinematic3Config, Los, Los3, Los3Config, LosConfig, LosGuidance, Robust, RobustConfig,
 };
 use auv_core::model::{
     Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, KinematicInfante, Plant,
@@ -79,6 +81,24 @@ fn ticks(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
+    for (name, guidance) in [
+        ("los_plos", LosGuidance::PlosHeading),
+        ("los_ilos", LosGuidance::Ilos),
+        ("los_alos", LosGuidance::Alos),
+    ] {
+        let cfg = LosConfig {
+            guidance,
+            ..LosConfig::DEFAULT
+        };
+        let los = Los::new(plant, Path2::from(Polynomial::table_i()), cfg, ctrl.mu()).unwrap();
+        g.bench_function(name, |b| {
+            b.iter_batched_ref(
+                || los.clone(),
+                |c| c.step(black_box(&x), black_box(0.01)),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+    }
     g.finish();
 
     // 3-D: the Z21 helix case, from a state on a real trajectory (after 20 s).
@@ -121,6 +141,29 @@ fn ticks(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
+    for (name, guidance) in [
+        ("los3_alos", auv_core::control::Los3Guidance::Alos),
+        ("los3_ilos", auv_core::control::Los3Guidance::Ilos),
+    ] {
+        let cfg = Los3Config {
+            guidance,
+            ..Los3Config::DEFAULT
+        };
+        let los3 = Los3::new(
+            veh,
+            Path3::from(Helix::z21_case2()),
+            cfg,
+            fuzzy.kinematic().varpi(),
+        )
+        .unwrap();
+        g.bench_function(name, |b| {
+            b.iter_batched_ref(
+                || los3.clone(),
+                |c| c.step(black_box(&x3), 0.05),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+    }
     let cmd3 = Forces3 {
         tau_u: 800.0,
         tau_q: -2000.0,

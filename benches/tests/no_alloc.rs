@@ -149,3 +149,58 @@ fn robust_and_3d_ticks_do_not_allocate() {
         assert_eq!(n, 0, "{n} allocations in 1000 ticks");
     }
 }
+
+/// The LOS ticks (2-D in a current, 3-D on the helix) and the plants in a
+/// current do not allocate.
+#[test]
+fn los_ticks_and_currents_do_not_allocate() {
+    use auv_core::control::{Los, Los3, Los3Config, Los3Guidance, LosConfig, LosGuidance};
+    use auv_core::model::{Current2, Disturbance, DoPan, DoPanPlant, InCurrent};
+    use auv_core::path::{Helix, Path3};
+
+    let plant = InCurrent {
+        plant: Infante::infante(),
+        current: Current2::constant([0.1, 0.3]).unwrap(),
+    };
+    let veh = DoPan::do_pan();
+    let plant3 = DoPanPlant::new(
+        veh,
+        Disturbance::Current {
+            velocity: [0.0, 0.3, 0.0],
+        },
+    )
+    .unwrap();
+    for (g2, g3) in [
+        (LosGuidance::Alos, Los3Guidance::Alos),
+        (LosGuidance::Ilos, Los3Guidance::Ilos),
+        (LosGuidance::PlosCourse, Los3Guidance::Alos),
+    ] {
+        let cfg = LosConfig {
+            guidance: g2,
+            ..LosConfig::DEFAULT
+        };
+        let mut los = Los::new(plant.plant, Path2::from(Polynomial::table_i()), cfg, 0.0).unwrap();
+        let cfg3 = Los3Config {
+            guidance: g3,
+            ..Los3Config::DEFAULT
+        };
+        let mut los3 = Los3::new(veh, Path3::from(Helix::z21_case2()), cfg3, 0.0).unwrap();
+        let (n, ok) = count(|| {
+            let mut x = Vector6::new(-2.0, 3.0, 0.0, 1.0, 0.0, 0.0);
+            let mut x3 = nalgebra::SVector::<f64, 10>::from([
+                90.0, -5.0, 45.0, 0.0, 1.6, 3.0, 0.0, 0.0, 0.0, 0.0,
+            ]);
+            let mut ok = true;
+            for k in 0..1000 {
+                let (f, _) = los.step(&x, 0.01).unwrap();
+                x = plant.step(k as f64 * 0.01, &x, &f, 0.01, 1);
+                let (c, _) = los3.step(&x3, 0.05).unwrap();
+                x3 = plant3.step(k as f64 * 0.05, &x3, &c, 0.05, 1);
+                ok &= x.iter().chain(x3.iter()).all(|v| v.is_finite());
+            }
+            ok
+        });
+        assert!(ok);
+        assert_eq!(n, 0, "{g2:?}/{g3:?}: {n} allocations");
+    }
+}

@@ -283,6 +283,17 @@ class Result:
                 without the transient).
             ``switches``
                 Total switches of the three q-hat (robust controller), else ``None``.
+            ``steady_y1`` (m)
+                Mean of y1 over the last 20 % of the run (``t >= t_0 + 0.8 (t_end - t_0)``):
+                the steady cross-track offset (a current's, a curvature's).
+            ``crab_angle`` (rad)
+                ``-mean(psi_e)`` over the same samples: the angle the water-relative
+                velocity holds to the path tangent (on a straight line in a
+                constant current, the crab angle asin(V_perp / v_t) once the
+                vehicle keeps its line; 0 in still water).
+            ``crab_estimate`` (rad)
+                The LOS controller's final estimate of it: ``beta_hat`` (ALOS),
+                ``atan(kappa y_int / lookahead)`` (ILOS); ``None`` otherwise.
             ``min_vt`` (m/s), ``min_denominator``
                 Smallest total speed and smallest yaw-law denominator.
             ``vt_positive``, ``denominators_positive``
@@ -334,6 +345,16 @@ class Result:
             rms_u = rms_last_half(a["u"] - u_d)
         switches = self.switches
 
+        tail = a["t"] >= a["t"][0] + 0.8 * (a["t"][-1] - a["t"][0]) if n and "t" in a else None
+        steady_y1 = float(np.mean(a["y1"][tail])) if tail is not None and "y1" in a else None
+        crab = float(-np.mean(a["psi_e"][tail])) if tail is not None and "psi_e" in a else None
+        crab_estimate = None
+        if n and "beta_hat" in a:
+            crab_estimate = float(a["beta_hat"][-1])
+        elif n and "y_int" in a and self.scenario is not None:
+            kappa, lookahead = self.scenario["controller.kappa"], self.scenario["controller.lookahead"]
+            crab_estimate = float(np.arctan(kappa * a["y_int"][-1] / lookahead))
+
         min_vt = minimum("vt")
         min_den = minimum("denominator")
         return {
@@ -352,6 +373,9 @@ class Result:
             "tv_F_last_half": total_variation("F", last_half=True),
             "tv_Gamma_last_half": total_variation("Gamma", last_half=True),
             "switches": None if switches is None else sum(switches),
+            "steady_y1": steady_y1,
+            "crab_angle": crab,
+            "crab_estimate": crab_estimate,
             "min_vt": min_vt,
             "min_denominator": min_den,
             "vt_positive": min_vt is not None and min_vt > 0,

@@ -57,6 +57,9 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "tv_F_last_half": ("TV F, last half [N]", ".4g"),
     "tv_Gamma_last_half": ("TV Γ, last half [N·m]", ".4g"),
     "switches": ("switches (q̂1+q̂2+q̂3)", "d"),
+    "steady_y1": ("mean y1, last 20 % [m]", ".3e"),
+    "crab_angle": ("crab angle −ψ_e, last 20 % [rad]", ".4f"),
+    "crab_estimate": ("estimated crab angle [rad]", ".4f"),
 }
 #: Metrics of Result.metrics() behind the columns of the same meaning.
 _FROM_METRICS = {
@@ -71,6 +74,9 @@ _FROM_METRICS = {
     "tv_F_last_half": "tv_F_last_half",
     "tv_Gamma_last_half": "tv_Gamma_last_half",
     "switches": "switches",
+    "steady_y1": "steady_y1",
+    "crab_angle": "crab_angle",
+    "crab_estimate": "crab_estimate",
 }
 _GROUP_HEADERS = {"q": "q̂", "p": "p̂", "d": "d̂"}
 

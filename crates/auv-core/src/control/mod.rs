@@ -9,6 +9,7 @@ pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
 pub mod los;
+pub mod los3;
 pub mod robust;
 
 pub use backstepping::{Backstepping, Signals};
@@ -19,6 +20,7 @@ pub use kinematic3::{
     Diagnostics3, FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
 pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
+pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 
 use crate::error::{finite, positive, Error, RunError};

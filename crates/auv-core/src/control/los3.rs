@@ -1,0 +1,401 @@
+//! Line-of-sight guidance in 3-D with pitch, yaw and surge autopilots on the
+//! 5-DOF plant (SPEC §12; Fossen & Aguiar 2024, Automatica 163:111556; MSS
+//! `ALOS3D.m`).
+//!
+//! Errors d_e = (x_e, y_e, z_e) = R_IFᵀ(p − P(ϖ)) at the virtual target ϖ of
+//! SPEC §8 (z_e > 0 below the path), which moves with
+//! ṡ = v_t cosψ_e cosθ_e + k_s x_e, ϖ̇ = ṡ/|P′(ϖ)|. Guidance:
+//!
+//! ```text
+//! ALOS: ψ_d = ψ_p − β̂_c − atan(y_e/Δ_h),   θ_d = θ_p + α̂_c + atan(z_e/Δ_v)
+//!       β̂̇_c = γ_h Δ_h/√(Δ_h² + y_e²) · Proj(β̂_c, y_e),  α̂̇_c = γ_v Δ_v/√(Δ_v² + z_e²) · Proj(α̂_c, z_e)
+//!       Proj(θ̂, τ) = (1 − c) τ if |θ̂| > M and θ̂ τ > 0, c = min(1, (θ̂² − M²)/(M̂² − M²)), M̂ = M + ε;  τ otherwise
+//! ILOS: ψ_d = ψ_p − atan((y_e + κ_h y_int)/Δ_h),  ẏ_int = Δ_h y_e / ((y_e + κ_h y_int)² + Δ_h²)
+//!       θ_d = θ_p + atan((z_e + κ_v z_int)/Δ_v),  ż_int = Δ_v z_e / ((z_e + κ_v z_int)² + Δ_v²)
+//! ```
+//!
+//! (MSS uses M̂² in the numerator of c, so c ≡ 1 and the estimate freezes at
+//! the bound; the intended form is the one above, SPEC §12.) The references'
+//! rates are analytic, with the exact ḋ_e of SPEC §8:
+//!
+//! ```text
+//! ψ̇_d = c1 ṡ − [β̂̇_c] − Δ_h ė_h/(Δ_h² + e_h²),   θ̇_d = c2 ṡ + [α̂̇_c] + Δ_v ė_v/(Δ_v² + e_v²)
+//! r_d = cosθ ψ̇_d (ψ̇ = r/cosθ),   q_d = θ̇_d (θ̇ = q)
+//! ```
+//!
+//! Autopilots, feedback linearising on the controller's nominal model
+//! (f_∇ the model's acceleration with zero input):
+//!
+//! ```text
+//! τ_r = m66 (ṙ_d − k_r (r − r_d) − k_ψ ψ̃ − k_iψ ∫ψ̃ − f_r),   ψ̃ = ssa(ψ − ψ_d)
+//! τ_q = m55 (q̇_d − k_q (q − q_d) − k_θ θ̃ − k_iθ ∫θ̃ − f_q),   θ̃ = ssa(θ − θ_d)
+//! τ_u = m11 (−k_u (u − u_d) − f_u)
+//! ```
+//!
+//! ṙ_d, q̇_d are filtered backward differences (T_f, as in 2-D). Anti-windup:
+//! an integral ∫ψ̃ (∫θ̃) does not advance in a tick whose commanded τ_r (τ_q)
+//! exceeds the model's limit (conditional integration). The estimates and
+//! integrals advance by forward Euler.
+
+use super::{check_input, Controller};
+use crate::error::{finite, non_negative, positive, Error, RunError};
+use crate::guidance::advance_target;
+use crate::guidance::three::{errors3, errors3_rate};
+use crate::math;
+use crate::model::{DoPan, Forces3, State3};
+use crate::path::{Frame3, Path};
+use core::f64::consts::FRAC_PI_2;
+use nalgebra::Vector3;
+
+/// The 3-D LOS guidance law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Los3Guidance {
+    /// Adaptive LOS (Fossen & Aguiar 2024).
+    Alos,
+    /// Integral LOS in both planes.
+    Ilos,
+}
+
+/// Gains of the 3-D LOS controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Los3Config {
+    /// The guidance law.
+    pub guidance: Los3Guidance,
+    /// Horizontal and vertical lookahead distances Δ_h, Δ_v, m.
+    pub lookahead_h: f64,
+    pub lookahead_v: f64,
+    /// ALOS adaptation gains γ_h, γ_v, 1/s (rad per m of error per s… per unit of Proj).
+    pub gamma_h: f64,
+    pub gamma_v: f64,
+    /// ILOS integral gains κ_h, κ_v.
+    pub kappa_h: f64,
+    pub kappa_v: f64,
+    /// Projection bound M, rad, in (0, π/2); the projection's margin ε, rad (> 0).
+    pub projection_bound: f64,
+    pub projection_margin: f64,
+    /// Yaw autopilot gains k_ψ (1/s²), k_r (1/s), k_iψ (1/s³, ≥ 0).
+    pub k_psi: f64,
+    pub k_r: f64,
+    pub k_i_psi: f64,
+    /// Pitch autopilot gains k_θ, k_q, k_iθ.
+    pub k_theta: f64,
+    pub k_q: f64,
+    pub k_i_theta: f64,
+    /// Surge: u_d (m/s) and k_u (1/s).
+    pub u_d: f64,
+    pub k_u: f64,
+    /// Virtual-target gain k_s, 1/s (Z21's k1).
+    pub k_s: f64,
+    /// Time constant of the ṙ_d, q̇_d filters, s (≥ 0).
+    pub rate_filter: f64,
+}
+
+impl Los3Config {
+    /// Defaults: Δ_h = Δ_v = 15 m (≈ 3 Do & Pan lengths, 5.5 m; SPEC §12),
+    /// γ_h = γ_v = 0.002, κ_h = κ_v = 0.3, M = 20° (MSS), ε = 1°, autopilot
+    /// poles at −1 rad/s (k = 3, 3, 1 in yaw and pitch), k_u = 1 1/s,
+    /// u_d = 4 m/s and k_s = 0.5 1/s (Z21 Case 1), T_f = 0.1 s.
+    pub const DEFAULT: Los3Config = Los3Config {
+        guidance: Los3Guidance::Alos,
+        lookahead_h: 15.0,
+        lookahead_v: 15.0,
+        gamma_h: 0.002,
+        gamma_v: 0.002,
+        kappa_h: 0.3,
+        kappa_v: 0.3,
+        projection_bound: 20.0 * core::f64::consts::PI / 180.0,
+        projection_margin: core::f64::consts::PI / 180.0,
+        k_psi: 3.0,
+        k_r: 3.0,
+        k_i_psi: 1.0,
+        k_theta: 3.0,
+        k_q: 3.0,
+        k_i_theta: 1.0,
+        u_d: 4.0,
+        k_u: 1.0,
+        k_s: 0.5,
+        rate_filter: 0.1,
+    };
+
+    /// Check every gain.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("lookahead_h", self.lookahead_h)?;
+        positive("lookahead_v", self.lookahead_v)?;
+        positive("gamma_h", self.gamma_h)?;
+        positive("gamma_v", self.gamma_v)?;
+        positive("kappa_h", self.kappa_h)?;
+        positive("kappa_v", self.kappa_v)?;
+        finite("projection_bound", self.projection_bound)?;
+        if !(self.projection_bound > 0.0 && self.projection_bound < FRAC_PI_2) {
+            return Err(Error::OutOfRange {
+                field: "projection_bound",
+                value: self.projection_bound,
+                allowed: "(0, pi/2)",
+            });
+        }
+        positive("projection_margin", self.projection_margin)?;
+        positive("k_psi", self.k_psi)?;
+        positive("k_r", self.k_r)?;
+        non_negative("k_i_psi", self.k_i_psi)?;
+        positive("k_theta", self.k_theta)?;
+        positive("k_q", self.k_q)?;
+        non_negative("k_i_theta", self.k_i_theta)?;
+        positive("u_d", self.u_d)?;
+        positive("k_u", self.k_u)?;
+        positive("k_s", self.k_s)?;
+        non_negative("rate_filter", self.rate_filter)?;
+        Ok(())
+    }
+
+    /// Proj(θ̂, τ) of SPEC §12 with M = `projection_bound`, M̂ = M + ε.
+    #[inline]
+    pub fn projection(&self, estimate: f64, tau: f64) -> f64 {
+        let m = self.projection_bound;
+        let mh = m + self.projection_margin;
+        if estimate.abs() > m && estimate * tau > 0.0 {
+            let c = ((estimate * estimate - m * m) / (mh * mh - m * m)).min(1.0);
+            (1.0 - c) * tau
+        } else {
+            tau
+        }
+    }
+}
+
+impl Default for Los3Config {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The 3-D guidance at one instant (nothing advanced).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Los3Signals {
+    /// d_e, m.
+    pub d_e: [f64; 3],
+    /// ψ_e, θ_e, α, β of SPEC §8, rad.
+    pub psi_e: f64,
+    pub theta_e: f64,
+    pub alpha: f64,
+    pub beta: f64,
+    /// Total speed, m/s; ṡ, m/s.
+    pub vt: f64,
+    pub sdot: f64,
+    /// ψ_d, θ_d (rad) and their rates ψ̇_d, θ̇_d (rad/s).
+    pub psi_d: f64,
+    pub theta_d: f64,
+    pub psi_d_dot: f64,
+    pub theta_d_dot: f64,
+    /// Rates of the estimates (β̂_c, α̂_c or y_int, z_int).
+    pub rates: [f64; 2],
+}
+
+/// What the 3-D LOS controller reports about a tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Los3Diagnostics {
+    /// Path parameter ϖ used in this tick.
+    pub varpi: f64,
+    /// The guidance.
+    pub signals: Los3Signals,
+    /// r_d, q_d (rad/s) and the filtered ṙ_d, q̇_d (rad/s²).
+    pub r_d: f64,
+    pub q_d: f64,
+    pub r_d_dot: f64,
+    pub q_d_dot: f64,
+    /// The estimates used in this tick: (β̂_c, α̂_c) rad or (y_int, z_int) m.
+    pub estimates: [f64; 2],
+}
+
+/// The 3-D LOS controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Los3<P> {
+    model: DoPan,
+    path: P,
+    cfg: Los3Config,
+    varpi0: f64,
+    varpi: f64,
+    estimates: [f64; 2],
+    integrals: [f64; 2],
+    filters: [f64; 2],
+    last: Option<[f64; 2]>,
+}
+
+impl<P: Path<3>> Los3<P> {
+    /// The controller with its nominal `model`, following `path` from ϖ0.
+    pub fn new(model: DoPan, path: P, cfg: Los3Config, varpi0: f64) -> Result<Self, Error> {
+        cfg.validate()?;
+        finite("varpi0", varpi0)?;
+        Ok(Los3 {
+            model,
+            path,
+            cfg,
+            varpi0,
+            varpi: varpi0,
+            estimates: [0.0; 2],
+            integrals: [0.0; 2],
+            filters: [0.0; 2],
+            last: None,
+        })
+    }
+
+    /// ϖ.
+    pub fn varpi(&self) -> f64 {
+        self.varpi
+    }
+    /// (β̂_c, α̂_c) (ALOS, rad) or (y_int, z_int) (ILOS, m).
+    pub fn estimates(&self) -> [f64; 2] {
+        self.estimates
+    }
+    /// (∫ψ̃ dt, ∫θ̃ dt), rad s.
+    pub fn integrals(&self) -> [f64; 2] {
+        self.integrals
+    }
+    /// The gains.
+    pub fn config(&self) -> &Los3Config {
+        &self.cfg
+    }
+    /// The path.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+
+    /// The guidance at state `x`, parameter `varpi`, estimates `est`.
+    pub fn guidance(&self, x: &State3, varpi: f64, est: [f64; 2]) -> Result<Los3Signals, RunError> {
+        let frame = Frame3::from_point(&self.path.point(varpi))
+            .ok_or(RunError::PathNotRegular { mu: varpi })?;
+        let p = Vector3::new(x[0], x[1], x[2]);
+        let v_i = self.model.inertial_velocity(x);
+        let e = errors3(&p, x[3], x[4], &v_i, &frame);
+        if !(e.vt >= super::MIN_SPEED) {
+            return Err(RunError::SpeedTooLow { vt: e.vt });
+        }
+        let c = &self.cfg;
+        let sdot = e.vt * math::cos(e.psi_e) * math::cos(e.theta_e) + c.k_s * e.d_e[0];
+        let de_dot = errors3_rate(&e, &frame, sdot);
+        let (ye, ze) = (e.d_e[1], e.d_e[2]);
+        let (dh, dv) = (c.lookahead_h, c.lookahead_v);
+        let (psi_d, theta_d, psi_d_dot, theta_d_dot, rates) = match c.guidance {
+            Los3Guidance::Alos => {
+                let rb = c.gamma_h * dh / math::hypot(dh, ye) * c.projection(est[0], ye);
+                let ra = c.gamma_v * dv / math::hypot(dv, ze) * c.projection(est[1], ze);
+                (
+                    frame.psi_p - est[0] - math::atan(ye / dh),
+                    frame.theta_p + est[1] + math::atan(ze / dv),
+                    frame.c1 * sdot - rb - dh * de_dot[1] / (dh * dh + ye * ye),
+                    frame.c2 * sdot + ra + dv * de_dot[2] / (dv * dv + ze * ze),
+                    [rb, ra],
+                )
+            }
+            Los3Guidance::Ilos => {
+                let eh = ye + c.kappa_h * est[0];
+                let ev = ze + c.kappa_v * est[1];
+                let ry = dh * ye / (eh * eh + dh * dh);
+                let rz = dv * ze / (ev * ev + dv * dv);
+                let ehd = de_dot[1] + c.kappa_h * ry;
+                let evd = de_dot[2] + c.kappa_v * rz;
+                (
+                    frame.psi_p - math::atan(eh / dh),
+                    frame.theta_p + math::atan(ev / dv),
+                    frame.c1 * sdot - dh * ehd / (dh * dh + eh * eh),
+                    frame.c2 * sdot + dv * evd / (dv * dv + ev * ev),
+                    [ry, rz],
+                )
+            }
+        };
+        Ok(Los3Signals {
+            d_e: [e.d_e[0], ye, ze],
+            psi_e: e.psi_e,
+            theta_e: e.theta_e,
+            alpha: e.alpha,
+            beta: e.beta,
+            vt: e.vt,
+            sdot,
+            psi_d,
+            theta_d,
+            psi_d_dot,
+            theta_d_dot,
+            rates,
+        })
+    }
+}
+
+impl<P: Path<3>> Controller<10> for Los3<P> {
+    type Command = Forces3;
+    type Diagnostics = Los3Diagnostics;
+
+    fn step(&mut self, x: &State3, dt: f64) -> Result<(Forces3, Los3Diagnostics), RunError> {
+        check_input(x, dt)?;
+        let g = self.guidance(x, self.varpi, self.estimates)?;
+        let c = self.cfg;
+        let (theta, psi, u, q, r) = (x[3], x[4], x[5], x[8], x[9]);
+        let r_d = math::cos(theta) * g.psi_d_dot;
+        let q_d = g.theta_d_dot;
+        // Filtered backward differences of (r_d, q_d).
+        let now = [r_d, q_d];
+        let rates = match self.last {
+            None => [0.0; 2],
+            Some(prev) => core::array::from_fn(|i| {
+                (c.rate_filter * self.filters[i] + (now[i] - prev[i])) / (c.rate_filter + dt)
+            }),
+        };
+        let psi_t = math::wrap_angle(psi - g.psi_d);
+        let theta_t = math::wrap_angle(theta - g.theta_d);
+        // The model's drift accelerations (zero input, no disturbance).
+        let f0 = self.model.kinetics(x, &Forces3::default(), &[0.0; 5]);
+        let p = self.model.params();
+        let cmd = Forces3 {
+            tau_u: p.m11 * (-c.k_u * (u - c.u_d) - f0[0]),
+            tau_q: p.m55
+                * (rates[1]
+                    - c.k_q * (q - q_d)
+                    - c.k_theta * theta_t
+                    - c.k_i_theta * self.integrals[1]
+                    - f0[3]),
+            tau_r: p.m66
+                * (rates[0]
+                    - c.k_r * (r - r_d)
+                    - c.k_psi * psi_t
+                    - c.k_i_psi * self.integrals[0]
+                    - f0[4]),
+        };
+        if !(cmd.tau_u.is_finite() && cmd.tau_q.is_finite() && cmd.tau_r.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        let next_est = [
+            self.estimates[0] + dt * g.rates[0],
+            self.estimates[1] + dt * g.rates[1],
+        ];
+        if !next_est.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        let next_varpi = advance_target(&self.path, self.varpi, g.sdot, dt)?;
+        let diag = Los3Diagnostics {
+            varpi: self.varpi,
+            signals: g,
+            r_d,
+            q_d,
+            r_d_dot: rates[0],
+            q_d_dot: rates[1],
+            estimates: self.estimates,
+        };
+        // Conditional integration: no integral update while its input saturates.
+        if cmd.tau_r.abs() <= p.tau_r_max {
+            self.integrals[0] += dt * psi_t;
+        }
+        if cmd.tau_q.abs() <= p.tau_q_max {
+            self.integrals[1] += dt * theta_t;
+        }
+        self.filters = rates;
+        self.last = Some(now);
+        self.estimates = next_est;
+        self.varpi = next_varpi;
+        Ok((cmd, diag))
+    }
+
+    fn reset(&mut self) {
+        self.varpi = self.varpi0;
+        self.estimates = [0.0; 2];
+        self.integrals = [0.0; 2];
+        self.filters = [0.0; 2];
+        self.last = None;
+    }
+}

@@ -188,7 +188,7 @@ fn ground_velocity_is_the_plants_kinematics() {
         plant: Infante::infante(),
         current: Current2::constant(vc).unwrap(),
     };
-    for psi in [-2.0, 0.0, 0.6, 3.0] {
+    for psi in [-2.0f64, 0.0, 0.6, 3.0] {
         let x = Vector6::new(0.0, 0.0, psi, 1.3, -0.2, 0.1);
         let d = pl.derivative(0.0, &x, &Forces2::default());
         let (ug, vg) = ground_velocity_body(psi, x[3], x[4], vc);

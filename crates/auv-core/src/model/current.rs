@@ -27,6 +27,7 @@
 
 use super::Plant;
 use crate::error::{finite, Error};
+use crate::Real;
 use nalgebra::SVector;
 
 #[cfg(feature = "alloc")]
@@ -37,19 +38,19 @@ use alloc::vec::Vec;
 /// allocate.
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Table<const K: usize> {
-    t: Vec<f64>,
-    values: Vec<[f64; K]>,
+pub(crate) struct Table<const K: usize, T: Real = f64> {
+    t: Vec<T>,
+    values: Vec<[T; K]>,
 }
 
 #[cfg(feature = "alloc")]
-impl<const K: usize> Table<K> {
+impl<const K: usize, T: Real> Table<K, T> {
     /// Validate and copy: `t` non-empty, finite, strictly increasing
     /// (`"disturbance.t"`); `values` one finite row per time (`field`,
     /// `rows` says what a row is).
     pub(crate) fn new(
-        t: &[f64],
-        values: &[[f64; K]],
+        t: &[T],
+        values: &[[T; K]],
         field: &'static str,
         rows: &'static str,
     ) -> Result<Self, Error> {
@@ -74,7 +75,7 @@ impl<const K: usize> Table<K> {
             if !(w[1] > w[0]) {
                 return Err(Error::OutOfRange {
                     field: "disturbance.t",
-                    value: w[1],
+                    value: w[1].to_f64(),
                     allowed: "strictly increasing sample times",
                 });
             }
@@ -88,18 +89,18 @@ impl<const K: usize> Table<K> {
         })
     }
 
-    pub(crate) fn times(&self) -> &[f64] {
+    pub(crate) fn times(&self) -> &[T] {
         &self.t
     }
 
-    pub(crate) fn values(&self) -> &[[f64; K]] {
+    pub(crate) fn values(&self) -> &[[T; K]] {
         &self.values
     }
 
     /// The segment holding `t`: `None` outside the range (a NaN `t` is
     /// before it), else (i, s) with t = t_i + s (t_{i+1} − t_i), 0 < s < 1.
     #[inline]
-    fn segment(&self, t: f64) -> Option<(usize, f64)> {
+    fn segment(&self, t: T) -> Option<(usize, T)> {
         let n = self.t.len();
         if !(t > self.t[0]) || t >= self.t[n - 1] {
             return None;
@@ -112,7 +113,7 @@ impl<const K: usize> Table<K> {
 
     /// The interpolated row at `t`.
     #[inline]
-    pub(crate) fn eval(&self, t: f64) -> [f64; K] {
+    pub(crate) fn eval(&self, t: T) -> [T; K] {
         match self.segment(t) {
             None if t >= self.t[self.t.len() - 1] => self.values[self.t.len() - 1],
             None => self.values[0],
@@ -126,11 +127,11 @@ impl<const K: usize> Table<K> {
     /// The slope of the interpolant at `t` (0 outside the range; at a sample
     /// time, the slope of the segment that starts there).
     #[inline]
-    pub(crate) fn slope(&self, t: f64) -> [f64; K] {
+    pub(crate) fn slope(&self, t: T) -> [T; K] {
         let n = self.t.len();
         // The segment starting at or before t (a sample time opens its segment).
         if !(t >= self.t[0]) || t >= self.t[n - 1] {
-            return [0.0; K];
+            return [T::c(0.0); K];
         }
         let i = self.t.partition_point(|&ti| ti <= t) - 1;
         let h = self.t[i + 1] - self.t[i];
@@ -143,14 +144,14 @@ impl<const K: usize> Table<K> {
 /// D = 2 in the plane, 3 in NED), linearly interpolated, held outside.
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug, PartialEq)]
-pub struct VelocitySeries<const D: usize>(Table<D>);
+pub struct VelocitySeries<const D: usize, T: Real = f64>(Table<D, T>);
 
 #[cfg(feature = "alloc")]
-impl<const D: usize> VelocitySeries<D> {
+impl<const D: usize, T: Real> VelocitySeries<D, T> {
     /// The series with sample times `t` (s; finite, strictly increasing, at
     /// least one: `"disturbance.t"`) and one finite velocity per time
     /// (`"disturbance.velocity"`).
-    pub fn new(t: &[f64], velocity: &[[f64; D]]) -> Result<Self, Error> {
+    pub fn new(t: &[T], velocity: &[[T; D]]) -> Result<Self, Error> {
         Table::new(
             t,
             velocity,
@@ -161,41 +162,41 @@ impl<const D: usize> VelocitySeries<D> {
     }
 
     /// Sample times, s.
-    pub fn times(&self) -> &[f64] {
+    pub fn times(&self) -> &[T] {
         self.0.times()
     }
 
     /// Samples, one velocity per time.
-    pub fn values(&self) -> &[[f64; D]] {
+    pub fn values(&self) -> &[[T; D]] {
         self.0.values()
     }
 
     /// V_c(t).
     #[inline]
-    pub fn velocity(&self, t: f64) -> [f64; D] {
+    pub fn velocity(&self, t: T) -> [T; D] {
         self.0.eval(t)
     }
 
     /// dV_c/dt at `t` (the slope of the segment holding `t`; 0 outside).
     #[inline]
-    pub fn acceleration(&self, t: f64) -> [f64; D] {
+    pub fn acceleration(&self, t: T) -> [T; D] {
         self.0.slope(t)
     }
 }
 
 /// A current in the plane (inertial frame, m/s).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Current2 {
+pub enum Current2<T: Real = f64> {
     /// A constant current V_c = (V_cx, V_cy).
-    Constant([f64; 2]),
+    Constant([T; 2]),
     /// A sampled current.
     #[cfg(feature = "alloc")]
-    Series(VelocitySeries<2>),
+    Series(VelocitySeries<2, T>),
 }
 
-impl Current2 {
+impl<T: Real> Current2<T> {
     /// A constant current; finite components (`"disturbance.velocity"`).
-    pub fn constant(velocity: [f64; 2]) -> Result<Self, Error> {
+    pub fn constant(velocity: [T; 2]) -> Result<Self, Error> {
         for v in velocity {
             finite("disturbance.velocity", v)?;
         }
@@ -204,7 +205,7 @@ impl Current2 {
 
     /// V_c(t).
     #[inline]
-    pub fn velocity(&self, t: f64) -> [f64; 2] {
+    pub fn velocity(&self, t: T) -> [T; 2] {
         match self {
             Current2::Constant(v) => *v,
             #[cfg(feature = "alloc")]
@@ -216,18 +217,18 @@ impl Current2 {
 /// A 2-D plant in a current: the plant's kinetics on the water-relative
 /// (u, v, r), its kinematics plus V_c(t) (see the module documentation).
 #[derive(Clone, Debug, PartialEq)]
-pub struct InCurrent<P> {
+pub struct InCurrent<P, T: Real = f64> {
     /// The plant in still water.
     pub plant: P,
     /// The current.
-    pub current: Current2,
+    pub current: Current2<T>,
 }
 
-impl<P: Plant<6>> Plant<6> for InCurrent<P> {
+impl<T: Real, P: Plant<6, T>> Plant<6, T> for InCurrent<P, T> {
     type Input = P::Input;
 
     #[inline]
-    fn derivative(&self, t: f64, x: &SVector<f64, 6>, input: &P::Input) -> SVector<f64, 6> {
+    fn derivative(&self, t: T, x: &SVector<T, 6>, input: &P::Input) -> SVector<T, 6> {
         let mut d = self.plant.derivative(t, x, input);
         let v = self.current.velocity(t);
         d[0] += v[0];
@@ -236,7 +237,7 @@ impl<P: Plant<6>> Plant<6> for InCurrent<P> {
     }
 
     #[inline]
-    fn hold(&self, x: &mut SVector<f64, 6>, input: &P::Input) {
+    fn hold(&self, x: &mut SVector<T, 6>, input: &P::Input) {
         self.plant.hold(x, input);
     }
 }
@@ -245,7 +246,7 @@ impl<P: Plant<6>> Plant<6> for InCurrent<P> {
 /// water-relative (u, v) plus R(ψ_B)ᵀ V_c, what a DVL in bottom-lock (or
 /// GNSS at the surface) measures.
 #[inline]
-pub fn ground_velocity_body(psi_b: f64, u: f64, v: f64, current: [f64; 2]) -> (f64, f64) {
+pub fn ground_velocity_body<T: Real>(psi_b: T, u: T, v: T, current: [T; 2]) -> (T, T) {
     let (s, c) = crate::math::sin_cos(psi_b);
     (
         u + c * current[0] + s * current[1],

@@ -20,7 +20,10 @@ nav:
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
       - Line of sight (PLOS, ILOS, ALOS): controllers/los.md
   - Ocean currents: currents.md
+  - Realistic conditions: realistic.md
+  - Vehicles (6-DOF, REMUS 100): vehicles.md
   - Gallery: gallery.md
+  - Studies: studies.md
   - Python API: api.md
   - Rust crate: rust.md
 markdown_extensions:

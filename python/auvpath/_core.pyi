@@ -20,6 +20,7 @@ __all__ = [
     "CHANNELS_3D",
     "COLUMNS_2D",
     "COLUMNS_3D",
+    "COLUMNS_6DOF",
     "Circle",
     "Current",
     "Disturbance",
@@ -35,21 +36,29 @@ __all__ = [
     "Line",
     "Line3",
     "LosController",
+    "OpenLoop",
     "Path",
     "Path3",
     "Polynomial",
+    "Remus100",
     "RobustController",
+    "SupervisedController",
     "Waypoints",
     "Waypoints3",
+    "batch_threads",
     "presets",
     "simulate_2d",
     "simulate_3d",
+    "simulate_6dof",
+    "simulate_batch_2d",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
 COLUMNS_2D: list[str]
 #: Names of the 1-D arrays ``simulate_3d`` returns, in order.
 COLUMNS_3D: list[str]
+#: Names of the arrays ``simulate_6dof`` returns, in order.
+COLUMNS_6DOF: list[str]
 #: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
 CHANNELS_3D: list[str]
 
@@ -278,7 +287,9 @@ class RobustController:
     ``q3_rule`` "derived" or "lj08_printed"; ``switching = False`` holds q-hat
     at the model's q; ``dwell_time`` (s) and ``hysteresis`` (one value or
     three) limit the switching; ``p_bounds`` (7 x [lo, hi]) and ``d_bounds``
-    (3 x [lo, hi]), given together, project the estimates.
+    (3 x [lo, hi]), given together, project the estimates; ``anti_windup``
+    (default on) freezes the estimates of a saturated input (when the loop
+    reports the applied command, e.g. ``simulate_2d(limits=...)``).
     """
 
     def __new__(
@@ -307,6 +318,7 @@ class RobustController:
         hysteresis: float | Sequence[float] | None = None,
         p_bounds: Sequence[Sequence[float]] | None = None,
         d_bounds: Sequence[Sequence[float]] | None = None,
+        anti_windup: bool = True,
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -361,6 +373,11 @@ def simulate_2d(
     duration: float,
     substeps: int = 1,
     current: Current | None = None,
+    *,
+    limits: Sequence[float] | None = None,
+    sensors: tuple[Sequence[float], int, float] | None = None,
+    faults: tuple[float, float, Sequence[float]] | None = None,
+    seed: int = 0,
 ) -> dict[str, Any]:
     """Whole run with the GIL released; in the ``current`` if given (else
     still water).
@@ -373,7 +390,87 @@ def simulate_2d(
     LosController also ``psi_d``, ``r_d`` and ``y_int`` (ILOS) or ``beta_hat``
     (ALOS). The kinematic
     controller needs the Infante plant. A failed run never raises.
+
+    Realistic conditions (SPEC section 13; any of them selects the realistic
+    loop): ``limits`` = (F_max, Gamma_max, F_rate_max, Gamma_rate_max), inf for
+    none; ``sensors`` = (noise std devs of the 6 states, latency in ticks,
+    dropout probability); ``faults`` = (timeout, gap_limit, safe_command);
+    ``seed`` of the sensors' random stream. Such a run also returns
+    ``F_applied``, ``Gamma_applied``, ``fault_status`` (0 ok, 1 hold, 2 stale,
+    3 recovered), ``y1_measured`` (NaN where the law did not run) and
+    ``faults`` (dict: ok, hold, stale, recovered, dropouts; robust: also
+    ``frozen``, ticks of adaptation undone for F, Gamma); its s1, y1, psi_e
+    are the true state's.
     """
+
+@final
+class SupervisedController:
+    """A 2-D controller under the fault policy (docs/realistic.md).
+
+    ``step(state or None, dt) -> ((c0, c1), status)``, status ``"ok"``,
+    ``"hold"`` (no valid measurement: the last command, states untouched),
+    ``"stale"`` (none for longer than ``timeout`` s: ``safe_command``) or
+    ``"recovered"`` (a valid one after a gap longer than ``gap_limit`` s: the
+    virtual target re-initialised from the position). dt <= 0 or non-finite:
+    ConfigError (key ``dt``). The controller is copied. Defaults: timeout
+    1 s, gap_limit 0.5 s, safe_command (0, 0).
+    """
+
+    def __new__(
+        cls,
+        controller: KinematicController | DynamicController | RobustController,
+        *,
+        timeout: float = ...,
+        gap_limit: float = ...,
+        safe_command: Sequence[float] = ...,
+    ) -> Self: ...
+    def step(self, state: Sequence[float] | None, dt: float) -> tuple[tuple[float, float], str]: ...
+    def observe_applied(self, commanded: Sequence[float], applied: Sequence[float]) -> None:
+        """Anti-windup: the command the actuators applied for the last command."""
+    def start_from(self, state: Sequence[float], applied: Sequence[float]) -> None:
+        """Bumpless start from ``state`` with the actuators holding ``applied``."""
+    def reset(self) -> None: ...
+    @property
+    def counts(self) -> dict[str, int]:
+        """Ticks of each status: ok, hold, stale, recovered."""
+    @property
+    def mu(self) -> float: ...
+    @property
+    def p_hat(self) -> list[float] | None: ...
+    @property
+    def d_hat(self) -> list[float] | None: ...
+
+def simulate_batch_2d(
+    plants: Sequence[Infante | InfanteRich],
+    controllers: Sequence[KinematicController | DynamicController | RobustController | LosController],
+    initials: Sequence[Sequence[float]],
+    dt: Sequence[float],
+    duration: Sequence[float],
+    substeps: Sequence[int],
+    threads: int | None = None,
+    currents: Sequence[Current | None] | None = None,
+) -> dict[str, Any]:
+    """A chunk of whole 2-D runs (one per entry of every argument) on a rayon
+    pool of ``threads`` threads (default ``AUVPATH_NUM_THREADS``, else the
+    cores), the GIL released. Each run is the plain loop of :func:`simulate_2d`
+    (no actuator limits, sensors or fault policy: those runs take simulate_2d).
+
+    Columnar keys: the float64 arrays of :data:`COLUMNS_2D`, all runs
+    concatenated, run i at ``offsets[i]:offsets[i + 1]`` (``offsets``: int64,
+    runs + 1); with a RobustController among them also ``q_hat``, ``p_hat``,
+    ``d_hat`` (NaN rows for the other runs); with a LosController among them
+    also ``psi_d``, ``r_d``, ``los_estimate`` (NaN rows for the others). Each
+    run in its entry of ``currents`` (None: still water). Per run (lists):
+    ``status``, ``message``, ``fail_step``, ``psi_wraps``, ``switches`` (3
+    ints, or None), ``los`` (bool), ``los_estimate_name`` (``"y_int"``,
+    ``"beta_hat"`` or None).
+    A run that fails, or whose loop settings are out of range
+    (``status = "config_error"``), is an entry, never an exception; a wrong
+    object type raises TypeError. The pool is rebuilt in a forked child.
+    """
+
+def batch_threads(threads: int | None = None) -> int:
+    """The threads a batch would use (``threads``, ``AUVPATH_NUM_THREADS``, the cores)."""
 
 # ---------------------------------------------------------------------- 3-D
 
@@ -650,3 +747,47 @@ def simulate_3d(
     "non_finite_estimate", ...), ``message``, ``fail_step``. A failed run
     never raises; it returns what it computed.
     """
+
+@final
+class Remus100:
+    """The REMUS 100 of MSS ``remus100.m`` (6-DOF, propeller, rudder, stern planes) in a
+    constant NED ``current`` (m/s). State (x, y, z, phi, theta, psi, u, v, w, p, q, r),
+    command (rpm, delta_r, delta_s)."""
+
+    def __new__(cls, current: Sequence[float] = ...) -> Self: ...
+    def mass_matrix(self) -> list[list[float]]:
+        """M = M_RB + M_A, 6x6, row-major."""
+    def limits(self) -> tuple[float, float]:
+        """(rpm_max, delta_max in rad)."""
+    def applied(self, command: Sequence[float]) -> tuple[float, float, float]:
+        """The command after the rpm and deflection limits."""
+    def derivative(self, state: Sequence[float], command: Sequence[float], t: float = 0.0) -> list[float]:
+        """State derivative (NaN beyond the pitch limit of 85 deg)."""
+    def step(
+        self, state: Sequence[float], command: Sequence[float], dt: float, t: float = 0.0, substeps: int = 1
+    ) -> list[float]:
+        """One control period: ``substeps`` RK4 steps over ``dt``, command held."""
+
+@final
+class OpenLoop:
+    """Open-loop actuator commands (rpm, delta_r, delta_s): constant or a time series."""
+
+    @staticmethod
+    def constant(rpm: float, delta_r: float, delta_s: float) -> OpenLoop: ...
+    @staticmethod
+    def series(t: Sequence[float], values: Sequence[Sequence[float]]) -> OpenLoop:
+        """Samples at increasing times ``t``, rows (rpm, delta_r, delta_s), interpolated linearly."""
+    def command(self, t: float) -> tuple[float, float, float]:
+        """The command at time ``t``."""
+
+def simulate_6dof(
+    plant: Remus100,
+    controller: OpenLoop,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+) -> dict[str, Any]:
+    """Whole 6-DOF open-loop run with the GIL released. ``initial`` = (x, y, z, phi, theta, psi,
+    u, v, w, p, q, r). Keys: the float64 arrays of :data:`COLUMNS_6DOF`, ``status``, ``message``,
+    ``fail_step``."""

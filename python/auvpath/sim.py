@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -13,6 +14,34 @@ from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from auvpath.scenario.build import requalify
 
 __all__ = ["simulate"]
+
+
+def _optional(sc: Scenario, key: str) -> Any:
+    try:
+        return sc[key]
+    except KeyError:
+        return None
+
+
+def realistic_options(sc: Scenario) -> dict[str, Any]:
+    """The realistic keywords of ``_core.simulate_2d`` (SPEC section 13): actuator
+    limits from ``[vehicle]``, ``[sensors]``, ``[faults]`` and the seed; none when
+    the scenario has none of them (the plain loop, bit for bit as before)."""
+    vehicle = sc["vehicle"]
+    keys = ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max")
+    given = [vehicle.get(k) for k in keys]
+    out: dict[str, Any] = {}
+    if any(v is not None for v in given):
+        out["limits"] = [math.inf if v is None else v for v in given]
+    sensors = _optional(sc, "sensors")
+    if sensors is not None:
+        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+    faults = _optional(sc, "faults")
+    if faults is not None:
+        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    if out:
+        out["seed"] = sc["simulation"]["seed"]
+    return out
 
 
 def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENARIO, /, **overrides: Any) -> Result:
@@ -33,7 +62,8 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     Result
         The time series (``round(duration/dt) + 1`` samples for a complete
         run): those of ``_core.simulate_2d``, or for a 3-D scenario
-        (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``. A run that
+        (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``, for a 6-DOF
+        open-loop scenario (``vehicle.model = "remus100"``) of ``_core.simulate_6dof``. A run that
         fails (non-finite state or estimate, vanishing speed or denominator,
         irregular path, pitch beyond the limit) is **not** an exception: ``result.ok``
         is ``False`` and ``result.status`` / ``result.message`` say why; the
@@ -47,26 +77,20 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sc = load_scenario(scenario, **overrides)
     built = sc.build()
     sim = sc["simulation"]
+    run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+    realistic = realistic_options(sc) if sc.dimension == 2 else {}
+    if sc.dimension == 2:
+        realistic["current"] = built.current
     try:
-        if sc.dimension == 3:
-            output = _core.simulate_3d(
-                built.plant,  # type: ignore[arg-type]
-                built.controller,  # type: ignore[arg-type]
-                built.initial,
-                sim["dt"],
-                sim["duration"],
-                sim["substeps"],
-            )
-        else:
-            output = _core.simulate_2d(
-                built.plant,  # type: ignore[arg-type]
-                built.controller,  # type: ignore[arg-type]
-                built.initial,
-                sim["dt"],
-                sim["duration"],
-                sim["substeps"],
-                current=built.current,
-            )
+        output = run(
+            built.plant,  # type: ignore[arg-type]
+            built.controller,  # type: ignore[arg-type]
+            built.initial,
+            sim["dt"],
+            sim["duration"],
+            sim["substeps"],
+            **realistic,
+        )
     except ConfigError as e:
         raise requalify(e, "simulation") from None
     return Result.from_core(output, scenario=sc)

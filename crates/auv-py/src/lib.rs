@@ -22,8 +22,13 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
+use pyo3::IntoPyObjectExt;
+use std::sync::Arc;
 
+mod batch;
 mod presets;
+mod realistic;
+mod six;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -43,13 +48,56 @@ pub(crate) fn tick<const N: usize, C: Controller<N>>(
     Ok(cmd)
 }
 
+/// How an object was built: `functools.partial(cls, *args, **kwargs)` of
+/// its constructor's arguments, which `__reduce__` returns so that the
+/// object pickles (and crosses to a process pool, Dask or Ray).
+pub(crate) type Rebuild = Arc<Py<PyAny>>;
+
+/// `functools.partial(callable, *args, **kwargs)`.
+pub(crate) fn partial(
+    callable: &Bound<'_, PyAny>,
+    args: Vec<Bound<'_, PyAny>>,
+    kwargs: &Bound<'_, PyDict>,
+) -> PyResult<Rebuild> {
+    let py = callable.py();
+    let mut all = vec![callable.clone()];
+    all.extend(args);
+    let tuple = pyo3::types::PyTuple::new(py, all)?;
+    let p = py
+        .import("functools")?
+        .getattr("partial")?
+        .call(tuple, Some(kwargs))?;
+    Ok(Arc::new(p.unbind()))
+}
+
+/// `rebuild!(py, Class, (positional, ...), {keyword, ...})`: the
+/// [`Rebuild`] of a constructor call, from the `#[new]` arguments by name
+/// (evaluated before the body consumes them).
+macro_rules! rebuild {
+    ($py:expr, $cls:ty, ($($a:expr),*), {$($k:ident),*}) => {{
+        let kw = pyo3::types::PyDict::new($py);
+        $( kw.set_item(stringify!($k), &$k)?; )*
+        let args: Vec<Bound<'_, PyAny>> = vec![$( pyo3::IntoPyObjectExt::into_bound_py_any(&$a, $py)? ),*];
+        $crate::partial($py.get_type::<$cls>().as_any(), args, &kw)?
+    }};
+}
+pub(crate) use rebuild;
+
+/// `__reduce__` of a rebuildable object: `(partial, ())`.
+pub(crate) fn reduce<'py>(
+    py: Python<'py>,
+    r: &Rebuild,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    Ok((r.bind(py).clone(), pyo3::types::PyTuple::empty(py)))
+}
+
 /// A construction error as `ConfigError(message, key)`.
-fn config_err(e: Error) -> PyErr {
+pub(crate) fn config_err(e: Error) -> PyErr {
     ConfigError::new_err((e.to_string(), e.field()))
 }
 
 /// The status name of a run-time error (the `status` of a failed run).
-fn status_name(e: &RunError) -> &'static str {
+pub(crate) fn status_name(e: &RunError) -> &'static str {
     match e {
         RunError::NonFiniteState => "non_finite_state",
         RunError::InvalidTimeStep { .. } => "invalid_time_step",
@@ -173,11 +221,12 @@ macro_rules! controller_class {
         pub struct $rust {
             pub inner: $inner,
             last: $diag,
+            rebuild: $crate::Rebuild,
         }
 
         impl $rust {
-            fn wrap(inner: $inner) -> Self {
-                $rust { inner, last: <$diag>::default() }
+            fn wrap(inner: $inner, rebuild: $crate::Rebuild) -> Self {
+                $rust { inner, last: <$diag>::default(), rebuild }
             }
         }
 
@@ -194,6 +243,36 @@ macro_rules! controller_class {
             fn reset(&mut self) {
                 self.inner.reset();
                 self.last = <$diag>::default();
+            }
+
+            /// Pickle support: the constructor call. A controller pickles in
+            /// its initial state only (after construction or `reset()`):
+            /// the states `step` advances are not carried, so a stepped
+            /// controller refuses rather than come back silently reset.
+            fn __reduce__<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+                let mut fresh = self.inner.clone();
+                fresh.reset();
+                if fresh != self.inner || self.last != <$diag>::default() {
+                    return Err(pyo3::exceptions::PyTypeError::new_err(concat!(
+                        "a ", $name, " pickles in its initial state only: call reset() first ",
+                        "(the states step() advanced are not carried)"
+                    )));
+                }
+                $crate::reduce(py, &self.rebuild)
+            }
+
+            /// Equal: the same class, configuration and current state.
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                other
+                    .cast::<Self>()
+                    .map(|o| {
+                        let o = o.borrow();
+                        o.inner == self.inner && o.last == self.last
+                    })
+                    .unwrap_or(false)
             }
 
             $($body)*
@@ -281,6 +360,27 @@ impl PyInfante {
         )?;
         let inner = Infante::new(InfanteParams::from_array(values)).map_err(config_err)?;
         Ok(PyInfante { inner })
+    }
+
+    /// Pickle support: `Infante(**params)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![],
+            &params_dict(py, self.inner.params())?,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same parameters.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 
     /// Parameter names, in order.
@@ -398,10 +498,28 @@ pub(crate) fn named_dict<'py>(
 #[pyclass(name = "Path", module = "auvpath._core", subclass, frozen)]
 struct PyPath {
     inner: Path2,
+    rebuild: Rebuild,
 }
 
 #[pymethods]
 impl PyPath {
+    /// Pickle support: the constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+
+    /// Equal: the same class and geometry.
+    fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> bool {
+        other.get_type().is(slf.get_type())
+            && other
+                .cast::<PyPath>()
+                .map(|o| o.get().inner == slf.get().inner)
+                .unwrap_or(false)
+    }
+
     /// (P, P′, P″, P‴) at `mu`, each an (x, y) tuple.
     #[allow(clippy::type_complexity)]
     fn point(&self, mu: f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]) {
@@ -446,9 +564,16 @@ struct PyLine;
 #[pymethods]
 impl PyLine {
     #[new]
-    fn new(start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, start: [f64; 2], heading: f64) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyLine, (start, heading), {});
         let p = Line::new(start, heading).map_err(config_err)?;
-        Ok((PyLine, PyPath { inner: p.into() }))
+        Ok((
+            PyLine,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -461,9 +586,21 @@ struct PyCircle;
 impl PyCircle {
     #[new]
     #[pyo3(signature = (center, radius, clockwise = false))]
-    fn new(center: [f64; 2], radius: f64, clockwise: bool) -> PyResult<(Self, PyPath)> {
+    fn new(
+        py: Python<'_>,
+        center: [f64; 2],
+        radius: f64,
+        clockwise: bool,
+    ) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyCircle, (center, radius), { clockwise });
         let p = Circle::new(center, radius, clockwise).map_err(config_err)?;
-        Ok((PyCircle, PyPath { inner: p.into() }))
+        Ok((
+            PyCircle,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -474,9 +611,16 @@ struct PyPolynomial;
 #[pymethods]
 impl PyPolynomial {
     #[new]
-    fn new(x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, x: Vec<f64>, y: Vec<f64>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyPolynomial, (x, y), {});
         let p = Polynomial::new(&x, &y).map_err(config_err)?;
-        Ok((PyPolynomial, PyPath { inner: p.into() }))
+        Ok((
+            PyPolynomial,
+            PyPath {
+                inner: p.into(),
+                rebuild,
+            },
+        ))
     }
 }
 
@@ -490,10 +634,17 @@ struct PyWaypoints {
 #[pymethods]
 impl PyWaypoints {
     #[new]
-    fn new(points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+    fn new(py: Python<'_>, points: Vec<[f64; 2]>) -> PyResult<(Self, PyPath)> {
+        let rebuild = rebuild!(py, PyWaypoints, (points), {});
         let s = Spline2::new(&points).map_err(config_err)?;
         let knots = s.knots().to_vec();
-        Ok((PyWaypoints { knots }, PyPath { inner: s.into() }))
+        Ok((
+            PyWaypoints { knots },
+            PyPath {
+                inner: s.into(),
+                rebuild,
+            },
+        ))
     }
 
     /// μ at each waypoint.
@@ -542,6 +693,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -552,10 +704,11 @@ controller_class! {
             mu0: f64,
             velocity: &str,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k_delta, psi_a, mu0, velocity });
             let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
             Kinematic::new(model.inner, path.inner.clone(), g, mu0)
-                .map(|c| Self::wrap(c.with_velocity(velocity)))
+                .map(|c| Self::wrap(c.with_velocity(velocity), r))
                 .map_err(config_err)
         }
 
@@ -582,6 +735,7 @@ controller_class! {
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             u_d: f64,
@@ -595,10 +749,11 @@ controller_class! {
             mu0: f64,
             velocity: &str,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, velocity });
             let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
             Backstepping::new(model.inner, path.inner.clone(), g, mu0)
-                .map(|c| Self::wrap(c.with_velocity(velocity)))
+                .map(|c| Self::wrap(c.with_velocity(velocity), r))
                 .map_err(config_err)
         }
 
@@ -640,7 +795,7 @@ fn parse_los_guidance(guidance: &str, form: &str) -> PyResult<LosGuidance> {
 }
 
 /// The name of the estimate column of a LOS run: `y_int` (ILOS), `beta_hat` (ALOS), none for PLOS.
-fn los_estimate_name(g: LosGuidance) -> Option<&'static str> {
+pub(crate) fn los_estimate_name(g: LosGuidance) -> Option<&'static str> {
     match g {
         LosGuidance::Ilos => Some("y_int"),
         LosGuidance::Alos => Some("beta_hat"),
@@ -666,6 +821,7 @@ controller_class! {
         ))]
         #[allow(clippy::too_many_arguments)]
         fn new(
+            py: Python<'_>,
             model: PyRef<'_, PyInfante>,
             path: PyRef<'_, PyPath>,
             guidance: &str,
@@ -683,12 +839,16 @@ controller_class! {
             k2: f64,
             mu0: f64,
         ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), {
+                guidance, form, lookahead, kappa, gamma, beta_max, k_psi, k_r, k_i,
+                rate_filter, u_d, k4, k2, mu0
+            });
             let cfg = LosConfig {
                 guidance: parse_los_guidance(guidance, form)?,
                 lookahead, kappa, gamma, beta_max, k_psi, k_r, k_i, rate_filter, u_d, k4, k2,
             };
             Los::new(model.inner, path.inner.clone(), cfg, mu0)
-                .map(Self::wrap)
+                .map(|c| Self::wrap(c, r))
                 .map_err(config_err)
         }
 
@@ -766,10 +926,11 @@ controller_class! {
         q1 = LJ08_Q_BOUNDS[0], q2 = LJ08_Q_BOUNDS[1], q3 = LJ08_Q_BOUNDS[2],
         lambda_p = DEFAULT_LAMBDA_P, lambda_d = DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
-        hysteresis = None, p_bounds = None, d_bounds = None
+        hysteresis = None, p_bounds = None, d_bounds = None, anti_windup = true
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         model: PyRef<'_, PyInfante>,
         path: PyRef<'_, PyPath>,
         u_d: f64,
@@ -793,13 +954,19 @@ controller_class! {
         hysteresis: Option<&Bound<'_, PyAny>>,
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
+        anti_windup: bool,
     ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (model, path), {
+            u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, q1, q2, q3, lambda_p, lambda_d,
+            variant, q3_rule, switching, dwell_time, hysteresis, p_bounds, d_bounds, anti_windup
+        });
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
         cfg.variant = parse_variant(variant)?;
         cfg.q3_rule = parse_q3_rule(q3_rule)?;
         cfg.switching = switching;
         cfg.dwell_time = dwell_time;
+        cfg.anti_windup = anti_windup;
         if let Some(h) = hysteresis {
             cfg.hysteresis = three(h, "hysteresis")?;
         }
@@ -818,7 +985,7 @@ controller_class! {
             }
         };
         Robust::new(model.inner, path.inner.clone(), cfg, mu0)
-            .map(Self::wrap)
+            .map(|c| Self::wrap(c, r))
             .map_err(config_err)
     }
 
@@ -905,6 +1072,34 @@ impl PyInfanteRich {
         Ok(PyInfanteRich { inner })
     }
 
+    /// Pickle support: `InfanteRich(base, munk=…, N_rr=…, surge_coriolis=…)`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let base = PyInfante {
+            inner: *self.inner.base(),
+        };
+        let kw = PyDict::new(py);
+        kw.set_item("munk", self.inner.terms().munk)?;
+        kw.set_item("N_rr", self.inner.terms().n_rr)?;
+        kw.set_item("surge_coriolis", self.inner.terms().surge_coriolis)?;
+        let r = partial(
+            py.get_type::<Self>().as_any(),
+            vec![base.into_bound_py_any(py)?],
+            &kw,
+        )?;
+        reduce(py, &r)
+    }
+
+    /// Equal: the same base model and terms.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
+    }
+
     /// The base model's parameters.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -935,7 +1130,7 @@ impl PyInfanteRich {
 
 // ---------------------------------------------------------------- whole run
 
-const COLUMNS_2D: [&str; 18] = [
+pub(crate) const COLUMNS_2D: [&str; 18] = [
     "t",
     "x",
     "y",
@@ -958,15 +1153,15 @@ const COLUMNS_2D: [&str; 18] = [
 
 /// The recorded channels of a 2-D run, each allocated once; `extra` holds
 /// the adaptive estimates of the robust controller (q̂, p̂, d̂ row-major).
-struct Record2 {
-    cols: [Vec<f64>; 18],
-    q_hat: Vec<f64>,
-    p_hat: Vec<f64>,
-    d_hat: Vec<f64>,
-    switches: [u64; 3],
-    psi_wraps: u32,
+pub(crate) struct Record2 {
+    pub(crate) cols: [Vec<f64>; 18],
+    pub(crate) q_hat: Vec<f64>,
+    pub(crate) p_hat: Vec<f64>,
+    pub(crate) d_hat: Vec<f64>,
+    pub(crate) switches: [u64; 3],
+    pub(crate) psi_wraps: u32,
     /// ψ_d, r_d and the estimate of a LOS run (empty otherwise).
-    los: [Vec<f64>; 3],
+    pub(crate) los: [Vec<f64>; 3],
 }
 
 impl Record2 {
@@ -1037,7 +1232,7 @@ impl Record2 {
 
 /// The plant of a run.
 #[derive(Clone, Copy)]
-enum Plant2 {
+pub(crate) enum Plant2 {
     Base(Infante),
     Rich(InfanteRich),
 }
@@ -1059,30 +1254,57 @@ fn plant_arg(obj: &Bound<'_, PyAny>) -> PyResult<Plant2> {
 /// Build with `Current.constant(velocity)` or `Current.series(t, velocity)`.
 #[pyclass(name = "Current", module = "auvpath._core", frozen)]
 #[derive(Clone)]
-struct PyCurrent {
-    inner: Current2,
+pub(crate) struct PyCurrent {
+    pub(crate) inner: Current2,
+    rebuild: Rebuild,
+}
+
+/// The static-constructor call that rebuilds a `Current` (pickling).
+fn current_rebuild(py: Python<'_>, kind: &str, args: Vec<Bound<'_, PyAny>>) -> PyResult<Rebuild> {
+    let f = py.get_type::<PyCurrent>().getattr(kind)?;
+    partial(&f, args, &PyDict::new(py))
 }
 
 #[pymethods]
 impl PyCurrent {
     /// A constant current (V_cx, V_cy), m/s.
     #[staticmethod]
-    fn constant(velocity: [f64; 2]) -> PyResult<Self> {
+    fn constant(py: Python<'_>, velocity: [f64; 2]) -> PyResult<Self> {
         Ok(PyCurrent {
             inner: Current2::constant(velocity).map_err(config_err)?,
+            rebuild: current_rebuild(py, "constant", vec![velocity.into_bound_py_any(py)?])?,
         })
     }
     /// A current sampled at times `t` (increasing), linearly interpolated, held outside.
     #[staticmethod]
-    fn series(t: Vec<f64>, velocity: Vec<[f64; 2]>) -> PyResult<Self> {
+    fn series(py: Python<'_>, t: Vec<f64>, velocity: Vec<[f64; 2]>) -> PyResult<Self> {
         let s = VelocitySeries::new(&t, &velocity).map_err(config_err)?;
+        let args = vec![
+            (&t).into_bound_py_any(py)?,
+            (&velocity).into_bound_py_any(py)?,
+        ];
         Ok(PyCurrent {
             inner: Current2::Series(s),
+            rebuild: current_rebuild(py, "series", args)?,
         })
     }
     /// V_c(t), m/s.
     fn velocity(&self, t: f64) -> [f64; 2] {
         self.inner.velocity(t)
+    }
+    /// Pickle support: the static constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+    /// Equal: the same current (constant value or samples).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
     }
 }
 
@@ -1132,55 +1354,105 @@ where
     }
 }
 
-/// Run a whole scenario in Rust (GIL released) and return a dict of float64
-/// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
-/// The plant and controller passed in are not modified.
-#[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None))]
-#[allow(clippy::too_many_arguments)]
-fn simulate_2d<'py>(
-    py: Python<'py>,
-    plant: &Bound<'py, PyAny>,
-    controller: &Bound<'py, PyAny>,
-    initial: [f64; 6],
-    dt: f64,
-    duration: f64,
-    substeps: u32,
-    current: Option<PyRef<'py, PyCurrent>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let current: Option<Current2> = current.map(|c| c.inner.clone());
-    let cfg = run_config(&initial, dt, duration, substeps)?;
-    let x0 = Vector6::from(initial);
-    let n = cfg.samples();
+/// A 2-D controller converted to Rust: a clone of the Python object's.
+#[derive(Clone)]
+// One value per run, moved once: boxing would add an allocation for nothing.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Ctrl2 {
+    Kinematic(Kinematic<Path2>),
+    Dynamic(Backstepping<Path2>),
+    Robust(Robust<Path2>),
+    Los(Los<Path2>),
+}
+
+impl Ctrl2 {
+    /// Whether the run records the adaptive estimates (robust controller).
+    pub(crate) fn adaptive(&self) -> bool {
+        matches!(self, Ctrl2::Robust(_))
+    }
+    /// The LOS law of a LOS run (which records ψ_d, r_d and the estimate).
+    pub(crate) fn los(&self) -> Option<LosGuidance> {
+        match self {
+            Ctrl2::Los(c) => Some(c.config().guidance),
+            _ => None,
+        }
+    }
+}
+
+/// The plant and controller of a 2-D run, checked to fit each other.
+pub(crate) fn run_args_2d(
+    plant: &Bound<'_, PyAny>,
+    controller: &Bound<'_, PyAny>,
+) -> PyResult<(Plant2, Ctrl2)> {
     let plant = plant_arg(plant)?;
-    let mut adaptive = false;
-    let mut los: Option<LosGuidance> = None;
-    let (rec, outcome): (Record2, Outcome) = if let Ok(c) = controller.cast::<PyDynamic>() {
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
+    let ctrl = if let Ok(c) = controller.cast::<PyDynamic>() {
+        Ctrl2::Dynamic(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyRobust>() {
+        Ctrl2::Robust(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyLos>() {
+        Ctrl2::Los(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyKinematic>() {
+        if !matches!(plant, Plant2::Base(_)) {
+            return Err(PyTypeError::new_err(
+                "the kinematic controller drives the Infante model only (plant: Infante)",
+            ));
+        }
+        Ctrl2::Kinematic(c.borrow().inner.clone())
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
+            type_name(controller)
+        )));
+    };
+    Ok((plant, ctrl))
+}
+
+/// The current of a run: `None` or a `Current`.
+pub(crate) fn current_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Current2>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) => o
+            .cast::<PyCurrent>()
+            .map(|c| Some(c.get().inner.clone()))
+            .map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "current: expected Current or None, got {}",
+                    type_name(o)
+                ))
+            }),
+    }
+}
+
+/// One whole 2-D run, in the current if there is one (no Python object
+/// touched: callable without the GIL).
+pub(crate) fn run_2d(
+    plant: Plant2,
+    ctrl: Ctrl2,
+    current: Option<&Current2>,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+) -> (Record2, Outcome) {
+    let n = cfg.samples();
+    match ctrl {
+        Ctrl2::Dynamic(mut ctrl) => {
             let mut rec = Record2::new(n, false);
-            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
             });
             (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyRobust>() {
-        adaptive = true;
-        let mut ctrl = c.borrow().inner.clone();
-        py.detach(move || {
+        }
+        Ctrl2::Robust(mut ctrl) => {
             let mut rec = Record2::new(n, true);
-            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
                 rec.push_robust(s.controller);
             });
             (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyLos>() {
-        let mut ctrl = c.borrow().inner.clone();
-        los = Some(ctrl.config().guidance);
-        py.detach(move || {
+        }
+        Ctrl2::Los(mut ctrl) => {
             let mut rec = Record2::new(n, false).with_los(n);
-            let out = run_forces(plant, current.as_ref(), &mut ctrl, &x0, &cfg, |s| {
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
                 rec.push(
                     s.t,
                     s.state,
@@ -1191,36 +1463,105 @@ fn simulate_2d<'py>(
                 rec.push_los(s.diagnostics);
             });
             (rec, out)
-        })
-    } else if let Ok(c) = controller.cast::<PyKinematic>() {
-        let Plant2::Base(base) = plant else {
-            return Err(PyTypeError::new_err(
-                "the kinematic controller drives the Infante model only (plant: Infante)",
-            ));
-        };
-        let mut ctrl = c.borrow().inner.clone();
-        let kplant = KinematicInfante(base);
-        py.detach(move || {
+        }
+        Ctrl2::Kinematic(mut ctrl) => {
+            // `run_args_2d` admits the kinematic controller on the base model only.
+            let base = match plant {
+                Plant2::Base(b) => b,
+                Plant2::Rich(r) => *r.base(),
+            };
+            let kplant = KinematicInfante(base);
             let mut rec = Record2::new(n, false);
             let out = run_in(
                 kplant,
-                current.as_ref(),
+                current,
                 &mut ctrl,
-                &x0,
-                &cfg,
+                x0,
+                cfg,
                 |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
                     let _: &KinematicCommand = s.command;
                     rec.push(s.t, s.state, 0.0, 0.0, s.diagnostics)
                 },
             );
             (rec, out)
-        })
-    } else {
-        return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
-            type_name(controller)
-        )));
-    };
+        }
+    }
+}
+
+/// Run a whole scenario in Rust (GIL released) and return a dict of float64
+/// arrays plus `status`, `message`, `fail_step` (see `_core.pyi`).
+/// The plant and controller passed in are not modified.
+///
+/// Realistic conditions (SPEC §13; any of them switches the run to the
+/// realistic loop, `docs/realistic.md`): `limits` = (F_max, Gamma_max,
+/// F_rate_max, Gamma_rate_max) with `inf` for none; `sensors` = (noise σ of
+/// the six states, latency in ticks, dropout probability); `faults` =
+/// (timeout, gap_limit, safe_command); `seed` the random stream's. The
+/// realistic run also returns `F_applied`, `Gamma_applied`, `fault_status`
+/// (0 ok, 1 hold, 2 stale, 3 recovered), `y1_measured` (NaN where the law did
+/// not run), `faults` = dict(ok, hold, stale, recovered, dropouts) (robust:
+/// `frozen`, ticks of adaptation undone for F, Γ); its `s1`,
+/// `y1`, `psi_e` are those of the true state.
+#[pyfunction]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None, *, limits = None, sensors = None, faults = None, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_2d<'py>(
+    py: Python<'py>,
+    plant: &Bound<'py, PyAny>,
+    controller: &Bound<'py, PyAny>,
+    initial: [f64; 6],
+    dt: f64,
+    duration: f64,
+    substeps: u32,
+    current: Option<Bound<'py, PyAny>>,
+    limits: Option<[f64; 4]>,
+    sensors: Option<([f64; 6], usize, f64)>,
+    faults: Option<(f64, f64, [f64; 2])>,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = run_config(&initial, dt, duration, substeps)?;
+    let x0 = Vector6::from(initial);
+    let current = current_arg(current.as_ref())?;
+    if limits.is_some() || sensors.is_some() || faults.is_some() {
+        if current.is_some() {
+            return Err(ConfigError::new_err((
+                "current: the realistic loop (limits, sensors, faults) runs without an ocean current; a run in a current takes the plain loop",
+                "current",
+            )));
+        }
+        if controller.cast::<PyLos>().is_ok() {
+            return Err(ConfigError::new_err((
+                "controller.kind = \"los\": the realistic loop (limits, sensors, faults) supervises the Lapierre controllers (kinematic, dynamic, robust) only",
+                "controller.kind",
+            )));
+        }
+        let plant = plant_arg(plant)?;
+        let opts = realistic::Options::new(limits, sensors, faults, seed)?;
+        let (rec, extra, outcome, adaptive) =
+            realistic::simulate(py, plant, controller, &opts, x0, cfg)?;
+        let rows = rec.cols[0].len();
+        let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+        d.set_item("psi_wraps", rec.psi_wraps)?;
+        if adaptive {
+            d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
+            d.set_item("p_hat", matrix(py, rec.p_hat, rows, 7)?)?;
+            d.set_item("d_hat", matrix(py, rec.d_hat, rows, 3)?)?;
+            d.set_item("switches", rec.switches.to_vec())?;
+            d.set_item("frozen", extra.frozen.to_vec())?;
+        }
+        d.set_item("F_applied", PyArray1::from_vec(py, extra.f_applied))?;
+        d.set_item("Gamma_applied", PyArray1::from_vec(py, extra.gamma_applied))?;
+        d.set_item("fault_status", PyArray1::from_vec(py, extra.status))?;
+        d.set_item("y1_measured", PyArray1::from_vec(py, extra.y1_measured))?;
+        let counts = realistic::counts_dict(py, &extra.counts)?;
+        counts.set_item("dropouts", extra.dropouts)?;
+        d.set_item("faults", counts)?;
+        return Ok(d);
+    }
+    let (plant, ctrl) = run_args_2d(plant, controller)?;
+    let adaptive = ctrl.adaptive();
+    let los = ctrl.los();
+    let (rec, outcome) = py.detach(move || run_2d(plant, ctrl, current.as_ref(), &x0, &cfg));
     let rows = rec.cols[0].len();
     let [psi_d, r_d, estimate] = rec.los;
     let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
@@ -1255,9 +1596,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDynamic>()?;
     m.add_class::<PyRobust>()?;
     m.add_class::<PyInfanteRich>()?;
+    m.add_class::<realistic::PySupervised>()?;
     m.add_function(wrap_pyfunction!(simulate_2d, m)?)?;
     m.add_function(wrap_pyfunction!(presets::presets, m)?)?;
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
+    batch::register(m)?;
+    six::register(m)?;
     Ok(())
 }

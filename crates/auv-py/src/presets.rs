@@ -13,6 +13,7 @@ use auv_core::control::{
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
+use auv_core::realistic::MAX_LATENCY;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -77,6 +78,7 @@ fn robust<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("dwell_time", c.dwell_time)?;
     d.set_item("hysteresis", c.hysteresis)?;
     d.set_item("projection", c.projection.is_some())?;
+    d.set_item("anti_windup", c.anti_windup)?;
     Ok(d)
 }
 
@@ -213,5 +215,10 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "fsmc" => fsmc_configs,
         }),
         "disturbance" => dict!(py, { "z21_sudden_window" => Z21_SUDDEN_WINDOW }),
+        "faults" => dict!(py, {
+            "timeout" => auv_core::control::supervisor::DEFAULT_TIMEOUT,
+            "gap_limit" => auv_core::control::supervisor::DEFAULT_GAP_LIMIT,
+        }),
+        "sensors" => dict!(py, { "max_latency" => MAX_LATENCY }),
     }))
 }

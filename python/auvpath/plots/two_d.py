@@ -165,9 +165,14 @@ def plot_controls(result: Result, ax: _AxesArg = None, *, zoom: float = 5.0) -> 
             va="center",
             color="0.4",
         )
+    applied = "F_applied" in result.arrays  # a run with actuator limits (SPEC section 13)
     if len(axes) > 1:
+        if applied:
+            top.plot(t, result.F_applied, color="k", lw=THIN, ls="--", label="F applied")
         _finish(top, "F [N]", _title(result, "controls"), xlabel=None if stacked else "t [s]")
         axes[1].plot(t, result.Gamma, color="tab:orange", lw=THIN, label="Γ (yaw torque)")
+        if applied:
+            axes[1].plot(t, result.Gamma_applied, color="k", lw=THIN, ls="--", label="Γ applied")
         _zoom(axes[1], t, result.Gamma, zoom, "tab:orange")
         _finish(axes[1], "Γ [N·m]")
     else:
@@ -285,6 +290,10 @@ def plot_all(result: Result) -> Figure:
         from auvpath.plots.three_d import plot_all3d
 
         return plot_all3d(result)
+    if result.dimension == 6:
+        from auvpath.plots.six_dof import plot_all6
+
+        return plot_all6(result)
     rows = 3 if _has_estimates(result) else 2
     fig = plt.figure(figsize=(16, 4.5 * rows), layout="constrained")
     grid = fig.add_gridspec(rows, 3)

@@ -48,6 +48,7 @@ from auvpath.scenario.fields import (
     Coefficients,
     Interval,
     Number,
+    NumberOrNumbers,
     Numbers,
     Point2,
     Point3,
@@ -75,6 +76,8 @@ _LOS = _CONTROLLERS["los"]
 
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
+#: The 6-DOF vehicle models (open-loop runs).
+VEHICLES_6DOF = ("remus100",)
 INFANTE_KEYS: tuple[str, ...] = tuple(_core.Infante.PARAMETER_NAMES)
 DO_PAN_KEYS: tuple[str, ...] = tuple(_core.DoPan.PARAMETER_NAMES)
 #: The terms of the richer plant besides the Infante parameters.
@@ -217,8 +220,24 @@ def _params(preset: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any
     }
 
 
+def _limit(what: str) -> Any:
+    return _field(None, f"{what} (SPEC section 13), applied plant-side; absent: none")
+
+
 class _Vehicle2(Section):
     what = ""
+    F_max: number(gt=0.0) | None = _limit("surge force limit |F| <= F_max, N")
+    Gamma_max: number(gt=0.0) | None = _limit("yaw torque limit |Gamma| <= Gamma_max, N m")
+    F_rate_max: number(gt=0.0) | None = _limit("surge force rate limit, N/s")
+    Gamma_rate_max: number(gt=0.0) | None = _limit("yaw torque rate limit, N m/s")
+
+    def limits(self) -> list[float] | None:
+        """(F_max, Gamma_max, F_rate_max, Gamma_rate_max) with inf for none, or
+        None when no limit is given."""
+        values = [self.F_max, self.Gamma_max, self.F_rate_max, self.Gamma_rate_max]
+        if all(v is None for v in values):
+            return None
+        return [math.inf if v is None else float(v) for v in values]
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:
@@ -544,6 +563,10 @@ class RobustController(DynamicController):
     dwell_time: Number = _field(_ROBUST["dwell_time"], "shortest time between two switches of one q-hat, s")
     hysteresis: vector(3) = _field(_ROBUST["hysteresis"], "band on the switching functions: one number or 3")
     projection: Boolean = _field(_ROBUST["projection"], "clamp p-hat, d-hat to intervals")
+    anti_windup: Boolean = _field(
+        _ROBUST["anti_windup"],
+        "freeze p-hat (d-hat) while Gamma (F) is saturated by the vehicle's limits; false: unprotected",
+    )
     p_bounds: intervals(7) | None = _field(None, "7 intervals for p-hat, each containing its initial value")
     d_bounds: intervals(3) | None = _field(None, "3 intervals for d-hat")
     projection_margin: number(gt=0.0) | None = _field(
@@ -919,6 +942,13 @@ def _substeps(value: Any) -> int:
     return n
 
 
+def _seed(value: Any) -> int:
+    n = integer(value)
+    if not 0 <= n < 2**64:
+        raise fail(f" = {n}: out of range, allowed integer in [0, 2^64)")
+    return n
+
+
 class Initial3(Section):
     """The initial state of a 3-D run."""
 
@@ -948,6 +978,9 @@ class Simulation(Section):
     substeps: Annotated[Any, PlainValidator(_substeps), WithJsonSchema({"type": "integer", "minimum": 1})] = _field(
         1, "RK4 steps per control period (integer >= 1)"
     )
+    seed: Annotated[
+        Any, PlainValidator(_seed), WithJsonSchema({"type": "integer", "minimum": 0, "maximum": 2**64 - 1})
+    ] = _field(0, "the one seed of the run: every random element draws from it (sensor noise, dropouts)")
 
     @model_validator(mode="after")
     def _duration(self) -> Simulation:
@@ -956,10 +989,155 @@ class Simulation(Section):
         return self
 
 
+# ------------------------------------------------------------------ realistic conditions
+
+#: The 2-D state, in the order of the noise list.
+STATE_KEYS_2D = ("x", "y", "psi", "u", "v", "r")
+_MAX_LATENCY = PRESETS["sensors"]["max_latency"]
+_FAULTS = PRESETS["faults"]
+
+
+def _noise(value: Any) -> list[float]:
+    """Standard deviations in state order, or a table by state name (others 0)."""
+    if isinstance(value, Mapping):
+        out = [0.0] * len(STATE_KEYS_2D)
+        for key, v in value.items():
+            if key not in STATE_KEYS_2D:
+                raise fail(f".{key}: unknown state; allowed: {', '.join(STATE_KEYS_2D)}")
+            out[STATE_KEYS_2D.index(key)] = finite(v)
+    else:
+        if isinstance(value, (str, bytes)) or not isinstance(value, list | tuple):
+            raise fail(f" = {show(value)}: expected a list of {len(STATE_KEYS_2D)} numbers or a table by state name")
+        if len(value) != len(STATE_KEYS_2D):
+            raise fail(f": has {len(value)} entries, expected {len(STATE_KEYS_2D)} ({', '.join(STATE_KEYS_2D)})")
+        out = [finite(v) for v in value]
+    for key, v in zip(STATE_KEYS_2D, out, strict=True):
+        if not v >= 0.0:
+            raise fail(f".{key} = {v}: out of range, allowed [0, inf) (a standard deviation)")
+    return out
+
+
+def _latency(value: Any) -> int:
+    n = integer(value)
+    if not 0 <= n <= _MAX_LATENCY:
+        raise fail(f" = {n}: out of range, allowed integer in [0, {_MAX_LATENCY}] ticks")
+    return n
+
+
+def _probability(value: Any) -> float:
+    p = finite(value)
+    if not 0.0 <= p <= 1.0:
+        raise fail(f" = {p}: out of range, allowed [0, 1]")
+    return p
+
+
+class Sensors2(Section):
+    """What the controller sees (SPEC section 13): the state with Gaussian noise,
+    a latency and dropouts, drawn from simulation.seed. Metrics use the true state."""
+
+    noise: Annotated[
+        Any,
+        PlainValidator(_noise),
+        WithJsonSchema(
+            {
+                "anyOf": [
+                    {"type": "array", "items": {"type": "number", "minimum": 0}, "minItems": 6, "maxItems": 6},
+                    {
+                        "type": "object",
+                        "properties": {k: {"type": "number", "minimum": 0} for k in STATE_KEYS_2D},
+                        "additionalProperties": False,
+                    },
+                ]
+            }
+        ),
+    ] = _field([0.0] * 6, "noise std devs [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s) or a table by state name")
+    latency: Annotated[
+        Any, PlainValidator(_latency), WithJsonSchema({"type": "integer", "minimum": 0, "maximum": _MAX_LATENCY})
+    ] = _field(0, "ticks between the state and its measurement")
+    dropout: Annotated[
+        Any, PlainValidator(_probability), WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})
+    ] = _field(0.0, "probability that a tick has no measurement")
+
+
+class Faults(Section):
+    """The fault policy of the controller (docs/realistic.md)."""
+
+    timeout: number(gt=0.0, unit=" s") = _field(
+        _FAULTS["timeout"], "no valid measurement for longer than this, s: the safe command (status stale)"
+    )
+    gap_limit: number(gt=0.0, unit=" s") = _field(
+        _FAULTS["gap_limit"], "a gap longer than this, s: integrators reset, target re-initialised (recovered)"
+    )
+    safe_command: vector(2) = _field([0.0, 0.0], "the command when stale: (F, Gamma), or (u, r) for the kinematic law")
+
+
+# ------------------------------------------------------------------ 6-DOF open-loop scenarios
+
+
+class Remus100Vehicle(Section):
+    """The REMUS 100 of MSS ``remus100.m`` (6-DOF, Allen, Vorus & Prestero 2000 calibration)
+    with its propeller, rudder and stern planes (docs: Vehicles)."""
+
+    what = " for model = 'remus100'"
+    model: Literal["remus100"] = _field(..., "vehicle model: the 6-DOF REMUS 100")
+    current: Point3 = _field([0.0, 0.0, 0.0], "constant current [north, east, down], NED, m/s")
+
+
+class OpenLoopController(Section):
+    """Open-loop actuator commands: constant (numbers), or a time series (``t`` and lists of the
+    same length, linearly interpolated, held outside); the plant saturates them."""
+
+    what = " for kind = 'open_loop'"
+    kind: Literal["open_loop"] = _field("open_loop", "controller kind")
+    rpm: NumberOrNumbers = _field(0.0, "propeller speed, rpm (limit 1525)")
+    delta_r: NumberOrNumbers = _field(0.0, "rudder angle, rad (limit 20 deg = 0.349 rad; > 0 turns to starboard)")
+    delta_s: NumberOrNumbers = _field(0.0, "stern-plane angle, rad (limit 0.349 rad; > 0 pitches nose down)")
+    t: Numbers | None = _field(None, "sample times of a time series, s (increasing)")
+
+    @model_validator(mode="after")
+    def _series(self) -> OpenLoopController:
+        channels = ("rpm", "delta_r", "delta_s")
+        if self.t is None:
+            for key in channels:
+                if isinstance(getattr(self, key), list):
+                    raise fail(": a list needs the sample times controller.t; give a number or add t", at=f".{key}")
+            return self
+        for key in channels:
+            value = getattr(self, key)
+            if isinstance(value, list) and len(value) != len(self.t):
+                raise fail(f": has {len(value)} entries, controller.t has {len(self.t)}", at=f".{key}")
+        return self
+
+
+class Initial6(Section):
+    """The initial state of a 6-DOF run (velocities over ground, body axes)."""
+
+    what = " for a 6-DOF scenario (vehicle.model = 'remus100')"
+    x: Number = _field(0.0, "north, m")
+    y: Number = _field(0.0, "east, m")
+    z: Number = _field(0.0, "depth, m")
+    phi: Number = _field(0.0, "roll, rad")
+    theta: Annotated[
+        Any,
+        PlainValidator(_pitch),
+        WithJsonSchema({"type": "number", "exclusiveMinimum": -math.pi / 2, "exclusiveMaximum": math.pi / 2}),
+    ] = _field(0.0, "pitch, rad")
+    psi: Number = _field(0.0, "yaw, rad")
+    u: Number = _field(0.0, "surge, m/s")
+    v: Number = _field(0.0, "sway, m/s")
+    w: Number = _field(0.0, "heave, m/s")
+    p: Number = _field(0.0, "roll rate, rad/s")
+    q: Number = _field(0.0, "pitch rate, rad/s")
+    r: Number = _field(0.0, "yaw rate, rad/s")
+
+
+STATE_KEYS_6DOF = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+
+
 # ------------------------------------------------------------------ scenarios
 
 TOP_KEYS = ("name", "description")
-SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation")
+SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation", "sensors", "faults")
 
 
 class _Scenario(Section):
@@ -995,6 +1173,8 @@ class Scenario2D(_Scenario):
     )
     initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+    sensors: Sensors2 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
+    faults: Faults | None = Field(None, description="the fault policy (absent: the defaults, when a realistic section is given)")
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario2D:
@@ -1003,6 +1183,27 @@ class Scenario2D(_Scenario):
                 f" = 'kinematic': the kinematic controller commands u and r directly and drives "
                 f"vehicle.model = 'infante' only, not {self.vehicle.model!r}; use kind = 'dynamic' or 'robust'",
                 at="controller.kind",
+            )
+        if self.controller.kind == "kinematic" and self.vehicle.limits() is not None:  # type: ignore[attr-defined]
+            given = next(k for k in ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max") if getattr(self.vehicle, k) is not None)
+            raise fail(
+                ": the kinematic controller commands u and r directly; actuator limits apply to the "
+                "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
+                at=f"vehicle.{given}",
+            )
+        realistic = self.vehicle.limits() is not None or self.sensors is not None or self.faults is not None  # type: ignore[attr-defined]
+        if realistic and self.controller.kind == "los":
+            raise fail(
+                " = 'los': the realistic loop (actuator limits, [sensors], [faults]) supervises the "
+                "Lapierre controllers (kind = 'kinematic', 'dynamic', 'robust') only; remove the realistic keys "
+                "or choose one of those",
+                at="controller.kind",
+            )
+        if realistic and self.disturbance.kind != "none":
+            raise fail(
+                f" = {self.disturbance.kind!r}: the realistic loop (actuator limits, [sensors], [faults]) runs "
+                "in still water; a run in a current takes the plain loop (remove the realistic keys or the current)",
+                at="disturbance.kind",
             )
         self._fill()
         return self
@@ -1020,23 +1221,56 @@ class Scenario3D(_Scenario):
     initial: Initial3 = Field(default_factory=Initial3, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
 
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("sensors", "faults"):
+            return (
+                f": realistic sensors and the fault policy in the simulation loop are implemented for 2-D "
+                f"scenarios (the 3-D plant saturates its inputs itself, [vehicle] tau_*_max); remove [{key}]"
+            )
+        return super().unknown_key(key, value)
+
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:
         self._fill()
         return self
 
 
+class Scenario6DOF(_Scenario):
+    """A 6-DOF open-loop scenario: the REMUS 100 under actuator commands (manoeuvring tests)."""
+
+    vehicle: Remus100Vehicle = Field(description="the plant: vehicle.model = 'remus100'")
+    controller: OpenLoopController = Field(default_factory=OpenLoopController, description="the actuator commands")
+    initial: Initial6 = Field(default_factory=Initial6, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("path", "disturbance"):
+            return (
+                f": not a section of open-loop 6-DOF scenarios (vehicle.model = 'remus100'); "
+                f"the current is vehicle.current; remove [{key}]"
+            )
+        return super().unknown_key(key, value)
+
+
 TAGGED["=2d"] = Scenario2D
 TAGGED["=3d"] = Scenario3D
+TAGGED["=6dof"] = Scenario6DOF
 
 
 def _dimension(value: Any) -> str:
     vehicle = value.get("vehicle") if isinstance(value, Mapping) else None
-    return "=3d" if isinstance(vehicle, Mapping) and vehicle.get("model") == VEHICLE_3D else "=2d"
+    model = vehicle.get("model") if isinstance(vehicle, Mapping) else None
+    if model in VEHICLES_6DOF:
+        return "=6dof"
+    return "=3d" if model == VEHICLE_3D else "=2d"
 
 
 #: The whole scenario format.
 Scenario = Annotated[
-    Union[Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")]],  # noqa: UP007
+    Union[  # noqa: UP007
+        Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")], Annotated[Scenario6DOF, Tag("=6dof")]
+    ],
     Discriminator(_dimension),
 ]

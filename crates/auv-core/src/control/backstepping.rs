@@ -34,7 +34,7 @@ use super::{
     check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
 };
 use crate::error::{Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target_at, project_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
 use crate::Real;
@@ -231,7 +231,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
         check_input(x, dt)?;
         let (cmd, s) = self.law(x, self.mu)?;
         let mu = self.mu;
-        self.mu = advance_target(&self.path, mu, s.l1.sdot, dt)?;
+        self.mu = advance_target_at(&self.path, mu, s.l1.speed, s.l1.sdot, dt)?;
         Ok((
             cmd,
             Diagnostics2 {
@@ -254,5 +254,15 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
         self.ground.inertial = None;
+    }
+
+    /// The law has no integrator: after a gap only the virtual target is
+    /// re-initialised, to the foot of the normal from the vehicle (s1 = 0).
+    /// The bumpless start does the same; the first command is then the law's
+    /// at the current state (a static law has no state to absorb the
+    /// difference from the applied command).
+    fn recover(&mut self, x: &Vector6<T>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        Ok(())
     }
 }

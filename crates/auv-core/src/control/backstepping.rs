@@ -139,12 +139,19 @@ impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
     /// The law at state `x` and target `mu`, without advancing anything
     /// (ground mode: with the last ground-velocity reading, if any).
     pub fn law(&self, x: &Vector6<T>, mu: T) -> Result<(Forces2<T>, Signals<T>), RunError> {
-        self.law_with(x, mu, self.ground.current_body(x))
+        // Two inlined copies of `law_with`, each with its `nc` known: the
+        // water-relative one is the law without the ground-velocity terms,
+        // instruction for instruction (tools/icount).
+        match self.ground.current_body(x) {
+            None => self.law_with(x, mu, None),
+            nc => self.law_with(x, mu, nc),
+        }
     }
 
     /// The law with the current `nc` = (a, b) in body axes seen through the
     /// ground velocity ([`Self::with_velocity`]), or the water-relative law
     /// (`None`).
+    #[inline(always)]
     pub fn law_with(
         &self,
         x: &Vector6<T>,

@@ -66,7 +66,7 @@ pub struct Layer1<T: Real = f64> {
 /// the denominator's q3, surge acceleration `udot` and sway acceleration
 /// `vdot` (the model's, for the laws of LS07; an assumed value for the
 /// robust law, which is affine in the unknown v̇).
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn layer1<T: Real, P: Path<2, T> + ?Sized>(
     path: &P,

@@ -100,6 +100,21 @@ pub fn wrap_angle<T: Real>(a: T) -> T {
     }
 }
 
+/// `x` limited to [lo, hi], NaN staying NaN: `f64::clamp` (the same result
+/// for lo ≤ hi, which the constructors check) without its panic on bad
+/// bounds, so that no panic path reaches a control tick (a firmware image
+/// links none: tools/firmware counts them).
+#[inline]
+pub fn clamp<T: Real>(x: T, lo: T, hi: T) -> T {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
 /// sech²(x) = 1 − tanh²(x), computed from tanh for accuracy at large |x|.
 #[inline]
 pub fn sech2<T: Real>(x: T) -> T {
@@ -144,5 +159,26 @@ mod tests {
             <f32 as nalgebra::RealField>::two_pi(),
             2.0 * core::f32::consts::PI
         );
+    }
+
+    #[test]
+    fn clamp_is_f64_clamp_for_ordered_bounds() {
+        for x in [
+            -3.0,
+            -1.0,
+            -0.5,
+            0.0,
+            0.5,
+            1.0,
+            3.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(clamp(x, -1.0, 1.0), x.clamp(-1.0, 1.0));
+            assert_eq!(clamp(x, 0.5, 0.5), x.clamp(0.5, 0.5));
+        }
+        assert!(clamp(f64::NAN, -1.0, 1.0).is_nan());
+        assert_eq!(clamp(2.5_f32, -1.0, 1.0), 1.0);
+        assert!(clamp(f32::NAN, -1.0, 1.0).is_nan());
     }
 }

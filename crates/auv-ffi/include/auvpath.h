@@ -121,8 +121,9 @@
 // Words of [`AuvDoPanF64`].
 #define AUV_DO_PAN_F64_WORDS 40
 
-// Words of [`AuvDoPanF32`].
-#define AUV_DO_PAN_F32_WORDS 24
+// Words of [`AuvDoPanF32`] (room for the host build's disturbance, whose
+// `alloc` variants include the sampled current).
+#define AUV_DO_PAN_F32_WORDS 26
 
 // `variant`: LJ08 as published, f1 = R0 − k3 ε̃ − k5(ψ−δ).
 #define AUV_ROBUST_VARIANT_PAPER 0

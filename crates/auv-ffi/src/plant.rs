@@ -80,8 +80,9 @@ pub struct AuvDoPanF64 {
     pub opaque: [u64; AUV_DO_PAN_F64_WORDS],
 }
 
-/// Words of [`AuvDoPanF32`].
-pub const AUV_DO_PAN_F32_WORDS: usize = 24;
+/// Words of [`AuvDoPanF32`] (room for the host build's disturbance, whose
+/// `alloc` variants include the sampled current).
+pub const AUV_DO_PAN_F32_WORDS: usize = 26;
 
 /// Caller-owned storage of the f32 Do & Pan plant (opaque; 8-byte aligned).
 #[repr(C)]

@@ -18,6 +18,8 @@ nav:
       - Robust (LJ08): controllers/robust.md
       - Adaptive fuzzy (Z21): controllers/fuzzy.md
       - Fuzzy SMC (Z21 baseline): controllers/fsmc.md
+      - Line of sight (PLOS, ILOS, ALOS): controllers/los.md
+  - Ocean currents: currents.md
   - Realistic conditions: realistic.md
   - Vehicles (6-DOF, REMUS 100): vehicles.md
   - Gallery: gallery.md

@@ -44,16 +44,24 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
         lambda: _core.Waypoints([[0.0, 0.0], [10.0, 0.0], [20.0, 6.0]]),
     ),
     "KinematicController": (
-        lambda: _core.KinematicController(_core.Infante(), _line(), k1=0.4, mu0=1.0),
+        lambda: _core.KinematicController(_core.Infante(), _line(), k1=0.4, mu0=1.0, velocity="ground"),
         lambda: _core.KinematicController(_core.Infante(), _line(), k1=0.4),
     ),
     "DynamicController": (
+        lambda: _core.DynamicController(_core.Infante(m=190.0), _line(), k3=2.0, velocity="ground"),
         lambda: _core.DynamicController(_core.Infante(m=190.0), _line(), k3=2.0),
-        lambda: _core.DynamicController(_core.Infante(), _line(), k3=2.0),
     ),
     "RobustController": (
         lambda: _core.RobustController(_core.Infante(), _line(), hysteresis=0.1, variant="lyapunov", dwell_time=0.2),
         lambda: _core.RobustController(_core.Infante(), _line(), hysteresis=0.1, dwell_time=0.2),
+    ),
+    "LosController": (
+        lambda: _core.LosController(_core.Infante(), _line(), guidance="ilos", lookahead=6.0, mu0=1.0),
+        lambda: _core.LosController(_core.Infante(), _line(), guidance="ilos", lookahead=6.0),
+    ),
+    "Current": (
+        lambda: _core.Current.series([0.0, 10.0], [[0.0, 0.2], [0.1, 0.3]]),
+        lambda: _core.Current.constant([0.0, 0.2]),
     ),
     "SupervisedController": (
         lambda: _core.SupervisedController(_core.DynamicController(_core.Infante(), _line(), k3=2.0), timeout=2.0),
@@ -67,7 +75,7 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
     "DoPan": (lambda: _core.DoPan(m11=210.0), lambda: _core.DoPan()),
     "Disturbance": (
         lambda: _core.Disturbance.series([0.0, 1.0], [[0.0] * 5, [1.0, 2.0, 3.0, 4.0, 5.0]]),
-        lambda: _core.Disturbance.z21(True),
+        lambda: _core.Disturbance.current_series([0.0, 1.0], [[0.0, 0.1, 0.0], [0.0, 0.2, 0.0]]),
     ),
     "DoPanPlant": (
         lambda: _core.DoPanPlant(_core.DoPan(), _core.Disturbance.current([0.2, 0.1, 0.0])),

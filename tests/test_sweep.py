@@ -512,3 +512,61 @@ def test_auto_chunk_size_bounds(config, ticks):
         size = sweep.auto_chunk_size(sc, n, workers)
         assert 1 <= size <= min(work, memory) * workers
         assert math.ceil(n / size) >= min(n, 4 * workers)
+
+
+def test_batch_kernel_runs_in_a_current_and_los_are_the_single_runs():
+    # The per-run current (issue 9) and the LOS controller go through the
+    # batch kernel: each run equals simulate_2d alone in the same current.
+    short = {"simulation.duration": 6.0}
+    configs = [
+        load_scenario("line_current_alos", **short),
+        load_scenario("line_current_ilos", **short),
+        load_scenario("line_current_dynamic_ground", **short),
+        load_scenario(BASE),
+    ]
+    objs = [(sc, sc.build(), sc["simulation"]) for sc in configs]
+    assert [b.current is not None for _, b, _ in objs] == [True, True, True, False]
+    out = _core.simulate_batch_2d(
+        [b.plant for _, b, _ in objs],
+        [b.controller for _, b, _ in objs],
+        [b.initial for _, b, _ in objs],
+        [s["dt"] for *_, s in objs],
+        [s["duration"] for *_, s in objs],
+        [s["substeps"] for *_, s in objs],
+        threads=2,
+        currents=[b.current for _, b, _ in objs],
+    )
+    off = out["offsets"]
+    assert out["los"] == [True, True, False, False]
+    assert out["los_estimate_name"] == ["beta_hat", "y_int", None, None]
+    for j, (_, b, s) in enumerate(objs):
+        a, z = off[j], off[j + 1]
+        single = _core.simulate_2d(
+            b.plant, b.controller, b.initial, s["dt"], s["duration"], s["substeps"], current=b.current
+        )
+        assert out["status"][j] == single["status"] == "ok"
+        for k in _core.COLUMNS_2D:
+            np.testing.assert_array_equal(out[k][a:z], single[k])
+        if out["los"][j]:
+            for k in ("psi_d", "r_d"):
+                np.testing.assert_array_equal(out[k][a:z], single[k])
+            np.testing.assert_array_equal(out["los_estimate"][a:z], single[out["los_estimate_name"][j]])
+        else:
+            assert np.isnan(out["psi_d"][a:z]).all()
+    # Negative control: without its current the ALOS run differs.
+    _, b, s = objs[0]
+    still = _core.simulate_2d(b.plant, b.controller, b.initial, s["dt"], s["duration"], s["substeps"])
+    assert not np.array_equal(still["y"], out["y"][off[0] : off[1]])
+
+
+def test_a_sweep_of_a_current_scenario_equals_simulate():
+    metric = "rms_y1_last_half"
+    design = pd.DataFrame({"disturbance.velocity": [[0.0, 0.2], [0.0, 0.4]], "simulation.duration": [8.0] * 2})
+    res = sweep.run("line_current_alos", design, metrics=[metric, "final_y1"], progress=False, threads=2)
+    for i in range(2):
+        row = res.table.iloc[i]
+        alone = simulate("line_current_alos", **{"simulation.duration": 8.0, "disturbance.velocity": design["disturbance.velocity"][i]})
+        assert row["status"] == "ok"
+        assert row[metric] == alone.metrics()[metric]
+        assert row["final_y1"] == alone.metrics()["final_y1"]
+    assert res.table[metric][0] != res.table[metric][1]  # the current reaches the runs

@@ -22,6 +22,7 @@ __all__ = [
     "COLUMNS_3D",
     "COLUMNS_6DOF",
     "Circle",
+    "Current",
     "Disturbance",
     "DoPan",
     "DoPanPlant",
@@ -34,6 +35,7 @@ __all__ = [
     "KinematicController",
     "Line",
     "Line3",
+    "LosController",
     "OpenLoop",
     "Path",
     "Path3",
@@ -185,6 +187,7 @@ class KinematicController:
         k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -214,6 +217,7 @@ class DynamicController:
         k_delta: float = ...,
         psi_a: float = ...,
         mu0: float = 0.0,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -224,6 +228,53 @@ class DynamicController:
         """The current virtual-target parameter."""
     def reset(self) -> None:
         """Restore mu0."""
+
+@final
+class LosController:
+    """Line-of-sight guidance (SPEC section 12) with a yaw autopilot and the
+    LS07 surge law: ``step(state, dt) -> (F, Gamma)``.
+
+    ``guidance`` "plos", "ilos" or "alos"; ``form`` "heading" or "course"
+    (PLOS); ``lookahead`` Delta (m); ``kappa`` (ILOS); ``gamma`` (1/m^2),
+    ``beta_max`` (rad, ALOS); yaw autopilot ``k_psi``, ``k_r``, ``k_i``;
+    ``rate_filter`` T_f (s) of the r_d-dot filter; ``u_d``, ``k4`` (surge);
+    ``k2`` (virtual target).
+    """
+
+    def __new__(
+        cls,
+        model: Infante,
+        path: Path,
+        *,
+        guidance: str = "alos",
+        form: str = "heading",
+        lookahead: float = ...,
+        kappa: float = ...,
+        gamma: float = ...,
+        beta_max: float = ...,
+        k_psi: float = ...,
+        k_r: float = ...,
+        k_i: float = ...,
+        rate_filter: float = ...,
+        u_d: float = ...,
+        k4: float = ...,
+        k2: float = ...,
+        mu0: float = 0.0,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
+    @property
+    def diagnostics(self) -> dict[str, float]:
+        """Of the last tick: those of the other 2-D controllers (delta =
+        ssa(psi_d - psi_F), eps = r - r_d) plus psi_d, r_d, rdot_d, psi_tilde,
+        estimate."""
+    @property
+    def mu(self) -> float:
+        """The current virtual-target parameter."""
+    @property
+    def estimate(self) -> float:
+        """y_int (ILOS, m), beta_hat (ALOS, rad), 0 for PLOS."""
+    def reset(self) -> None:
+        """Restore mu0 and zero the estimate, the yaw integral and the filter."""
 
 @final
 class RobustController:
@@ -298,26 +349,46 @@ class RobustController:
     def d_of(model: Infante) -> list[float]:
         """d = [m_u, X_uu, X_vv] of a model."""
 
+@final
+class Current:
+    """An ocean current for the 2-D plants (SPEC section 13), inertial frame, m/s:
+    the plants' u, v stay water-relative, the kinematics add the current.
+    Build with the static methods."""
+
+    @staticmethod
+    def constant(velocity: Sequence[float]) -> Current:
+        """A constant current (vx, vy), m/s."""
+    @staticmethod
+    def series(t: Sequence[float], velocity: Sequence[Sequence[float]]) -> Current:
+        """A current sampled at the times ``t`` (increasing), linearly
+        interpolated, held outside."""
+    def velocity(self, t: float) -> list[float]:
+        """V_c(t), m/s."""
+
 def simulate_2d(
     plant: Infante | InfanteRich,
-    controller: KinematicController | DynamicController | RobustController,
+    controller: KinematicController | DynamicController | RobustController | LosController,
     initial: Sequence[float],
     dt: float,
     duration: float,
     substeps: int = 1,
+    current: Current | None = None,
     *,
     limits: Sequence[float] | None = None,
     sensors: tuple[Sequence[float], int, float] | None = None,
     faults: tuple[float, float, Sequence[float]] | None = None,
     seed: int = 0,
 ) -> dict[str, Any]:
-    """Whole run with the GIL released.
+    """Whole run with the GIL released; in the ``current`` if given (else
+    still water).
 
     Keys: the float64 arrays of :data:`COLUMNS_2D` (t, x, y, psi, u, v, r, mu,
     s1, y1, psi_e, delta, F, Gamma, eps, V, vt, denominator), ``psi_wraps``
     (int), plus ``status`` (str), ``message`` (str) and ``fail_step`` (int or
     None). With a RobustController also ``q_hat`` (N, 3), ``p_hat`` (N, 7),
-    ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). The kinematic
+    ``d_hat`` (N, 3) arrays and ``switches`` (list of 3 ints). With a
+    LosController also ``psi_d``, ``r_d`` and ``y_int`` (ILOS) or ``beta_hat``
+    (ALOS). The kinematic
     controller needs the Infante plant. A failed run never raises.
 
     Realistic conditions (SPEC section 13; any of them selects the realistic
@@ -371,12 +442,13 @@ class SupervisedController:
 
 def simulate_batch_2d(
     plants: Sequence[Infante | InfanteRich],
-    controllers: Sequence[KinematicController | DynamicController | RobustController],
+    controllers: Sequence[KinematicController | DynamicController | RobustController | LosController],
     initials: Sequence[Sequence[float]],
     dt: Sequence[float],
     duration: Sequence[float],
     substeps: Sequence[int],
     threads: int | None = None,
+    currents: Sequence[Current | None] | None = None,
 ) -> dict[str, Any]:
     """A chunk of whole 2-D runs (one per entry of every argument) on a rayon
     pool of ``threads`` threads (default ``AUVPATH_NUM_THREADS``, else the
@@ -386,8 +458,12 @@ def simulate_batch_2d(
     Columnar keys: the float64 arrays of :data:`COLUMNS_2D`, all runs
     concatenated, run i at ``offsets[i]:offsets[i + 1]`` (``offsets``: int64,
     runs + 1); with a RobustController among them also ``q_hat``, ``p_hat``,
-    ``d_hat`` (NaN rows for the other runs). Per run (lists): ``status``,
-    ``message``, ``fail_step``, ``psi_wraps``, ``switches`` (3 ints, or None).
+    ``d_hat`` (NaN rows for the other runs); with a LosController among them
+    also ``psi_d``, ``r_d``, ``los_estimate`` (NaN rows for the others). Each
+    run in its entry of ``currents`` (None: still water). Per run (lists):
+    ``status``, ``message``, ``fail_step``, ``psi_wraps``, ``switches`` (3
+    ints, or None), ``los`` (bool), ``los_estimate_name`` (``"y_int"``,
+    ``"beta_hat"`` or None).
     A run that fails, or whose loop settings are out of range
     (``status = "config_error"``), is an entry, never an exception; a wrong
     object type raises TypeError. The pool is rebuilt in a forked child.
@@ -464,9 +540,13 @@ class Disturbance:
     def series(t: Sequence[float], values: Sequence[Sequence[float]]) -> Disturbance:
         """Generalized forces (tau_du, tau_dv, tau_dw, tau_dq, tau_dr) at the
         times ``t`` (increasing), linearly interpolated, held outside."""
+    @staticmethod
+    def current_series(t: Sequence[float], velocity: Sequence[Sequence[float]]) -> Disturbance:
+        """An ocean current (inertial NED, m/s) sampled at the times ``t``
+        (increasing), linearly interpolated, held outside."""
     @property
     def kind(self) -> str:
-        """The kind: "none", "z21", "current" or "series"."""
+        """The kind: "none", "z21", "current", "series" or "current_series"."""
     def forces(self, t: float, vehicle: DoPan) -> list[float]:
         """The five generalized disturbance forces at time ``t`` on ``vehicle``."""
 

@@ -79,6 +79,8 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sim = sc["simulation"]
     run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
     realistic = realistic_options(sc) if sc.dimension == 2 else {}
+    if sc.dimension == 2:
+        realistic["current"] = built.current
     try:
         output = run(
             built.plant,  # type: ignore[arg-type]

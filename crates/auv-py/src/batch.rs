@@ -10,8 +10,11 @@
 //! its status and message, never an exception for the batch.
 
 use crate::{
-    run_2d, run_args_2d, run_config, status_name, ConfigError, Ctrl2, Plant2, Record2, COLUMNS_2D,
+    current_arg, los_estimate_name, run_2d, run_args_2d, run_config, status_name, ConfigError,
+    Ctrl2, Plant2, Record2, COLUMNS_2D,
 };
+use auv_core::control::LosGuidance;
+use auv_core::model::Current2;
 use auv_core::sim::{Outcome, SimConfig};
 use nalgebra::Vector6;
 use numpy::{PyArray1, PyArrayMethods};
@@ -94,6 +97,7 @@ enum Job {
     Ready {
         plant: Plant2,
         ctrl: Ctrl2,
+        current: Option<Current2>,
         x0: Vector6<f64>,
         cfg: SimConfig,
     },
@@ -105,7 +109,8 @@ enum Job {
 // One value per run, moved once: boxing would add an allocation for nothing.
 #[allow(clippy::large_enum_variant)]
 enum Done {
-    Ran(Record2, Outcome, bool),
+    /// The record, the outcome, adaptive (robust), the LOS law (LOS runs).
+    Ran(Record2, Outcome, bool, Option<LosGuidance>),
     Invalid(&'static str, String),
 }
 
@@ -114,12 +119,14 @@ fn execute(job: Job) -> Done {
         Job::Ready {
             plant,
             ctrl,
+            current,
             x0,
             cfg,
         } => {
             let adaptive = ctrl.adaptive();
-            let (rec, out) = run_2d(plant, ctrl, &x0, &cfg);
-            Done::Ran(rec, out, adaptive)
+            let los = ctrl.los();
+            let (rec, out) = run_2d(plant, ctrl, current.as_ref(), &x0, &cfg);
+            Done::Ran(rec, out, adaptive, los)
         }
         Job::Invalid(s, m) => Done::Invalid(s, m),
     }
@@ -127,7 +134,7 @@ fn execute(job: Job) -> Done {
 
 /// Run a chunk of 2-D runs on the pool (GIL released); see `_core.pyi`.
 #[pyfunction]
-#[pyo3(signature = (plants, controllers, initials, dt, duration, substeps, threads = None))]
+#[pyo3(signature = (plants, controllers, initials, dt, duration, substeps, threads = None, currents = None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_batch_2d<'py>(
     py: Python<'py>,
@@ -138,14 +145,17 @@ fn simulate_batch_2d<'py>(
     duration: Vec<f64>,
     substeps: Vec<u32>,
     threads: Option<usize>,
+    currents: Option<Vec<Bound<'py, PyAny>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = plants.len();
+    let currents_len = currents.as_ref().map_or(n, Vec::len);
     for (key, len) in [
         ("controllers", controllers.len()),
         ("initials", initials.len()),
         ("dt", dt.len()),
         ("duration", duration.len()),
         ("substeps", substeps.len()),
+        ("currents", currents_len),
     ] {
         if len != n {
             return Err(ConfigError::new_err((
@@ -166,11 +176,13 @@ fn simulate_batch_2d<'py>(
     let mut jobs = Vec::with_capacity(n);
     for i in 0..n {
         let (plant, ctrl) = run_args_2d(&plants[i], &controllers[i])?;
+        let current = current_arg(currents.as_ref().map(|c| &c[i]))?;
         jobs.push(
             match run_config(&initials[i], dt[i], duration[i], substeps[i]) {
                 Ok(cfg) => Job::Ready {
                     plant,
                     ctrl,
+                    current,
                     x0: Vector6::from(initials[i]),
                     cfg,
                 },
@@ -190,11 +202,14 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
     let total: usize = done
         .iter()
         .map(|d| match d {
-            Done::Ran(r, _, _) => r.cols[0].len(),
+            Done::Ran(r, ..) => r.cols[0].len(),
             Done::Invalid(..) => 0,
         })
         .sum();
-    let any_adaptive = done.iter().any(|d| matches!(d, Done::Ran(_, _, true)));
+    let any_adaptive = done.iter().any(|d| matches!(d, Done::Ran(_, _, true, _)));
+    let any_los = done
+        .iter()
+        .any(|d| matches!(d, Done::Ran(_, _, _, Some(_))));
     let mut cols: [Vec<f64>; 18] = std::array::from_fn(|_| Vec::with_capacity(total));
     let est = |k: usize| {
         if any_adaptive {
@@ -204,6 +219,16 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
         }
     };
     let (mut q_hat, mut p_hat, mut d_hat) = (est(3), est(7), est(3));
+    // ψ_d, r_d and the estimate of the LOS runs (NaN rows for the others).
+    let mut los_cols: [Vec<f64>; 3] = std::array::from_fn(|_| {
+        if any_los {
+            Vec::with_capacity(total)
+        } else {
+            Vec::new()
+        }
+    });
+    let mut los_names: Vec<Option<&'static str>> = Vec::new();
+    let mut is_los: Vec<bool> = Vec::new();
     let mut offsets = Vec::with_capacity(done.len() + 1);
     offsets.push(0_i64);
     let (mut status, mut message) = (Vec::new(), Vec::new());
@@ -212,8 +237,19 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
     let mut switches: Vec<Option<[u64; 3]>> = Vec::new();
     for d in done {
         match d {
-            Done::Ran(rec, out, adaptive) => {
+            Done::Ran(rec, out, adaptive, los) => {
                 let rows = rec.cols[0].len();
+                if any_los {
+                    for (c, r) in los_cols.iter_mut().zip(&rec.los) {
+                        if los.is_some() {
+                            c.extend_from_slice(r);
+                        } else {
+                            c.extend(std::iter::repeat_n(f64::NAN, rows));
+                        }
+                    }
+                }
+                is_los.push(los.is_some());
+                los_names.push(los.and_then(los_estimate_name));
                 for (c, r) in cols.iter_mut().zip(rec.cols) {
                     c.extend_from_slice(&r);
                 }
@@ -250,6 +286,8 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
                 fail_step.push(Some(0));
                 psi_wraps.push(0);
                 switches.push(None);
+                is_los.push(false);
+                los_names.push(None);
                 offsets.push(offsets[offsets.len() - 1]);
             }
         }
@@ -263,6 +301,14 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
         out.set_item("p_hat", PyArray1::from_vec(py, p_hat).reshape([total, 7])?)?;
         out.set_item("d_hat", PyArray1::from_vec(py, d_hat).reshape([total, 3])?)?;
     }
+    if any_los {
+        let [psi_d, r_d, estimate] = los_cols;
+        out.set_item("psi_d", PyArray1::from_vec(py, psi_d))?;
+        out.set_item("r_d", PyArray1::from_vec(py, r_d))?;
+        out.set_item("los_estimate", PyArray1::from_vec(py, estimate))?;
+    }
+    out.set_item("los", is_los)?;
+    out.set_item("los_estimate_name", los_names)?;
     out.set_item("offsets", PyArray1::from_vec(py, offsets))?;
     out.set_item("status", status)?;
     out.set_item("message", message)?;

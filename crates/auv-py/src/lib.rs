@@ -7,12 +7,12 @@
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Projection, Q3Rule, Robust,
-    RobustConfig, Variant,
+    Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Los, LosConfig, LosDiagnostics,
+    LosGuidance, Projection, Q3Rule, Robust, RobustConfig, Variant, VelocityRef,
 };
 use auv_core::model::{
-    Forces2, Infante, InfanteParams, InfanteRich, KinematicCommand, KinematicInfante, Plant,
-    RichTerms,
+    Current2, Forces2, InCurrent, Infante, InfanteParams, InfanteRich, KinematicCommand,
+    KinematicInfante, Plant, RichTerms, VelocitySeries,
 };
 use auv_core::path::{Circle, Frame2, Line, Path, Path2, Polynomial, Spline2};
 use auv_core::sim::{run, Outcome, SimConfig};
@@ -672,13 +672,25 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'p
     Ok(out)
 }
 
+/// The kinematic layer's velocity: "water" or "ground".
+fn parse_velocity(s: &str) -> PyResult<VelocityRef> {
+    match s {
+        "water" => Ok(VelocityRef::Water),
+        "ground" => Ok(VelocityRef::Ground),
+        _ => Err(ConfigError::new_err((
+            format!("velocity = {s:?}: allowed \"water\" or \"ground\""),
+            "velocity",
+        ))),
+    }
+}
+
 controller_class! {
     /// Kinematic controller (LS07 Prop. 1): `step(state, dt) -> (u_cmd, r_cmd)`.
     PyKinematic("KinematicController", Kinematic<Path2>, Diagnostics2, state = 6)
     step -> (f64, f64) = |c| (c.u, c.r);
     {
         #[new]
-        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
             py: Python<'_>,
@@ -690,11 +702,13 @@ controller_class! {
             k_delta: f64,
             psi_a: f64,
             mu0: f64,
+            velocity: &str,
         ) -> PyResult<Self> {
-            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k_delta, psi_a, mu0 });
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k_delta, psi_a, mu0, velocity });
+            let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k_delta, psi_a, ..Gains2::LS07 };
             Kinematic::new(model.inner, path.inner.clone(), g, mu0)
-                .map(|c| Self::wrap(c, r))
+                .map(|c| Self::wrap(c.with_velocity(velocity), r))
                 .map_err(config_err)
         }
 
@@ -718,7 +732,7 @@ controller_class! {
     step -> (f64, f64) = |c| (c.f, c.gamma);
     {
         #[new]
-        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0))]
+        #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
         #[allow(clippy::too_many_arguments)]
         fn new(
             py: Python<'_>,
@@ -733,11 +747,13 @@ controller_class! {
             k_delta: f64,
             psi_a: f64,
             mu0: f64,
+            velocity: &str,
         ) -> PyResult<Self> {
-            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0 });
+            let r = rebuild!(py, Self, (model, path), { u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, velocity });
+            let velocity = parse_velocity(velocity)?;
             let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
             Backstepping::new(model.inner, path.inner.clone(), g, mu0)
-                .map(|c| Self::wrap(c, r))
+                .map(|c| Self::wrap(c.with_velocity(velocity), r))
                 .map_err(config_err)
         }
 
@@ -751,6 +767,115 @@ controller_class! {
         #[getter]
         fn mu(&self) -> f64 {
             self.inner.mu()
+        }
+    }
+}
+
+/// The LOS law from the scenario's `guidance` and (PLOS) `form`.
+fn parse_los_guidance(guidance: &str, form: &str) -> PyResult<LosGuidance> {
+    let g = match (guidance, form) {
+        ("plos", "heading") => LosGuidance::PlosHeading,
+        ("plos", "course") => LosGuidance::PlosCourse,
+        ("ilos", _) => LosGuidance::Ilos,
+        ("alos", _) => LosGuidance::Alos,
+        ("plos", _) => {
+            return Err(ConfigError::new_err((
+                format!("form = {form:?}: allowed \"heading\" or \"course\""),
+                "form",
+            )))
+        }
+        _ => {
+            return Err(ConfigError::new_err((
+                format!("guidance = {guidance:?}: allowed \"plos\", \"ilos\" or \"alos\""),
+                "guidance",
+            )))
+        }
+    };
+    Ok(g)
+}
+
+/// The name of the estimate column of a LOS run: `y_int` (ILOS), `beta_hat` (ALOS), none for PLOS.
+pub(crate) fn los_estimate_name(g: LosGuidance) -> Option<&'static str> {
+    match g {
+        LosGuidance::Ilos => Some("y_int"),
+        LosGuidance::Alos => Some("beta_hat"),
+        _ => None,
+    }
+}
+
+/// `LosConfig::DEFAULT`, for the signature defaults.
+const LOS: LosConfig = LosConfig::DEFAULT;
+
+controller_class! {
+    /// Line-of-sight guidance (PLOS, ILOS, ALOS; SPEC §12) with a yaw autopilot
+    /// and the surge law of LS07: `step(state, dt) -> (F, Gamma)`.
+    PyLos("LosController", Los<Path2>, LosDiagnostics, state = 6)
+    step -> (f64, f64) = |c| (c.f, c.gamma);
+    {
+        #[new]
+        #[pyo3(signature = (
+            model, path, *, guidance = "alos", form = "heading", lookahead = LOS.lookahead,
+            kappa = LOS.kappa, gamma = LOS.gamma, beta_max = LOS.beta_max, k_psi = LOS.k_psi,
+            k_r = LOS.k_r, k_i = LOS.k_i, rate_filter = LOS.rate_filter, u_d = LOS.u_d,
+            k4 = LOS.k4, k2 = LOS.k2, mu0 = 0.0
+        ))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            py: Python<'_>,
+            model: PyRef<'_, PyInfante>,
+            path: PyRef<'_, PyPath>,
+            guidance: &str,
+            form: &str,
+            lookahead: f64,
+            kappa: f64,
+            gamma: f64,
+            beta_max: f64,
+            k_psi: f64,
+            k_r: f64,
+            k_i: f64,
+            rate_filter: f64,
+            u_d: f64,
+            k4: f64,
+            k2: f64,
+            mu0: f64,
+        ) -> PyResult<Self> {
+            let r = rebuild!(py, Self, (model, path), {
+                guidance, form, lookahead, kappa, gamma, beta_max, k_psi, k_r, k_i,
+                rate_filter, u_d, k4, k2, mu0
+            });
+            let cfg = LosConfig {
+                guidance: parse_los_guidance(guidance, form)?,
+                lookahead, kappa, gamma, beta_max, k_psi, k_r, k_i, rate_filter, u_d, k4, k2,
+            };
+            Los::new(model.inner, path.inner.clone(), cfg, mu0)
+                .map(|c| Self::wrap(c, r))
+                .map_err(config_err)
+        }
+
+        /// Diagnostics of the last tick: those of every 2-D controller (`delta`
+        /// = ssa(psi_d - psi_F), `eps` = r - r_d) plus psi_d, r_d, rdot_d,
+        /// psi_tilde, estimate.
+        #[getter]
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let d = diagnostics_dict(py, &self.last.common)?;
+            d.set_item("psi_d", self.last.psi_d)?;
+            d.set_item("r_d", self.last.r_d)?;
+            d.set_item("rdot_d", self.last.rdot_d)?;
+            d.set_item("psi_tilde", self.last.psi_tilde)?;
+            d.set_item("estimate", self.last.estimate)?;
+            Ok(d)
+        }
+
+        /// The current virtual-target parameter μ.
+        #[getter]
+        fn mu(&self) -> f64 {
+            self.inner.mu()
+        }
+
+        /// y_int (ILOS, m), beta_hat (ALOS, rad), 0 for PLOS.
+        #[getter]
+        fn estimate(&self) -> f64 {
+            self.inner.estimate()
         }
     }
 }
@@ -1035,6 +1160,8 @@ pub(crate) struct Record2 {
     pub(crate) d_hat: Vec<f64>,
     pub(crate) switches: [u64; 3],
     pub(crate) psi_wraps: u32,
+    /// ψ_d, r_d and the estimate of a LOS run (empty otherwise).
+    pub(crate) los: [Vec<f64>; 3],
 }
 
 impl Record2 {
@@ -1053,6 +1180,18 @@ impl Record2 {
             d_hat: cap(3),
             switches: [0; 3],
             psi_wraps: 0,
+            los: std::array::from_fn(|_| Vec::new()),
+        }
+    }
+    /// Reserve the LOS columns.
+    fn with_los(mut self, n: usize) -> Self {
+        self.los = std::array::from_fn(|_| Vec::with_capacity(n));
+        self
+    }
+    #[inline]
+    fn push_los(&mut self, d: &LosDiagnostics) {
+        for (c, v) in self.los.iter_mut().zip([d.psi_d, d.r_d, d.estimate]) {
+            c.push(v);
         }
     }
     #[inline]
@@ -1111,9 +1250,95 @@ fn plant_arg(obj: &Bound<'_, PyAny>) -> PyResult<Plant2> {
     }
 }
 
+/// An ocean current for the 2-D plants (SPEC §13): inertial velocity, m/s.
+/// Build with `Current.constant(velocity)` or `Current.series(t, velocity)`.
+#[pyclass(name = "Current", module = "auvpath._core", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyCurrent {
+    pub(crate) inner: Current2,
+    rebuild: Rebuild,
+}
+
+/// The static-constructor call that rebuilds a `Current` (pickling).
+fn current_rebuild(py: Python<'_>, kind: &str, args: Vec<Bound<'_, PyAny>>) -> PyResult<Rebuild> {
+    let f = py.get_type::<PyCurrent>().getattr(kind)?;
+    partial(&f, args, &PyDict::new(py))
+}
+
+#[pymethods]
+impl PyCurrent {
+    /// A constant current (V_cx, V_cy), m/s.
+    #[staticmethod]
+    fn constant(py: Python<'_>, velocity: [f64; 2]) -> PyResult<Self> {
+        Ok(PyCurrent {
+            inner: Current2::constant(velocity).map_err(config_err)?,
+            rebuild: current_rebuild(py, "constant", vec![velocity.into_bound_py_any(py)?])?,
+        })
+    }
+    /// A current sampled at times `t` (increasing), linearly interpolated, held outside.
+    #[staticmethod]
+    fn series(py: Python<'_>, t: Vec<f64>, velocity: Vec<[f64; 2]>) -> PyResult<Self> {
+        let s = VelocitySeries::new(&t, &velocity).map_err(config_err)?;
+        let args = vec![
+            (&t).into_bound_py_any(py)?,
+            (&velocity).into_bound_py_any(py)?,
+        ];
+        Ok(PyCurrent {
+            inner: Current2::Series(s),
+            rebuild: current_rebuild(py, "series", args)?,
+        })
+    }
+    /// V_c(t), m/s.
+    fn velocity(&self, t: f64) -> [f64; 2] {
+        self.inner.velocity(t)
+    }
+    /// Pickle support: the static constructor call.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        reduce(py, &self.rebuild)
+    }
+    /// Equal: the same current (constant value or samples).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Self>()
+            .map(|o| o.get().inner == self.inner)
+            .unwrap_or(false)
+    }
+}
+
+/// Run a controller on a plant, in the current if there is one (without
+/// one, the bare plant: bit-identical to a run before currents existed).
+fn run_in<P, C, S>(
+    plant: P,
+    current: Option<&Current2>,
+    ctrl: &mut C,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+    sink: S,
+) -> Outcome
+where
+    P: Plant<6, Input = C::Command>,
+    C: Controller<6>,
+    S: FnMut(&auv_core::sim::Sample<'_, 6, C>),
+{
+    match current {
+        None => run(&plant, ctrl, x0, cfg, sink),
+        Some(c) => {
+            let p = InCurrent {
+                plant,
+                current: c.clone(),
+            };
+            run(&p, ctrl, x0, cfg, sink)
+        }
+    }
+}
+
 /// Run a force-driven controller on either plant.
 fn run_forces<C, S>(
     plant: Plant2,
+    current: Option<&Current2>,
     ctrl: &mut C,
     x0: &Vector6<f64>,
     cfg: &SimConfig,
@@ -1124,8 +1349,8 @@ where
     S: FnMut(&auv_core::sim::Sample<'_, 6, C>),
 {
     match plant {
-        Plant2::Base(p) => run(&p, ctrl, x0, cfg, sink),
-        Plant2::Rich(p) => run(&p, ctrl, x0, cfg, sink),
+        Plant2::Base(p) => run_in(p, current, ctrl, x0, cfg, sink),
+        Plant2::Rich(p) => run_in(p, current, ctrl, x0, cfg, sink),
     }
 }
 
@@ -1137,12 +1362,20 @@ pub(crate) enum Ctrl2 {
     Kinematic(Kinematic<Path2>),
     Dynamic(Backstepping<Path2>),
     Robust(Robust<Path2>),
+    Los(Los<Path2>),
 }
 
 impl Ctrl2 {
     /// Whether the run records the adaptive estimates (robust controller).
     pub(crate) fn adaptive(&self) -> bool {
         matches!(self, Ctrl2::Robust(_))
+    }
+    /// The LOS law of a LOS run (which records ψ_d, r_d and the estimate).
+    pub(crate) fn los(&self) -> Option<LosGuidance> {
+        match self {
+            Ctrl2::Los(c) => Some(c.config().guidance),
+            _ => None,
+        }
     }
 }
 
@@ -1156,6 +1389,8 @@ pub(crate) fn run_args_2d(
         Ctrl2::Dynamic(c.borrow().inner.clone())
     } else if let Ok(c) = controller.cast::<PyRobust>() {
         Ctrl2::Robust(c.borrow().inner.clone())
+    } else if let Ok(c) = controller.cast::<PyLos>() {
+        Ctrl2::Los(c.borrow().inner.clone())
     } else if let Ok(c) = controller.cast::<PyKinematic>() {
         if !matches!(plant, Plant2::Base(_)) {
             return Err(PyTypeError::new_err(
@@ -1165,17 +1400,36 @@ pub(crate) fn run_args_2d(
         Ctrl2::Kinematic(c.borrow().inner.clone())
     } else {
         return Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController or RobustController, got {}",
+            "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
             type_name(controller)
         )));
     };
     Ok((plant, ctrl))
 }
 
-/// One whole 2-D run (no Python object touched: callable without the GIL).
+/// The current of a run: `None` or a `Current`.
+pub(crate) fn current_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Current2>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) => o
+            .cast::<PyCurrent>()
+            .map(|c| Some(c.get().inner.clone()))
+            .map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "current: expected Current or None, got {}",
+                    type_name(o)
+                ))
+            }),
+    }
+}
+
+/// One whole 2-D run, in the current if there is one (no Python object
+/// touched: callable without the GIL).
 pub(crate) fn run_2d(
     plant: Plant2,
     ctrl: Ctrl2,
+    current: Option<&Current2>,
     x0: &Vector6<f64>,
     cfg: &SimConfig,
 ) -> (Record2, Outcome) {
@@ -1183,16 +1437,30 @@ pub(crate) fn run_2d(
     match ctrl {
         Ctrl2::Dynamic(mut ctrl) => {
             let mut rec = Record2::new(n, false);
-            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics)
             });
             (rec, out)
         }
         Ctrl2::Robust(mut ctrl) => {
             let mut rec = Record2::new(n, true);
-            let out = run_forces(plant, &mut ctrl, x0, cfg, |s| {
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
                 rec.push(s.t, s.state, s.command.f, s.command.gamma, s.diagnostics);
                 rec.push_robust(s.controller);
+            });
+            (rec, out)
+        }
+        Ctrl2::Los(mut ctrl) => {
+            let mut rec = Record2::new(n, false).with_los(n);
+            let out = run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
+                rec.push(
+                    s.t,
+                    s.state,
+                    s.command.f,
+                    s.command.gamma,
+                    &s.diagnostics.common,
+                );
+                rec.push_los(s.diagnostics);
             });
             (rec, out)
         }
@@ -1204,8 +1472,9 @@ pub(crate) fn run_2d(
             };
             let kplant = KinematicInfante(base);
             let mut rec = Record2::new(n, false);
-            let out = run(
-                &kplant,
+            let out = run_in(
+                kplant,
+                current,
                 &mut ctrl,
                 x0,
                 cfg,
@@ -1234,7 +1503,7 @@ pub(crate) fn run_2d(
 /// `frozen`, ticks of adaptation undone for F, Γ); its `s1`,
 /// `y1`, `psi_e` are those of the true state.
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, limits = None, sensors = None, faults = None, seed = 0))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None, *, limits = None, sensors = None, faults = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_2d<'py>(
     py: Python<'py>,
@@ -1244,6 +1513,7 @@ fn simulate_2d<'py>(
     dt: f64,
     duration: f64,
     substeps: u32,
+    current: Option<Bound<'py, PyAny>>,
     limits: Option<[f64; 4]>,
     sensors: Option<([f64; 6], usize, f64)>,
     faults: Option<(f64, f64, [f64; 2])>,
@@ -1251,7 +1521,20 @@ fn simulate_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
+    let current = current_arg(current.as_ref())?;
     if limits.is_some() || sensors.is_some() || faults.is_some() {
+        if current.is_some() {
+            return Err(ConfigError::new_err((
+                "current: the realistic loop (limits, sensors, faults) runs without an ocean current; a run in a current takes the plain loop",
+                "current",
+            )));
+        }
+        if controller.cast::<PyLos>().is_ok() {
+            return Err(ConfigError::new_err((
+                "controller.kind = \"los\": the realistic loop (limits, sensors, faults) supervises the Lapierre controllers (kinematic, dynamic, robust) only",
+                "controller.kind",
+            )));
+        }
         let plant = plant_arg(plant)?;
         let opts = realistic::Options::new(limits, sensors, faults, seed)?;
         let (rec, extra, outcome, adaptive) =
@@ -1277,9 +1560,18 @@ fn simulate_2d<'py>(
     }
     let (plant, ctrl) = run_args_2d(plant, controller)?;
     let adaptive = ctrl.adaptive();
-    let (rec, outcome) = py.detach(move || run_2d(plant, ctrl, &x0, &cfg));
+    let los = ctrl.los();
+    let (rec, outcome) = py.detach(move || run_2d(plant, ctrl, current.as_ref(), &x0, &cfg));
     let rows = rec.cols[0].len();
+    let [psi_d, r_d, estimate] = rec.los;
     let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+    if let Some(g) = los {
+        d.set_item("psi_d", PyArray1::from_vec(py, psi_d))?;
+        d.set_item("r_d", PyArray1::from_vec(py, r_d))?;
+        if let Some(name) = los_estimate_name(g) {
+            d.set_item(name, PyArray1::from_vec(py, estimate))?;
+        }
+    }
     d.set_item("psi_wraps", rec.psi_wraps)?;
     if adaptive {
         d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;
@@ -1293,6 +1585,8 @@ fn simulate_2d<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyInfante>()?;
+    m.add_class::<PyCurrent>()?;
+    m.add_class::<PyLos>()?;
     m.add_class::<PyPath>()?;
     m.add_class::<PyLine>()?;
     m.add_class::<PyCircle>()?;

@@ -51,6 +51,7 @@ class Built(NamedTuple):
         _core.KinematicController
         | _core.DynamicController
         | _core.RobustController
+        | _core.LosController
         | _core.FuzzyController
         | _core.FsmcController
         | _core.OpenLoop
@@ -63,6 +64,10 @@ class Built(NamedTuple):
     #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
     #: ``units = "acceleration"``); None for an open-loop 6-DOF scenario.
     model: _core.Infante | _core.DoPan | None
+    #: The ocean current of a 2-D run (``[disturbance] kind = "current"`` or
+    #: ``"current_series"``), or None (still water: the bare plant). In 3-D the
+    #: current is part of the plant (``DoPanPlant``).
+    current: _core.Current | None = None
 
 
 def requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
@@ -216,12 +221,28 @@ _CONTROLLERS_2D: dict[str, Callable[..., Any]] = {
     "kinematic": _core.KinematicController,
     "dynamic": _core.DynamicController,
     "robust": _core.RobustController,
+    "los": _core.LosController,
 }
 #: The gains each 2-D kind passes to its class.
 _GAINS_2D = {
-    "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a"),
-    "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a", "velocity"),
+    "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a", "velocity"),
     "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "los": (
+        "guidance",
+        "form",
+        "lookahead",
+        "kappa",
+        "gamma",
+        "beta_max",
+        "k_psi",
+        "k_r",
+        "k_i",
+        "rate_filter",
+        "u_d",
+        "k4",
+        "k2",
+    ),
 }
 
 
@@ -261,8 +282,22 @@ def _moving(initial: Mapping[str, float], three_d: bool) -> None:
         )
 
 
+def _current2(section: Mapping[str, Any]) -> _core.Current | None:
+    kind = section["kind"]
+
+    def make() -> _core.Current | None:
+        if kind == "current":
+            return _core.Current.constant(section["velocity"])
+        if kind == "current_series":
+            return _core.Current.series(section["t"], section["velocity"])
+        return None
+
+    return _qualified(make, "disturbance")
+
+
 def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     plant = errors.attempt(lambda: _plant2(data["vehicle"]))
+    current = errors.attempt(lambda: _current2(data["disturbance"]))
     model = errors.attempt(lambda: _model2(data))
     path = errors.attempt(lambda: _path2(data["path"]))
     controller = None
@@ -274,7 +309,7 @@ def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
         return None
     init = data["initial"]
     state = (init["x"], init["y"], init["psi"], init["u"], init["v"], init["r"])
-    return Built(plant, path, controller, state, model)
+    return Built(plant, path, controller, state, model, current)
 
 
 # ------------------------------------------------------------------ 3-D
@@ -297,6 +332,8 @@ def _disturbance(section: Mapping[str, Any]) -> _core.Disturbance:
             return _core.Disturbance.current(section["velocity"])
         if kind == "series":
             return _core.Disturbance.series(section["t"], section["values"])
+        if kind == "current_series":
+            return _core.Disturbance.current_series(section["t"], section["velocity"])
         return _core.Disturbance.none()
 
     return _qualified(make, "disturbance")

@@ -72,6 +72,7 @@ _VEHICLES = PRESETS["vehicle"]
 _CONTROLLERS = PRESETS["controller"]
 _LS07 = _CONTROLLERS["ls07"]
 _ROBUST = _CONTROLLERS["robust"]
+_LOS = _CONTROLLERS["los"]
 
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
@@ -507,6 +508,12 @@ class _Controller2(_Controller):
         return super().unknown_key(key, value)
 
 
+_VELOCITY_DOC = (
+    "the kinematic layer's velocity: 'water' (DVL water-track) or 'ground' (DVL bottom-lock / GNSS; "
+    "the kinetic layer stays water-relative)"
+)
+
+
 class KinematicController(_Controller2):
     """LS07 Prop. 1: the kinematic (yaw-rate) law; u and r commanded directly."""
 
@@ -516,6 +523,7 @@ class KinematicController(_Controller2):
     k2: Number = _gain("k2")
     k_delta: Number = _gain("k_delta")
     psi_a: Number = _gain("psi_a")
+    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC)
 
 
 class DynamicController(_Controller2):
@@ -530,6 +538,7 @@ class DynamicController(_Controller2):
     k5: Number = _gain("k5")
     k_delta: Number = _gain("k_delta")
     psi_a: Number = _gain("psi_a")
+    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC + "; the robust controller: 'water' only")
 
 
 def _q_doc(q: str) -> str:
@@ -566,6 +575,12 @@ class RobustController(DynamicController):
 
     @model_validator(mode="after")
     def _options(self) -> RobustController:
+        if self.velocity != "water":
+            raise fail(
+                f" = {self.velocity!r}: the robust controller uses the water-relative velocity only "
+                "(the ground-velocity law is implemented for kind = 'kinematic' and 'dynamic')",
+                at=".velocity",
+            )
         for q in Q_NAMES:
             rel = f"{q}_rel"
             if getattr(self, q) is not None and getattr(self, rel) is not None:
@@ -597,10 +612,38 @@ class RobustController(DynamicController):
         return self
 
 
+def _los(key: str, doc: str) -> Any:
+    return _field(_LOS[key], doc)
+
+
+class LosController(_Controller2):
+    """SPEC section 12: line-of-sight guidance (PLOS, ILOS, ALOS; Fossen 2021 ch. 12) at the
+    virtual target of SPEC section 3, a feedback-linearising yaw PID on the controller model
+    and the surge law of LS07 (F = m_u (-k4 (u - u_d)) + d_u)."""
+
+    kind: Literal["los"]
+    guidance: choice("plos", "ilos", "alos") = _los("guidance", "the LOS law")
+    form: choice("heading", "course") = _los(
+        "form", "PLOS only: 'heading' ignores the sideslip, 'course' subtracts the measured beta"
+    )
+    lookahead: Number = _los("lookahead", "lookahead distance Delta, m (about 2 vehicle lengths)")
+    kappa: Number = _los("kappa", "ILOS integral gain kappa")
+    gamma: Number = _los("gamma", "ALOS adaptation gain gamma, 1/m^2 (MSS's gamma is gamma U)")
+    beta_max: Number = _los("beta_max", "ALOS bound on |beta-hat|, rad, in (0, pi/2) (20 deg, MSS)")
+    k_psi: Number = _los("k_psi", "yaw autopilot heading gain, 1/s^2")
+    k_r: Number = _los("k_r", "yaw autopilot yaw-rate gain, 1/s")
+    k_i: Number = _los("k_i", "yaw autopilot integral gain, 1/s^3 (>= 0)")
+    rate_filter: Number = _los("rate_filter", "time constant of the filtered derivative r_d-dot, s (0: difference)")
+    u_d: Number = _los("u_d", "desired surge speed, m/s")
+    k4: Number = _los("k4", "surge-speed error gain, 1/s (LS07)")
+    k2: Number = _los("k2", "virtual-target gain, 1/s (SPEC section 3)")
+
+
 CONTROLLERS_2D: dict[str, type[_Controller2]] = {
     "dynamic": DynamicController,
     "kinematic": KinematicController,
     "robust": RobustController,
+    "los": LosController,
 }
 
 # ------------------------------------------------------------------ 3-D controllers
@@ -807,13 +850,67 @@ class SeriesDisturbance(_Disturbance):
     values: rows(5) = Field(description="[[tau_du, tau_dv, tau_dw, tau_dq, tau_dr], ...] at each time")
 
 
+class CurrentSeriesDisturbance(_Disturbance):
+    """An ocean current sampled over time, linearly interpolated (held outside the range)."""
+
+    noun_kind = "current_series"
+    kind: Literal["current_series"]
+    t: Numbers = Field(description="times, s (increasing)")
+    velocity: rows(3) = Field(description="[[vx, vy, vz], ...] inertial NED, m/s, at each time")
+
+
 DISTURBANCES: dict[str, type[_Disturbance]] = {
     "none": NoDisturbance,
     "z21": Z21Disturbance,
     "current": CurrentDisturbance,
     "series": SeriesDisturbance,
+    "current_series": CurrentSeriesDisturbance,
 }
-Disturbance = tagged("disturbance", "kind", DISTURBANCES)
+Disturbance = tagged(
+    "disturbance",
+    "kind",
+    DISTURBANCES,
+    elsewhere=lambda k: None,
+)
+
+
+class Current2Disturbance(_Disturbance):
+    """A constant ocean current in the plane (SPEC section 13): the plant's u, v stay
+    water-relative, the kinematics add the current."""
+
+    noun_kind = "current"
+    kind: Literal["current"]
+    velocity: Point2 = Field(description="[vx, vy], inertial frame, m/s")
+
+
+class CurrentSeries2Disturbance(_Disturbance):
+    """An ocean current in the plane sampled over time, linearly interpolated (held outside the range)."""
+
+    noun_kind = "current_series"
+    kind: Literal["current_series"]
+    t: Numbers = Field(description="times, s (increasing)")
+    velocity: rows(2) = Field(description="[[vx, vy], ...] inertial frame, m/s, at each time")
+
+
+#: The 2-D disturbances (members named ``kind/2d``: the 3-D section has its own ``current``).
+DISTURBANCES_2D: dict[str, type[_Disturbance]] = {
+    "none/2d": NoDisturbance,
+    "current/2d": Current2Disturbance,
+    "current_series/2d": CurrentSeries2Disturbance,
+}
+Disturbance2 = tagged(
+    "disturbance",
+    "kind",
+    DISTURBANCES_2D,
+    default="none",
+    elsewhere=lambda k: (
+        "a disturbance of the 3-D plant only (vehicle.model = 'do_pan'); the 2-D disturbances are "
+        "'none', 'current', 'current_series'"
+        if k in DISTURBANCES
+        else None
+    ),
+    tag=lambda value, kind: f"{kind}/2d" if f"{kind}/2d" in DISTURBANCES_2D else None,
+)
 
 # ------------------------------------------------------------------ initial state, simulation
 
@@ -1071,19 +1168,13 @@ class Scenario2D(_Scenario):
     vehicle: Vehicle2 = Field(default_factory=InfanteVehicle, description="the plant")
     path: Path2 = Field(description="the path to follow")
     controller: Controller2 = Field(default_factory=DynamicController, description="the controller")
+    disturbance: Disturbance2 = Field(
+        default_factory=NoDisturbance, description="the ocean current (the 2-D plants have no other disturbance)"
+    )
     initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
     sensors: Sensors2 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
     faults: Faults | None = Field(None, description="the fault policy (absent: the defaults, when a realistic section is given)")
-
-    @classmethod
-    def unknown_key(cls, key: str, value: Any) -> str:
-        if key == "disturbance":
-            return (
-                ": a section of 3-D scenarios (vehicle.model = 'do_pan'); the 2-D plants have no "
-                "disturbance model; remove it"
-            )
-        return super().unknown_key(key, value)
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario2D:
@@ -1099,6 +1190,20 @@ class Scenario2D(_Scenario):
                 ": the kinematic controller commands u and r directly; actuator limits apply to the "
                 "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
                 at=f"vehicle.{given}",
+            )
+        realistic = self.vehicle.limits() is not None or self.sensors is not None or self.faults is not None  # type: ignore[attr-defined]
+        if realistic and self.controller.kind == "los":
+            raise fail(
+                " = 'los': the realistic loop (actuator limits, [sensors], [faults]) supervises the "
+                "Lapierre controllers (kind = 'kinematic', 'dynamic', 'robust') only; remove the realistic keys "
+                "or choose one of those",
+                at="controller.kind",
+            )
+        if realistic and self.disturbance.kind != "none":
+            raise fail(
+                f" = {self.disturbance.kind!r}: the realistic loop (actuator limits, [sensors], [faults]) runs "
+                "in still water; a run in a current takes the plain loop (remove the realistic keys or the current)",
+                at="disturbance.kind",
             )
         self._fill()
         return self

@@ -283,6 +283,7 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             [s["duration"] for s in sims],
             [s["substeps"] for s in sims],
             threads=task.threads,
+            currents=[b.current for b in built],  # type: ignore[misc]
         )
         off = out["offsets"]
         for j, i in enumerate(batch):
@@ -292,6 +293,12 @@ def _run_chunk(task: _Task) -> _ChunkOut:
                 for k in ("q_hat", "p_hat", "d_hat"):
                     d[k] = out[k][a:b]
                 d["switches"] = list(out["switches"][j])
+            if out["los"][j]:
+                d["psi_d"] = out["psi_d"][a:b]
+                d["r_d"] = out["r_d"][a:b]
+                name = out["los_estimate_name"][j]
+                if name is not None:
+                    d[name] = out["los_estimate"][a:b]
             d.update(
                 status=out["status"][j],
                 message=out["message"][j],

@@ -29,8 +29,10 @@
 //! V̇2 = −k1k5(ψ−δ)² − k3ε² − k4(u−u_d)² ≤ 0 when the law is evaluated
 //! continuously; under a zero-order hold V2 may rise briefly (by O(dt²)).
 
-use super::kinematic::{layer1, Layer1};
-use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
+use super::kinematic::{layer1, layer1_in_current, Layer1};
+use super::{
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
+};
 use crate::error::{Error, RunError};
 use crate::guidance::{advance_target_at, project_target, ApproachAngle};
 use crate::model::{Forces2, Infante};
@@ -74,6 +76,7 @@ pub struct Backstepping<P, T: Real = f64> {
     mu0: T,
     mu: T,
     wraps: WrapCounter<T>,
+    ground: GroundFix<T>,
 }
 
 impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
@@ -90,7 +93,26 @@ impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
             mu0,
             mu: mu0,
             wraps: WrapCounter::default(),
+            ground: GroundFix::default(),
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`]).
+    ///
+    /// With [`VelocityRef::Ground`] the signals are those of
+    /// [`layer1_in_current`] (errors, ṡ, β, ψ, v̇_t, β̇, ψ̇ of the ground
+    /// velocity ν_g = (u, v) + (a, b)); the kinetic rows stay water-relative.
+    /// For a constant current ü_g = ü + ṙ b − r² a, v̈_g = v̈ − ṙ a − r² b, so
+    /// β̈ = β̈₀ − (1 − D) ṙ and the law is ṙ* = [ζ̇₀ − k3 ε − k5(ψ − δ)] / D,
+    /// D the denominator of [`layer1_in_current`] (1 − q3 cos²β without current).
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.ground.mode = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.ground.mode
     }
 
     /// The current virtual-target parameter μ.
@@ -114,24 +136,41 @@ impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
         &self.model
     }
 
-    /// The law at state `x` and target `mu`, without advancing anything.
+    /// The law at state `x` and target `mu`, without advancing anything
+    /// (ground mode: with the last ground-velocity reading, if any).
     pub fn law(&self, x: &Vector6<T>, mu: T) -> Result<(Forces2<T>, Signals<T>), RunError> {
+        // Two inlined copies of `law_with`, each with its `nc` known: the
+        // water-relative one is the law without the ground-velocity terms,
+        // instruction for instruction (tools/icount).
+        match self.ground.current_body(x) {
+            None => self.law_with(x, mu, None),
+            nc => self.law_with(x, mu, nc),
+        }
+    }
+
+    /// The law with the current `nc` = (a, b) in body axes seen through the
+    /// ground velocity ([`Self::with_velocity`]), or the water-relative law
+    /// (`None`).
+    #[inline(always)]
+    pub fn law_with(
+        &self,
+        x: &Vector6<T>,
+        mu: T,
+        nc: Option<[T; 2]>,
+    ) -> Result<(Forces2<T>, Signals<T>), RunError> {
         let g = &self.gains;
         let m = &self.model;
         let (u, v, r) = (x[3], x[4], x[5]);
         let ue = u - g.u_d;
         let udot = -g.k4 * ue;
         let uddot = -g.k4 * udot;
-        let l = layer1(
-            &self.path,
-            g,
-            &self.approach,
-            x,
-            mu,
-            m.q3(),
-            udot,
-            m.v_dot(u, v, r),
-        )?;
+        let vdot = m.v_dot(u, v, r);
+        let l = match nc {
+            None => layer1(&self.path, g, &self.approach, x, mu, m.q3(), udot, vdot)?,
+            Some(nc) => {
+                layer1_in_current(&self.path, g, &self.approach, x, mu, m.q3(), udot, vdot, nc)?
+            }
+        };
         let vt2 = l.vt * l.vt;
         let (sddot, y1ddot, deltaddot) = l.second_order(g.k2);
 
@@ -140,9 +179,17 @@ impl<P: Path<2, T>, T: Real> Backstepping<P, T> {
         let eps = r - zeta;
 
         // v̈ and β̈ with ṙ = 0; the ṙ terms are collected in q3 cos²β ṙ.
-        let ddv = m.d_v_dot(u, v, udot, l.vdot);
+        // ((1 − D) ṙ with the ground velocity).
+        let ddv = m.d_v_dot(u, v, udot, vdot);
         let vddot0 = -(m.m_ur * udot * r + ddv) * m.inv_m_v();
-        let betaddot0 = (u * vddot0 - v * uddot) / vt2 - T::c(2.0) * (l.vtdot / l.vt) * l.betadot;
+        let betaddot0 = match nc {
+            None => (u * vddot0 - v * uddot) / vt2 - T::c(2.0) * (l.vtdot / l.vt) * l.betadot,
+            Some([a, b]) => {
+                let (ug, vg) = (u + a, v + b);
+                let (ugddot0, vgddot0) = (uddot - r * r * a, vddot0 - r * r * b);
+                (ug * vgddot0 - vg * ugddot0) / vt2 - T::c(2.0) * (l.vtdot / l.vt) * l.betadot
+            }
+        };
         let zetadot0 = deltaddot - betaddot0 - g.k1 * (l.psidot - l.deltadot)
             + l.gc * l.sdot * l.sdot
             + l.cc * sddot;
@@ -179,6 +226,14 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
     type Command = Forces2<T>;
     type Diagnostics = Diagnostics2<T>;
 
+    fn uses_rates(&self) -> bool {
+        self.ground.mode == VelocityRef::Ground
+    }
+
+    fn observe_rates(&mut self, xdot: &Vector6<T>) {
+        self.ground.inertial = Some([xdot[0], xdot[1]]);
+    }
+
     fn step(&mut self, x: &Vector6<T>, dt: T) -> Result<(Forces2<T>, Diagnostics2<T>), RunError> {
         check_input(x, dt)?;
         let (cmd, s) = self.law(x, self.mu)?;
@@ -205,6 +260,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Backstepping<P, T> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+        self.ground.inertial = None;
     }
 
     /// The law has no integrator: after a gap only the virtual target is

@@ -13,8 +13,8 @@
 //! V1 = ½(ψ − δ)² has V̇1 = −k1(ψ − δ)².
 
 use super::{
-    check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
-    MIN_SPEED,
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
+    MIN_DENOMINATOR, MIN_SPEED,
 };
 use crate::error::{Error, RunError};
 use crate::guidance::{advance_target_at, errors2, project_target, ApproachAngle};
@@ -66,7 +66,7 @@ pub struct Layer1<T: Real = f64> {
 /// the denominator's q3, surge acceleration `udot` and sway acceleration
 /// `vdot` (the model's, for the laws of LS07; an assumed value for the
 /// robust law, which is affine in the unknown v̇).
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn layer1<T: Real, P: Path<2, T> + ?Sized>(
     path: &P,
@@ -130,6 +130,58 @@ pub(crate) fn layer1<T: Real, P: Path<2, T> + ?Sized>(
     Ok(l)
 }
 
+/// [`Layer1`] with the **ground** velocity (SPEC §13, issue 9 item 4): the
+/// errors, ψ, β, v_t, ṡ, ẏ1 of §3 from ν_g = (u, v) + ν_c, where ν_c = (a, b)
+/// = R(ψ_B)ᵀ V_c is the current in body axes; the model's `vdot` and the
+/// commanded `udot` stay water-relative. For a constant current ν̇_c =
+/// (r b, −r a), so
+///
+/// ```text
+/// u̇_g = u̇ + r b,   v̇_g = v̇ − r a,   β̇ = (u_g v̇_g − v_g u̇_g)/v_t²,   ψ̇ = r + β̇ − c_c ṡ
+/// ```
+///
+/// and the coefficient of r in ψ̇ (through v̇ = −(m_ur u r + d_v)/m_v) is
+/// D = (u u_g (1 − q3) + v v_g)/v_t², which replaces 1 − q3 cos²β in the
+/// `denominator` (equal to it when ν_c = 0). D > 0 whenever the vehicle moves
+/// forward through the water and over the ground (u u_g > 0, small v).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn layer1_in_current<T: Real, P: Path<2, T> + ?Sized>(
+    path: &P,
+    gains: &Gains2<T>,
+    approach: &ApproachAngle<T>,
+    x: &Vector6<T>,
+    mu: T,
+    q3: T,
+    udot: T,
+    vdot: T,
+    current_body: [T; 2],
+) -> Result<Layer1<T>, RunError> {
+    let [a, b] = current_body;
+    let (u, v, r) = (x[3], x[4], x[5]);
+    let mut xg = *x;
+    xg[3] = u + a;
+    xg[4] = v + b;
+    let mut l = layer1(
+        path,
+        gains,
+        approach,
+        &xg,
+        mu,
+        q3,
+        udot + r * b,
+        vdot - r * a,
+    )?;
+    let denominator = (u * xg[3] * (T::c(1.0) - q3) + v * xg[4]) / (l.vt * l.vt);
+    if !(denominator > T::c(MIN_DENOMINATOR)) {
+        return Err(RunError::SingularDenominator {
+            value: denominator.to_f64(),
+        });
+    }
+    l.denominator = denominator;
+    Ok(l)
+}
+
 impl<T: Real> Layer1<T> {
     /// Fill the rates that depend on the sway acceleration v̇ (v̇_t, β̇, ψ̇).
     #[inline]
@@ -173,6 +225,7 @@ pub struct Kinematic<P, T: Real = f64> {
     mu0: T,
     mu: T,
     wraps: WrapCounter<T>,
+    ground: GroundFix<T>,
 }
 
 impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
@@ -189,7 +242,22 @@ impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
             mu0,
             mu: mu0,
             wraps: WrapCounter::default(),
+            ground: GroundFix::default(),
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`]).
+    /// With [`VelocityRef::Ground`] the law is that of [`layer1_in_current`]:
+    /// r = [δ̇ − k1(ψ − δ) + c_c ṡ − β̇|_{r=0}] / D, β̇|_{r=0} = −u_g d_v/(m_v v_t²)
+    /// (u̇ = 0), so that ψ̇ − δ̇ = −k1(ψ − δ) holds for the ground course.
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.ground.mode = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.ground.mode
     }
 
     /// The current virtual-target parameter μ.
@@ -209,8 +277,12 @@ impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
         &self.model
     }
 
-    /// The law at state `x` and target `mu`, without advancing anything.
+    /// The law at state `x` and target `mu`, without advancing anything
+    /// (ground mode: with the last ground-velocity reading, if any).
     pub fn law(&self, x: &Vector6<T>, mu: T) -> Result<(KinematicCommand<T>, Layer1<T>), RunError> {
+        if let Some(nc) = self.ground.current_body(x) {
+            return self.law_in_current(x, mu, nc);
+        }
         let (u, v, r) = (x[3], x[4], x[5]);
         let m = &self.model;
         let l = layer1(
@@ -243,9 +315,55 @@ impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
     }
 }
 
+impl<P: Path<2, T>, T: Real> Kinematic<P, T> {
+    /// The ground-velocity law with the current `nc` = (a, b) in body axes.
+    pub fn law_in_current(
+        &self,
+        x: &Vector6<T>,
+        mu: T,
+        nc: [T; 2],
+    ) -> Result<(KinematicCommand<T>, Layer1<T>), RunError> {
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let m = &self.model;
+        let l = layer1_in_current(
+            &self.path,
+            &self.gains,
+            &self.approach,
+            x,
+            mu,
+            m.q3(),
+            T::c(0.0),
+            m.v_dot(u, v, r),
+            nc,
+        )?;
+        // β̇ at r = 0: u̇_g = u̇ = 0, v̇_g = −d_v/m_v.
+        let betadot0 = -(u + nc[0]) * m.d_v(u, v) * m.inv_m_v() / (l.vt * l.vt);
+        let e = l.psi - l.delta;
+        let r_cmd = (l.deltadot - betadot0 - self.gains.k1 * e + l.cc * l.sdot) / l.denominator;
+        if !r_cmd.is_finite() {
+            return Err(RunError::NonFiniteCommand);
+        }
+        Ok((
+            KinematicCommand {
+                u: self.gains.u_d,
+                r: r_cmd,
+            },
+            l,
+        ))
+    }
+}
+
 impl<P: Path<2, T>, T: Real> Controller<6, T> for Kinematic<P, T> {
     type Command = KinematicCommand<T>;
     type Diagnostics = Diagnostics2<T>;
+
+    fn uses_rates(&self) -> bool {
+        self.ground.mode == VelocityRef::Ground
+    }
+
+    fn observe_rates(&mut self, xdot: &Vector6<T>) {
+        self.ground.inertial = Some([xdot[0], xdot[1]]);
+    }
 
     fn step(
         &mut self,
@@ -278,6 +396,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Kinematic<P, T> {
     fn reset(&mut self) {
         self.mu = self.mu0;
         self.wraps = WrapCounter::default();
+        self.ground.inertial = None;
     }
 
     /// The law has no integrator: after a gap only the virtual target is

@@ -8,6 +8,8 @@ pub mod fsmc;
 pub mod fuzzy;
 pub mod kinematic;
 pub mod kinematic3;
+pub mod los;
+pub mod los3;
 pub mod open_loop;
 pub mod robust;
 pub mod supervisor;
@@ -15,10 +17,12 @@ pub mod supervisor;
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
-pub use kinematic::{Kinematic, Layer1};
+pub use kinematic::{layer1_in_current, Kinematic, Layer1};
 pub use kinematic3::{
     Diagnostics3, FlowRates, Geometry3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
+pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
+pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
 pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
 pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
@@ -112,6 +116,42 @@ impl<T: Real> FiniteCommand for crate::model::KinematicCommand<T> {
 impl<T: Real> FiniteCommand for crate::model::Forces3<T> {
     fn is_finite(&self) -> bool {
         self.tau_u.is_finite() && self.tau_q.is_finite() && self.tau_r.is_finite()
+    }
+}
+
+/// Which velocity the kinematic (guidance) layer of a 2-D law uses (SPEC §13).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VelocityRef {
+    /// The water-relative (u, v) of the measurement (a DVL in water-track).
+    #[default]
+    Water,
+    /// The ground velocity (a DVL in bottom-lock, GNSS at the surface), read
+    /// from the plant's (ẋ, ẏ) before each tick
+    /// ([`Controller::observe_rates`]); the kinetic layer keeps the
+    /// water-relative (u, v).
+    Ground,
+}
+
+/// The ground-velocity measurement of a 2-D controller: (ẋ, ẏ) of the last
+/// [`Controller::observe_rates`], or none yet.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct GroundFix<T: Real = f64> {
+    pub(crate) mode: VelocityRef,
+    pub(crate) inertial: Option<[T; 2]>,
+}
+
+impl<T: Real> GroundFix<T> {
+    /// The current in body axes ν_c = R(ψ_B)ᵀ(ẋ, ẏ) − (u, v) (ground mode with a
+    /// reading), else `None` (water mode: the laws as before, bit for bit).
+    #[inline]
+    pub(crate) fn current_body(&self, x: &SVector<T, 6>) -> Option<[T; 2]> {
+        match (self.mode, self.inertial) {
+            (VelocityRef::Ground, Some([xd, yd])) => {
+                let (s, c) = crate::math::sin_cos(x[2]);
+                Some([c * xd + s * yd - x[3], -s * xd + c * yd - x[4]])
+            }
+            _ => None,
+        }
     }
 }
 

@@ -276,3 +276,38 @@ fn reset_restores_the_initial_state() {
     assert_eq!(first, second);
     let _ = Path::<2>::speed(c.path(), 0.0);
 }
+
+/// After a measurement gap (`recover`): the target is re-initialised at the
+/// foot of the normal (s1 = 0 at the next tick, where the stale target gave
+/// |s1| of metres), ∫ψ̃ and the ṙ_d filter restart (ṙ_d = 0 at the next
+/// tick, as at the first), the estimate β̂ is kept.
+#[test]
+fn recover_reinitialises_the_target_and_the_yaw_integral() {
+    let mut c = los(LosGuidance::Alos, Polynomial::table_i().into(), 1.0);
+    let x = Vector6::new(1.0, 3.0, 0.2, 1.0, 0.0, 0.0);
+    for _ in 0..200 {
+        c.step(&x, 0.05).unwrap();
+    }
+    let (beta_hat, integral) = (c.estimate(), c.yaw_integral());
+    assert!(
+        beta_hat.abs() > 1e-4 && integral.abs() > 1e-3,
+        "{beta_hat} {integral}"
+    );
+    // The vehicle reappears 30 m further on (the target stayed behind).
+    let far = Vector6::new(25.0, 12.0, 0.2, 1.0, 0.0, 0.0);
+    let mut stale = c.clone();
+    let (_, d_stale) = stale.step(&far, 0.05).unwrap();
+    assert!(
+        d_stale.common.s1.abs() > 1.0,
+        "negative control: {}",
+        d_stale.common.s1
+    );
+    assert!(d_stale.rdot_d != 0.0);
+    c.recover(&far).unwrap();
+    assert_eq!(c.estimate(), beta_hat);
+    assert_eq!(c.yaw_integral(), 0.0);
+    let (_, d) = c.step(&far, 0.05).unwrap();
+    assert!(d.common.s1.abs() < 1e-9, "s1 = {}", d.common.s1);
+    assert_eq!(d.rdot_d, 0.0);
+    assert_eq!(d.estimate, beta_hat);
+}

@@ -10,7 +10,8 @@
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
     AdaptiveFuzzy, Backstepping, Controller, FsmcConfig, FuzzyConfig, FuzzySmc, Gains2, Kinematic,
-    Kinematic3Config, Robust, RobustConfig,
+    Kinematic3Config, Los, Los3, Los3Config, Los3Guidance, LosConfig, LosGuidance, Robust,
+    RobustConfig,
 };
 use auv_core::guidance::ApproachAngle;
 use auv_core::integrate::rk4;
@@ -370,6 +371,121 @@ const END_BOUND: f64 = 2e-4;
 const WORST_BOUND: f64 = 3e-4;
 
 // ---------------------------------------------------------------------------
+// f32 against f64: the LOS controllers' closed loops
+// ---------------------------------------------------------------------------
+
+/// The distance at the end and at worst (m) between two position histories.
+fn gap(a: &[Vec<f64>], b: &[Vec<f64>]) -> (f64, f64) {
+    assert_eq!(a.len(), b.len());
+    let d: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| {
+            p.iter()
+                .zip(q)
+                .map(|(x, y)| (x - y).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    (*d.last().unwrap(), d.iter().copied().fold(0.0, f64::max))
+}
+
+/// Positions of a 2-D LOS closed loop: the LS07 setup of [`ls07_positions`]
+/// (exact Infante plant, Table I path, start (−20, 30), dt = 0.01 s, 150 s)
+/// with the LOS controller's defaults and `guidance`.
+fn los_positions<T: Real>(guidance: LosGuidance) -> Vec<Vec<f64>> {
+    let model = Infante::<T>::infante();
+    let path: Path2<T> = Polynomial::<T>::table_i().into();
+    let cfg = LosConfig {
+        guidance,
+        ..LosConfig::DEFAULT
+    };
+    let mut c = Los::new(model, path, cfg.cast(), T::zero()).unwrap();
+    let x0: Vector6<T> = Vector6::from(cast_array::<f64, T, 6>(LS07_START));
+    let cfg = SimConfig::new(T::c(0.01), T::c(150.0), 1).unwrap();
+    let mut xs = Vec::with_capacity(cfg.samples());
+    let out = run(&model, &mut c, &x0, &cfg, |s| {
+        xs.push(vec![s.state[0].to_f64(), s.state[1].to_f64()])
+    });
+    assert!(out.failure.is_none(), "{guidance:?}: {:?}", out.failure);
+    xs
+}
+
+/// Positions of a 3-D LOS closed loop (Do & Pan plant without disturbance,
+/// the line of [`line3`], start (10, 10, 55) at 3 m/s, dt = 0.05 s, 100 s).
+fn los3_positions<T: Real>(guidance: Los3Guidance) -> Vec<Vec<f64>> {
+    let model = DoPan::<T>::do_pan();
+    let plant = DoPanPlant::new(model, Disturbance::None).unwrap();
+    let cfg = Los3Config {
+        guidance,
+        ..Los3Config::DEFAULT
+    };
+    let mut c = Los3::new(model, line3::<T>(), cfg.cast(), T::c(10.0)).unwrap();
+    let x0 = SVector::<T, 10>::from(cast_array::<f64, T, 10>([
+        10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0,
+    ]));
+    let cfg = SimConfig::new(T::c(0.05), T::c(100.0), 1).unwrap();
+    let mut xs = Vec::with_capacity(cfg.samples());
+    let out = run(&plant, &mut c, &x0, &cfg, |s| {
+        xs.push((0..3).map(|i| s.state[i].to_f64()).collect())
+    });
+    assert!(out.failure.is_none(), "{guidance:?}: {:?}", out.failure);
+    xs
+}
+
+/// The f32 LOS runs against the f64 ones (printed; `-- --nocapture`).
+/// Measured, 2-D (end / worst, m): PLOS heading 2.9e-4 / 6.6e-4, PLOS
+/// course 6.8e-4 / 7.5e-4, ILOS 5.5e-4 / 7.4e-4, ALOS 4.1e-4 / 4.2e-4;
+/// 3-D: ALOS 7.1e-3 / 7.1e-3, ILOS 7.6e-3 / 7.6e-3. As for LS07 (above),
+/// both runs converge onto the same path and the distance is along it: the
+/// f32 target parameter's increments ṡ·dt are each rounded to half an ulp
+/// of the parameter (2-D: μ ≈ 150, ≤ 7.6e-6 per tick; 3-D: ϖ ≈ 300 after
+/// 100 s, ≤ 1.5e-5 per tick of 0.05 s, whose increments 0.15 m lose more
+/// relative precision), so the 3-D distance grows over the whole run and
+/// is largest at its end. The bounds are the largest measured values
+/// rounded up (1e-3 m in 2-D, 1e-2 m in 3-D): an f32 law that loses
+/// accuracy (a constant rounded to f32 too early, an O(ε_f32) error
+/// amplified by a wrong term) fails them, and the f32 run must differ.
+#[test]
+fn los_f32_runs_stay_near_the_f64_runs() {
+    for guidance in [
+        LosGuidance::PlosHeading,
+        LosGuidance::PlosCourse,
+        LosGuidance::Ilos,
+        LosGuidance::Alos,
+    ] {
+        let (end, worst) = gap(
+            &los_positions::<f64>(guidance),
+            &los_positions::<f32>(guidance),
+        );
+        println!("LOS {guidance:?} f32 vs f64 position: end {end:.3e} m, worst {worst:.3e} m");
+        assert!(end < LOS_END_BOUND, "{guidance:?}: end {end}");
+        assert!(worst < LOS_WORST_BOUND, "{guidance:?}: worst {worst}");
+        assert!(end > 0.0, "{guidance:?}: the two precisions do differ");
+    }
+    for guidance in [Los3Guidance::Alos, Los3Guidance::Ilos] {
+        let (end, worst) = gap(
+            &los3_positions::<f64>(guidance),
+            &los3_positions::<f32>(guidance),
+        );
+        println!("LOS3 {guidance:?} f32 vs f64 position: end {end:.3e} m, worst {worst:.3e} m");
+        assert!(end < LOS3_END_BOUND, "{guidance:?}: end {end}");
+        assert!(worst < LOS3_WORST_BOUND, "{guidance:?}: worst {worst}");
+        assert!(end > 0.0, "{guidance:?}: the two precisions do differ");
+    }
+}
+
+/// 2-D LOS in f32: position distance from the f64 run at the end, m.
+const LOS_END_BOUND: f64 = 1e-3;
+/// 2-D LOS in f32: largest position distance from the f64 run, m.
+const LOS_WORST_BOUND: f64 = 1e-3;
+/// 3-D LOS in f32: position distance from the f64 run at the end, m.
+const LOS3_END_BOUND: f64 = 1e-2;
+/// 3-D LOS in f32: largest position distance from the f64 run, m.
+const LOS3_WORST_BOUND: f64 = 1e-2;
+
+// ---------------------------------------------------------------------------
 // One tick of every controller: f32 against f64 from the same state
 // ---------------------------------------------------------------------------
 
@@ -399,12 +515,12 @@ fn every_controller_tick_agrees_in_f32_and_f64() {
         [5.0, -3.0, 0.4, 1.1, 0.1, -0.05],
         [60.0, 10.0, 2.5, 0.7, -0.1, 0.1],
     ];
-    let mut worst = [0.0_f64; 5];
+    let mut worst = [0.0_f64; 7];
     for s in starts2 {
         let x32: Vector6<f32> = Vector6::from(cast_array::<f64, f32, 6>(s));
         let x64 = x32.map(|v| v as f64);
         let tick =
-            |k: usize, c32: &[f64], c64: &[f64], w: &mut [f64; 5]| w[k] = w[k].max(rel(c32, c64));
+            |k: usize, c32: &[f64], c64: &[f64], w: &mut [f64; 7]| w[k] = w[k].max(rel(c32, c64));
         let (m32, m64) = (Infante::<f32>::infante(), Infante::infante());
         let (p32, p64): (Path2<f32>, Path2) =
             (Polynomial::table_i().into(), Polynomial::table_i().into());
@@ -429,6 +545,28 @@ fn every_controller_tick_agrees_in_f32_and_f64() {
             DEFAULT_LAMBDA_P,
             DEFAULT_LAMBDA_D,
         );
+        for guidance in [
+            LosGuidance::PlosCourse,
+            LosGuidance::Ilos,
+            LosGuidance::Alos,
+        ] {
+            let cfg = LosConfig {
+                guidance,
+                ..LosConfig::DEFAULT
+            };
+            let mut l32 = Los::new(m32, p32.clone(), cfg.cast(), 0.0).unwrap();
+            let mut l64 = Los::new(m64, p64.clone(), cfg, 0.0).unwrap();
+            for _ in 0..3 {
+                let (a, _) = l32.step(&x32, 0.01).unwrap();
+                let (b, _) = l64.step(&x64, 0.01).unwrap();
+                tick(
+                    5,
+                    &[a.f as f64, a.gamma as f64],
+                    &[b.f, b.gamma],
+                    &mut worst,
+                );
+            }
+        }
         let mut r32 = Robust::new(m32, p32, cfg64.cast(), 0.0).unwrap();
         let mut r64 = Robust::new(m64, p64, cfg64, 0.0).unwrap();
         for _ in 0..3 {
@@ -458,6 +596,23 @@ fn every_controller_tick_agrees_in_f32_and_f64() {
         let mut s32 =
             FuzzySmc::new(DoPan::<f32>::do_pan(), line3::<f32>(), fsmc.cast(), 10.0).unwrap();
         let mut s64 = FuzzySmc::new(DoPan::do_pan(), line3::<f64>(), fsmc, 10.0).unwrap();
+        for guidance in [Los3Guidance::Alos, Los3Guidance::Ilos] {
+            let cfg = Los3Config {
+                guidance,
+                ..Los3Config::DEFAULT
+            };
+            let mut l32 =
+                Los3::new(DoPan::<f32>::do_pan(), line3::<f32>(), cfg.cast(), 10.0).unwrap();
+            let mut l64 = Los3::new(DoPan::do_pan(), line3::<f64>(), cfg, 10.0).unwrap();
+            for _ in 0..3 {
+                let (a, _) = l32.step(&x32, 0.05).unwrap();
+                let (b, _) = l64.step(&x64, 0.05).unwrap();
+                worst[6] = worst[6].max(rel(
+                    &[a.tau_u as f64, a.tau_q as f64, a.tau_r as f64],
+                    &[b.tau_u, b.tau_q, b.tau_r],
+                ));
+            }
+        }
         for _ in 0..3 {
             let (a, _) = f32c.step(&x32, 0.05).unwrap();
             let (b, _) = f64c.step(&x64, 0.05).unwrap();
@@ -473,7 +628,15 @@ fn every_controller_tick_agrees_in_f32_and_f64() {
             ));
         }
     }
-    let names = ["kinematic", "dynamic", "robust", "fuzzy", "fsmc"];
+    let names = [
+        "kinematic",
+        "dynamic",
+        "robust",
+        "fuzzy",
+        "fsmc",
+        "los",
+        "los3",
+    ];
     for (n, w) in names.iter().zip(worst) {
         println!("{n}: f32 vs f64 command {:.1} eps_f32", w / eps::<f32>());
         assert!(w < 64.0 * eps::<f32>(), "{n}: {w}");

@@ -39,11 +39,11 @@
 use super::kinematic::{layer1, Layer1};
 use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
 use crate::error::{finite, non_negative, positive, Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target, project_target, ApproachAngle};
 use crate::math;
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
-use core::f64::consts::FRAC_PI_2;
+use crate::Real;
 use nalgebra::Vector6;
 
 /// The LOS guidance law.
@@ -61,34 +61,34 @@ pub enum LosGuidance {
 
 /// Gains of the 2-D LOS controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LosConfig {
+pub struct LosConfig<T: Real = f64> {
     /// The guidance law.
     pub guidance: LosGuidance,
     /// Lookahead distance Δ, m.
-    pub lookahead: f64,
+    pub lookahead: T,
     /// ILOS integral gain κ (dimensionless).
-    pub kappa: f64,
+    pub kappa: T,
     /// ALOS adaptation gain γ, 1/m² (MSS's γ is γ·U).
-    pub gamma: f64,
+    pub gamma: T,
     /// ALOS bound β_max on |β̂|, rad, in (0, π/2).
-    pub beta_max: f64,
+    pub beta_max: T,
     /// Yaw autopilot: heading gain k_ψ, 1/s².
-    pub k_psi: f64,
+    pub k_psi: T,
     /// Yaw autopilot: yaw-rate gain k_r, 1/s.
-    pub k_r: f64,
+    pub k_r: T,
     /// Yaw autopilot: integral gain k_i, 1/s³ (≥ 0).
-    pub k_i: f64,
+    pub k_i: T,
     /// Time constant T_f of the ṙ_d filter, s (≥ 0; 0 = backward difference).
-    pub rate_filter: f64,
+    pub rate_filter: T,
     /// Desired surge speed u_d, m/s.
-    pub u_d: f64,
+    pub u_d: T,
     /// Surge-speed gain k4, 1/s (SPEC §5).
-    pub k4: f64,
+    pub k4: T,
     /// Virtual-target gain k2, 1/s (SPEC §3).
-    pub k2: f64,
+    pub k2: T,
 }
 
-impl LosConfig {
+impl LosConfig<f64> {
     /// Defaults: Δ = 10 m (≈ 2 Infante lengths, SPEC §12), κ = 0.3 and
     /// γ = 0.002 1/m² (both give the linearised cross-track loop of a straight
     /// line at u = 1.5 m/s real poles at −0.04 and −0.11 1/s), β_max = 20°
@@ -109,7 +109,9 @@ impl LosConfig {
         k4: 1.0,
         k2: 1.0,
     };
+}
 
+impl<T: Real> LosConfig<T> {
     /// Check every gain (the ones a law does not use too: they must be
     /// valid numbers so a scenario can switch laws).
     pub fn validate(&self) -> Result<(), Error> {
@@ -117,10 +119,10 @@ impl LosConfig {
         positive("kappa", self.kappa)?;
         positive("gamma", self.gamma)?;
         finite("beta_max", self.beta_max)?;
-        if !(self.beta_max > 0.0 && self.beta_max < FRAC_PI_2) {
+        if !(self.beta_max > T::zero() && self.beta_max < T::frac_pi_2()) {
             return Err(Error::OutOfRange {
                 field: "beta_max",
-                value: self.beta_max,
+                value: self.beta_max.to_f64(),
                 allowed: "(0, pi/2)",
             });
         }
@@ -135,73 +137,90 @@ impl LosConfig {
     }
 }
 
-impl Default for LosConfig {
+impl<T: Real> Default for LosConfig<T> {
+    /// [`LosConfig::DEFAULT`] in precision `T`.
     fn default() -> Self {
-        Self::DEFAULT
+        LosConfig::DEFAULT.cast()
     }
 }
 
+impl_cast!(LosConfig {
+    guidance: k,
+    lookahead: s,
+    kappa: s,
+    gamma: s,
+    beta_max: s,
+    k_psi: s,
+    k_r: s,
+    k_i: s,
+    rate_filter: s,
+    u_d: s,
+    k4: s,
+    k2: s
+});
+
 /// The guidance at one instant (pure: nothing advanced).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LosSignals {
+pub struct LosSignals<T: Real = f64> {
     /// The shared kinematic layer of SPEC §3 (errors, ṡ, ẏ1, β̇, …).
-    pub l1: Layer1,
+    pub l1: Layer1<T>,
     /// Desired heading ψ_d, rad (not wrapped: ψ_F ∈ (−π, π] minus the LOS terms).
-    pub psi_d: f64,
+    pub psi_d: T,
     /// r_d = ψ̇_d, rad/s.
-    pub r_d: f64,
+    pub r_d: T,
     /// The rate of the estimate: ẏ_int (ILOS), β̂̇ (ALOS, after projection), else 0.
-    pub estimate_rate: f64,
+    pub estimate_rate: T,
 }
 
 /// What the LOS controller reports about one tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LosDiagnostics {
+pub struct LosDiagnostics<T: Real = f64> {
     /// The fields every 2-D controller reports; `delta` holds ssa(ψ_d − ψ_F)
     /// (the LOS heading offset), `eps` = r − r_d, `lyapunov` = ½ψ̃² + ½(r − r_d)².
-    pub common: Diagnostics2,
+    pub common: Diagnostics2<T>,
     /// ψ_d, rad.
-    pub psi_d: f64,
+    pub psi_d: T,
     /// r_d, rad/s.
-    pub r_d: f64,
+    pub r_d: T,
     /// The filtered ṙ_d, rad/s².
-    pub rdot_d: f64,
+    pub rdot_d: T,
     /// ψ̃ = ssa(ψ_B − ψ_d), rad.
-    pub psi_tilde: f64,
+    pub psi_tilde: T,
     /// y_int (ILOS, m) or β̂ (ALOS, rad) used in this tick; 0 for PLOS.
-    pub estimate: f64,
+    pub estimate: T,
 }
 
 /// The 2-D LOS controller: guidance + yaw and surge autopilots.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Los<P> {
-    model: Infante,
+pub struct Los<P, T: Real = f64> {
+    model: Infante<T>,
     path: P,
-    cfg: LosConfig,
-    gains: Gains2,
-    approach: ApproachAngle,
-    mu0: f64,
-    mu: f64,
-    estimate: f64,
-    yaw_integral: f64,
-    rdot_d: f64,
-    last_r_d: Option<f64>,
-    wraps: WrapCounter,
+    cfg: LosConfig<T>,
+    gains: Gains2<T>,
+    approach: ApproachAngle<T>,
+    mu0: T,
+    mu: T,
+    estimate: T,
+    yaw_integral: T,
+    rdot_d: T,
+    last_r_d: Option<T>,
+    wraps: WrapCounter<T>,
 }
 
-impl<P: Path<2>> Los<P> {
+impl<P: Path<2, T>, T: Real> Los<P, T> {
     /// The controller on `model` (its own model of the vehicle), following
     /// `path` from the target parameter `mu0`; y_int = β̂ = 0 initially.
-    pub fn new(model: Infante, path: P, cfg: LosConfig, mu0: f64) -> Result<Self, Error> {
+    pub fn new(model: Infante<T>, path: P, cfg: LosConfig<T>, mu0: T) -> Result<Self, Error> {
         cfg.validate()?;
         let mu0 = check_mu0(mu0)?;
         // The shared layer also evaluates an approach angle, unused here.
-        let approach = ApproachAngle::new(Gains2::LS07.psi_a, Gains2::LS07.k_delta)?;
+        let ls07 = Gains2::<T>::ls07();
+        let approach = ApproachAngle::new(ls07.psi_a, ls07.k_delta)?;
         let gains = Gains2 {
             u_d: cfg.u_d,
             k2: cfg.k2,
             k4: cfg.k4,
-            ..Gains2::LS07
+            ..ls07
         };
         Ok(Los {
             model,
@@ -211,32 +230,32 @@ impl<P: Path<2>> Los<P> {
             approach,
             mu0,
             mu: mu0,
-            estimate: 0.0,
-            yaw_integral: 0.0,
-            rdot_d: 0.0,
+            estimate: T::zero(),
+            yaw_integral: T::zero(),
+            rdot_d: T::zero(),
             last_r_d: None,
             wraps: WrapCounter::default(),
         })
     }
 
     /// The virtual-target parameter μ.
-    pub fn mu(&self) -> f64 {
+    pub fn mu(&self) -> T {
         self.mu
     }
     /// y_int (ILOS, m), β̂ (ALOS, rad), 0 for PLOS.
-    pub fn estimate(&self) -> f64 {
+    pub fn estimate(&self) -> T {
         self.estimate
     }
     /// ∫ψ̃ dt, rad s.
-    pub fn yaw_integral(&self) -> f64 {
+    pub fn yaw_integral(&self) -> T {
         self.yaw_integral
     }
     /// The gains.
-    pub fn config(&self) -> &LosConfig {
+    pub fn config(&self) -> &LosConfig<T> {
         &self.cfg
     }
     /// The controller's model.
-    pub fn model(&self) -> &Infante {
+    pub fn model(&self) -> &Infante<T> {
         &self.model
     }
     /// The path followed.
@@ -246,14 +265,14 @@ impl<P: Path<2>> Los<P> {
 
     /// The commanded surge acceleration u̇ = −k4 (u − u_d).
     #[inline]
-    fn udot(&self, u: f64) -> f64 {
+    fn udot(&self, u: T) -> T {
         -self.cfg.k4 * (u - self.cfg.u_d)
     }
 
     /// The rate of the estimate at cross-track error `y1` and speed `vt`
     /// (ILOS: ẏ_int; ALOS: β̂̇ with the projection; PLOS: 0).
     #[inline]
-    pub fn estimate_rate(&self, y1: f64, vt: f64, estimate: f64) -> f64 {
+    pub fn estimate_rate(&self, y1: T, vt: T, estimate: T) -> T {
         let d = self.cfg.lookahead;
         match self.cfg.guidance {
             LosGuidance::Ilos => {
@@ -263,24 +282,19 @@ impl<P: Path<2>> Los<P> {
             LosGuidance::Alos => {
                 let rate = self.cfg.gamma * vt * d * y1 / math::hypot(d, y1);
                 let m = self.cfg.beta_max;
-                if (estimate >= m && rate > 0.0) || (estimate <= -m && rate < 0.0) {
-                    0.0
+                if (estimate >= m && rate > T::zero()) || (estimate <= -m && rate < T::zero()) {
+                    T::zero()
                 } else {
                     rate
                 }
             }
-            LosGuidance::PlosHeading | LosGuidance::PlosCourse => 0.0,
+            LosGuidance::PlosHeading | LosGuidance::PlosCourse => T::zero(),
         }
     }
 
     /// The guidance at state `x`, target `mu` and estimate `estimate`
     /// (nothing advanced).
-    pub fn guidance(
-        &self,
-        x: &Vector6<f64>,
-        mu: f64,
-        estimate: f64,
-    ) -> Result<LosSignals, RunError> {
+    pub fn guidance(&self, x: &Vector6<T>, mu: T, estimate: T) -> Result<LosSignals<T>, RunError> {
         let (u, v, r) = (x[3], x[4], x[5]);
         let vdot = self.model.v_dot(u, v, r);
         let l1 = layer1(
@@ -307,7 +321,7 @@ impl<P: Path<2>> Los<P> {
         let (offset, offset_rate) = match self.cfg.guidance {
             LosGuidance::PlosCourse => (l1.beta, l1.betadot),
             LosGuidance::Alos => (estimate, rate),
-            LosGuidance::PlosHeading | LosGuidance::Ilos => (0.0, 0.0),
+            LosGuidance::PlosHeading | LosGuidance::Ilos => (T::zero(), T::zero()),
         };
         let psi_d = l1.psi_f - offset - math::atan(e / d);
         let r_d = l1.cc * l1.sdot - d * edot / (d * d + e * e) - offset_rate;
@@ -320,17 +334,17 @@ impl<P: Path<2>> Los<P> {
     }
 }
 
-impl<P: Path<2>> Controller<6> for Los<P> {
-    type Command = Forces2;
-    type Diagnostics = LosDiagnostics;
+impl<P: Path<2, T>, T: Real> Controller<6, T> for Los<P, T> {
+    type Command = Forces2<T>;
+    type Diagnostics = LosDiagnostics<T>;
 
-    fn step(&mut self, x: &Vector6<f64>, dt: f64) -> Result<(Forces2, LosDiagnostics), RunError> {
+    fn step(&mut self, x: &Vector6<T>, dt: T) -> Result<(Forces2<T>, LosDiagnostics<T>), RunError> {
         check_input(x, dt)?;
         let g = self.guidance(x, self.mu, self.estimate)?;
         let (u, v, r) = (x[3], x[4], x[5]);
         // Filtered backward difference of r_d: D_k = (T_f D_{k−1} + r_d,k − r_d,k−1)/(T_f + dt).
         let rdot_d = match self.last_r_d {
-            None => 0.0,
+            None => T::zero(),
             Some(prev) => {
                 (self.cfg.rate_filter * self.rdot_d + (g.r_d - prev)) / (self.cfg.rate_filter + dt)
             }
@@ -348,7 +362,9 @@ impl<P: Path<2>> Controller<6> for Los<P> {
         }
         let estimate = self.estimate;
         let next_estimate = match c.guidance {
-            LosGuidance::Alos => (estimate + dt * g.estimate_rate).clamp(-c.beta_max, c.beta_max),
+            LosGuidance::Alos => {
+                math::clamp(estimate + dt * g.estimate_rate, -c.beta_max, c.beta_max)
+            }
             _ => estimate + dt * g.estimate_rate,
         };
         if !next_estimate.is_finite() {
@@ -364,7 +380,7 @@ impl<P: Path<2>> Controller<6> for Los<P> {
                 psi_e: l1.psi,
                 delta: math::wrap_angle(g.psi_d - l1.psi_f),
                 eps: r - g.r_d,
-                lyapunov: 0.5 * psi_tilde * psi_tilde + 0.5 * (r - g.r_d) * (r - g.r_d),
+                lyapunov: T::c(0.5) * psi_tilde * psi_tilde + T::c(0.5) * (r - g.r_d) * (r - g.r_d),
                 sdot: l1.sdot,
                 vt: l1.vt,
                 denominator: l1.denominator,
@@ -386,10 +402,26 @@ impl<P: Path<2>> Controller<6> for Los<P> {
 
     fn reset(&mut self) {
         self.mu = self.mu0;
-        self.estimate = 0.0;
-        self.yaw_integral = 0.0;
-        self.rdot_d = 0.0;
+        self.estimate = T::zero();
+        self.yaw_integral = T::zero();
+        self.rdot_d = T::zero();
         self.last_r_d = None;
         self.wraps = WrapCounter::default();
+    }
+
+    /// After a measurement gap: the virtual target re-initialised at the
+    /// foot of the normal from the vehicle (s1 = 0), the yaw autopilot's
+    /// integral ∫ψ̃ reset, and the ṙ_d filter restarted (its backward
+    /// difference would otherwise span the gap; the next tick uses ṙ_d = 0,
+    /// as the first). The guidance estimate y_int (ILOS) or β̂ (ALOS) is kept:
+    /// it estimates the crab angle of the current, which the gap did not
+    /// change (as the robust law keeps p̂, d̂). The bumpless start does the
+    /// same (default): the first command is the law's at the current state.
+    fn recover(&mut self, x: &Vector6<T>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        self.yaw_integral = T::zero();
+        self.rdot_d = T::zero();
+        self.last_r_d = None;
+        Ok(())
     }
 }

@@ -44,7 +44,7 @@ use crate::guidance::three::{errors3, errors3_rate};
 use crate::math;
 use crate::model::{DoPan, Forces3, State3};
 use crate::path::{Frame3, Path};
-use core::f64::consts::FRAC_PI_2;
+use crate::Real;
 use nalgebra::Vector3;
 
 /// The 3-D LOS guidance law.
@@ -58,39 +58,39 @@ pub enum Los3Guidance {
 
 /// Gains of the 3-D LOS controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Los3Config {
+pub struct Los3Config<T: Real = f64> {
     /// The guidance law.
     pub guidance: Los3Guidance,
     /// Horizontal and vertical lookahead distances Δ_h, Δ_v, m.
-    pub lookahead_h: f64,
-    pub lookahead_v: f64,
+    pub lookahead_h: T,
+    pub lookahead_v: T,
     /// ALOS adaptation gains γ_h, γ_v, 1/s (rad per m of error per s… per unit of Proj).
-    pub gamma_h: f64,
-    pub gamma_v: f64,
+    pub gamma_h: T,
+    pub gamma_v: T,
     /// ILOS integral gains κ_h, κ_v.
-    pub kappa_h: f64,
-    pub kappa_v: f64,
+    pub kappa_h: T,
+    pub kappa_v: T,
     /// Projection bound M, rad, in (0, π/2); the projection's margin ε, rad (> 0).
-    pub projection_bound: f64,
-    pub projection_margin: f64,
+    pub projection_bound: T,
+    pub projection_margin: T,
     /// Yaw autopilot gains k_ψ (1/s²), k_r (1/s), k_iψ (1/s³, ≥ 0).
-    pub k_psi: f64,
-    pub k_r: f64,
-    pub k_i_psi: f64,
+    pub k_psi: T,
+    pub k_r: T,
+    pub k_i_psi: T,
     /// Pitch autopilot gains k_θ, k_q, k_iθ.
-    pub k_theta: f64,
-    pub k_q: f64,
-    pub k_i_theta: f64,
+    pub k_theta: T,
+    pub k_q: T,
+    pub k_i_theta: T,
     /// Surge: u_d (m/s) and k_u (1/s).
-    pub u_d: f64,
-    pub k_u: f64,
+    pub u_d: T,
+    pub k_u: T,
     /// Virtual-target gain k_s, 1/s (Z21's k1).
-    pub k_s: f64,
+    pub k_s: T,
     /// Time constant of the ṙ_d, q̇_d filters, s (≥ 0).
-    pub rate_filter: f64,
+    pub rate_filter: T,
 }
 
-impl Los3Config {
+impl Los3Config<f64> {
     /// Defaults: Δ_h = Δ_v = 15 m (≈ 3 Do & Pan lengths, 5.5 m; SPEC §12),
     /// γ_h = γ_v = 0.002, κ_h = κ_v = 0.3, M = 20° (MSS), ε = 1°, autopilot
     /// poles at −1 rad/s (k = 3, 3, 1 in yaw and pitch), k_u = 1 1/s,
@@ -116,7 +116,9 @@ impl Los3Config {
         k_s: 0.5,
         rate_filter: 0.1,
     };
+}
 
+impl<T: Real> Los3Config<T> {
     /// Check every gain.
     pub fn validate(&self) -> Result<(), Error> {
         positive("lookahead_h", self.lookahead_h)?;
@@ -126,10 +128,10 @@ impl Los3Config {
         positive("kappa_h", self.kappa_h)?;
         positive("kappa_v", self.kappa_v)?;
         finite("projection_bound", self.projection_bound)?;
-        if !(self.projection_bound > 0.0 && self.projection_bound < FRAC_PI_2) {
+        if !(self.projection_bound > T::zero() && self.projection_bound < T::frac_pi_2()) {
             return Err(Error::OutOfRange {
                 field: "projection_bound",
-                value: self.projection_bound,
+                value: self.projection_bound.to_f64(),
                 allowed: "(0, pi/2)",
             });
         }
@@ -149,79 +151,102 @@ impl Los3Config {
 
     /// Proj(θ̂, τ) of SPEC §12 with M = `projection_bound`, M̂ = M + ε.
     #[inline]
-    pub fn projection(&self, estimate: f64, tau: f64) -> f64 {
+    pub fn projection(&self, estimate: T, tau: T) -> T {
         let m = self.projection_bound;
         let mh = m + self.projection_margin;
-        if estimate.abs() > m && estimate * tau > 0.0 {
-            let c = ((estimate * estimate - m * m) / (mh * mh - m * m)).min(1.0);
-            (1.0 - c) * tau
+        if estimate.abs() > m && estimate * tau > T::zero() {
+            let c = ((estimate * estimate - m * m) / (mh * mh - m * m)).min(T::one());
+            (T::one() - c) * tau
         } else {
             tau
         }
     }
 }
 
-impl Default for Los3Config {
+impl<T: Real> Default for Los3Config<T> {
+    /// [`Los3Config::DEFAULT`] in precision `T`.
     fn default() -> Self {
-        Self::DEFAULT
+        Los3Config::DEFAULT.cast()
     }
 }
 
+impl_cast!(Los3Config {
+    guidance: k,
+    lookahead_h: s,
+    lookahead_v: s,
+    gamma_h: s,
+    gamma_v: s,
+    kappa_h: s,
+    kappa_v: s,
+    projection_bound: s,
+    projection_margin: s,
+    k_psi: s,
+    k_r: s,
+    k_i_psi: s,
+    k_theta: s,
+    k_q: s,
+    k_i_theta: s,
+    u_d: s,
+    k_u: s,
+    k_s: s,
+    rate_filter: s
+});
+
 /// The 3-D guidance at one instant (nothing advanced).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Los3Signals {
+pub struct Los3Signals<T: Real = f64> {
     /// d_e, m.
-    pub d_e: [f64; 3],
+    pub d_e: [T; 3],
     /// ψ_e, θ_e, α, β of SPEC §8, rad.
-    pub psi_e: f64,
-    pub theta_e: f64,
-    pub alpha: f64,
-    pub beta: f64,
+    pub psi_e: T,
+    pub theta_e: T,
+    pub alpha: T,
+    pub beta: T,
     /// Total speed, m/s; ṡ, m/s.
-    pub vt: f64,
-    pub sdot: f64,
+    pub vt: T,
+    pub sdot: T,
     /// ψ_d, θ_d (rad) and their rates ψ̇_d, θ̇_d (rad/s).
-    pub psi_d: f64,
-    pub theta_d: f64,
-    pub psi_d_dot: f64,
-    pub theta_d_dot: f64,
+    pub psi_d: T,
+    pub theta_d: T,
+    pub psi_d_dot: T,
+    pub theta_d_dot: T,
     /// Rates of the estimates (β̂_c, α̂_c or y_int, z_int).
-    pub rates: [f64; 2],
+    pub rates: [T; 2],
 }
 
 /// What the 3-D LOS controller reports about a tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Los3Diagnostics {
+pub struct Los3Diagnostics<T: Real = f64> {
     /// Path parameter ϖ used in this tick.
-    pub varpi: f64,
+    pub varpi: T,
     /// The guidance.
-    pub signals: Los3Signals,
+    pub signals: Los3Signals<T>,
     /// r_d, q_d (rad/s) and the filtered ṙ_d, q̇_d (rad/s²).
-    pub r_d: f64,
-    pub q_d: f64,
-    pub r_d_dot: f64,
-    pub q_d_dot: f64,
+    pub r_d: T,
+    pub q_d: T,
+    pub r_d_dot: T,
+    pub q_d_dot: T,
     /// The estimates used in this tick: (β̂_c, α̂_c) rad or (y_int, z_int) m.
-    pub estimates: [f64; 2],
+    pub estimates: [T; 2],
 }
 
 /// The 3-D LOS controller.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Los3<P> {
-    model: DoPan,
+pub struct Los3<P, T: Real = f64> {
+    model: DoPan<T>,
     path: P,
-    cfg: Los3Config,
-    varpi0: f64,
-    varpi: f64,
-    estimates: [f64; 2],
-    integrals: [f64; 2],
-    filters: [f64; 2],
-    last: Option<[f64; 2]>,
+    cfg: Los3Config<T>,
+    varpi0: T,
+    varpi: T,
+    estimates: [T; 2],
+    integrals: [T; 2],
+    filters: [T; 2],
+    last: Option<[T; 2]>,
 }
 
-impl<P: Path<3>> Los3<P> {
+impl<P: Path<3, T>, T: Real> Los3<P, T> {
     /// The controller with its nominal `model`, following `path` from ϖ0.
-    pub fn new(model: DoPan, path: P, cfg: Los3Config, varpi0: f64) -> Result<Self, Error> {
+    pub fn new(model: DoPan<T>, path: P, cfg: Los3Config<T>, varpi0: T) -> Result<Self, Error> {
         cfg.validate()?;
         finite("varpi0", varpi0)?;
         Ok(Los3 {
@@ -230,27 +255,27 @@ impl<P: Path<3>> Los3<P> {
             cfg,
             varpi0,
             varpi: varpi0,
-            estimates: [0.0; 2],
-            integrals: [0.0; 2],
-            filters: [0.0; 2],
+            estimates: [T::zero(); 2],
+            integrals: [T::zero(); 2],
+            filters: [T::zero(); 2],
             last: None,
         })
     }
 
     /// ϖ.
-    pub fn varpi(&self) -> f64 {
+    pub fn varpi(&self) -> T {
         self.varpi
     }
     /// (β̂_c, α̂_c) (ALOS, rad) or (y_int, z_int) (ILOS, m).
-    pub fn estimates(&self) -> [f64; 2] {
+    pub fn estimates(&self) -> [T; 2] {
         self.estimates
     }
     /// (∫ψ̃ dt, ∫θ̃ dt), rad s.
-    pub fn integrals(&self) -> [f64; 2] {
+    pub fn integrals(&self) -> [T; 2] {
         self.integrals
     }
     /// The gains.
-    pub fn config(&self) -> &Los3Config {
+    pub fn config(&self) -> &Los3Config<T> {
         &self.cfg
     }
     /// The path.
@@ -259,14 +284,19 @@ impl<P: Path<3>> Los3<P> {
     }
 
     /// The guidance at state `x`, parameter `varpi`, estimates `est`.
-    pub fn guidance(&self, x: &State3, varpi: f64, est: [f64; 2]) -> Result<Los3Signals, RunError> {
+    pub fn guidance(
+        &self,
+        x: &State3<T>,
+        varpi: T,
+        est: [T; 2],
+    ) -> Result<Los3Signals<T>, RunError> {
         let frame = Frame3::from_point(&self.path.point(varpi))
-            .ok_or(RunError::PathNotRegular { mu: varpi })?;
+            .ok_or(RunError::PathNotRegular { mu: varpi.to_f64() })?;
         let p = Vector3::new(x[0], x[1], x[2]);
         let v_i = self.model.inertial_velocity(x);
         let e = errors3(&p, x[3], x[4], &v_i, &frame);
-        if !(e.vt >= super::MIN_SPEED) {
-            return Err(RunError::SpeedTooLow { vt: e.vt });
+        if !(e.vt >= T::c(super::MIN_SPEED)) {
+            return Err(RunError::SpeedTooLow { vt: e.vt.to_f64() });
         }
         let c = &self.cfg;
         let sdot = e.vt * math::cos(e.psi_e) * math::cos(e.theta_e) + c.k_s * e.d_e[0];
@@ -318,11 +348,11 @@ impl<P: Path<3>> Los3<P> {
     }
 }
 
-impl<P: Path<3>> Controller<10> for Los3<P> {
-    type Command = Forces3;
-    type Diagnostics = Los3Diagnostics;
+impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Los3Diagnostics<T>;
 
-    fn step(&mut self, x: &State3, dt: f64) -> Result<(Forces3, Los3Diagnostics), RunError> {
+    fn step(&mut self, x: &State3<T>, dt: T) -> Result<(Forces3<T>, Los3Diagnostics<T>), RunError> {
         check_input(x, dt)?;
         let g = self.guidance(x, self.varpi, self.estimates)?;
         let c = self.cfg;
@@ -332,7 +362,7 @@ impl<P: Path<3>> Controller<10> for Los3<P> {
         // Filtered backward differences of (r_d, q_d).
         let now = [r_d, q_d];
         let rates = match self.last {
-            None => [0.0; 2],
+            None => [T::zero(); 2],
             Some(prev) => core::array::from_fn(|i| {
                 (c.rate_filter * self.filters[i] + (now[i] - prev[i])) / (c.rate_filter + dt)
             }),
@@ -340,7 +370,7 @@ impl<P: Path<3>> Controller<10> for Los3<P> {
         let psi_t = math::wrap_angle(psi - g.psi_d);
         let theta_t = math::wrap_angle(theta - g.theta_d);
         // The model's drift accelerations (zero input, no disturbance).
-        let f0 = self.model.kinetics(x, &Forces3::default(), &[0.0; 5]);
+        let f0 = self.model.kinetics(x, &Forces3::default(), &[T::zero(); 5]);
         let p = self.model.params();
         let cmd = Forces3 {
             tau_u: p.m11 * (-c.k_u * (u - c.u_d) - f0[0]),
@@ -393,9 +423,9 @@ impl<P: Path<3>> Controller<10> for Los3<P> {
 
     fn reset(&mut self) {
         self.varpi = self.varpi0;
-        self.estimates = [0.0; 2];
-        self.integrals = [0.0; 2];
-        self.filters = [0.0; 2];
+        self.estimates = [T::zero(); 2];
+        self.integrals = [T::zero(); 2];
+        self.filters = [T::zero(); 2];
         self.last = None;
     }
 }

@@ -6,6 +6,10 @@
  * error has converged (|y1| < 0.1 m over the last 10 s), a rejected
  * configuration kept the previous one, and the fault policy held the last
  * command for a dropped (NULL) and a NaN measurement; prints the final errors.
+ * Then the same in single precision with the line-of-sight controller (ILOS,
+ * SPEC §12; with its defaults the cross-track loop is slow) for
+ * 200 s: a bad beta_max and an unknown guidance law rejected by name, and
+ * |y1| < 0.1 m over the last 10 s.
  *
  * Build (what crates/auv-ffi/tests/c_example.rs does):
  *   cargo build -p auv-ffi
@@ -21,6 +25,74 @@
 static int check(uint32_t status, const char *what) {
     if (status != AUV_OK) {
         fprintf(stderr, "%s: %s\n", what, auv_status_name(status));
+        return 1;
+    }
+    return 0;
+}
+
+/* The f32 LOS (ILOS) closed loop; 0 on success. */
+static int run_los(void) {
+    static AuvLosF32 ctrl;
+    static AuvInfanteF32 plant;
+    if (sizeof ctrl != auv_los_f32_size() || sizeof plant != auv_infante_f32_size()) {
+        fprintf(stderr, "header and library disagree on the LOS state sizes\n");
+        return 1;
+    }
+    AuvLosConfigF32 cfg;
+    AuvInfanteParamsF32 params;
+    if (check(auv_los_f32_default_config(&cfg), "los default config") ||
+        check(auv_los_f32_init(&ctrl), "los init") ||
+        check(auv_los_f32_configure(&ctrl, &cfg), "los configure") ||
+        check(auv_infante_f32_default_params(&params), "plant params") ||
+        check(auv_infante_f32_init(&plant), "plant init") ||
+        check(auv_infante_f32_configure(&plant, &params), "plant configure")) {
+        return 1;
+    }
+    if (cfg.guidance != AUV_LOS_ALOS) {
+        fprintf(stderr, "the default LOS guidance is not ALOS\n");
+        return 1;
+    }
+    AuvLosConfigF32 bad = cfg;
+    bad.beta_max = 2.0f; /* beyond pi/2 */
+    uint32_t status = auv_los_f32_configure(&ctrl, &bad);
+    if (status != AUV_E_CONFIG || strcmp(auv_los_f32_error_field(&ctrl), "beta_max") != 0) {
+        fprintf(stderr, "beta_max = 2 not rejected as beta_max (status %u)\n", (unsigned)status);
+        return 1;
+    }
+    bad = cfg;
+    bad.guidance = 99;
+    status = auv_los_f32_configure(&ctrl, &bad);
+    if (status != AUV_E_CONFIG || strcmp(auv_los_f32_error_field(&ctrl), "guidance") != 0) {
+        fprintf(stderr, "guidance = 99 not rejected as guidance (status %u)\n", (unsigned)status);
+        return 1;
+    }
+    cfg.guidance = AUV_LOS_ILOS;
+    if (check(auv_los_f32_configure(&ctrl, &cfg), "los configure (ILOS)")) {
+        return 1;
+    }
+
+    const float dt = 0.01f;
+    const int ticks = 20000;
+    float x[6] = {-20.0f, 30.0f, 0.0f, 0.5f, 0.0f, 0.0f};
+    float worst_late = 0.0f;
+    AuvLosDiagnosticsF32 diag;
+    for (int k = 0; k < ticks; ++k) {
+        AuvForces2F32 cmd;
+        if (check(auv_los_f32_step(&ctrl, x, dt, &cmd, &diag), "los step") ||
+            check(auv_infante_f32_step(&plant, x, &cmd, dt, 1), "plant step")) {
+            fprintf(stderr, "at tick %d\n", k);
+            return 1;
+        }
+        if (k >= ticks - 1000 && fabsf(diag.base.y1) > worst_late) {
+            worst_late = fabsf(diag.base.y1);
+        }
+    }
+    printf("los ticks %u  final y1 %.3e m  psi_d %.4f rad  r_d %.3e rad/s  y_int %.3e m  "
+           "max |y1| over the last 10 s %.3e m\n",
+           (unsigned)diag.base.ticks, (double)diag.base.y1, (double)diag.psi_d,
+           (double)diag.r_d, (double)diag.estimate, (double)worst_late);
+    if (!(worst_late < 0.1f) || diag.base.ticks != (uint32_t)ticks) {
+        fprintf(stderr, "LOS did not converge\n");
         return 1;
     }
     return 0;
@@ -115,5 +187,5 @@ int main(void) {
         fprintf(stderr, "did not converge\n");
         return 1;
     }
-    return 0;
+    return run_los();
 }

@@ -118,6 +118,24 @@
 // Words of [`AuvFuzzyF32`].
 #define AUV_FUZZY_F32_WORDS 124
 
+// Proportional LOS, heading form (ψ_d = ψ_F − atan(y1/Δ)).
+#define AUV_LOS_PLOS_HEADING 0
+
+// Proportional LOS, course form (the measured sideslip β subtracted).
+#define AUV_LOS_PLOS_COURSE 1
+
+// Integral LOS (Børhaug, Pavlov & Pettersen 2008).
+#define AUV_LOS_ILOS 2
+
+// Adaptive LOS (Fossen, Pettersen & Galeazzi 2015): the default.
+#define AUV_LOS_ALOS 3
+
+// Words of [`AuvLosF64`].
+#define AUV_LOS_F64_WORDS 136
+
+// Words of [`AuvLosF32`].
+#define AUV_LOS_F32_WORDS 76
+
 // Words of [`AuvInfanteF64`].
 #define AUV_INFANTE_F64_WORDS 32
 
@@ -781,6 +799,150 @@ typedef struct {
 // `AuvFuzzyDiagnostics` in f32.
 typedef AuvFuzzyDiagnostics_f32 AuvFuzzyDiagnosticsF32;
 
+// Configuration of the LOS controller (the core's `LosConfig` fields and
+// units).
+typedef struct {
+  // The controller's own model of the vehicle.
+  AuvInfanteParams_f64 model;
+  // The path followed.
+  AuvPath2_f64 path;
+  // Initial virtual-target parameter μ₀.
+  double mu0;
+  // Lookahead distance Δ, m (> 0).
+  double lookahead;
+  // ILOS integral gain κ (> 0).
+  double kappa;
+  // ALOS adaptation gain γ, 1/m² (> 0).
+  double gamma;
+  // ALOS bound β_max on |β̂|, rad, in (0, π/2).
+  double beta_max;
+  // Yaw autopilot: heading gain k_ψ, 1/s² (> 0).
+  double k_psi;
+  // Yaw autopilot: yaw-rate gain k_r, 1/s (> 0).
+  double k_r;
+  // Yaw autopilot: integral gain k_i, 1/s³ (≥ 0).
+  double k_i;
+  // Time constant T_f of the ṙ_d filter, s (≥ 0; 0: backward difference).
+  double rate_filter;
+  // Desired surge speed u_d, m/s (> 0).
+  double u_d;
+  // Surge-speed gain k4, 1/s (> 0).
+  double k4;
+  // Virtual-target gain k2, 1/s (> 0).
+  double k2;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  double timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  double gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f64 safe_command;
+  // `AUV_LOS_*`: the guidance law.
+  uint32_t guidance;
+} AuvLosConfig_f64;
+
+// `AuvLosConfig` in f64.
+typedef AuvLosConfig_f64 AuvLosConfigF64;
+
+// Configuration of the LOS controller (the core's `LosConfig` fields and
+// units).
+typedef struct {
+  // The controller's own model of the vehicle.
+  AuvInfanteParams_f32 model;
+  // The path followed.
+  AuvPath2_f32 path;
+  // Initial virtual-target parameter μ₀.
+  float mu0;
+  // Lookahead distance Δ, m (> 0).
+  float lookahead;
+  // ILOS integral gain κ (> 0).
+  float kappa;
+  // ALOS adaptation gain γ, 1/m² (> 0).
+  float gamma;
+  // ALOS bound β_max on |β̂|, rad, in (0, π/2).
+  float beta_max;
+  // Yaw autopilot: heading gain k_ψ, 1/s² (> 0).
+  float k_psi;
+  // Yaw autopilot: yaw-rate gain k_r, 1/s (> 0).
+  float k_r;
+  // Yaw autopilot: integral gain k_i, 1/s³ (≥ 0).
+  float k_i;
+  // Time constant T_f of the ṙ_d filter, s (≥ 0; 0: backward difference).
+  float rate_filter;
+  // Desired surge speed u_d, m/s (> 0).
+  float u_d;
+  // Surge-speed gain k4, 1/s (> 0).
+  float k4;
+  // Virtual-target gain k2, 1/s (> 0).
+  float k2;
+  // Fault policy: time without a valid measurement after which
+  // `safe_command` replaces the held command, s (> 0; inf: never).
+  float timeout;
+  // Fault policy: measurement gap beyond which the controller recovers, s
+  // (> 0; inf: never).
+  float gap_limit;
+  // Fault policy: the command of a stale tick (finite).
+  AuvForces2_f32 safe_command;
+  // `AUV_LOS_*`: the guidance law.
+  uint32_t guidance;
+} AuvLosConfig_f32;
+
+// `AuvLosConfig` in f32.
+typedef AuvLosConfig_f32 AuvLosConfigF32;
+
+// Caller-owned storage of an f64 LOS controller (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_LOS_F64_WORDS];
+} AuvLosF64;
+
+// Caller-owned storage of an f32 LOS controller (opaque; 8-byte aligned).
+typedef struct {
+  // Opaque.
+  uint64_t opaque[AUV_LOS_F32_WORDS];
+} AuvLosF32;
+
+// What the LOS controller computed at its last successful tick.
+typedef struct {
+  // The 2-D diagnostics; `delta` holds the LOS heading offset
+  // ssa(ψ_d − ψ_F), `eps` = r − r_d, `lyapunov` = ½ψ̃² + ½(r − r_d)².
+  AuvDiagnostics2_f64 base;
+  // Desired heading ψ_d, rad.
+  double psi_d;
+  // Yaw-rate reference r_d = ψ̇_d, rad/s.
+  double r_d;
+  // The filtered ṙ_d, rad/s².
+  double rdot_d;
+  // Heading error ψ̃ = ssa(ψ − ψ_d), rad.
+  double psi_tilde;
+  // The estimate used in the tick: y_int (ILOS, m), β̂ (ALOS, rad), 0 (PLOS).
+  double estimate;
+} AuvLosDiagnostics_f64;
+
+// `AuvLosDiagnostics` in f64.
+typedef AuvLosDiagnostics_f64 AuvLosDiagnosticsF64;
+
+// What the LOS controller computed at its last successful tick.
+typedef struct {
+  // The 2-D diagnostics; `delta` holds the LOS heading offset
+  // ssa(ψ_d − ψ_F), `eps` = r − r_d, `lyapunov` = ½ψ̃² + ½(r − r_d)².
+  AuvDiagnostics2_f32 base;
+  // Desired heading ψ_d, rad.
+  float psi_d;
+  // Yaw-rate reference r_d = ψ̇_d, rad/s.
+  float r_d;
+  // The filtered ṙ_d, rad/s².
+  float rdot_d;
+  // Heading error ψ̃ = ssa(ψ − ψ_d), rad.
+  float psi_tilde;
+  // The estimate used in the tick: y_int (ILOS, m), β̂ (ALOS, rad), 0 (PLOS).
+  float estimate;
+} AuvLosDiagnostics_f32;
+
+// `AuvLosDiagnostics` in f32.
+typedef AuvLosDiagnostics_f32 AuvLosDiagnosticsF32;
+
 // `AuvInfanteParams` in f64.
 typedef AuvInfanteParams_f64 AuvInfanteParamsF64;
 
@@ -1314,6 +1476,153 @@ const char *auv_fuzzy_f64_error_field(const AuvFuzzyF64 *c);
 // # Safety
 // As [`auv_fuzzy_f64_error_field`].
 const char *auv_fuzzy_f32_error_field(const AuvFuzzyF32 *c);
+
+// Size in bytes of [`AuvLosF64`].
+size_t auv_los_f64_size(void);
+
+// Size in bytes of [`AuvLosF32`].
+size_t auv_los_f32_size(void);
+
+// The default configuration: the core's `LosConfig::DEFAULT` (ALOS,
+// Δ = 10 m, κ = 0.3, γ = 0.002, β_max = 20°, autopilot poles at −1 rad/s,
+// T_f = 0.1 s, u_d = 1 m/s, k2 = k4 = 1), the Infante model, the Table I
+// polynomial path, μ₀ = 0; the fault policy's defaults (timeout 1 s, gap
+// limit 0.5 s, zero safe command).
+//
+// # Safety
+// `out` is NULL or points to writable memory for an `AuvLosConfigF64`.
+uint32_t auv_los_f64_default_config(AuvLosConfigF64 *out);
+
+// [`auv_los_f64_default_config`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_default_config`].
+uint32_t auv_los_f32_default_config(AuvLosConfigF32 *out);
+
+// Initialise the storage: an unconfigured controller.
+//
+// # Safety
+// `c` is NULL or points to an `AuvLosF64` not used elsewhere during the call.
+uint32_t auv_los_f64_init(AuvLosF64 *c);
+
+// [`auv_los_f64_init`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_init`].
+uint32_t auv_los_f32_init(AuvLosF32 *c);
+
+// Configure (validating every parameter) and start from μ₀ with
+// y_int = β̂ = 0. On
+// `AUV_E_CONFIG` the previous configuration and state are kept and
+// [`auv_los_f64_error_field`] names the parameter.
+//
+// # Safety
+// `c` as for [`auv_los_f64_init`], initialised; `cfg` NULL or valid.
+uint32_t auv_los_f64_configure(AuvLosF64 *c, const AuvLosConfigF64 *cfg);
+
+// [`auv_los_f64_configure`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_configure`].
+uint32_t auv_los_f32_configure(AuvLosF32 *c, const AuvLosConfigF32 *cfg);
+
+// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
+// no measurement arrived) after the actual `dt` seconds, under the fault
+// policy: writes the command (F, Γ) to `cmd` and, if `diag` is not NULL,
+// the diagnostics of the last tick that ran the law (ψ_d, r_d, the estimate
+// y_int or β̂ …). Returns `AUV_OK`,
+// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
+// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
+// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
+// of the law) nothing is written and the state is unchanged.
+//
+// # Safety
+// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
+// `diag` NULL or writable.
+uint32_t auv_los_f64_step(AuvLosF64 *c,
+                          const double *x,
+                          double dt,
+                          AuvForces2F64 *cmd,
+                          AuvLosDiagnosticsF64 *diag);
+
+// [`auv_los_f64_step`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_step`].
+uint32_t auv_los_f32_step(AuvLosF32 *c,
+                          const float *x,
+                          float dt,
+                          AuvForces2F32 *cmd,
+                          AuvLosDiagnosticsF32 *diag);
+
+// Back to the configured initial state (μ = μ₀, y_int = β̂ = 0, ∫ψ̃ = 0,
+// zeroed diagnostics).
+//
+// # Safety
+// `c` initialised.
+uint32_t auv_los_f64_reset(AuvLosF64 *c);
+
+// [`auv_los_f64_reset`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_reset`].
+uint32_t auv_los_f32_reset(AuvLosF32 *c);
+
+// Anti-windup: the command the actuators applied for the last tick's
+// `commanded` (the LOS law does not use it yet: accepted, no effect).
+//
+// # Safety
+// `c` initialised; `commanded`, `applied` NULL or valid.
+uint32_t auv_los_f64_observe_applied(AuvLosF64 *c,
+                                     const AuvForces2F64 *commanded,
+                                     const AuvForces2F64 *applied);
+
+// [`auv_los_f64_observe_applied`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_observe_applied`].
+uint32_t auv_los_f32_observe_applied(AuvLosF32 *c,
+                                     const AuvForces2F32 *commanded,
+                                     const AuvForces2F32 *applied);
+
+// Bumpless start from the current state `x` (6 values) with the actuators
+// holding `applied` (the held command from now on); a non-finite `x` or
+// `applied` is an error and changes nothing.
+//
+// # Safety
+// `c` initialised; `x` NULL or 6 readable doubles; `applied` NULL or valid.
+uint32_t auv_los_f64_start_from(AuvLosF64 *c, const double *x, const AuvForces2F64 *applied);
+
+// [`auv_los_f64_start_from`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_start_from`].
+uint32_t auv_los_f32_start_from(AuvLosF32 *c, const float *x, const AuvForces2F32 *applied);
+
+// The diagnostics of the last successful tick (zeros before the first).
+//
+// # Safety
+// `c` initialised; `out` NULL or writable.
+uint32_t auv_los_f64_diagnostics(const AuvLosF64 *c, AuvLosDiagnosticsF64 *out);
+
+// [`auv_los_f64_diagnostics`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_diagnostics`].
+uint32_t auv_los_f32_diagnostics(const AuvLosF32 *c, AuvLosDiagnosticsF32 *out);
+
+// The parameter the last rejected configuration named (NUL-terminated,
+// static storage inside `c`; "" if none or `c` is invalid).
+//
+// # Safety
+// `c` NULL or an `AuvLosF64`.
+const char *auv_los_f64_error_field(const AuvLosF64 *c);
+
+// [`auv_los_f64_error_field`] in `f32`.
+//
+// # Safety
+// As [`auv_los_f64_error_field`].
+const char *auv_los_f32_error_field(const AuvLosF32 *c);
 
 // Size in bytes of [`AuvInfanteF64`].
 size_t auv_infante_f64_size(void);

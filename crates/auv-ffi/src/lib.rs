@@ -1,7 +1,8 @@
 //! # auv-ffi: the C API of auv-core
 //!
 //! For vehicle firmware and software-in-the-loop tests in C: the 2-D dynamic
-//! (backstepping, LS07 Prop. 2) and robust (LJ08) controllers, the 3-D
+//! (backstepping, LS07 Prop. 2), robust (LJ08) and line-of-sight (PLOS,
+//! ILOS, ALOS; SPEC §12) controllers, the 3-D
 //! adaptive fuzzy controller (Z21, practical configuration by default), and
 //! the plants they are tested on (Infante, Do & Pan; RK4 with the input held).
 //! The header `include/auvpath.h` is generated from this crate by cbindgen
@@ -58,6 +59,7 @@ pub mod config;
 pub mod dynamic;
 mod fault;
 pub mod fuzzy;
+pub mod los;
 pub mod plant;
 pub mod robust;
 mod state;
@@ -65,6 +67,7 @@ mod state;
 pub use config::*;
 pub use dynamic::*;
 pub use fuzzy::*;
+pub use los::*;
 pub use plant::*;
 pub use robust::*;
 
@@ -175,7 +178,7 @@ pub extern "C" fn auv_status_name(status: u32) -> *const core::ffi::c_char {
 
 /// Sizes of the Rust objects behind the opaque blocks (for the size tests).
 #[doc(hidden)]
-pub fn object_sizes() -> [(&'static str, usize, usize); 10] {
+pub fn object_sizes() -> [(&'static str, usize, usize); 12] {
     use core::mem::size_of;
     use state::State;
     [
@@ -208,6 +211,16 @@ pub fn object_sizes() -> [(&'static str, usize, usize); 10] {
             "fuzzy f32",
             size_of::<State<fuzzy::FuzzySlot<f32>>>(),
             size_of::<AuvFuzzyF32>(),
+        ),
+        (
+            "los f64",
+            size_of::<State<los::LosSlot<f64>>>(),
+            size_of::<AuvLosF64>(),
+        ),
+        (
+            "los f32",
+            size_of::<State<los::LosSlot<f32>>>(),
+            size_of::<AuvLosF32>(),
         ),
         (
             "infante f64",

@@ -6,8 +6,8 @@
 //! `Supervisor`, in f32 and f64.
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    AdaptiveFuzzy, Backstepping, Controller, FaultPolicy, FuzzyConfig, Gains2, Robust,
-    RobustConfig, Status, Supervisor,
+    AdaptiveFuzzy, Backstepping, Controller, FaultPolicy, FuzzyConfig, Gains2, Los, LosConfig,
+    LosGuidance, Robust, RobustConfig, Status, Supervisor,
 };
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, Plant};
 use auv_core::path::{Line3, Polynomial};
@@ -760,4 +760,226 @@ fn robust_anti_windup_flag_is_validated() {
         assert_eq!(auv_robust_f64_configure(&mut *c, &cfg), AUV_E_CONFIG);
         assert_eq!(field(auv_robust_f64_error_field(&*c)), "anti_windup");
     }
+}
+
+fault_policy_test!(
+    los_f64_fault_policy_is_the_supervisors,
+    f64,
+    6,
+    X0,
+    AuvLosF64,
+    AUV_LOS_F64_WORDS,
+    AuvForces2F64,
+    auv_los_f64_default_config,
+    auv_los_f64_init,
+    auv_los_f64_configure,
+    auv_los_f64_step,
+    auv_los_f64_reset,
+    auv_los_f64_observe_applied,
+    auv_los_f64_start_from,
+    auv_los_f64_error_field,
+    Los::new(
+        Infante::infante(),
+        Polynomial::table_i(),
+        LosConfig::DEFAULT,
+        0.0
+    )
+    .unwrap(),
+    Forces2 {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+
+fault_policy_test!(
+    los_f32_fault_policy_is_the_supervisors,
+    f32,
+    6,
+    X0.map(|v| v as f32),
+    AuvLosF32,
+    AUV_LOS_F32_WORDS,
+    AuvForces2F32,
+    auv_los_f32_default_config,
+    auv_los_f32_init,
+    auv_los_f32_configure,
+    auv_los_f32_step,
+    auv_los_f32_reset,
+    auv_los_f32_observe_applied,
+    auv_los_f32_start_from,
+    auv_los_f32_error_field,
+    Los::new(infante_f32(), table_i_f32(), LosConfig::DEFAULT.cast(), 0.0).unwrap(),
+    Forces2::<f32> {
+        f: 10.0,
+        gamma: -1.0
+    },
+    no_tweak,
+    gamma
+);
+
+/// Every guidance law of the C API is the core's, tick for tick (commands
+/// and the LOS diagnostics ψ_d, r_d, ṙ_d, ψ̃, y_int / β̂, in f64 and f32
+/// bit for bit, with the plant stepped in between); the defaults are the
+/// core's; an unknown guidance, a bad gain or β_max ≥ π/2 is rejected by
+/// name keeping the previous configuration.
+#[test]
+fn los_steps_are_the_core_steps_and_bad_gains_are_rejected() {
+    #[allow(clippy::too_many_arguments)]
+    fn run<T: auv_core::Real, B>(
+        default: unsafe extern "C" fn(*mut AuvLosConfig<T>) -> u32,
+        init: unsafe extern "C" fn(*mut B) -> u32,
+        configure: unsafe extern "C" fn(*mut B, *const AuvLosConfig<T>) -> u32,
+        step: unsafe extern "C" fn(
+            *mut B,
+            *const T,
+            T,
+            *mut AuvForces2<T>,
+            *mut AuvLosDiagnostics<T>,
+        ) -> u32,
+        error_field: unsafe extern "C" fn(*const B) -> *const std::ffi::c_char,
+        block: &mut B,
+        model: Infante<T>,
+        path: Polynomial<T>,
+    ) {
+        let n = std::ptr::null_mut();
+        let mut cfg = MaybeUninit::uninit();
+        // SAFETY: valid storage and pointers.
+        unsafe {
+            assert_eq!(default(cfg.as_mut_ptr()), AUV_OK);
+            let cfg0 = cfg.assume_init();
+            assert_eq!(cfg0.guidance, AUV_LOS_ALOS);
+            assert_eq!(cfg0.lookahead, T::c(LosConfig::DEFAULT.lookahead));
+            assert_eq!(cfg0.beta_max, T::c(LosConfig::DEFAULT.beta_max));
+            assert_eq!(init(block), AUV_OK);
+            for (code, guidance) in [
+                (AUV_LOS_PLOS_HEADING, LosGuidance::PlosHeading),
+                (AUV_LOS_PLOS_COURSE, LosGuidance::PlosCourse),
+                (AUV_LOS_ILOS, LosGuidance::Ilos),
+                (AUV_LOS_ALOS, LosGuidance::Alos),
+            ] {
+                let cfg = AuvLosConfig {
+                    guidance: code,
+                    ..cfg0
+                };
+                assert_eq!(configure(block, &cfg), AUV_OK);
+                let core_cfg = LosConfig {
+                    guidance,
+                    ..LosConfig::DEFAULT
+                };
+                let mut core = Los::new(model, path, core_cfg.cast(), T::zero()).unwrap();
+                let mut x = Vector6::from(X0.map(T::c));
+                let dt = T::c(0.01);
+                for k in 0..300_usize {
+                    let (mut cmd, mut diag) = (AuvForces2::default(), AuvLosDiagnostics::default());
+                    assert_eq!(step(block, x.as_ptr(), dt, &mut cmd, &mut diag), AUV_OK);
+                    let (want, d) = core.step(&x, dt).unwrap();
+                    assert_eq!(cmd, want.into(), "{guidance:?} tick {k}");
+                    let got = [
+                        diag.psi_d,
+                        diag.r_d,
+                        diag.rdot_d,
+                        diag.psi_tilde,
+                        diag.estimate,
+                    ];
+                    let exp = [d.psi_d, d.r_d, d.rdot_d, d.psi_tilde, d.estimate];
+                    assert_eq!(got, exp, "{guidance:?} tick {k}");
+                    assert_eq!(diag.base.y1, d.common.y1);
+                    assert_eq!(diag.base.ticks, k as u32 + 1);
+                    x = model.step(T::from_count(k) * dt, &x, &want, dt, 1);
+                }
+                // The adaptive laws did adapt (a negative control for the
+                // estimate's field: 0 for PLOS).
+                let mut diag = AuvLosDiagnostics::default();
+                let _ = step(block, x.as_ptr(), dt, &mut AuvForces2::default(), &mut diag);
+                let plos = matches!(guidance, LosGuidance::PlosHeading | LosGuidance::PlosCourse);
+                assert_eq!(diag.estimate == T::zero(), plos, "{guidance:?}");
+            }
+            // Rejections keep the previous configuration (ALOS, last above).
+            let mut reference =
+                Los::new(model, path, LosConfig::DEFAULT.cast(), T::zero()).unwrap();
+            assert_eq!(configure(block, &cfg0), AUV_OK);
+            let x = X0.map(T::c);
+            let mut cmd = AuvForces2::default();
+            assert_eq!(step(block, x.as_ptr(), T::c(0.01), &mut cmd, n), AUV_OK);
+            for (bad, name) in [
+                (
+                    AuvLosConfig {
+                        guidance: 4,
+                        ..cfg0
+                    },
+                    "guidance",
+                ),
+                (
+                    AuvLosConfig {
+                        lookahead: T::zero(),
+                        ..cfg0
+                    },
+                    "lookahead",
+                ),
+                (
+                    AuvLosConfig {
+                        beta_max: T::c(1.6),
+                        ..cfg0
+                    },
+                    "beta_max",
+                ),
+                (
+                    AuvLosConfig {
+                        k_i: T::c(-1.0),
+                        ..cfg0
+                    },
+                    "k_i",
+                ),
+                (
+                    AuvLosConfig {
+                        rate_filter: T::NAN,
+                        ..cfg0
+                    },
+                    "rate_filter",
+                ),
+                (
+                    AuvLosConfig {
+                        mu0: T::INFINITY,
+                        ..cfg0
+                    },
+                    "mu0",
+                ),
+            ] {
+                assert_eq!(configure(block, &bad), AUV_E_CONFIG, "{name}");
+                assert_eq!(field(error_field(block)), name);
+            }
+            let xv = Vector6::from(x);
+            reference.step(&xv, T::c(0.01)).unwrap();
+            let (want, _) = reference.step(&xv, T::c(0.01)).unwrap();
+            assert_eq!(step(block, x.as_ptr(), T::c(0.01), &mut cmd, n), AUV_OK);
+            assert_eq!(cmd, want.into());
+        }
+    }
+    let mut b64 = Box::new(AuvLosF64 {
+        opaque: [0; AUV_LOS_F64_WORDS],
+    });
+    run::<f64, _>(
+        auv_los_f64_default_config,
+        auv_los_f64_init,
+        auv_los_f64_configure,
+        auv_los_f64_step,
+        auv_los_f64_error_field,
+        &mut b64,
+        Infante::infante(),
+        Polynomial::table_i(),
+    );
+    let mut b32 = Box::new(AuvLosF32 {
+        opaque: [0; AUV_LOS_F32_WORDS],
+    });
+    run::<f32, _>(
+        auv_los_f32_default_config,
+        auv_los_f32_init,
+        auv_los_f32_configure,
+        auv_los_f32_step,
+        auv_los_f32_error_field,
+        &mut b32,
+        infante_f32(),
+        table_i_f32(),
+    );
 }

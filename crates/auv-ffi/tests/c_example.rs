@@ -2,7 +2,9 @@
 //! compiler under `-Wall -Wextra -Werror` against the committed header and
 //! this crate's staticlib, and its closed loop converges (the program exits
 //! non-zero otherwise: |y1| < 0.1 m over the last 10 s of 60 s, a rejected
-//! gain named "k1", a NaN measurement refused).
+//! gain named "k1", a NaN measurement refused; then the f32 ILOS loop,
+//! |y1| < 0.1 m over the last 10 s of 200 s, bad `beta_max` and `guidance`
+//! named).
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -54,12 +56,23 @@ fn c_example_runs_a_converging_closed_loop() {
     assert!(out.status.success(), "the C closed loop failed");
     // 6000 ticks, the law run on all but the one whose measurement dropped.
     assert!(stdout.contains("ticks 5999"), "{stdout}");
+    // The late |y1| a line of the example prints.
+    let late = |prefix: &str| -> f64 {
+        stdout
+            .lines()
+            .find(|l| l.starts_with(prefix))
+            .and_then(|l| l.rsplit("last 10 s ").next())
+            .and_then(|t| t.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .expect("the example prints its late |y1|")
+    };
     // docs/firmware.md: below 1e-6 m over the last 10 s.
-    let worst: f64 = stdout
-        .rsplit("last 10 s ")
-        .next()
-        .and_then(|t| t.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .expect("the example prints its late |y1|");
+    let worst = late("ticks ");
     assert!(worst < 1e-6, "max |y1| over the last 10 s = {worst} m");
+    // The f32 ILOS loop, 200 s: all 20000 ticks ran the law; docs/firmware.md:
+    // below 0.05 m over the last 10 s (3.6e-2 m measured: the defaults' slow
+    // cross-track loop is still settling).
+    assert!(stdout.contains("los ticks 20000"), "{stdout}");
+    let worst = late("los ticks ");
+    assert!(worst < 0.05, "LOS: max |y1| over the last 10 s = {worst} m");
 }

@@ -7,7 +7,7 @@
  * program.
  *
  *   fw <controller> <mode> <ticks>
- *     controller: dynamic | robust | fuzzy
+ *     controller: dynamic | robust | fuzzy | los (ALOS, the C API's default)
  *     mode:       run   (print "T k c0 c1 [c2]" per tick, then "S stack_bytes")
  *                 trace (call fw_mark() just before and just after every
  *                        controller step: the QEMU instruction trace counts
@@ -41,10 +41,12 @@ typedef double real;
 #define API(obj, fn) CAT5(auv_##obj##_, PREC, _, fn, )
 #define TYPE(name) CAT3(Auv, name, PRECU)
 
-#if !defined(FW_ONLY_DYNAMIC) && !defined(FW_ONLY_ROBUST) && !defined(FW_ONLY_FUZZY)
+#if !defined(FW_ONLY_DYNAMIC) && !defined(FW_ONLY_ROBUST) && !defined(FW_ONLY_FUZZY) && \
+    !defined(FW_ONLY_LOS)
 #define FW_WITH_DYNAMIC 1
 #define FW_WITH_ROBUST 1
 #define FW_WITH_FUZZY 1
+#define FW_WITH_LOS 1
 #endif
 #ifdef FW_ONLY_DYNAMIC
 #define FW_WITH_DYNAMIC 1
@@ -54,6 +56,9 @@ typedef double real;
 #endif
 #ifdef FW_ONLY_FUZZY
 #define FW_WITH_FUZZY 1
+#endif
+#ifdef FW_ONLY_LOS
+#define FW_WITH_LOS 1
 #endif
 
 /* ---- output ------------------------------------------------------------ */
@@ -189,7 +194,7 @@ static int fail(int k, uint32_t status) {
     } while (0)
 
 /* ---- the closed loops ----------------------------------------------------- */
-#if defined(FW_WITH_DYNAMIC) || defined(FW_WITH_ROBUST)
+#if defined(FW_WITH_DYNAMIC) || defined(FW_WITH_ROBUST) || defined(FW_WITH_LOS)
 static TYPE(Infante) infante;
 static int infante_setup(void) {
     TYPE(InfanteParams) p;
@@ -245,6 +250,37 @@ static int run_robust(int trace, int ticks) {
         uint32_t status = 0;
 #ifndef FW_NO_CONTROLLER
         STEP(trace, API(robust, step)(&robust, x, DT_2, &cmd, 0));
+        if (status) return fail(k, status);
+#endif
+        if (!trace) {
+            out("T ");
+            out_u32((uint32_t)k);
+            out_real(cmd.f);
+            out_real(cmd.gamma);
+            out("\n");
+        }
+        status = API(infante, step)(&infante, x, &cmd, DT_2, 1);
+        if (status) return fail(k, status);
+    }
+    return 0;
+}
+#endif
+
+#ifdef FW_WITH_LOS
+/* The LOS controller with the C API's defaults: ALOS on the Table I path. */
+static TYPE(Los) los;
+static int run_los(int trace, int ticks) {
+    TYPE(LosConfig) cfg;
+    if (API(los, default_config)(&cfg) || API(los, init)(&los) ||
+        API(los, configure)(&los, &cfg) || infante_setup())
+        return fail(-1, 0);
+    real x[6];
+    memcpy(x, X0_2, sizeof x);
+    for (int k = 0; k < ticks; ++k) {
+        TYPE(Forces2) cmd = {0, 0};
+        uint32_t status = 0;
+#ifndef FW_NO_CONTROLLER
+        STEP(trace, API(los, step)(&los, x, DT_2, &cmd, 0));
         if (status) return fail(k, status);
 #endif
         if (!trace) {
@@ -320,6 +356,9 @@ static int run(const char *ctrl, const char *mode, int ticks) {
 #ifdef FW_WITH_FUZZY
     if (strcmp(ctrl, "fuzzy") == 0) rc = run_fuzzy(trace, ticks);
 #endif
+#ifdef FW_WITH_LOS
+    if (strcmp(ctrl, "los") == 0) rc = run_los(trace, ticks);
+#endif
     if (rc == 4) out("unknown controller\n");
 #ifndef FW_HOST
     if (rc == 0 && !trace) {
@@ -336,7 +375,7 @@ static int run(const char *ctrl, const char *mode, int ticks) {
 #ifdef FW_HOST
 int main(int argc, char **argv) {
     if (argc != 4) {
-        fputs("usage: fw <dynamic|robust|fuzzy> <run|trace> <ticks>\n", stderr);
+        fputs("usage: fw <dynamic|robust|fuzzy|los> <run|trace> <ticks>\n", stderr);
         return 64;
     }
     return run(argv[1], argv[2], parse_u32(argv[3]));
@@ -359,7 +398,7 @@ int main(void) {
         while (*p && *p != ' ') ++p;
     }
     if (n != 4) {
-        out("usage: fw <dynamic|robust|fuzzy> <run|trace> <ticks>\n");
+        out("usage: fw <dynamic|robust|fuzzy|los> <run|trace> <ticks>\n");
         flush();
         return 64;
     }

@@ -4,14 +4,14 @@ use crate::config::{
     AuvForces2, AuvForces2F32, AuvForces2F64, AuvGains2, AuvInfanteParams, AuvPath2, Path2Ffi,
 };
 use crate::fault;
+use crate::object::{self, Object};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_OK};
+use crate::{Prec, AUV_OK};
 use auv_core::control::{supervisor, Backstepping, Diagnostics2, Gains2, Supervisor};
 use auv_core::model::{Infante, InfanteParams};
 use auv_core::Real;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
-use nalgebra::Vector6;
 
 /// Configuration of the dynamic controller.
 #[repr(C)]
@@ -153,205 +153,36 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvDynamicConfig<T>) -> u
     AUV_OK
 }
 
-/// Initialise the storage: an unconfigured controller.
-///
-/// # Safety
-/// `c` is NULL or points to an `AuvDynamicF64` not used elsewhere during the call.
-pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract; AuvDynamicF64 holds a State<DynamicSlot>.
-    unsafe { state::init::<DynamicSlot<T>, _>(c) }
-}
+impl<T: Prec> Object<6> for DynamicSlot<T> {
+    type T = T;
+    type Ctrl = Backstepping<Path2Ffi<T>, T>;
+    type CoreCmd = auv_core::model::Forces2<T>;
+    type CoreDiag = Diagnostics2<T>;
+    type Config = AuvDynamicConfig<T>;
+    type Cmd = AuvForces2<T>;
+    type Diag = AuvDiagnostics2<T>;
 
-/// Configure (validating every parameter) and start from μ₀. On
-/// `AUV_E_CONFIG` the previous configuration and state are kept and
-/// [`auv_dynamic_f64_error_field`] names the parameter.
-///
-/// # Safety
-/// `c` as for [`auv_dynamic_f64_init`], initialised; `cfg` NULL or valid.
-pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvDynamicConfig<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let cfg = match unsafe { state::read(cfg) } {
-        Ok(v) => v,
-        Err(e) => return e,
-    };
-    match cfg.build() {
-        Ok(ctrl) => {
-            s.value = Some(DynamicSlot {
-                ctrl,
-                diag: AuvDiagnostics2::<T>::default(),
-            });
-            s.field = [0; state::FIELD_LEN];
-            AUV_OK
-        }
-        Err(e) => {
-            s.reject(e);
-            AUV_E_CONFIG
-        }
+    fn build(cfg: &AuvDynamicConfig<T>) -> Result<Self, Rejected> {
+        let ctrl = cfg.build()?;
+        let diag = AuvDiagnostics2::default();
+        Ok(DynamicSlot { ctrl, diag })
     }
-}
-
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
-/// no measurement arrived) after the actual `dt` seconds, under the fault
-/// policy: writes the command (F, Γ) to `cmd` and, if `diag` is not NULL,
-/// the diagnostics of the last tick that ran the law. Returns `AUV_OK`,
-/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
-/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
-/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
-/// of the law) nothing is written and the state is unchanged.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
-/// `diag` NULL or writable.
-pub(crate) unsafe fn step<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    dt: T,
-    cmd: *mut AuvForces2<T>,
-    diag: *mut AuvDiagnostics2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let x = unsafe { state::read_array_opt::<T, 6>(x) }.map(Vector6::from);
-    if cmd.is_null() {
-        return crate::AUV_E_NULL;
+    #[inline(always)]
+    fn sup(&mut self) -> &mut Supervisor<Self::Ctrl, 6, T> {
+        &mut self.ctrl
     }
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
-        Ok((f, d, status)) => {
-            if let Some(d) = d {
-                slot.diag = AuvDiagnostics2::from_core(&d, slot.diag.ticks.wrapping_add(1));
-            }
-            // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
-            // caller's contract.
-            unsafe {
-                state::write_opt(cmd, f.into());
-                state::write_opt(diag, slot.diag);
-            }
-            status
-        }
-        Err(e) => e,
+    #[inline(always)]
+    fn diag(&self) -> Self::Diag {
+        self.diag
     }
-}
-
-/// Back to the configured initial state (μ = μ₀, no wraps, zeroed
-/// diagnostics, the held command the safe one).
-///
-/// # Safety
-/// `c` initialised.
-pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl.reset();
-    slot.diag = AuvDiagnostics2::<T>::default();
-    AUV_OK
-}
-
-/// Anti-windup: the command the actuators applied for the command of the
-/// last tick (`commanded`). The dynamic law has no integrator: accepted and
-/// ignored, so that the caller's loop is the same for every controller.
-///
-/// # Safety
-/// `c` initialised; `commanded`, `applied` NULL or valid.
-pub(crate) unsafe fn observe_applied<T: Prec, W>(
-    c: *mut W,
-    commanded: *const AuvForces2<T>,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl
-        .observe_applied(&commanded.into(), &applied.into());
-    AUV_OK
-}
-
-/// Bumpless start (switching to this controller in flight): initialise from
-/// the current state `x` (6 values) and the command the actuators hold
-/// (`applied`, which becomes the held command). A non-finite `x` or
-/// `applied` is an error and changes nothing.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable values; `applied` NULL or valid.
-pub(crate) unsafe fn start_from<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (x, applied) = match unsafe { (state::read_array::<T, 6>(x), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (Vector6::from(a), b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match slot.ctrl.start_from(&x, applied.into()) {
-        Ok(()) => AUV_OK,
-        Err(e) => run_status(e),
+    #[inline(always)]
+    fn record(&mut self, d: &Self::CoreDiag) {
+        self.diag = AuvDiagnostics2::from_core(d, self.diag.ticks.wrapping_add(1));
     }
-}
-
-/// The diagnostics of the last successful tick (zeros before the first).
-///
-/// # Safety
-/// `c` initialised; `out` NULL or writable.
-pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvDiagnostics2<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<DynamicSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    if out.is_null() {
-        return crate::AUV_E_NULL;
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.diag = AuvDiagnostics2::default();
     }
-    let Some(slot) = s.value.as_ref() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    // SAFETY: out non-NULL and writable by the caller's contract.
-    unsafe { state::write_opt(out, slot.diag) };
-    AUV_OK
-}
-
-/// The parameter the last rejected configuration named (NUL-terminated,
-/// static storage inside `c`; "" if none or `c` is invalid).
-///
-/// # Safety
-/// `c` NULL or an `AuvDynamicF64`.
-pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<DynamicSlot<T>, _>(c) }
 }
 
 // ---- the extern "C" functions, f64 and f32 ----
@@ -397,7 +228,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_default_config(out: *mut AuvDynamicConf
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f64_init(c: *mut AuvDynamicF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f64, _>(c) }
+    unsafe { object::init::<DynamicSlot<f64>, _>(c) }
 }
 
 /// [`auv_dynamic_f64_init`] in `f32`.
@@ -407,7 +238,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_init(c: *mut AuvDynamicF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f32_init(c: *mut AuvDynamicF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f32, _>(c) }
+    unsafe { object::init::<DynamicSlot<f32>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from μ₀. On
@@ -422,7 +253,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_configure(
     cfg: *const AuvDynamicConfigF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f64, _>(c, cfg) }
+    unsafe { object::configure::<DynamicSlot<f64>, 6, _>(c, cfg) }
 }
 
 /// [`auv_dynamic_f64_configure`] in `f32`.
@@ -435,7 +266,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_configure(
     cfg: *const AuvDynamicConfigF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f32, _>(c, cfg) }
+    unsafe { object::configure::<DynamicSlot<f32>, 6, _>(c, cfg) }
 }
 
 /// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
@@ -459,7 +290,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_step(
     diag: *mut AuvDiagnostics2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<DynamicSlot<f64>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// [`auv_dynamic_f64_step`] in `f32`.
@@ -475,7 +306,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_step(
     diag: *mut AuvDiagnostics2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<DynamicSlot<f32>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// Back to the configured initial state (μ = μ₀, no wraps, zeroed diagnostics).
@@ -485,7 +316,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_step(
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f64, _>(c) }
+    unsafe { object::reset::<DynamicSlot<f64>, 6, _>(c) }
 }
 
 /// [`auv_dynamic_f64_reset`] in `f32`.
@@ -495,7 +326,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_reset(c: *mut AuvDynamicF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f32_reset(c: *mut AuvDynamicF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f32, _>(c) }
+    unsafe { object::reset::<DynamicSlot<f32>, 6, _>(c) }
 }
 
 /// Anti-windup: the command the actuators applied for the last tick's
@@ -510,7 +341,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_observe_applied(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<DynamicSlot<f64>, 6, _>(c, commanded, applied) }
 }
 
 /// [`auv_dynamic_f64_observe_applied`] in `f32`.
@@ -524,7 +355,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_observe_applied(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<DynamicSlot<f32>, 6, _>(c, commanded, applied) }
 }
 
 /// Bumpless start from the current state `x` (6 values) with the actuators
@@ -540,7 +371,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_start_from(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f64, _>(c, x, applied) }
+    unsafe { object::start_from::<DynamicSlot<f64>, 6, _>(c, x, applied) }
 }
 
 /// [`auv_dynamic_f64_start_from`] in `f32`.
@@ -554,7 +385,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_start_from(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f32, _>(c, x, applied) }
+    unsafe { object::start_from::<DynamicSlot<f32>, 6, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).
@@ -567,7 +398,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_diagnostics(
     out: *mut AuvDiagnostics2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f64, _>(c, out) }
+    unsafe { object::diagnostics::<DynamicSlot<f64>, 6, _>(c, out) }
 }
 
 /// [`auv_dynamic_f64_diagnostics`] in `f32`.
@@ -580,7 +411,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_diagnostics(
     out: *mut AuvDiagnostics2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f32, _>(c, out) }
+    unsafe { object::diagnostics::<DynamicSlot<f32>, 6, _>(c, out) }
 }
 
 /// The parameter the last rejected configuration named (NUL-terminated,
@@ -591,7 +422,7 @@ pub unsafe extern "C" fn auv_dynamic_f32_diagnostics(
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f64_error_field(c: *const AuvDynamicF64) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f64, _>(c) }
+    unsafe { object::error_field::<DynamicSlot<f64>, _>(c) }
 }
 
 /// [`auv_dynamic_f64_error_field`] in `f32`.
@@ -601,7 +432,7 @@ pub unsafe extern "C" fn auv_dynamic_f64_error_field(c: *const AuvDynamicF64) ->
 #[no_mangle]
 pub unsafe extern "C" fn auv_dynamic_f32_error_field(c: *const AuvDynamicF32) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f32, _>(c) }
+    unsafe { object::error_field::<DynamicSlot<f32>, _>(c) }
 }
 
 /// `AuvDynamicConfig` in f64.

@@ -3,8 +3,9 @@
 
 use crate::config::{AuvForces3, AuvForces3F32, AuvForces3F64, AuvPath3, Path3Ffi};
 use crate::fault;
+use crate::object::{self, Object};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{Prec, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::{
     supervisor, AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw,
     Kinematic3Config, Supervisor,
@@ -359,48 +360,6 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvFuzzyConfig<T>) -> u32
     AUV_OK
 }
 
-/// Initialise the storage: an unconfigured controller.
-///
-/// # Safety
-/// `c` is NULL or points to an `AuvFuzzyF64` not used elsewhere during the call.
-pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract; AuvFuzzyF64 holds a State<FuzzySlot>.
-    unsafe { state::init::<FuzzySlot<T>, _>(c) }
-}
-
-/// Configure (validating every parameter) and start from ϖ₀. On
-/// `AUV_E_CONFIG` the previous configuration and state are kept and
-/// [`auv_fuzzy_f64_error_field`] names the parameter.
-///
-/// # Safety
-/// `c` initialised; `cfg` NULL or valid.
-pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvFuzzyConfig<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let cfg = match unsafe { state::read(cfg) } {
-        Ok(v) => v,
-        Err(e) => return e,
-    };
-    match cfg.build() {
-        Ok(ctrl) => {
-            s.value = Some(FuzzySlot {
-                ctrl,
-                diag: AuvFuzzyDiagnostics::<T>::default(),
-            });
-            s.field = [0; state::FIELD_LEN];
-            AUV_OK
-        }
-        Err(e) => {
-            s.reject(e);
-            AUV_E_CONFIG
-        }
-    }
-}
-
 /// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
 /// accelerations and angular rates) at the coming tick's measurement.
 ///
@@ -424,164 +383,37 @@ pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32
     AUV_OK
 }
 
-/// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no
-/// measurement arrived) after the actual `dt` seconds, under the fault
-/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
-/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
-/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
-/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
-/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
-/// of the law) nothing is written and the state is unchanged.
-/// The command is (τ_u, τ_q, τ_r) before the plant's saturation.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 10 readable doubles; `cmd` NULL or writable;
-/// `diag` NULL or writable.
-pub(crate) unsafe fn step<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    dt: T,
-    cmd: *mut AuvForces3<T>,
-    diag: *mut AuvFuzzyDiagnostics<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let x = unsafe { state::read_array_opt::<T, 10>(x) }.map(SVector::<T, 10>::from);
-    if cmd.is_null() {
-        return AUV_E_NULL;
+impl<T: Prec> Object<10> for FuzzySlot<T> {
+    type T = T;
+    type Ctrl = AdaptiveFuzzy<Path3Ffi<T>, T>;
+    type CoreCmd = auv_core::model::Forces3<T>;
+    type CoreDiag = Diagnostics3<T>;
+    type Config = AuvFuzzyConfig<T>;
+    type Cmd = AuvForces3<T>;
+    type Diag = AuvFuzzyDiagnostics<T>;
+
+    fn build(cfg: &AuvFuzzyConfig<T>) -> Result<Self, Rejected> {
+        let ctrl = cfg.build()?;
+        let diag = AuvFuzzyDiagnostics::default();
+        Ok(FuzzySlot { ctrl, diag })
     }
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
-        Ok((f, d, status)) => {
-            if let Some(d) = d {
-                let ticks = slot.diag.ticks.wrapping_add(1);
-                slot.diag = make_diagnostics(slot.ctrl.inner(), &d, ticks);
-            }
-            // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
-            // caller's contract.
-            unsafe {
-                state::write_opt(cmd, f.into());
-                state::write_opt(diag, slot.diag);
-            }
-            status
-        }
-        Err(e) => e,
+    #[inline(always)]
+    fn sup(&mut self) -> &mut Supervisor<Self::Ctrl, 10, T> {
+        &mut self.ctrl
     }
-}
-
-/// Back to the configured initial state (ϖ₀, filters empty, initial estimates).
-///
-/// # Safety
-/// `c` initialised.
-pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl.reset();
-    slot.diag = AuvFuzzyDiagnostics::<T>::default();
-    AUV_OK
-}
-
-/// Anti-windup: the command the actuators applied for the command of the
-/// last tick (`commanded`), passed to the core's `observe_applied` (the
-/// adaptive fuzzy law has no anti-windup of its own yet: no effect today).
-///
-/// # Safety
-/// `c` initialised; `commanded`, `applied` NULL or valid.
-pub(crate) unsafe fn observe_applied<T: Prec, W>(
-    c: *mut W,
-    commanded: *const AuvForces3<T>,
-    applied: *const AuvForces3<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl
-        .observe_applied(&commanded.into(), &applied.into());
-    AUV_OK
-}
-
-/// Bumpless start (switching to this controller in flight): initialise from
-/// the current state `x` (10 values) and the command the actuators hold
-/// (`applied`, which becomes the held command). A non-finite `x` or
-/// `applied` is an error and changes nothing.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 10 readable values; `applied` NULL or valid.
-pub(crate) unsafe fn start_from<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    applied: *const AuvForces3<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (x, applied) = match unsafe { (state::read_array::<T, 10>(x), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (SVector::<T, 10>::from(a), b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match slot.ctrl.start_from(&x, applied.into()) {
-        Ok(()) => AUV_OK,
-        Err(e) => run_status(e),
+    #[inline(always)]
+    fn diag(&self) -> Self::Diag {
+        self.diag
     }
-}
-
-/// The diagnostics of the last successful tick (zeros before the first).
-///
-/// # Safety
-/// `c` initialised; `out` NULL or writable.
-pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvFuzzyDiagnostics<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    if out.is_null() {
-        return AUV_E_NULL;
+    #[inline(always)]
+    fn record(&mut self, d: &Self::CoreDiag) {
+        let ticks = self.diag.ticks.wrapping_add(1);
+        self.diag = make_diagnostics(self.ctrl.inner(), d, ticks);
     }
-    let Some(slot) = s.value.as_ref() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    // SAFETY: out non-NULL and writable by the caller's contract.
-    unsafe { state::write_opt(out, slot.diag) };
-    AUV_OK
-}
-
-/// The parameter the last rejected configuration named (NUL-terminated,
-/// inside `c`; "" if none or `c` is invalid).
-///
-/// # Safety
-/// `c` NULL or an `AuvFuzzyF64`.
-pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<FuzzySlot<T>, _>(c) }
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.diag = AuvFuzzyDiagnostics::default();
+    }
 }
 
 // ---- the extern "C" functions, f64 and f32 ----
@@ -627,7 +459,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_default_config(out: *mut AuvFuzzyConfigF3
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f64, _>(c) }
+    unsafe { object::init::<FuzzySlot<f64>, _>(c) }
 }
 
 /// [`auv_fuzzy_f64_init`] in `f32`.
@@ -637,7 +469,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_init(c: *mut AuvFuzzyF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f32_init(c: *mut AuvFuzzyF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f32, _>(c) }
+    unsafe { object::init::<FuzzySlot<f32>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from ϖ₀. On
@@ -652,7 +484,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_configure(
     cfg: *const AuvFuzzyConfigF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f64, _>(c, cfg) }
+    unsafe { object::configure::<FuzzySlot<f64>, 10, _>(c, cfg) }
 }
 
 /// [`auv_fuzzy_f64_configure`] in `f32`.
@@ -665,7 +497,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_configure(
     cfg: *const AuvFuzzyConfigF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f32, _>(c, cfg) }
+    unsafe { object::configure::<FuzzySlot<f32>, 10, _>(c, cfg) }
 }
 
 /// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
@@ -711,7 +543,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_step(
     diag: *mut AuvFuzzyDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<FuzzySlot<f64>, 10, _>(c, x, dt, cmd, diag) }
 }
 
 /// [`auv_fuzzy_f64_step`] in `f32`.
@@ -727,7 +559,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_step(
     diag: *mut AuvFuzzyDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<FuzzySlot<f32>, 10, _>(c, x, dt, cmd, diag) }
 }
 
 /// Back to the configured initial state (ϖ₀, filters empty, initial estimates).
@@ -737,7 +569,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_step(
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f64, _>(c) }
+    unsafe { object::reset::<FuzzySlot<f64>, 10, _>(c) }
 }
 
 /// [`auv_fuzzy_f64_reset`] in `f32`.
@@ -747,7 +579,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_reset(c: *mut AuvFuzzyF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f32_reset(c: *mut AuvFuzzyF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f32, _>(c) }
+    unsafe { object::reset::<FuzzySlot<f32>, 10, _>(c) }
 }
 
 /// Anti-windup: the command the actuators applied for the last tick's
@@ -762,7 +594,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_observe_applied(
     applied: *const AuvForces3F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<FuzzySlot<f64>, 10, _>(c, commanded, applied) }
 }
 
 /// [`auv_fuzzy_f64_observe_applied`] in `f32`.
@@ -776,7 +608,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_observe_applied(
     applied: *const AuvForces3F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<FuzzySlot<f32>, 10, _>(c, commanded, applied) }
 }
 
 /// Bumpless start from the current state `x` (10 values) with the actuators
@@ -792,7 +624,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_start_from(
     applied: *const AuvForces3F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f64, _>(c, x, applied) }
+    unsafe { object::start_from::<FuzzySlot<f64>, 10, _>(c, x, applied) }
 }
 
 /// [`auv_fuzzy_f64_start_from`] in `f32`.
@@ -806,7 +638,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_start_from(
     applied: *const AuvForces3F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f32, _>(c, x, applied) }
+    unsafe { object::start_from::<FuzzySlot<f32>, 10, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).
@@ -819,7 +651,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_diagnostics(
     out: *mut AuvFuzzyDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f64, _>(c, out) }
+    unsafe { object::diagnostics::<FuzzySlot<f64>, 10, _>(c, out) }
 }
 
 /// [`auv_fuzzy_f64_diagnostics`] in `f32`.
@@ -832,7 +664,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_diagnostics(
     out: *mut AuvFuzzyDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f32, _>(c, out) }
+    unsafe { object::diagnostics::<FuzzySlot<f32>, 10, _>(c, out) }
 }
 
 /// The parameter the last rejected configuration named (NUL-terminated,
@@ -843,7 +675,7 @@ pub unsafe extern "C" fn auv_fuzzy_f32_diagnostics(
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f64_error_field(c: *const AuvFuzzyF64) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f64, _>(c) }
+    unsafe { object::error_field::<FuzzySlot<f64>, _>(c) }
 }
 
 /// [`auv_fuzzy_f64_error_field`] in `f32`.
@@ -853,7 +685,7 @@ pub unsafe extern "C" fn auv_fuzzy_f64_error_field(c: *const AuvFuzzyF64) -> *co
 #[no_mangle]
 pub unsafe extern "C" fn auv_fuzzy_f32_error_field(c: *const AuvFuzzyF32) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f32, _>(c) }
+    unsafe { object::error_field::<FuzzySlot<f32>, _>(c) }
 }
 
 /// `AuvFuzzyConfig` in f64.

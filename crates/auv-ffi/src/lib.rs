@@ -60,6 +60,7 @@ pub mod dynamic;
 mod fault;
 pub mod fuzzy;
 pub mod los;
+mod object;
 pub mod plant;
 pub mod robust;
 mod state;

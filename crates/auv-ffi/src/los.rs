@@ -7,14 +7,14 @@ use crate::config::{
 };
 use crate::dynamic::AuvDiagnostics2;
 use crate::fault;
+use crate::object::{self, Object};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{Prec, AUV_E_NULL, AUV_OK};
 use auv_core::control::{supervisor, Los, LosConfig, LosDiagnostics, LosGuidance, Supervisor};
 use auv_core::model::{Infante, InfanteParams};
 use auv_core::{cast, Error, Real};
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
-use nalgebra::Vector6;
 
 /// Proportional LOS, heading form (ψ_d = ψ_F − atan(y1/Δ)).
 pub const AUV_LOS_PLOS_HEADING: u32 = 0;
@@ -208,193 +208,36 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvLosConfig<T>) -> u32 {
     AUV_OK
 }
 
-/// Initialise the storage: an unconfigured controller.
-///
-/// # Safety
-/// `c` is NULL or points to an `AuvLosF64`/`AuvLosF32` not used elsewhere
-/// during the call.
-pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract; the block holds a State<LosSlot>.
-    unsafe { state::init::<LosSlot<T>, _>(c) }
-}
+impl<T: Prec> Object<6> for LosSlot<T> {
+    type T = T;
+    type Ctrl = Los<Path2Ffi<T>, T>;
+    type CoreCmd = auv_core::model::Forces2<T>;
+    type CoreDiag = LosDiagnostics<T>;
+    type Config = AuvLosConfig<T>;
+    type Cmd = AuvForces2<T>;
+    type Diag = AuvLosDiagnostics<T>;
 
-/// Configure (validating every parameter); on `AUV_E_CONFIG` the previous
-/// configuration and state are kept.
-///
-/// # Safety
-/// `c` initialised; `cfg` NULL or valid.
-pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvLosConfig<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let cfg = match unsafe { state::read(cfg) } {
-        Ok(v) => v,
-        Err(e) => return e,
-    };
-    match cfg.build() {
-        Ok(ctrl) => {
-            s.value = Some(LosSlot {
-                ctrl,
-                diag: AuvLosDiagnostics::<T>::default(),
-            });
-            s.field = [0; state::FIELD_LEN];
-            AUV_OK
-        }
-        Err(e) => {
-            s.reject(e);
-            AUV_E_CONFIG
-        }
+    fn build(cfg: &AuvLosConfig<T>) -> Result<Self, Rejected> {
+        let ctrl = cfg.build()?;
+        let diag = AuvLosDiagnostics::default();
+        Ok(LosSlot { ctrl, diag })
     }
-}
-
-/// One supervised tick (see [`auv_los_f64_step`]).
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable values; `cmd` NULL or writable;
-/// `diag` NULL or writable.
-pub(crate) unsafe fn step<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    dt: T,
-    cmd: *mut AuvForces2<T>,
-    diag: *mut AuvLosDiagnostics<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let x = unsafe { state::read_array_opt::<T, 6>(x) }.map(Vector6::from);
-    if cmd.is_null() {
-        return AUV_E_NULL;
+    #[inline(always)]
+    fn sup(&mut self) -> &mut Supervisor<Self::Ctrl, 6, T> {
+        &mut self.ctrl
     }
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
-        Ok((f, d, status)) => {
-            if let Some(d) = d {
-                let ticks = slot.diag.base.ticks.wrapping_add(1);
-                slot.diag = AuvLosDiagnostics::from_core(&d, ticks);
-            }
-            // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
-            // caller's contract.
-            unsafe {
-                state::write_opt(cmd, f.into());
-                state::write_opt(diag, slot.diag);
-            }
-            status
-        }
-        Err(e) => e,
+    #[inline(always)]
+    fn diag(&self) -> Self::Diag {
+        self.diag
     }
-}
-
-/// Back to the configured initial state.
-///
-/// # Safety
-/// `c` initialised.
-pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl.reset();
-    slot.diag = AuvLosDiagnostics::<T>::default();
-    AUV_OK
-}
-
-/// Anti-windup: accepted and passed to the core (whose LOS law ignores it:
-/// the 2-D plants have no actuator limits the law would wind up against).
-///
-/// # Safety
-/// `c` initialised; `commanded`, `applied` NULL or valid.
-pub(crate) unsafe fn observe_applied<T: Prec, W>(
-    c: *mut W,
-    commanded: *const AuvForces2<T>,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl
-        .observe_applied(&commanded.into(), &applied.into());
-    AUV_OK
-}
-
-/// Bumpless start from the current state and the applied command.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable values; `applied` NULL or valid.
-pub(crate) unsafe fn start_from<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (x, applied) = match unsafe { (state::read_array::<T, 6>(x), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (Vector6::from(a), b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match slot.ctrl.start_from(&x, applied.into()) {
-        Ok(()) => AUV_OK,
-        Err(e) => run_status(e),
+    #[inline(always)]
+    fn record(&mut self, d: &Self::CoreDiag) {
+        self.diag = AuvLosDiagnostics::from_core(d, self.diag.base.ticks.wrapping_add(1));
     }
-}
-
-/// The diagnostics of the last successful tick (zeros before the first).
-///
-/// # Safety
-/// `c` initialised; `out` NULL or writable.
-pub(crate) unsafe fn diagnostics<T: Prec, W>(c: *const W, out: *mut AuvLosDiagnostics<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<LosSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    if out.is_null() {
-        return AUV_E_NULL;
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.diag = AuvLosDiagnostics::default();
     }
-    let Some(slot) = s.value.as_ref() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    // SAFETY: out non-NULL and writable by the caller's contract.
-    unsafe { state::write_opt(out, slot.diag) };
-    AUV_OK
-}
-
-/// The parameter the last rejected configuration named.
-///
-/// # Safety
-/// `c` NULL or an `AuvLosF64`/`AuvLosF32`.
-pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<LosSlot<T>, _>(c) }
 }
 
 // ---- the extern "C" functions, f64 and f32 ----
@@ -442,7 +285,7 @@ pub unsafe extern "C" fn auv_los_f32_default_config(out: *mut AuvLosConfigF32) -
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f64_init(c: *mut AuvLosF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f64, _>(c) }
+    unsafe { object::init::<LosSlot<f64>, _>(c) }
 }
 
 /// [`auv_los_f64_init`] in `f32`.
@@ -452,7 +295,7 @@ pub unsafe extern "C" fn auv_los_f64_init(c: *mut AuvLosF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f32_init(c: *mut AuvLosF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f32, _>(c) }
+    unsafe { object::init::<LosSlot<f32>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from μ₀ with
@@ -468,7 +311,7 @@ pub unsafe extern "C" fn auv_los_f64_configure(
     cfg: *const AuvLosConfigF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f64, _>(c, cfg) }
+    unsafe { object::configure::<LosSlot<f64>, 6, _>(c, cfg) }
 }
 
 /// [`auv_los_f64_configure`] in `f32`.
@@ -481,7 +324,7 @@ pub unsafe extern "C" fn auv_los_f32_configure(
     cfg: *const AuvLosConfigF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f32, _>(c, cfg) }
+    unsafe { object::configure::<LosSlot<f32>, 6, _>(c, cfg) }
 }
 
 /// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL:
@@ -506,7 +349,7 @@ pub unsafe extern "C" fn auv_los_f64_step(
     diag: *mut AuvLosDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<LosSlot<f64>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// [`auv_los_f64_step`] in `f32`.
@@ -522,7 +365,7 @@ pub unsafe extern "C" fn auv_los_f32_step(
     diag: *mut AuvLosDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<LosSlot<f32>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// Back to the configured initial state (μ = μ₀, y_int = β̂ = 0, ∫ψ̃ = 0,
@@ -533,7 +376,7 @@ pub unsafe extern "C" fn auv_los_f32_step(
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f64_reset(c: *mut AuvLosF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f64, _>(c) }
+    unsafe { object::reset::<LosSlot<f64>, 6, _>(c) }
 }
 
 /// [`auv_los_f64_reset`] in `f32`.
@@ -543,7 +386,7 @@ pub unsafe extern "C" fn auv_los_f64_reset(c: *mut AuvLosF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f32_reset(c: *mut AuvLosF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f32, _>(c) }
+    unsafe { object::reset::<LosSlot<f32>, 6, _>(c) }
 }
 
 /// Anti-windup: the command the actuators applied for the last tick's
@@ -558,7 +401,7 @@ pub unsafe extern "C" fn auv_los_f64_observe_applied(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<LosSlot<f64>, 6, _>(c, commanded, applied) }
 }
 
 /// [`auv_los_f64_observe_applied`] in `f32`.
@@ -572,7 +415,7 @@ pub unsafe extern "C" fn auv_los_f32_observe_applied(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<LosSlot<f32>, 6, _>(c, commanded, applied) }
 }
 
 /// Bumpless start from the current state `x` (6 values) with the actuators
@@ -588,7 +431,7 @@ pub unsafe extern "C" fn auv_los_f64_start_from(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f64, _>(c, x, applied) }
+    unsafe { object::start_from::<LosSlot<f64>, 6, _>(c, x, applied) }
 }
 
 /// [`auv_los_f64_start_from`] in `f32`.
@@ -602,7 +445,7 @@ pub unsafe extern "C" fn auv_los_f32_start_from(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f32, _>(c, x, applied) }
+    unsafe { object::start_from::<LosSlot<f32>, 6, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (zeros before the first).
@@ -615,7 +458,7 @@ pub unsafe extern "C" fn auv_los_f64_diagnostics(
     out: *mut AuvLosDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f64, _>(c, out) }
+    unsafe { object::diagnostics::<LosSlot<f64>, 6, _>(c, out) }
 }
 
 /// [`auv_los_f64_diagnostics`] in `f32`.
@@ -628,7 +471,7 @@ pub unsafe extern "C" fn auv_los_f32_diagnostics(
     out: *mut AuvLosDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f32, _>(c, out) }
+    unsafe { object::diagnostics::<LosSlot<f32>, 6, _>(c, out) }
 }
 
 /// The parameter the last rejected configuration named (NUL-terminated,
@@ -639,7 +482,7 @@ pub unsafe extern "C" fn auv_los_f32_diagnostics(
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f64_error_field(c: *const AuvLosF64) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f64, _>(c) }
+    unsafe { object::error_field::<LosSlot<f64>, _>(c) }
 }
 
 /// [`auv_los_f64_error_field`] in `f32`.
@@ -649,7 +492,7 @@ pub unsafe extern "C" fn auv_los_f64_error_field(c: *const AuvLosF64) -> *const 
 #[no_mangle]
 pub unsafe extern "C" fn auv_los_f32_error_field(c: *const AuvLosF32) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f32, _>(c) }
+    unsafe { object::error_field::<LosSlot<f32>, _>(c) }
 }
 
 /// `AuvLosConfig` in f64.

@@ -5,8 +5,9 @@ use crate::config::{
 };
 use crate::dynamic::AuvDiagnostics2;
 use crate::fault;
+use crate::object::{self, Object};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{run_status, Prec, AUV_E_CONFIG, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{Prec, AUV_E_NULL, AUV_OK};
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
     supervisor, Gains2, Projection, Q3Rule, Robust, RobustConfig, Supervisor, Variant,
@@ -15,7 +16,6 @@ use auv_core::model::{Infante, InfanteParams};
 use auv_core::{cast_array, Error, Real};
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
-use nalgebra::Vector6;
 
 /// `variant`: LJ08 as published, f1 = R0 − k3 ε̃ − k5(ψ−δ).
 pub const AUV_ROBUST_VARIANT_PAPER: u32 = 0;
@@ -250,208 +250,37 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvRobustConfig<T>) -> u3
     AUV_OK
 }
 
-/// Initialise the storage: an unconfigured controller.
-///
-/// # Safety
-/// `c` is NULL or points to an `AuvRobustF64` not used elsewhere during the call.
-pub(crate) unsafe fn init<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract; AuvRobustF64 holds a State<RobustSlot>.
-    unsafe { state::init::<RobustSlot<T>, _>(c) }
-}
+impl<T: Prec> Object<6> for RobustSlot<T> {
+    type T = T;
+    type Ctrl = Robust<Path2Ffi<T>, T>;
+    type CoreCmd = auv_core::model::Forces2<T>;
+    type CoreDiag = auv_core::control::Diagnostics2<T>;
+    type Config = AuvRobustConfig<T>;
+    type Cmd = AuvForces2<T>;
+    type Diag = AuvRobustDiagnostics<T>;
 
-/// Configure (validating every parameter) and start from μ₀ with the
-/// model's p̂, d̂. On `AUV_E_CONFIG` the previous configuration and state
-/// are kept and [`auv_robust_f64_error_field`] names the parameter.
-///
-/// # Safety
-/// `c` initialised; `cfg` NULL or valid.
-pub(crate) unsafe fn configure<T: Prec, W>(c: *mut W, cfg: *const AuvRobustConfig<T>) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let cfg = match unsafe { state::read(cfg) } {
-        Ok(v) => v,
-        Err(e) => return e,
-    };
-    match cfg.build() {
-        Ok(ctrl) => {
-            let diag = make_diagnostics(ctrl.inner(), AuvDiagnostics2::<T>::default());
-            s.value = Some(RobustSlot { ctrl, diag });
-            s.field = [0; state::FIELD_LEN];
-            AUV_OK
-        }
-        Err(e) => {
-            s.reject(e);
-            AUV_E_CONFIG
-        }
+    fn build(cfg: &AuvRobustConfig<T>) -> Result<Self, Rejected> {
+        let ctrl = cfg.build()?;
+        let diag = make_diagnostics(ctrl.inner(), AuvDiagnostics2::default());
+        Ok(RobustSlot { ctrl, diag })
     }
-}
-
-/// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL: no
-/// measurement arrived) after the actual `dt` seconds, under the fault
-/// policy: writes the command to `cmd` and, if `diag` is not NULL, the
-/// diagnostics of the last tick that ran the law. Returns `AUV_OK`,
-/// `AUV_HOLD` (NULL or non-finite `x`: the last command, states untouched),
-/// `AUV_STALE` (the safe command after `timeout`) or `AUV_RECOVERED` (after
-/// a gap > `gap_limit`); on an error status (dt ≤ 0 or non-finite, a failure
-/// of the law) nothing is written and the state is unchanged.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable doubles; `cmd` NULL or writable;
-/// `diag` NULL or writable.
-pub(crate) unsafe fn step<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    dt: T,
-    cmd: *mut AuvForces2<T>,
-    diag: *mut AuvRobustDiagnostics<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let x = unsafe { state::read_array_opt::<T, 6>(x) }.map(Vector6::from);
-    if cmd.is_null() {
-        return AUV_E_NULL;
+    #[inline(always)]
+    fn sup(&mut self) -> &mut Supervisor<Self::Ctrl, 6, T> {
+        &mut self.ctrl
     }
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match fault::tick(&mut slot.ctrl, x.as_ref(), dt) {
-        Ok((f, d, status)) => {
-            if let Some(d) = d {
-                let ticks = slot.diag.base.ticks.wrapping_add(1);
-                slot.diag =
-                    make_diagnostics(slot.ctrl.inner(), AuvDiagnostics2::from_core(&d, ticks));
-            }
-            // SAFETY: cmd non-NULL (checked), diag NULL or writable: the
-            // caller's contract.
-            unsafe {
-                state::write_opt(cmd, f.into());
-                state::write_opt(diag, slot.diag);
-            }
-            status
-        }
-        Err(e) => e,
+    #[inline(always)]
+    fn diag(&self) -> Self::Diag {
+        self.diag
     }
-}
-
-/// Back to the configured initial state (μ₀, the model's p̂, d̂, no switches).
-///
-/// # Safety
-/// `c` initialised.
-pub(crate) unsafe fn reset<T: Prec, W>(c: *mut W) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl.reset();
-    slot.diag = make_diagnostics(slot.ctrl.inner(), AuvDiagnostics2::<T>::default());
-    AUV_OK
-}
-
-/// Anti-windup: the command the actuators applied for the command of the
-/// last tick (`commanded`): with `anti_windup`, a differing Γ undoes the
-/// tick's adaptation of p̂, a differing F that of d̂ (conditional integration).
-///
-/// # Safety
-/// `c` initialised; `commanded`, `applied` NULL or valid.
-pub(crate) unsafe fn observe_applied<T: Prec, W>(
-    c: *mut W,
-    commanded: *const AuvForces2<T>,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (commanded, applied) = match unsafe { (state::read(commanded), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    slot.ctrl
-        .observe_applied(&commanded.into(), &applied.into());
-    AUV_OK
-}
-
-/// Bumpless start (switching to this controller in flight): initialise from
-/// the current state `x` (6 values) and the command the actuators hold
-/// (`applied`, which becomes the held command). A non-finite `x` or
-/// `applied` is an error and changes nothing.
-///
-/// # Safety
-/// `c` initialised; `x` NULL or 6 readable values; `applied` NULL or valid.
-pub(crate) unsafe fn start_from<T: Prec, W>(
-    c: *mut W,
-    x: *const T,
-    applied: *const AuvForces2<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let (x, applied) = match unsafe { (state::read_array::<T, 6>(x), state::read(applied)) } {
-        (Ok(a), Ok(b)) => (Vector6::from(a), b),
-        (Err(e), _) | (_, Err(e)) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    match slot.ctrl.start_from(&x, applied.into()) {
-        Ok(()) => AUV_OK,
-        Err(e) => run_status(e),
+    #[inline(always)]
+    fn record(&mut self, d: &Self::CoreDiag) {
+        let ticks = self.diag.base.ticks.wrapping_add(1);
+        self.diag = make_diagnostics(self.ctrl.inner(), AuvDiagnostics2::from_core(d, ticks));
     }
-}
-
-/// The diagnostics of the last successful tick (before the first: zeros and
-/// the initial estimates).
-///
-/// # Safety
-/// `c` initialised; `out` NULL or writable.
-pub(crate) unsafe fn diagnostics<T: Prec, W>(
-    c: *const W,
-    out: *mut AuvRobustDiagnostics<T>,
-) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get::<RobustSlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    if out.is_null() {
-        return AUV_E_NULL;
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.diag = make_diagnostics(self.ctrl.inner(), AuvDiagnostics2::default());
     }
-    let Some(slot) = s.value.as_ref() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    // SAFETY: out non-NULL and writable by the caller's contract.
-    unsafe { state::write_opt(out, slot.diag) };
-    AUV_OK
-}
-
-/// The parameter the last rejected configuration named (NUL-terminated,
-/// inside `c`; "" if none or `c` is invalid).
-///
-/// # Safety
-/// `c` NULL or an `AuvRobustF64`.
-pub(crate) unsafe fn error_field<T: Prec, W>(c: *const W) -> *const c_char {
-    // SAFETY: the caller's contract.
-    unsafe { state::field::<RobustSlot<T>, _>(c) }
 }
 
 // ---- the extern "C" functions, f64 and f32 ----
@@ -499,7 +328,7 @@ pub unsafe extern "C" fn auv_robust_f32_default_config(out: *mut AuvRobustConfig
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f64_init(c: *mut AuvRobustF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f64, _>(c) }
+    unsafe { object::init::<RobustSlot<f64>, _>(c) }
 }
 
 /// [`auv_robust_f64_init`] in `f32`.
@@ -509,7 +338,7 @@ pub unsafe extern "C" fn auv_robust_f64_init(c: *mut AuvRobustF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f32_init(c: *mut AuvRobustF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { init::<f32, _>(c) }
+    unsafe { object::init::<RobustSlot<f32>, _>(c) }
 }
 
 /// Configure (validating every parameter) and start from μ₀ with the
@@ -524,7 +353,7 @@ pub unsafe extern "C" fn auv_robust_f64_configure(
     cfg: *const AuvRobustConfigF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f64, _>(c, cfg) }
+    unsafe { object::configure::<RobustSlot<f64>, 6, _>(c, cfg) }
 }
 
 /// [`auv_robust_f64_configure`] in `f32`.
@@ -537,7 +366,7 @@ pub unsafe extern "C" fn auv_robust_f32_configure(
     cfg: *const AuvRobustConfigF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { configure::<f32, _>(c, cfg) }
+    unsafe { object::configure::<RobustSlot<f32>, 6, _>(c, cfg) }
 }
 
 /// One control tick from the measured state `x` = [x, y, ψ, u, v, r] (NULL: no
@@ -561,7 +390,7 @@ pub unsafe extern "C" fn auv_robust_f64_step(
     diag: *mut AuvRobustDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f64, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<RobustSlot<f64>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// [`auv_robust_f64_step`] in `f32`.
@@ -577,7 +406,7 @@ pub unsafe extern "C" fn auv_robust_f32_step(
     diag: *mut AuvRobustDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { step::<f32, _>(c, x, dt, cmd, diag) }
+    unsafe { object::step::<RobustSlot<f32>, 6, _>(c, x, dt, cmd, diag) }
 }
 
 /// Back to the configured initial state (μ₀, the model's p̂, d̂, no switches).
@@ -587,7 +416,7 @@ pub unsafe extern "C" fn auv_robust_f32_step(
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f64, _>(c) }
+    unsafe { object::reset::<RobustSlot<f64>, 6, _>(c) }
 }
 
 /// [`auv_robust_f64_reset`] in `f32`.
@@ -597,7 +426,7 @@ pub unsafe extern "C" fn auv_robust_f64_reset(c: *mut AuvRobustF64) -> u32 {
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f32_reset(c: *mut AuvRobustF32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { reset::<f32, _>(c) }
+    unsafe { object::reset::<RobustSlot<f32>, 6, _>(c) }
 }
 
 /// Anti-windup: the command the actuators applied for the last tick's
@@ -612,7 +441,7 @@ pub unsafe extern "C" fn auv_robust_f64_observe_applied(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f64, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<RobustSlot<f64>, 6, _>(c, commanded, applied) }
 }
 
 /// [`auv_robust_f64_observe_applied`] in `f32`.
@@ -626,7 +455,7 @@ pub unsafe extern "C" fn auv_robust_f32_observe_applied(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { observe_applied::<f32, _>(c, commanded, applied) }
+    unsafe { object::observe_applied::<RobustSlot<f32>, 6, _>(c, commanded, applied) }
 }
 
 /// Bumpless start from the current state `x` (6 values) with the actuators
@@ -642,7 +471,7 @@ pub unsafe extern "C" fn auv_robust_f64_start_from(
     applied: *const AuvForces2F64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f64, _>(c, x, applied) }
+    unsafe { object::start_from::<RobustSlot<f64>, 6, _>(c, x, applied) }
 }
 
 /// [`auv_robust_f64_start_from`] in `f32`.
@@ -656,7 +485,7 @@ pub unsafe extern "C" fn auv_robust_f32_start_from(
     applied: *const AuvForces2F32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { start_from::<f32, _>(c, x, applied) }
+    unsafe { object::start_from::<RobustSlot<f32>, 6, _>(c, x, applied) }
 }
 
 /// The diagnostics of the last successful tick (before the first: zeros and
@@ -670,7 +499,7 @@ pub unsafe extern "C" fn auv_robust_f64_diagnostics(
     out: *mut AuvRobustDiagnosticsF64,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f64, _>(c, out) }
+    unsafe { object::diagnostics::<RobustSlot<f64>, 6, _>(c, out) }
 }
 
 /// [`auv_robust_f64_diagnostics`] in `f32`.
@@ -683,7 +512,7 @@ pub unsafe extern "C" fn auv_robust_f32_diagnostics(
     out: *mut AuvRobustDiagnosticsF32,
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { diagnostics::<f32, _>(c, out) }
+    unsafe { object::diagnostics::<RobustSlot<f32>, 6, _>(c, out) }
 }
 
 /// The parameter the last rejected configuration named (NUL-terminated,
@@ -694,7 +523,7 @@ pub unsafe extern "C" fn auv_robust_f32_diagnostics(
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f64_error_field(c: *const AuvRobustF64) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f64, _>(c) }
+    unsafe { object::error_field::<RobustSlot<f64>, _>(c) }
 }
 
 /// [`auv_robust_f64_error_field`] in `f32`.
@@ -704,7 +533,7 @@ pub unsafe extern "C" fn auv_robust_f64_error_field(c: *const AuvRobustF64) -> *
 #[no_mangle]
 pub unsafe extern "C" fn auv_robust_f32_error_field(c: *const AuvRobustF32) -> *const c_char {
     // SAFETY: the caller's contract, which is the internal function's.
-    unsafe { error_field::<f32, _>(c) }
+    unsafe { object::error_field::<RobustSlot<f32>, _>(c) }
 }
 
 /// `AuvRobustConfig` in f64.

@@ -570,3 +570,106 @@ def test_a_sweep_of_a_current_scenario_equals_simulate():
         assert row[metric] == alone.metrics()[metric]
         assert row["final_y1"] == alone.metrics()["final_y1"]
     assert res.table[metric][0] != res.table[metric][1]  # the current reaches the runs
+
+
+# ---------------------------------------------------------------- the override path
+
+
+def test_which_rows_patch_the_validated_base():
+    base = load_scenario(BASE)
+    assert base["initial.u"] == base["controller.u_d"]  # a derived default
+    # u_d: the defaulted initial.u follows it, so the rows are validated in full
+    assert impl._fast_rows(base, pd.DataFrame({"controller.u_d": [0.8, 1.5]})) is None
+    # a vehicle parameter: the defaulted controller model follows it
+    assert impl._fast_rows(base, pd.DataFrame({"vehicle.m": [2000.0, 2500.0]})) is None
+    # cross-checked (duration >= dt), not a number field, not a number column
+    assert impl._fast_rows(base, pd.DataFrame({"simulation.dt": [0.01, 0.02]})) is None
+    assert impl._fast_rows(base, pd.DataFrame({"path.start": [[0.0, 1.0]]})) is None
+    assert impl._fast_rows(base, pd.DataFrame({"controller.kind": ["robust"]})) is None
+    # gains and initial values: patched; the schema's own bound checked on the column
+    fast = impl._fast_rows(base, pd.DataFrame({"controller.k1": [-1.0, 2.0], "initial.y": [3, 4]}))
+    assert fast == [True, True]  # k1 < 0: the core's range, reported by the run's build
+    mis = load_scenario("lj08_fig7_14_misestimated")
+    fast = impl._fast_rows(mis, pd.DataFrame({"controller.model_error.m": [0.1, -1.5, np.nan]}))
+    assert fast == [True, False, False]  # e > -1 and finite: the schema's
+
+
+def test_patched_and_fully_validated_rows_give_the_same_table(monkeypatch):
+    base = load_scenario("lj08_fig7_14_misestimated", **{"simulation.duration": 3.0, "simulation.dt": 0.05})
+    design = pd.DataFrame(
+        {
+            "controller.model_error.m": [0.1, -1.5, 0.2, -0.3, 0.0],
+            "controller.k1": [1.0, 1.0, -1.0, 2.0, 0.5],
+            "initial.y": [1.0, 2.0, 3.0, -4.0, 0.0],
+        }
+    )
+    kw = {"metrics": None, "record": sweep.Record(["y1", "F"]), "seed": 5, "progress": False, "chunk_size": 2}
+    patched = sweep.run(base, design, **kw)
+    assert impl._fast_rows(base, design) == [True, False, True, True, True]
+    monkeypatch.setattr(impl, "_fast_rows", lambda base, frame: None)
+    full = sweep.run(base, design, **kw)
+    _frames_equal(patched.table, full.table)
+    np.testing.assert_array_equal(patched.traces["y1"], full.traces["y1"])
+    t = patched.table
+    assert list(t["status"]) == ["ok", "config_error", "config_error", "ok", "ok"]
+    assert "controller.model_error.m" in t.loc[1, "message"] and "controller.k1" in t.loc[2, "message"]
+    alone = simulate(base, **patched.overrides(3)).metrics()
+    for k in patched.table.columns[7:]:
+        assert (pd.isna(t.loc[3, k]) and alone[k] is None) or t.loc[3, k] == alone[k], k
+
+
+# ---------------------------------------------------------------- traces in Zarr
+
+
+def _kw(out: Path) -> dict:
+    return {"metrics": METRICS, "record": sweep.Record(["y1", "F"], every=2), "seed": 11, "chunk_size": 3, "out": out}
+
+
+def test_traces_go_to_a_zarr_store(fresh, tmp_path: Path):
+    pytest.importorskip("zarr")
+    out = tmp_path / "study"
+    res = sweep.run(BASE, _design(), progress=False, **_kw(out))
+    assert (out / "traces.zarr").is_dir() and not list((out / "parts").glob("*.npz"))
+    assert res.traces["y1"].chunks is not None  # dask-backed: read from the store
+    for k in ("y1", "F"):
+        np.testing.assert_array_equal(res.traces[k], fresh.traces[k])
+    np.testing.assert_array_equal(res.traces["time"], fresh.traces["time"])
+    assert list(res.traces["status"].values) == list(fresh.traces["status"].values)
+    _frames_equal(res.table, fresh.table)
+
+
+def test_a_stop_between_the_traces_and_the_part_resumes_to_the_same_traces(fresh, tmp_path: Path, monkeypatch):
+    pytest.importorskip("zarr")
+    out = tmp_path / "study"
+    write = impl._Store.write
+    calls = []
+
+    def stop_in_the_third(self, index, chunk, columns):
+        calls.append(index)
+        if len(calls) == 3:  # the chunk's traces written, its part not
+            self.write_traces(chunk)
+            raise _Stop
+        write(self, index, chunk, columns)
+
+    monkeypatch.setattr(impl._Store, "write", stop_in_the_third)
+    with pytest.raises(_Stop):
+        sweep.run(BASE, _design(), progress=False, threads=1, **_kw(out))
+    monkeypatch.setattr(impl._Store, "write", write)
+    assert len(list((out / "parts").glob("*.parquet"))) == 2
+    resumed = sweep.run(BASE, _design(), progress=False, **_kw(out))
+    _frames_equal(resumed.table, fresh.table)
+    for k in ("y1", "F"):
+        np.testing.assert_array_equal(resumed.traces[k], fresh.traces[k])
+
+
+def test_records_with_out_need_zarr(tmp_path: Path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "zarr", None)  # import zarr fails
+    out = tmp_path / "study"
+    with pytest.raises(ImportError, match=r"auvpath\[zarr\]"):
+        sweep.run(BASE, _design(), progress=False, **_kw(out))
+    assert not out.exists()
+    # without records the parts need no zarr
+    res = sweep.run(BASE, _design(6), metrics=["final_y1"], progress=False, out=out)
+    assert res.traces is None and len(res.table) == 6

@@ -6,7 +6,7 @@ or numpy arrays. Bad values raise :class:`auvpath.errors.ConfigError` whose
 trouble raises :class:`auvpath.errors.SimulationError`.
 """
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar, Self, TypeAlias, final
 
 import numpy as np
@@ -21,6 +21,8 @@ __all__ = [
     "COLUMNS_2D",
     "COLUMNS_3D",
     "COLUMNS_6DOF",
+    "METRICS_2D",
+    "METRIC_FLAGS_2D",
     "Circle",
     "Current",
     "Disturbance",
@@ -46,6 +48,7 @@ __all__ = [
     "Waypoints",
     "Waypoints3",
     "batch_threads",
+    "metrics_2d",
     "presets",
     "simulate_2d",
     "simulate_3d",
@@ -449,6 +452,11 @@ def simulate_batch_2d(
     substeps: Sequence[int],
     threads: int | None = None,
     currents: Sequence[Current | None] | None = None,
+    *,
+    u_d: Sequence[float] | None = None,
+    ilos: Sequence[tuple[float, float] | None] | None = None,
+    threshold: float = 0.1,
+    arrays: bool = True,
 ) -> dict[str, Any]:
     """A chunk of whole 2-D runs (one per entry of every argument) on a rayon
     pool of ``threads`` threads (default ``AUVPATH_NUM_THREADS``, else the
@@ -463,7 +471,16 @@ def simulate_batch_2d(
     run in its entry of ``currents`` (None: still water). Per run (lists):
     ``status``, ``message``, ``fail_step``, ``psi_wraps``, ``switches`` (3
     ints, or None), ``los`` (bool), ``los_estimate_name`` (``"y_int"``,
-    ``"beta_hat"`` or None).
+    ``"beta_hat"`` or None); ``samples`` (int64, the samples of each run).
+
+    With ``u_d`` (each run's desired surge speed) the runs' metrics are
+    computed on the pool too (:func:`metrics_2d`'s, settling band
+    ``threshold``; ``ilos`` the (kappa, lookahead) of each ILOS run):
+    ``metrics`` is a dict of one float64 array per name of
+    :data:`METRICS_2D` (NaN where undefined, and for an invalid run) and of
+    :data:`METRIC_FLAGS_2D` (1.0, 0.0, or NaN for an invalid run). With
+    ``arrays = False`` the per-sample arrays are not returned (``offsets``
+    all 0): a metrics-only chunk.
     A run that fails, or whose loop settings are out of range
     (``status = "config_error"``), is an entry, never an exception; a wrong
     object type raises TypeError. The pool is rebuilt in a forked child.
@@ -471,6 +488,28 @@ def simulate_batch_2d(
 
 def batch_threads(threads: int | None = None) -> int:
     """The threads a batch would use (``threads``, ``AUVPATH_NUM_THREADS``, the cores)."""
+
+#: Names of the real-valued 2-D run metrics of :func:`metrics_2d`, in order.
+METRICS_2D: list[str]
+#: Names of its two flags (``vt_positive``, ``denominators_positive``).
+METRIC_FLAGS_2D: list[str]
+
+def metrics_2d(
+    arrays: Mapping[str, Any],
+    samples: int,
+    completed: bool,
+    threshold: float = 0.1,
+    u_d: float | None = None,
+    ilos: tuple[float, float] | None = None,
+) -> dict[str, float | bool | None]:
+    """The metrics of a 2-D run (``auv_core::metrics``; ``Result.metrics()``
+    and the batch kernel both call it) from its float64 arrays (``t``,
+    ``s1``, ``y1``, ``u``, ``psi_e``, ``F``, ``Gamma``, ``vt``,
+    ``denominator``, ``beta_hat``, ``y_int``; a missing one makes its
+    metrics None) of ``samples`` samples each. ``completed``: the run
+    reached its end (else no settling time); ``u_d``: the desired surge
+    speed (None: no speed-error metrics); ``ilos``: (kappa, lookahead) of an
+    ILOS run. Raises ValueError for an array of another length."""
 
 # ---------------------------------------------------------------------- 3-D
 

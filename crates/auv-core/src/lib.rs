@@ -161,6 +161,7 @@ pub mod f32math;
 pub mod guidance;
 pub mod integrate;
 pub mod math;
+pub mod metrics;
 pub mod model;
 pub mod path;
 pub mod real;

@@ -8,12 +8,18 @@
 //! all runs concatenated into one array, run i at `offsets[i]..offsets[i+1]`.
 //! A run that fails (at construction of its loop or during it) is a row with
 //! its status and message, never an exception for the batch.
+//!
+//! With `u_d` given, each run's metrics (`auv_core::metrics::metrics_2d`,
+//! the function `Result.metrics()` calls) are computed on the pool too and
+//! returned as one float64 array per metric; with `arrays = False` the
+//! per-sample channels are not returned at all (a metrics-only sweep).
 
 use crate::{
     current_arg, los_estimate_name, run_2d, run_args_2d, run_config, status_name, ConfigError,
     Ctrl2, Plant2, Record2, COLUMNS_2D,
 };
 use auv_core::control::LosGuidance;
+use auv_core::metrics::{metrics_2d, CrabEstimate, Metrics2, Series2};
 use auv_core::model::Current2;
 use auv_core::sim::{Outcome, SimConfig};
 use nalgebra::Vector6;
@@ -100,17 +106,78 @@ enum Job {
         current: Option<Current2>,
         x0: Vector6<f64>,
         cfg: SimConfig,
+        /// The metrics' settings, if wanted.
+        metrics: Option<MetricArgs>,
     },
     /// Its loop could not be set up: (status, message).
     Invalid(&'static str, String),
+}
+
+/// What the metrics of a run need besides its record.
+#[derive(Clone, Copy)]
+struct MetricArgs {
+    threshold: f64,
+    u_d: f64,
+    /// (κ, Δ) of an ILOS run.
+    ilos: Option<(f64, f64)>,
+}
+
+/// The metrics of a finished run (the samples it recorded).
+fn run_metrics(
+    rec: &Record2,
+    out: &Outcome,
+    los: Option<LosGuidance>,
+    args: &MetricArgs,
+) -> Metrics2 {
+    let col = |name: &str| {
+        let k = COLUMNS_2D.iter().position(|c| *c == name);
+        k.map(|k| rec.cols[k].as_slice())
+    };
+    let n = rec.cols[0].len();
+    let series = Series2 {
+        t: col("t"),
+        s1: col("s1"),
+        y1: col("y1"),
+        u: col("u"),
+        psi_e: col("psi_e"),
+        f: col("F"),
+        gamma: col("Gamma"),
+        vt: col("vt"),
+        denominator: col("denominator"),
+    };
+    let estimate = rec.los[2].as_slice();
+    let crab = match (los, args.ilos) {
+        (Some(LosGuidance::Alos), _) => CrabEstimate::Alos(estimate),
+        (Some(LosGuidance::Ilos), Some((kappa, lookahead))) => CrabEstimate::Ilos {
+            y_int: estimate,
+            kappa,
+            lookahead,
+        },
+        _ => CrabEstimate::None,
+    };
+    metrics_2d(
+        &series,
+        n,
+        out.failure.is_none(),
+        args.threshold,
+        Some(args.u_d),
+        crab,
+    )
 }
 
 /// One run's output.
 // One value per run, moved once: boxing would add an allocation for nothing.
 #[allow(clippy::large_enum_variant)]
 enum Done {
-    /// The record, the outcome, adaptive (robust), the LOS law (LOS runs).
-    Ran(Record2, Outcome, bool, Option<LosGuidance>),
+    /// The record, the outcome, adaptive (robust), the LOS law (LOS runs),
+    /// the metrics (if wanted).
+    Ran(
+        Record2,
+        Outcome,
+        bool,
+        Option<LosGuidance>,
+        Option<Metrics2>,
+    ),
     Invalid(&'static str, String),
 }
 
@@ -122,11 +189,13 @@ fn execute(job: Job) -> Done {
             current,
             x0,
             cfg,
+            metrics,
         } => {
             let adaptive = ctrl.adaptive();
             let los = ctrl.los();
             let (rec, out) = run_2d(plant, ctrl, current.as_ref(), &x0, &cfg);
-            Done::Ran(rec, out, adaptive, los)
+            let m = metrics.map(|a| run_metrics(&rec, &out, los, &a));
+            Done::Ran(rec, out, adaptive, los, m)
         }
         Job::Invalid(s, m) => Done::Invalid(s, m),
     }
@@ -134,7 +203,7 @@ fn execute(job: Job) -> Done {
 
 /// Run a chunk of 2-D runs on the pool (GIL released); see `_core.pyi`.
 #[pyfunction]
-#[pyo3(signature = (plants, controllers, initials, dt, duration, substeps, threads = None, currents = None))]
+#[pyo3(signature = (plants, controllers, initials, dt, duration, substeps, threads = None, currents = None, *, u_d = None, ilos = None, threshold = 0.1, arrays = true))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_batch_2d<'py>(
     py: Python<'py>,
@@ -146,9 +215,19 @@ fn simulate_batch_2d<'py>(
     substeps: Vec<u32>,
     threads: Option<usize>,
     currents: Option<Vec<Bound<'py, PyAny>>>,
+    u_d: Option<Vec<f64>>,
+    ilos: Option<Vec<Option<(f64, f64)>>>,
+    threshold: f64,
+    arrays: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = plants.len();
     let currents_len = currents.as_ref().map_or(n, Vec::len);
+    if threshold.is_nan() || threshold <= 0.0 {
+        return Err(ConfigError::new_err((
+            format!("threshold = {threshold}: out of range, allowed (0, inf) m"),
+            "threshold",
+        )));
+    }
     for (key, len) in [
         ("controllers", controllers.len()),
         ("initials", initials.len()),
@@ -156,6 +235,8 @@ fn simulate_batch_2d<'py>(
         ("duration", duration.len()),
         ("substeps", substeps.len()),
         ("currents", currents_len),
+        ("u_d", u_d.as_ref().map_or(n, Vec::len)),
+        ("ilos", ilos.as_ref().map_or(n, Vec::len)),
     ] {
         if len != n {
             return Err(ConfigError::new_err((
@@ -177,6 +258,11 @@ fn simulate_batch_2d<'py>(
     for i in 0..n {
         let (plant, ctrl) = run_args_2d(&plants[i], &controllers[i])?;
         let current = current_arg(currents.as_ref().map(|c| &c[i]))?;
+        let metrics = u_d.as_ref().map(|u| MetricArgs {
+            threshold,
+            u_d: u[i],
+            ilos: ilos.as_ref().and_then(|l| l[i]),
+        });
         jobs.push(
             match run_config(&initials[i], dt[i], duration[i], substeps[i]) {
                 Ok(cfg) => Job::Ready {
@@ -185,6 +271,7 @@ fn simulate_batch_2d<'py>(
                     current,
                     x0: Vector6::from(initials[i]),
                     cfg,
+                    metrics,
                 },
                 Err(e) => Job::Invalid("config_error", e.value(py).to_string()),
             },
@@ -194,22 +281,39 @@ fn simulate_batch_2d<'py>(
         Some(pool) => pool.install(|| jobs.into_par_iter().map(execute).collect()),
         None => jobs.into_iter().map(execute).collect(),
     });
-    columns(py, done)
+    let wanted = u_d.is_some();
+    columns(py, done, wanted, arrays)
 }
 
 /// The columnar output of a batch.
-fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>> {
-    let total: usize = done
-        .iter()
-        .map(|d| match d {
-            Done::Ran(r, ..) => r.cols[0].len(),
-            Done::Invalid(..) => 0,
-        })
-        .sum();
-    let any_adaptive = done.iter().any(|d| matches!(d, Done::Ran(_, _, true, _)));
-    let any_los = done
-        .iter()
-        .any(|d| matches!(d, Done::Ran(_, _, _, Some(_))));
+/// `metrics`: the metric columns (NaN where undefined or for an invalid
+/// run; the flags 1.0 / 0.0 / NaN); `arrays`: the per-sample channels.
+fn columns<'py>(
+    py: Python<'py>,
+    done: Vec<Done>,
+    metrics: bool,
+    arrays: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let total: usize = if arrays {
+        done.iter()
+            .map(|d| match d {
+                Done::Ran(r, ..) => r.cols[0].len(),
+                Done::Invalid(..) => 0,
+            })
+            .sum()
+    } else {
+        0
+    };
+    let any_adaptive = arrays && done.iter().any(|d| matches!(d, Done::Ran(_, _, true, ..)));
+    let any_los = arrays
+        && done
+            .iter()
+            .any(|d| matches!(d, Done::Ran(_, _, _, Some(_), _)));
+    let width = if metrics { done.len() } else { 0 };
+    let mut metric_cols: Vec<Vec<f64>> = (0..Metrics2::NAMES.len() + Metrics2::FLAG_NAMES.len())
+        .map(|_| Vec::with_capacity(width))
+        .collect();
+    let mut samples = Vec::with_capacity(done.len());
     let mut cols: [Vec<f64>; 18] = std::array::from_fn(|_| Vec::with_capacity(total));
     let est = |k: usize| {
         if any_adaptive {
@@ -237,8 +341,18 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
     let mut switches: Vec<Option<[u64; 3]>> = Vec::new();
     for d in done {
         match d {
-            Done::Ran(rec, out, adaptive, los) => {
+            Done::Ran(rec, out, adaptive, los, m) => {
                 let rows = rec.cols[0].len();
+                samples.push(rows as i64);
+                if let Some(m) = m.filter(|_| metrics) {
+                    let flags = m.flags().map(|b| Some(if b { 1.0 } else { 0.0 }));
+                    for (c, v) in metric_cols
+                        .iter_mut()
+                        .zip(m.values().into_iter().chain(flags))
+                    {
+                        c.push(v.unwrap_or(f64::NAN));
+                    }
+                }
                 if any_los {
                     for (c, r) in los_cols.iter_mut().zip(&rec.los) {
                         if los.is_some() {
@@ -250,8 +364,10 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
                 }
                 is_los.push(los.is_some());
                 los_names.push(los.and_then(los_estimate_name));
-                for (c, r) in cols.iter_mut().zip(rec.cols) {
-                    c.extend_from_slice(&r);
+                if arrays {
+                    for (c, r) in cols.iter_mut().zip(rec.cols) {
+                        c.extend_from_slice(&r);
+                    }
                 }
                 if any_adaptive {
                     if adaptive {
@@ -278,9 +394,16 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
                 }
                 psi_wraps.push(rec.psi_wraps);
                 switches.push(adaptive.then_some(rec.switches));
-                offsets.push(offsets[offsets.len() - 1] + rows as i64);
+                let kept = if arrays { rows as i64 } else { 0 };
+                offsets.push(offsets[offsets.len() - 1] + kept);
             }
             Done::Invalid(s, m) => {
+                samples.push(0);
+                if metrics {
+                    for c in metric_cols.iter_mut() {
+                        c.push(f64::NAN);
+                    }
+                }
                 status.push(s);
                 message.push(m);
                 fail_step.push(Some(0));
@@ -293,9 +416,20 @@ fn columns<'py>(py: Python<'py>, done: Vec<Done>) -> PyResult<Bound<'py, PyDict>
         }
     }
     let out = PyDict::new(py);
-    for (name, col) in COLUMNS_2D.iter().zip(cols) {
-        out.set_item(name, PyArray1::from_vec(py, col))?;
+    if arrays {
+        for (name, col) in COLUMNS_2D.iter().zip(cols) {
+            out.set_item(name, PyArray1::from_vec(py, col))?;
+        }
     }
+    if metrics {
+        let table = PyDict::new(py);
+        let names = Metrics2::NAMES.iter().chain(Metrics2::FLAG_NAMES.iter());
+        for (name, col) in names.zip(metric_cols) {
+            table.set_item(name, PyArray1::from_vec(py, col))?;
+        }
+        out.set_item("metrics", table)?;
+    }
+    out.set_item("samples", PyArray1::from_vec(py, samples))?;
     if any_adaptive {
         out.set_item("q_hat", PyArray1::from_vec(py, q_hat).reshape([total, 3])?)?;
         out.set_item("p_hat", PyArray1::from_vec(py, p_hat).reshape([total, 7])?)?;

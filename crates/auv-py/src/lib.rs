@@ -26,6 +26,7 @@ use pyo3::IntoPyObjectExt;
 use std::sync::Arc;
 
 mod batch;
+mod metrics;
 mod presets;
 mod realistic;
 mod six;
@@ -1602,6 +1603,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("COLUMNS_2D", COLUMNS_2D.to_vec())?;
     three::register(m)?;
     batch::register(m)?;
+    metrics::register(m)?;
     six::register(m)?;
     Ok(())
 }

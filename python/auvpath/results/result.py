@@ -30,6 +30,29 @@ DEFAULT_THRESHOLD = {2: 0.1, 3: 0.5}
 TAIL_3D = 0.4
 #: The three actuated channels of the 3-D vehicle (the binding's).
 CHANNELS_3D: tuple[str, ...] = tuple(_core.CHANNELS_3D)
+#: The order of the Rust-computed 2-D metrics in :meth:`Result.metrics` (the
+#: first 12 come before ``switches``).
+METRIC_ORDER_2D: tuple[str, ...] = (
+    "settling_time",
+    "final_s1",
+    "final_y1",
+    "final_u_error",
+    "rms_y1_last_half",
+    "rms_u_error_last_half",
+    "peak_F",
+    "peak_Gamma",
+    "tv_F",
+    "tv_Gamma",
+    "tv_F_last_half",
+    "tv_Gamma_last_half",
+    "steady_y1",
+    "crab_angle",
+    "crab_estimate",
+    "min_vt",
+    "min_denominator",
+    "vt_positive",
+    "denominators_positive",
+)
 #: Name of the JSON metadata entry in an ``.npz`` file.
 _NPZ_META = "__meta__"
 _NPZ_FORMAT = 1
@@ -331,76 +354,21 @@ class Result:
         if self.dimension == 6:
             return self.metrics_6dof()
         threshold = _threshold(threshold, 2)
-        n = len(self)
-        a = self._arrays
-
-        def last(name: str) -> float | None:
-            return float(a[name][-1]) if name in a and n else None
-
-        def peak_abs(name: str) -> float | None:
-            return float(np.max(np.abs(a[name]))) if name in a and n else None
-
-        def minimum(name: str) -> float | None:
-            return float(np.min(a[name])) if name in a and n else None
-
-        settling = None
-        if self.ok and n and "s1" in a and "y1" in a and "t" in a:
-            settling = _settled_from(a["t"], (np.abs(a["y1"]) < threshold) & (np.abs(a["s1"]) < threshold))
-
-        half = a["t"] >= 0.5 * (a["t"][0] + a["t"][-1]) if n and "t" in a else None
-
-        def rms_last_half(values: NDArray[np.float64]) -> float | None:
-            return float(np.sqrt(np.mean(np.square(values[half])))) if half is not None else None
-
-        def total_variation(name: str, last_half: bool = False) -> float | None:
-            if name not in a or not n or (last_half and half is None):
-                return None
-            values = a[name][half] if last_half else a[name]
-            return float(np.sum(np.abs(np.diff(values))))
-
-        rms = rms_last_half(a["y1"]) if "y1" in a else None
-        u_error = rms_u = None
-        if self.scenario is not None and n and "u" in a:
+        # The statistics are computed in Rust (auv_core::metrics), the same
+        # function the sweep's batch kernel applies to its runs.
+        u_d = ilos = None
+        if self.scenario is not None:
             u_d = self.scenario["controller.u_d"]
-            u_error = float(abs(a["u"][-1] - u_d))
-            rms_u = rms_last_half(a["u"] - u_d)
+            if "y_int" in self._arrays:
+                ilos = (self.scenario["controller.kappa"], self.scenario["controller.lookahead"])
+        computed = _core.metrics_2d(self._arrays, len(self), self.ok, threshold, u_d, ilos)
         switches = self.switches
-
-        tail = a["t"] >= a["t"][0] + 0.8 * (a["t"][-1] - a["t"][0]) if n and "t" in a else None
-        steady_y1 = float(np.mean(a["y1"][tail])) if tail is not None and "y1" in a else None
-        crab = float(-np.mean(a["psi_e"][tail])) if tail is not None and "psi_e" in a else None
-        crab_estimate = None
-        if n and "beta_hat" in a:
-            crab_estimate = float(a["beta_hat"][-1])
-        elif n and "y_int" in a and self.scenario is not None:
-            kappa, lookahead = self.scenario["controller.kappa"], self.scenario["controller.lookahead"]
-            crab_estimate = float(np.arctan(kappa * a["y_int"][-1] / lookahead))
-
-        min_vt = minimum("vt")
-        min_den = minimum("denominator")
         return {
             "status": self.status,
-            "samples": n,
-            "settling_time": settling,
-            "final_s1": last("s1"),
-            "final_y1": last("y1"),
-            "final_u_error": u_error,
-            "rms_y1_last_half": rms,
-            "rms_u_error_last_half": rms_u,
-            "peak_F": peak_abs("F"),
-            "peak_Gamma": peak_abs("Gamma"),
-            "tv_F": total_variation("F"),
-            "tv_Gamma": total_variation("Gamma"),
-            "tv_F_last_half": total_variation("F", last_half=True),
-            "tv_Gamma_last_half": total_variation("Gamma", last_half=True),
+            "samples": len(self),
+            **{k: computed[k] for k in METRIC_ORDER_2D[:12]},
             "switches": None if switches is None else sum(switches),
-            "steady_y1": steady_y1,
-            "crab_angle": crab,
-            "crab_estimate": crab_estimate,
-            "min_vt": min_vt,
-            "min_denominator": min_den,
-            "vt_positive": min_vt is not None and min_vt > 0,
-            "denominators_positive": min_den is not None and min_den > 0,
+            **{k: computed[k] for k in METRIC_ORDER_2D[12:]},
             "psi_wraps": self.info.get("psi_wraps"),
         }
 

@@ -26,6 +26,7 @@ import hashlib
 import json
 import math
 import os
+import typing
 import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -37,8 +38,10 @@ import pandas as pd
 
 from auvpath import _core
 from auvpath.errors import AuvPathWarning, ConfigError, SimulationError
-from auvpath.results import Result
-from auvpath.scenario import Scenario, load_scenario
+from auvpath.results import DEFAULT_THRESHOLD, Result
+from auvpath.results.result import METRIC_ORDER_2D
+from auvpath.scenario import Scenario, load_scenario, schema
+from auvpath.scenario.build import build, warn_unbracketed
 from auvpath.sim import realistic_options, simulate
 
 __all__ = [
@@ -211,6 +214,7 @@ def _record(record: Record | Iterable[str] | str | None) -> Record | None:
 class _Task:
     """What a worker needs for one chunk (pickled to it)."""
 
+    #: The validated, defaults-filled base scenario (``Scenario.to_dict()``).
     scenario: dict[str, Any]
     run_ids: list[int]
     rows: list[dict[str, Any]]
@@ -219,6 +223,9 @@ class _Task:
     record: Record | None
     threads: int | None
     on_error: str
+    #: Per row: its overrides may be patched into ``scenario`` directly
+    #: (checked by :func:`_fast_rows`), else the row is validated in full.
+    fast: list[bool] | None = None
 
 
 @dataclass
@@ -234,120 +241,299 @@ def _native(value: Any) -> Any:
     return value
 
 
-def _metric_row(result: Result | None, metrics: Sequence[str]) -> dict[str, Any]:
-    if result is None:
-        return dict.fromkeys(metrics)
-    m = result.metrics_3d() if result.dimension == 3 else result.metrics()
-    return {k: m.get(k) for k in metrics}
+def _patch(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """``data`` with the dotted ``overrides`` set (the tables on their paths
+    copied, the rest shared: ``data`` is not changed)."""
+    out = dict(data)
+    copied: set[int] = set()
+    for key, value in overrides.items():
+        *parents, last = key.split(".")
+        node = out
+        for part in parents:
+            child = node[part]
+            if id(child) not in copied:
+                child = dict(child)
+                copied.add(id(child))
+                node[part] = child
+            node = child
+        node[last] = value
+    return out
+
+
+class _Run:
+    """One run of a chunk, set up: its configuration (validated), its core
+    objects, and the notes of its set-up."""
+
+    __slots__ = ("built", "data", "failure", "note", "scenario")
+
+    def __init__(self) -> None:
+        self.data: dict[str, Any] | None = None
+        self.scenario: Scenario | None = None
+        self.built: Any = None
+        self.failure: tuple[str, str] | None = None
+        self.note = ""
+
+    @property
+    def dimension(self) -> int:
+        assert self.data is not None
+        model = self.data["vehicle"]["model"]
+        return 6 if model in schema.VEHICLES_6DOF else 3 if model == schema.VEHICLE_3D else 2
+
+
+def _set_up(task: _Task, i: int) -> _Run:
+    """Run ``i`` of ``task``: its overrides patched into the validated base
+    (a fast row: the Rust constructors of :func:`build` check the ranges the
+    core has), or validated in full."""
+    run = _Run()
+    row = {**task.rows[i], "simulation.seed": task.seeds[i]}
+    try:
+        # A run's warnings (q bounds that miss a misestimated model's q, ...)
+        # go to its message: a sweep of 1,000 runs does not print 1,000 of them.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", AuvPathWarning)
+            if task.fast is not None and task.fast[i]:
+                # numbers of the schema: as its validator normalises them
+                over = {k: float(v) for k, v in task.rows[i].items()}
+                data = run.data = _patch(task.scenario, {**over, "simulation.seed": task.seeds[i]})
+                run.built = build(data)
+                if run.dimension == 2:  # as Scenario() does
+                    warn_unbracketed(data["controller"], run.built.model)
+            else:
+                run.scenario = load_scenario(task.scenario, **row)
+                run.built = run.scenario.build()
+                run.data = run.scenario.to_dict()
+        texts = [str(w.message) for w in caught if issubclass(w.category, AuvPathWarning)]
+        for w in caught:
+            if not issubclass(w.category, AuvPathWarning):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        if texts:
+            run.note = "warning: " + "; ".join(dict.fromkeys(texts))
+    except ConfigError as e:
+        if task.on_error == "raise":
+            raise
+        run.failure = ("config_error", str(e))
+        run.data = None
+    return run
+
+
+#: Sections whose own validator compares numeric values (``duration >= dt``):
+#: their keys are always validated in full.
+_CROSS_CHECKED = ("simulation.dt", "simulation.duration")
+
+
+def _number_bounds(node: Any, key: str) -> dict[str, Any] | None:
+    """The JSON Schema of the plain number field ``key`` of the validated
+    model ``node`` (``{"type": "number", "minimum"/"exclusiveMinimum": ...}``),
+    or None if it is not one (a table, a list, a string, a selector)."""
+    from pydantic import BaseModel, WithJsonSchema
+
+    *parents, last = key.split(".")
+    for part in parents:
+        node = getattr(node, part, None)
+        if not isinstance(node, BaseModel):
+            return None
+    info = type(node).model_fields.get(last)
+    if info is None:
+        return None
+    metadata = list(info.metadata)
+    for arg in typing.get_args(info.annotation):  # ``number(...) | None``
+        metadata.extend(getattr(arg, "__metadata__", ()))
+    for item in metadata:
+        if isinstance(item, WithJsonSchema) and isinstance(item.json_schema, dict):
+            js = item.json_schema
+            if js.get("type") == "number" and set(js) <= {"type", "minimum", "exclusiveMinimum"}:
+                return js
+    return None
+
+
+def _fast_rows(base: Scenario, frame: pd.DataFrame) -> list[bool] | None:
+    """Which rows may patch their overrides into the validated base instead
+    of validating a whole scenario each (the sweep's per-run cost).
+
+    The base is validated once; each design column once, vectorised: it must
+    be a plain number field of the schema (its own bounds checked on the
+    whole column here; the ranges the core has are checked by the Rust
+    constructors of each run's build) whose value nothing else derives from
+    — checked by validating the base with every column at a value other
+    than the base's, in full, and comparing with the patched base (a key another
+    default follows, such as ``controller.u_d`` for a defaulted
+    ``initial.u``, or a vehicle parameter for a defaulted controller model,
+    differs and makes the design slow). A row with a value outside the schema's bounds is validated
+    in full (its error is the schema's). None: no row is fast."""
+    if base.dimension != 2 or realistic_options(base) or len(frame) == 0:
+        return None
+    from auvpath.scenario.load import _adapter
+
+    data = base.to_dict()
+    model = _adapter().validate_python(data)
+    good = np.ones(len(frame), dtype=bool)
+    # Per column, a probe value other than the base's (a value a derived
+    # default copies shows only when it differs from the base's).
+    probe: dict[str, float] = {}
+    for key in frame.columns:
+        col = frame[key]
+        js = None if key in _CROSS_CHECKED else _number_bounds(model, str(key))
+        if js is None or col.dtype.kind not in "fi":
+            return None
+        v = col.to_numpy(dtype=np.float64)
+        ok = np.isfinite(v)
+        if "minimum" in js:
+            ok &= v >= js["minimum"]
+        if "exclusiveMinimum" in js:
+            ok &= v > js["exclusiveMinimum"]
+        good &= ok
+        if not ok.any():
+            return None
+        try:
+            current = _lookup(data, str(key))
+        except ConfigError:  # not in the base (an optional key): no value
+            current = None
+        candidates = [float(x) for x in (v[ok].max(), v[ok].min()) if float(x) != current]
+        probe[str(key)] = candidates[0] if candidates else float(v[ok][0])
+    if not good.any():
+        return None
+    # All columns in one probe; if the core rejects that combination, one
+    # probe per column (a probe the core rejects says nothing: skipped).
+    probes = [probe] if len(probe) == 1 else [probe, *({k: x} for k, x in probe.items())]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AuvPathWarning)
+        for i, one in enumerate(probes):
+            try:
+                full = load_scenario(base, **one).to_dict()
+            except ConfigError:
+                continue  # the core's range: the runs' builds report it
+            if full != _patch(data, one):
+                return None
+            if i == 0:
+                break
+    return [bool(g) for g in good]
+
+
+def _batch_arrays(out: Mapping[str, Any], j: int) -> dict[str, Any]:
+    """Run ``j``'s arrays of a batch output (views)."""
+    off = out["offsets"]
+    a, b = int(off[j]), int(off[j + 1])
+    d: dict[str, Any] = {k: out[k][a:b] for k in _core.COLUMNS_2D}
+    if out["switches"][j] is not None:
+        for k in ("q_hat", "p_hat", "d_hat"):
+            d[k] = out[k][a:b]
+    if out["los"][j]:
+        d["psi_d"] = out["psi_d"][a:b]
+        d["r_d"] = out["r_d"][a:b]
+        name = out["los_estimate_name"][j]
+        if name is not None:
+            d[name] = out["los_estimate"][a:b]
+    return d
+
+
+def _batch(task: _Task, runs: Sequence[_Run], which: list[int]) -> dict[str, Any]:
+    """The batch kernel on the runs ``which`` (2-D, plain loop): metrics in
+    Rust; the arrays only when the chunk records some."""
+    datas = [runs[i].data for i in which]
+    builts = [runs[i].built for i in which]
+    sims = [d["simulation"] for d in datas]  # type: ignore[index]
+    ctrls = [d["controller"] for d in datas]  # type: ignore[index]
+    return _core.simulate_batch_2d(  # type: ignore[no-any-return]
+        [b.plant for b in builts],
+        [b.controller for b in builts],
+        [b.initial for b in builts],
+        [s["dt"] for s in sims],
+        [s["duration"] for s in sims],
+        [s["substeps"] for s in sims],
+        threads=task.threads,
+        currents=[b.current for b in builts],
+        u_d=[c["u_d"] for c in ctrls],
+        ilos=[(c["kappa"], c["lookahead"]) if c.get("guidance") == "ilos" else None for c in ctrls],
+        threshold=DEFAULT_THRESHOLD[2],
+        arrays=task.record is not None,
+    )
+
+
+def _kernel_metrics(out: Mapping[str, Any], j: int, cols: Mapping[str, list[Any]]) -> dict[str, Any]:
+    """Run ``j``'s metrics from the kernel's columns (as ``Result.metrics()``)."""
+    m: dict[str, Any] = {}
+    for k in METRIC_ORDER_2D:
+        v = cols[k][j]
+        if k in _core.METRIC_FLAGS_2D:
+            m[k] = None if math.isnan(v) else bool(v)
+        else:
+            m[k] = None if math.isnan(v) else v
+    switches = out["switches"][j]
+    m["samples"] = int(out["samples"][j])
+    m["switches"] = None if switches is None else sum(switches)
+    m["psi_wraps"] = out["psi_wraps"][j]
+    return m
 
 
 def _run_chunk(task: _Task) -> _ChunkOut:
     """Run one chunk (module level: executors pickle it by name)."""
     n = len(task.run_ids)
-    scenarios: list[Scenario | None] = [None] * n
-    failures: dict[int, tuple[str, str]] = {}
-    notes: dict[int, str] = {}
-    builts: dict[int, Any] = {}
-    for i, (row, seed) in enumerate(zip(task.rows, task.seeds, strict=True)):
-        try:
-            # A run's warnings (q bounds that miss a misestimated model's q, ...)
-            # go to its message: a sweep of 1,000 runs does not print 1,000 of them.
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", AuvPathWarning)
-                scenarios[i] = load_scenario(task.scenario, **row, **{"simulation.seed": seed})
-                builts[i] = scenarios[i].build()  # type: ignore[union-attr]
-            texts = [str(w.message) for w in caught if issubclass(w.category, AuvPathWarning)]
-            for w in caught:
-                if not issubclass(w.category, AuvPathWarning):
-                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-            if texts:
-                notes[i] = "warning: " + "; ".join(dict.fromkeys(texts))
-        except ConfigError as e:
-            if task.on_error == "raise":
-                raise
-            failures[i] = ("config_error", str(e))
-    outputs: list[dict[str, Any] | None] = [None] * n
+    runs = [_set_up(task, i) for i in range(n)]
     # The batch kernel runs the plain 2-D loop; a run with actuator limits,
     # sensors or a fault policy (SPEC section 13) takes the realistic loop of
     # simulate(), one by one, like the 3-D runs.
-    extras = {i: realistic_options(sc) for i, sc in enumerate(scenarios) if sc is not None and sc.dimension == 2}
+    extras: dict[int, dict[str, Any]] = {}
+    for i, r in enumerate(runs):
+        if r.data is not None and r.dimension == 2:
+            extras[i] = realistic_options(r.data)
     batch = [i for i, opts in extras.items() if not opts]
+    # Per run: (status, message, metrics, arrays or None).
+    done: dict[int, tuple[str, str, dict[str, Any], Mapping[str, Any] | None]] = {}
     if batch:
-        built = [builts[i] for i in batch]
-        sims = [scenarios[i]["simulation"] for i in batch]  # type: ignore[index]
-        out = _core.simulate_batch_2d(
-            [b.plant for b in built],  # type: ignore[misc]
-            [b.controller for b in built],  # type: ignore[misc]
-            [b.initial for b in built],  # type: ignore[misc]
-            [s["dt"] for s in sims],
-            [s["duration"] for s in sims],
-            [s["substeps"] for s in sims],
-            threads=task.threads,
-            currents=[b.current for b in built],  # type: ignore[misc]
-        )
-        off = out["offsets"]
+        out = _batch(task, runs, batch)
+        cols = {k: v.tolist() for k, v in out["metrics"].items()}
         for j, i in enumerate(batch):
-            a, b = int(off[j]), int(off[j + 1])
-            d: dict[str, Any] = {k: out[k][a:b] for k in _core.COLUMNS_2D}
-            if out["switches"][j] is not None:
-                for k in ("q_hat", "p_hat", "d_hat"):
-                    d[k] = out[k][a:b]
-                d["switches"] = list(out["switches"][j])
-            if out["los"][j]:
-                d["psi_d"] = out["psi_d"][a:b]
-                d["r_d"] = out["r_d"][a:b]
-                name = out["los_estimate_name"][j]
-                if name is not None:
-                    d[name] = out["los_estimate"][a:b]
-            d.update(
-                status=out["status"][j],
-                message=out["message"][j],
-                fail_step=out["fail_step"][j],
-                psi_wraps=out["psi_wraps"][j],
-            )
-            outputs[i] = d
-    for i, sc in enumerate(scenarios):
-        if sc is not None and (sc.dimension != 2 or extras.get(i)):
-            one = builts[i]
-            s = sc["simulation"]
-            single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
-            outputs[i] = single(
-                one.plant,  # type: ignore[arg-type]
-                one.controller,  # type: ignore[arg-type]
-                one.initial,
-                s["dt"],
-                s["duration"],
-                s["substeps"],
-                **extras.get(i, {}),
-            )
+            arrays = _batch_arrays(out, j) if task.record is not None else None
+            done[i] = (out["status"][j], out["message"][j], _kernel_metrics(out, j, cols), arrays)
+    for i, r in enumerate(runs):
+        if r.data is None or i in done:
+            continue
+        if r.scenario is None:  # a fast row off the batch kernel: Result needs the Scenario
+            r.scenario = load_scenario(task.scenario, **task.rows[i], **{"simulation.seed": task.seeds[i]})
+        sc = r.scenario
+        s = sc["simulation"]
+        single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+        output = single(
+            r.built.plant,
+            r.built.controller,
+            r.built.initial,
+            s["dt"],
+            s["duration"],
+            s["substeps"],
+            **extras.get(i, {}),
+        )
+        result = Result.from_core(output, scenario=sc)
+        m = result.metrics_3d() if result.dimension == 3 else result.metrics()
+        done[i] = (result.status, result.message, m, result.arrays)
     rows = []
     keep = task.record
     traces: dict[str, list[np.ndarray]] = {k: [] for k in keep.keys} if keep else {}
     lengths = []
     for i in range(n):
-        result = None if outputs[i] is None else Result.from_core(outputs[i], scenario=scenarios[i])  # type: ignore[arg-type]
-        if i in failures:
-            status, message = failures[i]
+        r = runs[i]
+        arrays: Mapping[str, Any] | None = None
+        if r.failure is not None:
+            status, message = r.failure
+            metric_values: dict[str, Any] = dict.fromkeys(task.metrics)
         else:
-            assert result is not None
-            status, message = result.status, result.message
-            if i in notes:
-                message = f"{message}; {notes[i]}" if message else notes[i]
+            status, message, m, arrays = done[i]
+            if r.note:
+                message = f"{message}; {r.note}" if message else r.note
             if status != "ok" and task.on_error == "raise":
                 raise SimulationError(f"run {task.run_ids[i]}: {message}", status)
+            metric_values = {k: m.get(k) for k in task.metrics}
         row = {"run_id": task.run_ids[i], **task.rows[i], "seed": task.seeds[i], "status": status, "message": message}
-        row.update(_metric_row(result, task.metrics))
+        row.update(metric_values)
         rows.append(row)
         if keep:
             length = 0
             for k in keep.keys:
-                if result is None:
+                if arrays is None:
                     values = np.empty(0)
                 else:
-                    try:
-                        values = getattr(result, k)[:: keep.every]
-                    except AttributeError:
-                        raise ConfigError(f"record: {k!r} is not an array of the runs", key="record") from None
+                    if k not in arrays:
+                        raise ConfigError(f"record: {k!r} is not an array of the runs", key="record")
+                    values = np.asarray(arrays[k])[:: keep.every]
                     if values.ndim != 1:
                         raise ConfigError(f"record: {k!r} is not a 1-D array", key="record")
                 traces[k].append(np.asarray(values, dtype=np.float64))
@@ -357,9 +543,9 @@ def _run_chunk(task: _Task) -> _ChunkOut:
     if keep:
         width = max(lengths, default=0)
         stacked = {}
-        for k, arrays in traces.items():
+        for k, values_list in traces.items():
             block = np.full((n, width), np.nan)
-            for i, v in enumerate(arrays):
+            for i, v in enumerate(values_list):
                 block[i, : len(v)] = v
             stacked[k] = block
     return _ChunkOut(rows=rows, traces=stacked, lengths=lengths)
@@ -547,12 +733,54 @@ def _version() -> str:
         return "0+unknown"
 
 
+#: The Zarr store of a sweep's traces, in its ``out`` directory.
+TRACES_STORE = "traces.zarr"
+#: Samples per Zarr chunk along ``time``.
+TRACE_CHUNK_SAMPLES = 4096
+
+
+def _zarr() -> Any:
+    try:
+        import zarr
+    except ImportError:
+        raise ImportError(
+            "sweep.run(record=..., out=...): the traces of a sweep with an out directory are written to a "
+            "Zarr store, which needs zarr (pip install 'auvpath[zarr]'); without out= they are kept in memory"
+        ) from None
+    return zarr
+
+
+def _trace_array(zarr: Any, group: Any, key: str, n: int, rows: int) -> Any:
+    """A ``(run, time)`` float64 array of ``n`` runs, no samples yet (it grows
+    along ``time``), NaN-filled, chunked by ``rows`` runs (the sweep's chunk)."""
+    chunks = (max(1, min(rows, n)), TRACE_CHUNK_SAMPLES)
+    if int(zarr.__version__.split(".")[0]) >= 3:
+        return group.create_array(
+            key, shape=(n, 0), chunks=chunks, dtype="float64", fill_value=np.nan, dimension_names=("run", "time")
+        )
+    array = group.create_dataset(key, shape=(n, 0), chunks=chunks, dtype="float64", fill_value=np.nan)
+    array.attrs["_ARRAY_DIMENSIONS"] = ["run", "time"]
+    return array
+
+
 class _Store:
     """``out=dir``: a manifest, one Parquet part per finished chunk (written
-    then renamed: whole or absent) and the chunk's traces beside it."""
+    then renamed: whole or absent) and, with records, the traces in one Zarr
+    store (``traces.zarr``: one ``(run, time)`` array per key, NaN where
+    nothing was written). A chunk's traces are written before its part, by
+    the one process that drives the sweep, and Zarr writes each storage
+    chunk whole (a temporary file renamed): a part that exists has its
+    traces, and a chunk that is run again after a stop rewrites the same
+    values."""
 
-    def __init__(self, root: Path, manifest: dict[str, Any], resume: bool) -> None:
+    def __init__(
+        self, root: Path, manifest: dict[str, Any], resume: bool, record: Record | None = None, n: int = 0, rows: int = 1
+    ) -> None:
         self.root = root
+        self.record = record
+        self.traces: Any = None
+        if record is not None:
+            zarr = _zarr()  # before anything is written: a clear error if missing
         root.mkdir(parents=True, exist_ok=True)
         path = root / "manifest.json"
         if path.exists():
@@ -572,23 +800,56 @@ class _Store:
             tmp = root / "manifest.json.tmp"
             tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True), encoding="utf-8")
             tmp.replace(path)
+        if record is not None:
+            where = str(root / TRACES_STORE)
+            if (root / TRACES_STORE).exists():
+                self.traces = zarr.open_group(where, mode="r+")
+            else:
+                group = zarr.open_group(where, mode="w")
+                for k in record.keys:
+                    _trace_array(zarr, group, k, n, rows)
+                self.traces = group
 
     def parts(self) -> list[Path]:
         return sorted((self.root / "parts").glob("part-*.parquet"))
 
-    def load(self) -> tuple[list[dict[str, Any]], dict[int, dict[str, np.ndarray]]]:
+    def load(self) -> list[dict[str, Any]]:
         rows: list[dict[str, Any]] = []
-        traces: dict[int, dict[str, np.ndarray]] = {}
         for part in self.parts():
             frame = pd.read_parquet(part)
-            chunk_rows = [{k: _from_parquet(v) for k, v in r.items()} for r in frame.to_dict("records")]
-            rows.extend(chunk_rows)
-            npz = part.with_suffix(".npz")
-            if npz.exists():
-                with np.load(npz) as z:
-                    for j, r in enumerate(chunk_rows):
-                        traces[int(r["run_id"])] = {k: z[k][j] for k in z.files}
-        return rows, traces
+            rows.extend({k: _from_parquet(v) for k, v in r.items()} for r in frame.to_dict("records"))
+        return rows
+
+    def write_traces(self, out: _ChunkOut) -> None:
+        """The chunk's traces into the Zarr arrays, at its runs' rows."""
+        assert out.traces is not None and self.traces is not None
+        ids = [int(r["run_id"]) for r in out.rows]
+        for k, block in out.traces.items():
+            array = self.traces[k]
+            width = block.shape[1]
+            if width > array.shape[1]:
+                array.resize((array.shape[0], width))
+            j = 0
+            while j < len(ids):  # runs of consecutive run ids: one slice each
+                e = j + 1
+                while e < len(ids) and ids[e] == ids[e - 1] + 1:
+                    e += 1
+                array[ids[j] : ids[e - 1] + 1, :width] = block[j:e]
+                j = e
+
+    def dataset(self, table: pd.DataFrame, keep: Record, base: Scenario) -> Any:
+        """The traces as an :class:`xarray.Dataset` backed by the Zarr store
+        (read lazily, with dask)."""
+        import xarray as xr
+
+        ds = xr.open_zarr(str(self.root / TRACES_STORE), consolidated=False)
+        width = ds.sizes.get("time", 0)
+        dt = base["simulation"]["dt"] * keep.every
+        return ds.assign_coords(
+            run=np.arange(ds.sizes["run"]),
+            time=np.arange(width) * dt,
+            status=("run", table["status"].to_numpy(dtype=object)),
+        )
 
     def write(self, index: int, out: _ChunkOut, columns: Sequence[str]) -> None:
         parts = self.root / "parts"
@@ -602,10 +863,7 @@ class _Store:
                     lambda v: v if v is None or isinstance(v, (bool, int, float, str)) else json.dumps(v)
                 )
         if out.traces is not None:
-            tmp = parts / f"{name}.npz.tmp"
-            with open(tmp, "wb") as f:
-                np.savez(f, **out.traces)
-            tmp.replace(parts / f"{name}.npz")
+            self.write_traces(out)
         tmp = parts / f"{name}.parquet.tmp"
         frame.to_parquet(tmp, index=False)
         tmp.replace(parts / f"{name}.parquet")
@@ -675,7 +933,9 @@ def run(
     chunk_size:
         Runs per chunk, or ``"auto"`` (about a second of work).
     out:
-        A directory: manifest, one Parquet part per finished chunk, traces.
+        A directory: manifest, one Parquet part per finished chunk and, with
+        ``record``, the traces in the Zarr store ``traces.zarr`` (needs the
+        ``[zarr]`` extra; :attr:`SweepResult.traces` then reads it lazily).
     resume:
         With ``out``: skip the runs whose part is there (the manifest must
         match this sweep).
@@ -705,7 +965,6 @@ def run(
     base_dict = base.to_dict()
     columns = ["run_id", *frame.columns, "seed", "status", "message", *chosen]
     done_rows: list[dict[str, Any]] = []
-    done_traces: dict[int, dict[str, np.ndarray]] = {}
     store = None
     if out is not None:
         manifest = {
@@ -717,13 +976,24 @@ def run(
             "record": None if keep is None else {"keys": list(keep.keys), "every": keep.every},
             "version": _version(),
         }
-        store = _Store(Path(out), manifest, resume)
-        done_rows, done_traces = store.load()
+        store = _Store(Path(out), manifest, resume, keep, n, size)
+        done_rows = store.load()
     finished = {int(r["run_id"]) for r in done_rows}
     todo = [i for i in range(n) if i not in finished]
     task_threads = threads if executor is None else (threads or 1)
+    fast = _fast_rows(base, frame)
     tasks = [
-        _Task(base_dict, ids, [rows[i] for i in ids], [seeds[i] for i in ids], chosen, keep, task_threads, on_error)
+        _Task(
+            base_dict,
+            ids,
+            [rows[i] for i in ids],
+            [seeds[i] for i in ids],
+            chosen,
+            keep,
+            task_threads,
+            on_error,
+            None if fast is None else [fast[i] for i in ids],
+        )
         for ids in (todo[k : k + size] for k in range(0, len(todo), size))
     ]
     failed = sum(r["status"] != "ok" for r in done_rows)
@@ -759,8 +1029,10 @@ def run(
     all_rows = done_rows + [r for c in results for r in c.rows]
     table = _table(all_rows, list(frame.columns), chosen)
     traces = None
-    if keep is not None:
-        per_run = dict(done_traces)
+    if keep is not None and store is not None:
+        traces = store.dataset(table, keep, base)
+    elif keep is not None:
+        per_run: dict[int, dict[str, np.ndarray]] = {}
         for c in results:
             assert c.traces is not None
             for j, r in enumerate(c.rows):

@@ -27,6 +27,10 @@ study's. The quantities:
     N design rows (batch kernel, metrics in Rust) against the N bare runs of
     the same rows above — the same runs, the sweep against the single-run
     binding, per run, both on one thread (target <= 5 %).
+``overhead_cpu_pct``
+    The same ratio of the process CPU times (``time.process_time``: every
+    thread of this process) of the two: on a loaded machine the wall time
+    of either includes waiting for a core, the CPU time does not.
 ``lj08_ratio``
     ``lj08_runs`` runs of the design on every core (``threads`` default,
     automatic chunk size) against ``lj08_runs x bare_run / cores``
@@ -80,6 +84,7 @@ ROWS: list[tuple[str, str, str, str, tuple[str, float] | None]] = [
     ("runs_per_s_2", "in-process, 2 threads", "runs/s", "{:.1f}", None),
     ("speedup_2_threads", "2 threads / 1 thread", "x", "{:.2f}", (">=", 1.8)),
     ("overhead_per_run_pct", "sweep overhead per run over the bare run", "%", "{:.1f}", ("<=", 5.0)),
+    ("overhead_cpu_pct", "the same in process CPU time", "%", "{:.1f}", ("<=", 5.0)),
     ("lj08_runs", "LJ08 Monte Carlo runs", "", "{:d}", None),
     ("lj08_wall_s", "LJ08 Monte Carlo, wall time", "s", "{:.1f}", None),
     ("lj08_ideal_s", "runs x bare run / cores", "s", "{:.1f}", None),
@@ -107,6 +112,10 @@ MEMORY_CHILD = textwrap.dedent(
 )
 
 
+def show(fmt: str, value: float) -> str:
+    return fmt.format(int(value) if fmt == "{:d}" else value)
+
+
 def met(value: float, target: tuple[str, float]) -> bool:
     op, bound = target
     return {">=": value >= bound, "<=": value <= bound, "<": value < bound}[op]
@@ -121,12 +130,17 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
     cores = os.cpu_count() or 1
     out: dict[str, Any] = {"cores": cores, "load_before": os.getloadavg()[0]}
 
-    def best(fn: Any, repeat: int) -> float:
+    cpu: dict[str, float] = {}
+
+    def best(fn: Any, repeat: int, name: str = "") -> float:
         times = []
         for _ in range(repeat):
+            c = time.process_time()
             t = time.perf_counter()
             fn()
             times.append(time.perf_counter() - t)
+            if name:
+                cpu[name] = min(cpu.get(name, float("inf")), time.process_time() - c)
         return min(times)
 
     n = args.runs
@@ -147,8 +161,8 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
 
     t_bare, t1, t2 = (float("inf"),) * 3
     for _ in range(args.repeat):  # interleaved: the load changes slowly
-        t_bare = min(t_bare, best(bare, 1))
-        t1 = min(t1, best(swept(1), 1))
+        t_bare = min(t_bare, best(bare, 1, "bare"))
+        t1 = min(t1, best(swept(1), 1, "sweep"))
         t2 = min(t2, best(swept(2), 1))
     one = t_bare / n
     out.update(
@@ -158,6 +172,7 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
         runs_per_s_2=n / t2,
         speedup_2_threads=t1 / t2,
         overhead_per_run_pct=(t1 / t_bare - 1.0) * 100.0,
+        overhead_cpu_pct=(cpu["sweep"] / cpu["bare"] - 1.0) * 100.0,
     )
     log(f"bare {one * 1e3:.2f} ms/run; 1 thread {n / t1:.1f} runs/s; 2 threads {n / t2:.1f} runs/s")
 
@@ -204,7 +219,7 @@ def table(results: dict[str, Any]) -> str:
     lines = ["| quantity | value | unit | target | met |", "|---|---|---|---|---|"]
     for key, label, unit, fmt, target in ROWS:
         value = results[key]
-        cell = fmt.format(int(value) if fmt == "{:d}" else value)
+        cell = show(fmt, value)
         goal = "" if target is None else f"{target[0]} {target[1]:g}"
         ok = "" if target is None else ("yes" if met(value, target) else "no")
         lines.append(f"| {label} (`{key}`) | {cell} | {unit} | {goal} | {ok} |")
@@ -224,16 +239,24 @@ def read_doc(path: Path) -> tuple[str, re.Match[str] | None]:
     return text, re.search(rf"<!-- {MARK} -->\n(.*?)<!-- /{MARK} -->", text, re.DOTALL)
 
 
-def check_doc(path: Path, results: dict[str, Any], tolerance: float) -> list[str]:
+def parse_doc(path: Path) -> dict[str, tuple[str, str]] | None:
+    """The documented table: key -> (value cell, met cell); None without a block."""
     _, m = read_doc(path)
     if m is None:
-        return [f"{path}: no <!-- {MARK} --> block"]
+        return None
     doc: dict[str, tuple[str, str]] = {}
     for line in m.group(1).splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         key = re.search(r"\(`(\w+)`\)$", cells[0]) if cells else None
         if key and len(cells) == 5:
             doc[key.group(1)] = (cells[1], cells[4])
+    return doc
+
+
+def check_doc(path: Path, results: dict[str, Any], tolerance: float) -> list[str]:
+    doc = parse_doc(path)
+    if doc is None:
+        return [f"{path}: no <!-- {MARK} --> block"]
     problems = []
     for key, _, _, fmt, target in ROWS:
         if key not in doc:
@@ -245,10 +268,10 @@ def check_doc(path: Path, results: dict[str, Any], tolerance: float) -> list[str
         if key in COUNTS:
             good = value == want
         else:
-            shown = float(fmt.format(want))
+            shown = float(show(fmt, want))
             good = abs(value - shown) <= tolerance * abs(shown) + 1e-12 or value == shown
         if not good:
-            problems.append(f"{path}: {key}: documented {cell}, measured {fmt.format(want)}")
+            problems.append(f"{path}: {key}: documented {cell}, measured {show(fmt, want)}")
         if target is not None and ok != ("yes" if met(want, target) else "no"):
             problems.append(f"{path}: {key}: documented met = {ok!r}, measured {want:g} vs {target}")
     return problems

@@ -108,6 +108,10 @@ enum Job {
         cfg: SimConfig,
         /// The metrics' settings, if wanted.
         metrics: Option<MetricArgs>,
+        /// Return the arrays (else the record is dropped once the metrics
+        /// are computed: a metrics-only chunk holds one run's record per
+        /// thread, not the chunk's).
+        keep: bool,
     },
     /// Its loop could not be set up: (status, message).
     Invalid(&'static str, String),
@@ -169,10 +173,11 @@ fn run_metrics(
 // One value per run, moved once: boxing would add an allocation for nothing.
 #[allow(clippy::large_enum_variant)]
 enum Done {
-    /// The record, the outcome, adaptive (robust), the LOS law (LOS runs),
-    /// the metrics (if wanted).
+    /// The record (empty unless kept), the samples, the outcome, adaptive
+    /// (robust), the LOS law (LOS runs), the metrics (if wanted).
     Ran(
         Record2,
+        usize,
         Outcome,
         bool,
         Option<LosGuidance>,
@@ -190,12 +195,27 @@ fn execute(job: Job) -> Done {
             x0,
             cfg,
             metrics,
+            keep,
         } => {
             let adaptive = ctrl.adaptive();
             let los = ctrl.los();
             let (rec, out) = run_2d(plant, ctrl, current.as_ref(), &x0, &cfg);
             let m = metrics.map(|a| run_metrics(&rec, &out, los, &a));
-            Done::Ran(rec, out, adaptive, los, m)
+            let samples = rec.cols[0].len();
+            let rec = if keep {
+                rec
+            } else {
+                Record2 {
+                    cols: std::array::from_fn(|_| Vec::new()),
+                    q_hat: Vec::new(),
+                    p_hat: Vec::new(),
+                    d_hat: Vec::new(),
+                    switches: rec.switches,
+                    psi_wraps: rec.psi_wraps,
+                    los: std::array::from_fn(|_| Vec::new()),
+                }
+            };
+            Done::Ran(rec, samples, out, adaptive, los, m)
         }
         Job::Invalid(s, m) => Done::Invalid(s, m),
     }
@@ -272,6 +292,7 @@ fn simulate_batch_2d<'py>(
                     x0: Vector6::from(initials[i]),
                     cfg,
                     metrics,
+                    keep: arrays,
                 },
                 Err(e) => Job::Invalid("config_error", e.value(py).to_string()),
             },
@@ -304,11 +325,14 @@ fn columns<'py>(
     } else {
         0
     };
-    let any_adaptive = arrays && done.iter().any(|d| matches!(d, Done::Ran(_, _, true, ..)));
+    let any_adaptive = arrays
+        && done
+            .iter()
+            .any(|d| matches!(d, Done::Ran(_, _, _, true, ..)));
     let any_los = arrays
         && done
             .iter()
-            .any(|d| matches!(d, Done::Ran(_, _, _, Some(_), _)));
+            .any(|d| matches!(d, Done::Ran(_, _, _, _, Some(_), _)));
     let width = if metrics { done.len() } else { 0 };
     let mut metric_cols: Vec<Vec<f64>> = (0..Metrics2::NAMES.len() + Metrics2::FLAG_NAMES.len())
         .map(|_| Vec::with_capacity(width))
@@ -341,8 +365,7 @@ fn columns<'py>(
     let mut switches: Vec<Option<[u64; 3]>> = Vec::new();
     for d in done {
         match d {
-            Done::Ran(rec, out, adaptive, los, m) => {
-                let rows = rec.cols[0].len();
+            Done::Ran(rec, rows, out, adaptive, los, m) => {
                 samples.push(rows as i64);
                 if let Some(m) = m.filter(|_| metrics) {
                     let flags = m.flags().map(|b| Some(if b { 1.0 } else { 0.0 }));

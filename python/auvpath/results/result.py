@@ -290,6 +290,10 @@ class Result:
     def metrics(self, threshold: float | None = None) -> dict[str, Any]:
         """Summary statistics of the run (statistics of the arrays, no model).
 
+        The 2-D statistics are computed in Rust (``_core.metrics_2d``, i.e.
+        ``auv_core::metrics``), the same function the sweep's batch kernel
+        applies to its runs, so a sweep's table and a single run agree.
+
         A 3-D run has its own set, see :meth:`metrics_3d`, a 6-DOF open-loop
         run too, see :meth:`metrics_6dof`; the 2-D set follows.
 

@@ -92,6 +92,10 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
         lambda: _core.FuzzyController(_line3(), config="practical", k4=2.0, model=_core.DoPan(m11=210.0)),
         lambda: _core.FuzzyController(_line3(), config="practical", k4=2.0),
     ),
+    "Los3Controller": (
+        lambda: _core.Los3Controller(_core.DoPan(), _line3(), guidance="ilos", lookahead_h=12.0, varpi0=1.0),
+        lambda: _core.Los3Controller(_core.DoPan(), _line3(), guidance="ilos", lookahead_h=12.0),
+    ),
     "FsmcController": (
         lambda: _core.FsmcController(_core.DoPan(), _line3(), config="paper", k1f=3.0),
         lambda: _core.FsmcController(_core.DoPan(), _line3(), config="paper"),

@@ -145,8 +145,9 @@ def scenario_format() -> str:
     for heading, items in layout:
         if heading == "[controller] (3-D)":
             for key, model in pyschema.CONTROLLERS_3D.items():
-                kind, config = key.split("/")
-                items.append((f'kind = "{kind}", config = "{config}"', model.__name__))
+                kind, _, config = key.partition("/")
+                label = f'kind = "{kind}", config = "{config}"' if config else f'kind = "{kind}"'
+                items.append((label, model.__name__))
             items += [("[controller.model]", "DoPanModel"), ("[controller.model_error]", "DoPanModelError")]
     out = [
         "# Scenario format",

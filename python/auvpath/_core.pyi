@@ -35,6 +35,7 @@ __all__ = [
     "KinematicController",
     "Line",
     "Line3",
+    "Los3Controller",
     "LosController",
     "OpenLoop",
     "Path",
@@ -730,9 +731,68 @@ class FsmcController:
     def reset(self) -> None:
         """Back to the initial state."""
 
+@final
+class Los3Controller:
+    """3-D line-of-sight guidance (ALOS, ILOS; SPEC section 12, Fossen & Aguiar
+    2024) with pitch, yaw and surge autopilots on the nominal ``model``:
+    ``step(state, dt) -> (tau_u, tau_q, tau_r)`` (commanded, before saturation).
+
+    ``guidance`` "alos" or "ilos"; lookaheads ``lookahead_h``, ``lookahead_v``
+    (m); ALOS gains ``gamma_h``, ``gamma_v`` and projection ``projection_bound``
+    M, ``projection_margin`` epsilon (rad); ILOS gains ``kappa_h``, ``kappa_v``;
+    yaw ``k_psi``, ``k_r``, ``k_i_psi``, pitch ``k_theta``, ``k_q``,
+    ``k_i_theta``; surge ``u_d``, ``k_u``; virtual target ``k_s``;
+    ``rate_filter`` T_f (s) of the r_d-dot, q_d-dot filters.
+    """
+
+    def __new__(
+        cls,
+        model: DoPan,
+        path: Path3,
+        *,
+        guidance: str = "alos",
+        lookahead_h: float = ...,
+        lookahead_v: float = ...,
+        gamma_h: float = ...,
+        gamma_v: float = ...,
+        kappa_h: float = ...,
+        kappa_v: float = ...,
+        projection_bound: float = ...,
+        projection_margin: float = ...,
+        k_psi: float = ...,
+        k_r: float = ...,
+        k_i_psi: float = ...,
+        k_theta: float = ...,
+        k_q: float = ...,
+        k_i_theta: float = ...,
+        u_d: float = ...,
+        k_u: float = ...,
+        k_s: float = ...,
+        rate_filter: float = ...,
+        varpi0: float = 0.0,
+    ) -> Self: ...
+    def step(self, state: Sequence[float], dt: float) -> _Vec3:
+        """One tick: the commanded forces at ``state``; advances varpi, the estimates and integrals by ``dt``."""
+    @property
+    def diagnostics(self) -> dict[str, float]:
+        """Of the last tick: varpi, xe, ye, ze, psi_e, theta_e, alpha, beta, vt,
+        sdot, psi_d, theta_d, psi_d_dot, theta_d_dot, q_d, r_d, q_d_dot, r_d_dot,
+        and the estimates used (beta_hat, alpha_hat or y_int, z_int)."""
+    @property
+    def varpi(self) -> float:
+        """The current path parameter of the virtual target."""
+    @property
+    def estimates(self) -> tuple[float, float]:
+        """(beta_hat, alpha_hat) rad (ALOS) or (y_int, z_int) m (ILOS)."""
+    @property
+    def guidance(self) -> str:
+        """The guidance law: "alos" or "ilos"."""
+    def reset(self) -> None:
+        """Back to the initial state."""
+
 def simulate_3d(
     plant: DoPanPlant,
-    controller: FuzzyController | FsmcController,
+    controller: FuzzyController | FsmcController | Los3Controller,
     initial: Sequence[float],
     dt: float,
     duration: float,
@@ -743,7 +803,9 @@ def simulate_3d(
     ``initial`` = (x, y, z, theta, psi, u, v, w, q, r), ``|theta| < pi/2``
     (else ConfigError with key "initial.theta"). Keys: the float64 arrays of
     :data:`COLUMNS_3D`, plus (N, 3) arrays D_hat, g_hat, fuzzy (fuzzy
-    controller) or rho (FSMC), and ``status`` ("ok", "pitch_beyond_limit",
+    controller) or rho (FSMC), or for the LOS controller psi_d, theta_d and
+    beta_hat, alpha_hat (ALOS) or y_int, z_int (ILOS) (its psi_app, theta_app,
+    alphadot, betadot, V are NaN), and ``status`` ("ok", "pitch_beyond_limit",
     "non_finite_estimate", ...), ``message``, ``fail_step``. A failed run
     never raises; it returns what it computed.
     """

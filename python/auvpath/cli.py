@@ -189,7 +189,7 @@ def _summary3(result: Any, m: dict[str, Any], threshold: float) -> str:
         (
             "scenario",
             (
-                f"{sc.name} ({sc['controller.kind']} controller, {sc['controller.config']} configuration, "
+                f"{sc.name} ({sc['controller.kind']} controller, {sc.controller_config()} configuration, "
                 f"{sc['path.kind']} path)"
             ),
         ),
@@ -350,7 +350,7 @@ def _validate(args: argparse.Namespace) -> int:
     if sc.dimension == 6:
         print(f"ok: {sc.name}: {sc['vehicle.model']} open loop, {sim['duration']:g} s at dt = {sim['dt']:g} s")
         return EXIT_OK
-    kind = sc["controller.kind"] + (f" ({sc['controller.config']})" if sc.dimension == 3 else "")
+    kind = sc["controller.kind"] + (f" ({sc.controller_config()})" if sc.dimension == 3 else "")
     print(
         f"ok: {sc.name}: {kind} controller on a {sc['path.kind']} path, {sim['duration']:g} s at dt = {sim['dt']:g} s"
     )

@@ -8,8 +8,8 @@
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
 use auv_core::control::{
-    FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, LosConfig, Q3Rule,
-    RobustConfig, Variant,
+    FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, Los3Config, LosConfig,
+    Q3Rule, RobustConfig, Variant,
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
@@ -56,6 +56,21 @@ fn los<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         "lookahead" => c.lookahead, "kappa" => c.kappa, "gamma" => c.gamma,
         "beta_max" => c.beta_max, "k_psi" => c.k_psi, "k_r" => c.k_r, "k_i" => c.k_i,
         "rate_filter" => c.rate_filter, "u_d" => c.u_d, "k4" => c.k4, "k2" => c.k2,
+    }))
+}
+
+/// The 3-D LOS controller's defaults (`Los3Config::DEFAULT`).
+fn los3<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let c = Los3Config::DEFAULT;
+    Ok(dict!(py, {
+        "guidance" => "alos",
+        "lookahead_h" => c.lookahead_h, "lookahead_v" => c.lookahead_v,
+        "gamma_h" => c.gamma_h, "gamma_v" => c.gamma_v,
+        "kappa_h" => c.kappa_h, "kappa_v" => c.kappa_v,
+        "projection_bound" => c.projection_bound, "projection_margin" => c.projection_margin,
+        "k_psi" => c.k_psi, "k_r" => c.k_r, "k_i_psi" => c.k_i_psi,
+        "k_theta" => c.k_theta, "k_q" => c.k_q, "k_i_theta" => c.k_i_theta,
+        "u_d" => c.u_d, "k_u" => c.k_u, "k_s" => c.k_s, "rate_filter" => c.rate_filter,
     }))
 }
 
@@ -182,7 +197,7 @@ pub(crate) const CONFIGS_3D: [Config3; 3] = [
 /// - `vehicle`: `infante`, `infante_rich` (the Infante preset plus the
 ///   placeholder unmodelled terms), `do_pan`;
 /// - `controller`: `ls07` (the 2-D gains, LS07 Table III), `robust` (the
-///   gains plus the LJ08 options), `fuzzy` and `fsmc` each by `config`
+///   gains plus the LJ08 options), `los` (2-D LOS), `los3` (3-D LOS), `fuzzy` and `fsmc` each by `config`
 ///   (fuzzy: `practical`, `practical_si`, `paper`; fsmc: `practical`, `paper`);
 /// - `disturbance`: `z21_sudden_window`, the [t0, t1] s of Z21's sudden extra.
 #[pyfunction]
@@ -211,6 +226,7 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "ls07" => gains(py, &Gains2::LS07)?,
             "robust" => robust(py)?,
             "los" => los(py)?,
+            "los3" => los3(py)?,
             "fuzzy" => fuzzy_configs,
             "fsmc" => fsmc_configs,
         }),

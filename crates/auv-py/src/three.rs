@@ -10,7 +10,7 @@ use crate::{
 };
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
-    FuzzySmc, Kinematic3Config,
+    FuzzySmc, Kinematic3Config, Los3, Los3Config, Los3Diagnostics, Los3Guidance,
 };
 use auv_core::model::{
     Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series, VelocitySeries,
@@ -895,6 +895,152 @@ controller_class! {
     }
 }
 
+/// The 3-D LOS law of a scenario's `guidance`.
+fn parse_los3_guidance(guidance: &str) -> PyResult<Los3Guidance> {
+    match guidance {
+        "alos" => Ok(Los3Guidance::Alos),
+        "ilos" => Ok(Los3Guidance::Ilos),
+        _ => Err(ConfigError::new_err((
+            format!(
+                "guidance = {guidance:?}: allowed \"alos\" or \"ilos\" (3-D; PLOS is 2-D only)"
+            ),
+            "guidance",
+        ))),
+    }
+}
+
+/// The names of the estimate columns of a 3-D LOS run.
+fn los3_estimate_names(g: Los3Guidance) -> [&'static str; 2] {
+    match g {
+        Los3Guidance::Alos => ["beta_hat", "alpha_hat"],
+        Los3Guidance::Ilos => ["y_int", "z_int"],
+    }
+}
+
+/// `Los3Config::DEFAULT`, for the signature defaults.
+const LOS3: Los3Config = Los3Config::DEFAULT;
+
+controller_class! {
+    /// 3-D line-of-sight guidance (ALOS, ILOS; SPEC §12, Fossen & Aguiar 2024)
+    /// with pitch, yaw and surge autopilots on the nominal `model`:
+    /// `step(state, dt) -> (tau_u, tau_q, tau_r)` (commanded, before saturation).
+    PyLos3("Los3Controller", Los3<Path3>, Los3Diagnostics, state = 10)
+    step -> (f64, f64, f64) = |c| (c.tau_u, c.tau_q, c.tau_r);
+    {
+
+    #[new]
+    #[pyo3(signature = (
+        model, path, *, guidance = "alos", lookahead_h = LOS3.lookahead_h,
+        lookahead_v = LOS3.lookahead_v, gamma_h = LOS3.gamma_h, gamma_v = LOS3.gamma_v,
+        kappa_h = LOS3.kappa_h, kappa_v = LOS3.kappa_v, projection_bound = LOS3.projection_bound,
+        projection_margin = LOS3.projection_margin, k_psi = LOS3.k_psi, k_r = LOS3.k_r,
+        k_i_psi = LOS3.k_i_psi, k_theta = LOS3.k_theta, k_q = LOS3.k_q,
+        k_i_theta = LOS3.k_i_theta, u_d = LOS3.u_d, k_u = LOS3.k_u, k_s = LOS3.k_s,
+        rate_filter = LOS3.rate_filter, varpi0 = 0.0
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        model: PyRef<'_, PyDoPan>,
+        path: PyRef<'_, PyPath3>,
+        guidance: &str,
+        lookahead_h: f64,
+        lookahead_v: f64,
+        gamma_h: f64,
+        gamma_v: f64,
+        kappa_h: f64,
+        kappa_v: f64,
+        projection_bound: f64,
+        projection_margin: f64,
+        k_psi: f64,
+        k_r: f64,
+        k_i_psi: f64,
+        k_theta: f64,
+        k_q: f64,
+        k_i_theta: f64,
+        u_d: f64,
+        k_u: f64,
+        k_s: f64,
+        rate_filter: f64,
+        varpi0: f64,
+    ) -> PyResult<Self> {
+        let r = rebuild!(py, Self, (model, path), {
+            guidance, lookahead_h, lookahead_v, gamma_h, gamma_v, kappa_h, kappa_v,
+            projection_bound, projection_margin, k_psi, k_r, k_i_psi, k_theta, k_q, k_i_theta,
+            u_d, k_u, k_s, rate_filter, varpi0
+        });
+        let cfg = Los3Config {
+            guidance: parse_los3_guidance(guidance)?,
+            lookahead_h, lookahead_v, gamma_h, gamma_v, kappa_h, kappa_v, projection_bound,
+            projection_margin, k_psi, k_r, k_i_psi, k_theta, k_q, k_i_theta, u_d, k_u, k_s,
+            rate_filter,
+        };
+        Los3::new(model.inner, path.inner.clone(), cfg, varpi0)
+            .map(|c| Self::wrap(c, r))
+            .map_err(config_err)
+    }
+
+    /// Diagnostics of the last tick: varpi, xe, ye, ze, psi_e, theta_e,
+    /// alpha, beta (SPEC §8), vt, sdot, psi_d, theta_d, psi_d_dot,
+    /// theta_d_dot, q_d, r_d, q_d_dot, r_d_dot and the estimates used
+    /// (beta_hat, alpha_hat for ALOS; y_int, z_int for ILOS).
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = &self.last;
+        let g = &d.signals;
+        let out = PyDict::new(py);
+        for (name, v) in [
+            ("varpi", d.varpi),
+            ("xe", g.d_e[0]),
+            ("ye", g.d_e[1]),
+            ("ze", g.d_e[2]),
+            ("psi_e", g.psi_e),
+            ("theta_e", g.theta_e),
+            ("alpha", g.alpha),
+            ("beta", g.beta),
+            ("vt", g.vt),
+            ("sdot", g.sdot),
+            ("psi_d", g.psi_d),
+            ("theta_d", g.theta_d),
+            ("psi_d_dot", g.psi_d_dot),
+            ("theta_d_dot", g.theta_d_dot),
+            ("q_d", d.q_d),
+            ("r_d", d.r_d),
+            ("q_d_dot", d.q_d_dot),
+            ("r_d_dot", d.r_d_dot),
+        ] {
+            out.set_item(name, v)?;
+        }
+        let names = los3_estimate_names(self.inner.config().guidance);
+        out.set_item(names[0], d.estimates[0])?;
+        out.set_item(names[1], d.estimates[1])?;
+        Ok(out)
+    }
+
+    /// Current ϖ.
+    #[getter]
+    fn varpi(&self) -> f64 {
+        self.inner.varpi()
+    }
+
+    /// The current estimates: (beta_hat, alpha_hat) rad (ALOS) or (y_int, z_int) m (ILOS).
+    #[getter]
+    fn estimates(&self) -> (f64, f64) {
+        let e = self.inner.estimates();
+        (e[0], e[1])
+    }
+
+    /// The guidance law: "alos" or "ilos".
+    #[getter]
+    fn guidance(&self) -> &'static str {
+        match self.inner.config().guidance {
+            Los3Guidance::Alos => "alos",
+            Los3Guidance::Ilos => "ilos",
+        }
+    }
+    }
+}
+
 // ---------------------------------------------------------------- whole run
 
 pub const COLUMNS_3D: [&str; 35] = [
@@ -944,6 +1090,8 @@ struct Record3 {
     d_hat: Vec<f64>,
     g_hat: Vec<f64>,
     fuzzy: Vec<f64>,
+    /// ψ_d, θ_d and the two estimates of a LOS run (empty otherwise).
+    los: [Vec<f64>; 4],
 }
 
 impl Record3 {
@@ -953,6 +1101,77 @@ impl Record3 {
             d_hat: Vec::with_capacity(3 * n),
             g_hat: Vec::with_capacity(3 * n),
             fuzzy: Vec::with_capacity(3 * n),
+            los: std::array::from_fn(|_| Vec::new()),
+        }
+    }
+    /// The record of a LOS run: its columns, and ψ_d, θ_d, the estimates.
+    fn los(n: usize) -> Self {
+        Record3 {
+            cols: std::array::from_fn(|_| Vec::with_capacity(n)),
+            d_hat: Vec::new(),
+            g_hat: Vec::new(),
+            fuzzy: Vec::new(),
+            los: std::array::from_fn(|_| Vec::with_capacity(n)),
+        }
+    }
+    /// One sample of a LOS run: the columns the LOS controller has; those
+    /// of the Lapierre kinematic layer it has not (psi_app, theta_app,
+    /// alphadot, betadot, V) are NaN.
+    #[inline]
+    fn push_los(
+        &mut self,
+        t: f64,
+        x: &State,
+        cmd: &Forces3,
+        applied: &Forces3,
+        u_d: f64,
+        d: &Los3Diagnostics,
+    ) {
+        let g = &d.signals;
+        let nan = f64::NAN;
+        let row = [
+            t,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[4],
+            x[5],
+            x[6],
+            x[7],
+            x[8],
+            x[9],
+            d.varpi,
+            g.d_e[0],
+            g.d_e[1],
+            g.d_e[2],
+            g.psi_e,
+            g.theta_e,
+            nan,
+            nan,
+            g.alpha,
+            g.beta,
+            nan,
+            nan,
+            g.sdot,
+            u_d,
+            d.q_d,
+            d.r_d,
+            nan,
+            cmd.tau_u,
+            cmd.tau_q,
+            cmd.tau_r,
+            applied.tau_u,
+            applied.tau_q,
+            applied.tau_r,
+            g.vt,
+        ];
+        for (c, v) in self.cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+        let extra = [g.psi_d, g.theta_d, d.estimates[0], d.estimates[1]];
+        for (c, v) in self.los.iter_mut().zip(extra) {
+            c.push(v);
         }
     }
     #[inline]
@@ -1073,9 +1292,28 @@ pub fn simulate_3d<'py>(
             })
         });
         (r, o, "fsmc")
+    } else if let Ok(c) = controller.cast::<PyLos3>() {
+        let mut ctrl = c.borrow().inner.clone();
+        let u_d = ctrl.config().u_d;
+        let names = los3_estimate_names(ctrl.config().guidance);
+        let (rec, outcome) = py.detach(move || {
+            let mut rec = Record3::los(n);
+            let out = run(&p, &mut ctrl, &x0, &cfg, |s| {
+                let applied = p.applied(s.command);
+                rec.push_los(s.t, s.state, s.command, &applied, u_d, s.diagnostics);
+            });
+            (rec, out)
+        });
+        let [psi_d, theta_d, e0, e1] = rec.los;
+        let d = run_dict(py, &COLUMNS_3D, rec.cols, &outcome)?;
+        d.set_item("psi_d", PyArray1::from_vec(py, psi_d))?;
+        d.set_item("theta_d", PyArray1::from_vec(py, theta_d))?;
+        d.set_item(names[0], PyArray1::from_vec(py, e0))?;
+        d.set_item(names[1], PyArray1::from_vec(py, e1))?;
+        return Ok(d);
     } else {
         return Err(PyTypeError::new_err(format!(
-            "controller: expected FuzzyController or FsmcController, got {}",
+            "controller: expected FuzzyController, FsmcController or Los3Controller, got {}",
             type_name(controller)
         )));
     };
@@ -1102,6 +1340,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWaypoints3>()?;
     m.add_class::<PyFuzzy>()?;
     m.add_class::<PyFsmc>()?;
+    m.add_class::<PyLos3>()?;
     m.add_function(wrap_pyfunction!(simulate_3d, m)?)?;
     m.add("COLUMNS_3D", COLUMNS_3D.to_vec())?;
     m.add("CHANNELS_3D", CHANNELS_3D.to_vec())?;

@@ -110,7 +110,18 @@ class Result:
 
     plus, time-major (N, 3) over the channels (u, q, r), ``D_hat``, ``g_hat``
     and ``fuzzy`` (the approximation xi-hat^T S) of the adaptive fuzzy
-    controller, or ``rho`` (rho-hat = xi-hat^T S) of the fuzzy SMC.
+    controller, or ``rho`` (rho-hat = xi-hat^T S) of the fuzzy SMC. The 3-D
+    LOS controller (``controller.kind = "los"``) adds
+
+    ==================  ======  ================================================
+    psi_d, theta_d      rad     the LOS references (SPEC section 12)
+    beta_hat            rad     ALOS horizontal crab-angle estimate
+    alpha_hat           rad     ALOS vertical crab-angle estimate
+    y_int, z_int        m       the ILOS integral states
+    ==================  ======  ================================================
+
+    and its ``psi_app``, ``theta_app``, ``alphadot``, ``betadot``, ``V`` (of the
+    Lapierre kinematic layer, which it has not) are NaN.
 
     A 6-DOF open-loop run (``vehicle.model = "remus100"``, :attr:`dimension` 6)
     has the arrays of ``_core.COLUMNS_6DOF``:

@@ -54,6 +54,7 @@ class Built(NamedTuple):
         | _core.LosController
         | _core.FuzzyController
         | _core.FsmcController
+        | _core.Los3Controller
         | _core.OpenLoop
     )
     #: (x, y, psi, u, v, r); in 3-D (x, y, z, theta, psi, u, v, w, q, r); 6-DOF
@@ -61,7 +62,7 @@ class Built(NamedTuple):
     initial: tuple[float, ...]
     #: The controller's own model ([controller.model] and [controller.model_error]
     #: applied to the plant's parameters): an ``Infante``, or a ``DoPan`` in 3-D
-    #: (the FSMC's nominal model; the fuzzy controller's inertia scale for
+    #: (the FSMC's and the LOS autopilots' nominal model; the fuzzy controller's inertia scale for
     #: ``units = "acceleration"``); None for an open-loop 6-DOF scenario.
     model: _core.Infante | _core.DoPan | None
     #: The ocean current of a 2-D run (``[disturbance] kind = "current"`` or
@@ -362,6 +363,8 @@ def _controller3(data: Mapping[str, Any], path: _core.Path3, model: _core.DoPan)
     kwargs: dict[str, Any] = {k: v for k, v in ctrl.items() if k not in _NOT_PASSED_3D}
     varpi0 = data["initial"]["varpi"]
     try:
+        if ctrl["kind"] == "los":
+            return _core.Los3Controller(model, path, varpi0=varpi0, **kwargs)
         if ctrl["kind"] == "fuzzy":
             return _core.FuzzyController(path, config=ctrl["config"], varpi0=varpi0, model=model, **kwargs)
         return _core.FsmcController(model, path, config=ctrl["config"], varpi0=varpi0, **kwargs)

@@ -213,6 +213,14 @@ class Scenario:
         model = self._data["vehicle"]["model"]
         return 6 if model in schema.VEHICLES_6DOF else 3 if model == schema.VEHICLE_3D else 2
 
+    def controller_config(self) -> str | None:
+        """What configures a 3-D controller: ``controller.config`` of the fuzzy and FSMC
+        controllers, ``controller.guidance`` of the LOS controller; ``None`` in 2-D."""
+        if self.dimension != 3:
+            return None
+        ctrl = self._data["controller"]
+        return str(ctrl["guidance"] if ctrl["kind"] == "los" else ctrl["config"])
+
     @property
     def source(self) -> str | None:
         """File path or ``"bundled:<name>"`` the scenario was read from, else ``None``."""

@@ -73,6 +73,7 @@ _CONTROLLERS = PRESETS["controller"]
 _LS07 = _CONTROLLERS["ls07"]
 _ROBUST = _CONTROLLERS["robust"]
 _LOS = _CONTROLLERS["los"]
+_LOS3 = _CONTROLLERS["los3"]
 
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
@@ -758,13 +759,60 @@ def _controller3(kind: str, config: str) -> type[_Controller3]:
     )
 
 
-CONTROLLERS_3D: dict[str, type[_Controller3]] = {
-    f"{kind}/{config}": _controller3(kind, config) for kind, configs in CONFIGS_3D.items() for config in configs
+def _los3(key: str, doc: str) -> Any:
+    return _field(_LOS3[key], doc)
+
+
+class Los3Controller(_Controller):
+    """SPEC section 12: 3-D line-of-sight guidance (ALOS, Fossen & Aguiar 2024; ILOS in both
+    planes) at the virtual target of SPEC section 8, with feedback-linearising pitch and yaw PIDs
+    and a surge law on the controller's nominal model (SPEC section 7 rows); the integrals do not
+    advance while their torque saturates. Defaults: ``auv_core::control::Los3Config::DEFAULT``."""
+
+    what = " for the 3-D LOS controller"
+    kind: Literal["los"]
+    guidance: choice("alos", "ilos") = _los3("guidance", "the 3-D LOS law (PLOS is 2-D only)")
+    lookahead_h: Number = _los3("lookahead_h", "horizontal lookahead Delta_h, m (about 3 Do & Pan lengths)")
+    lookahead_v: Number = _los3("lookahead_v", "vertical lookahead Delta_v, m")
+    gamma_h: Number = _los3("gamma_h", "ALOS adaptation gain gamma_h of beta-hat_c, 1/(m s)")
+    gamma_v: Number = _los3("gamma_v", "ALOS adaptation gain gamma_v of alpha-hat_c, 1/(m s)")
+    kappa_h: Number = _los3("kappa_h", "ILOS integral gain kappa_h (horizontal)")
+    kappa_v: Number = _los3("kappa_v", "ILOS integral gain kappa_v (vertical)")
+    projection_bound: Number = _los3(
+        "projection_bound", "ALOS projection bound M on abs(beta-hat_c), abs(alpha-hat_c), rad, in (0, pi/2) (20 deg, MSS)"
+    )
+    projection_margin: Number = _los3("projection_margin", "margin epsilon of the projection (M-hat = M + epsilon), rad")
+    k_psi: Number = _los3("k_psi", "yaw autopilot heading gain, 1/s^2")
+    k_r: Number = _los3("k_r", "yaw autopilot yaw-rate gain, 1/s")
+    k_i_psi: Number = _los3("k_i_psi", "yaw autopilot integral gain, 1/s^3 (>= 0)")
+    k_theta: Number = _los3("k_theta", "pitch autopilot pitch gain, 1/s^2")
+    k_q: Number = _los3("k_q", "pitch autopilot pitch-rate gain, 1/s")
+    k_i_theta: Number = _los3("k_i_theta", "pitch autopilot integral gain, 1/s^3 (>= 0)")
+    u_d: Number = _los3("u_d", "desired surge speed, m/s (Z21)")
+    k_u: Number = _los3("k_u", "surge-speed error gain, 1/s")
+    k_s: Number = _los3("k_s", "virtual-target gain, 1/s (Z21's k1, SPEC section 8)")
+    rate_filter: Number = _los3(
+        "rate_filter", "time constant of the filtered derivatives r_d-dot, q_d-dot, s (0: difference)"
+    )
+    model: DoPanModel = Field(default_factory=DoPanModel, description="the controller's own (nominal) model")  # type: ignore[valid-type]
+    model_error: DoPanModelError = Field(  # type: ignore[valid-type]
+        default_factory=DoPanModelError, description="relative errors of the plant's parameters"
+    )
+
+
+#: The key of the 3-D LOS controller in :data:`CONTROLLERS_3D` (``kind/config`` with no
+#: config; its tag differs from the 2-D LOS controller's, ``"=controller:los"``).
+LOS_3D = "los/"
+CONTROLLERS_3D: dict[str, type[_Controller]] = {
+    **{f"{kind}/{config}": _controller3(kind, config) for kind, configs in CONFIGS_3D.items() for config in configs},
+    LOS_3D: Los3Controller,
 }
-KINDS_3D = ("fuzzy", "fsmc")
+KINDS_3D = ("fuzzy", "fsmc", "los")
 
 
 def _config_tag(value: Mapping[str, Any], kind: str) -> str | None:
+    if kind == "los":  # no config: one model
+        return LOS_3D
     config = value.get("config", DEFAULT_CONFIG_3D)
     key = f"{kind}/{config}"
     return key if key in CONTROLLERS_3D else None
@@ -792,7 +840,7 @@ Controller2 = tagged(
     default="dynamic",
     elsewhere=lambda k: (
         f"a 3-D controller (Z21), for vehicle.model = 'do_pan'; the 2-D controllers are {_kinds(CONTROLLERS_2D)}"
-        if k in KINDS_3D
+        if k in KINDS_3D and k not in CONTROLLERS_2D
         else None
     ),
 )
@@ -804,7 +852,7 @@ Controller3 = tagged(
     elsewhere=lambda k: (
         f"a 2-D controller, but vehicle.model = 'do_pan' is the 3-D vehicle; the 3-D controllers are "
         f"{', '.join(repr(k) for k in KINDS_3D)}"
-        if k in CONTROLLERS_2D
+        if k in CONTROLLERS_2D and k not in KINDS_3D
         else None
     ),
     tag=_config_tag,

@@ -203,7 +203,7 @@ class Comparison:
             row: dict[str, Any] = {
                 "run": label,
                 "controller": sc["controller.kind"] if sc is not None else None,
-                "config": sc["controller.config"] if sc is not None else None,
+                "config": sc.controller_config() if sc is not None else None,
                 "dt": sc["simulation.dt"] if sc is not None else None,
                 "status": result.status,
             }

@@ -1,45 +1,71 @@
-"""The comparison table of ``docs/controllers/los.md`` is what its command
-prints: every row must be a row of the ``metrics.md`` that ``auvpath compare``
+"""The comparison tables of ``docs/controllers/los.md`` are what their commands
+print: every row must be a row of the ``metrics.md`` that ``auvpath compare``
 writes, character for character (so every number at the precision shown);
-the README's sentence about the same runs states their numbers at the
-precision it writes them."""
+the README's sentences about the same runs state their numbers at the
+precision they write them, and the page's prose its claims about the 3-D runs."""
 
 from __future__ import annotations
 
 import json
+import math
 import re
 import shlex
 from pathlib import Path
 
 import pytest
+from auvpath import load_scenario
 from auvpath.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 TEXT = (ROOT / "docs" / "controllers" / "los.md").read_text(encoding="utf-8")
 README = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
-TABLES = re.findall(r"^`auvpath (compare [^`]+)`\n\n((?:\|.*\n)+)", TEXT, flags=re.MULTILINE)
+#: (command, the tables right after it: table rows and blank lines).
+TABLES = re.findall(r"^`auvpath (compare [^`]+)`\n\n((?:(?:\|.*)?\n)+)", TEXT, flags=re.MULTILINE)
+LINE_2D, Z21_3D = 0, 1
 
 
-@pytest.fixture(scope="module")
-def output(tmp_path_factory):
-    out = tmp_path_factory.mktemp("los")
-    assert main([*shlex.split(TABLES[0][0]), "--out", str(out)]) == 0
+def _run(index: int, tmp_path_factory) -> tuple[list[str], dict]:
+    out = tmp_path_factory.mktemp(f"los{index}")
+    assert main([*shlex.split(TABLES[index][0]), "--out", str(out)]) == 0
     return (out / "metrics.md").read_text(encoding="utf-8").splitlines(), json.loads(
         (out / "metrics.json").read_text(encoding="utf-8")
     )
 
 
-def test_the_page_has_its_table():
-    assert len(TABLES) == 1
+@pytest.fixture(scope="module")
+def output(tmp_path_factory):
+    return _run(LINE_2D, tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def output3(tmp_path_factory):
+    return _run(Z21_3D, tmp_path_factory)
+
+
+def _rows(block: str) -> list[str]:
+    return [line for line in block.splitlines() if line.startswith("|")]
+
+
+def test_the_page_has_its_tables():
+    assert len(TABLES) == 2
+    assert "line_current_plos" in TABLES[LINE_2D][0] and "z21_case1_current_alos" in TABLES[Z21_3D][0]
 
 
 def test_docs_table_is_the_commands_output(output):
     written, _ = output
-    lines = TABLES[0][1].strip().splitlines()
+    lines = _rows(TABLES[LINE_2D][1])
     assert lines[0] in written, "header"
     assert len(lines) == 7
     for row in lines[2:]:
-        assert row in written, f"docs row not in the output of `auvpath {TABLES[0][0]}`:\n{row}"
+        assert row in written, f"docs row not in the output of `auvpath {TABLES[LINE_2D][0]}`:\n{row}"
+
+
+def test_3d_docs_tables_are_the_commands_output(output3):
+    written, _ = output3
+    lines = _rows(TABLES[Z21_3D][1])
+    assert len(lines) == 12, "the performance table and the table under a current, 4 runs each"
+    for row in lines:
+        assert row in written, f"docs row not in the output of `auvpath {TABLES[Z21_3D][0]}`:\n{row}"
 
 
 def test_readme_numbers_are_the_runs(output):
@@ -50,3 +76,30 @@ def test_readme_numbers_are_the_runs(output):
     for run in ("line_current_ilos", "line_current_alos", "line_current_dynamic_ground"):
         assert abs(rows[run]["steady_y1"]) <= 0.01
     assert "ILOS and ALOS end within 1 cm of the line" in README
+
+
+def test_3d_claims_are_the_runs(output3):
+    _, metrics = output3
+    rows = {row["run"]: row for row in metrics["runs"]}
+    alos1, fuzzy1 = rows["z21_case1_current_alos"], rows["z21_case1_current_fuzzy"]
+    alos2, fuzzy2 = rows["z21_case2_current_alos"], rows["z21_case2_current_fuzzy"]
+    assert f"β̂_c = {alos1['beta_hat']:.4g} rad against the crab angle {alos1['crab_beta']:.4g} rad" in README
+    assert f"ALOS keeps {alos2['rms_cross_track']:.4g} m RMS" in README
+    assert f"the fuzzy controller keeps {fuzzy2['rms_cross_track']:.4g} m" in README
+    # "steady offset below 3 mm" (README and page), fuzzy "below 1 cm", β̂_c within 0.1 %.
+    for row in (alos1, fuzzy1):
+        assert abs(row["steady_ye"]) < 3e-3 and abs(row["steady_ze"]) < 3e-3
+    for row in (fuzzy1, fuzzy2):
+        assert abs(row["steady_ye"]) < 0.01 and abs(row["steady_ze"]) < 0.01
+    assert abs(alos1["beta_hat"] / alos1["crab_beta"] - 1.0) < 1e-3
+    # "6 to 41 times ALOS's total variation of each command".
+    for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2)):
+        for channel in ("tau_u", "tau_q", "tau_r"):
+            assert 6.0 <= fuzzy[f"tv_{channel}"] / alos[f"tv_{channel}"] <= 41.0
+    # The helix: "RMS cross-track error of 0.75 m (mean y_e 0.16 m)", one turn of the path in ≈ 126 s.
+    assert round(alos2["rms_cross_track"], 2) == 0.75 and round(alos2["steady_ye"], 2) == 0.16
+    assert "an RMS cross-track error of 0.75 m remains (mean y_e 0.16 m)" in " ".join(TEXT.split())
+    helix = load_scenario("z21_case2_current_alos")["path"]
+    speed = math.hypot(helix["radius"] * helix["c"], helix["dz"])
+    period = 2.0 * math.pi / (helix["c"] * 4.0 / speed)
+    assert round(period) == 126

@@ -93,3 +93,47 @@ def test_overriding_the_kind_of_a_bundled_3d_scenario():
     sc = load_scenario("z21_case1_a_practical", **{"controller.kind": "los"})
     assert sc["controller.kind"] == "los" and "config" not in sc["controller"]
     assert sc["controller.u_d"] == 4.0
+
+
+def test_metrics_3d_current_definitions():
+    """steady_*, crab_* are means over the last 20 %; the estimates are the final ones
+    (ILOS: the angles its integrators supply)."""
+    n = 101
+    t = np.arange(n, dtype=float)
+    arrays = {name: np.zeros(n) for name in _core.COLUMNS_3D}
+    arrays.update(t=t, u=np.full(n, 4.0), u_d=np.full(n, 4.0), vt=np.full(n, 4.0))
+    arrays["ye"] = np.where(t >= 80.0, 0.2, 5.0)
+    arrays["beta"] = np.where(t >= 80.0, 0.07, 1.0)
+    arrays["y_int"] = np.linspace(0.0, 3.0, n)
+    arrays["z_int"] = np.linspace(0.0, -1.0, n)
+    from auvpath import Result
+
+    sc = Scenario(_scenario({"guidance": "ilos"}))
+    m = Result(arrays, scenario=sc).metrics()
+    assert m["steady_ye"] == pytest.approx(0.2) and m["crab_beta"] == pytest.approx(0.07)
+    assert m["steady_ze"] == 0.0 and m["crab_alpha"] == 0.0
+    assert m["beta_hat"] == pytest.approx(math.atan(0.3 * 3.0 / 15.0))
+    assert m["alpha_hat"] == pytest.approx(math.atan(-0.3 / 15.0))
+    fuzzy = Result(arrays, scenario=load_scenario("z21_case1_a_practical")).metrics()
+    assert fuzzy["beta_hat"] is None and fuzzy["alpha_hat"] is None
+
+
+def test_the_current_table_only_under_a_current():
+    import auvpath
+
+    short = {"simulation.duration": 5.0}
+    still = auvpath.compare("z21_case1_a_practical", **short).to_markdown()
+    assert "Under a current" not in still
+    cmp = auvpath.compare(["z21_case1_current_alos", "z21_case1_current_fuzzy"], **short)
+    assert "## Under a current" in cmp.to_markdown()
+    assert [row["config"] for row in cmp.table()] == ["alos", "practical"]
+
+
+def test_figures_of_a_los_run(tmp_path):
+    from auvpath.plots import save_figures
+
+    res = simulate("z21_case1_current_alos", **{"simulation.duration": 5.0})
+    names = {p.stem for p in save_figures(res, tmp_path, dpi=30)}
+    assert "los" in names and "adaptive" not in names
+    fuzzy = simulate("z21_case1_current_fuzzy", **{"simulation.duration": 1.0})
+    assert "adaptive" in {p.stem for p in save_figures(fuzzy, tmp_path / "f", dpi=30)}

@@ -19,6 +19,8 @@ PRACTICAL = [*CASE1, "z21_case2_practical"]
 OTHER_FUZZY = ["z21_case2_practical_si", "z21_case2_mismatched_practical"]
 PAPER = ["z21_case1_a_paper", "z21_case2_paper"]
 FSMC = ["z21_case1_a_fsmc", "z21_case2_fsmc"]
+#: Issue 9: the Z21 cases in an ocean current, fuzzy against 3-D ALOS (tests/test_los3.py, test_docs_los.py).
+CURRENT = [f"z21_case{c}_current_{k}" for c in (1, 2) for k in ("fuzzy", "alos")]
 BUNDLED_3D = sorted(n for n in auvpath.bundled_scenarios() if n.startswith("z21_"))
 LIMITS = ("tau_u_max", "tau_q_max", "tau_r_max")
 CHANNELS = ("tau_u", "tau_q", "tau_r")
@@ -40,7 +42,7 @@ def run(name: str, dt: float | None = None) -> Result:
 
 
 def test_bundled_3d_set():
-    assert set(BUNDLED_3D) == {*PRACTICAL, *OTHER_FUZZY, *PAPER, *FSMC}
+    assert set(BUNDLED_3D) == {*PRACTICAL, *OTHER_FUZZY, *PAPER, *FSMC, *CURRENT}
     for name in BUNDLED_3D:
         assert load_scenario(name).dimension == 3
     assert load_scenario("ls07_fig3_6").dimension == 2
@@ -58,7 +60,8 @@ def test_every_3d_scenario_loads_round_trips_and_runs(name):
         return
     assert result.ok, result.message
     assert len(result) == round(sc["simulation.duration"] / sc["simulation.dt"]) + 1
-    assert set(result.arrays) >= {*_core.COLUMNS_3D, "D_hat" if sc["controller.kind"] == "fuzzy" else "rho"}
+    own = {"fuzzy": {"D_hat"}, "fsmc": {"rho"}, "los": {"psi_d", "theta_d", "beta_hat", "alpha_hat"}}
+    assert set(result.arrays) >= {*_core.COLUMNS_3D, *own[sc["controller.kind"]]}
 
 
 def test_case_set_ups():

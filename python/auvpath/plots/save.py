@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import matplotlib.pyplot as plt
 
 from auvpath.plots.six_dof import FIGURES_6DOF
-from auvpath.plots.three_d import FIGURES_3D
+from auvpath.plots.three_d import figures3d
 from auvpath.plots.two_d import ESTIMATE_FIGURES, FIGURES, _has_estimates
 
 if TYPE_CHECKING:
@@ -22,8 +22,8 @@ def save_figures(result: Result, out_dir: str | os.PathLike[str], *, dpi: int = 
 
     2-D runs: trajectory, errors, heading, velocities, controls, and p_hat,
     q_hat, d_hat when the run has them (robust controller). 3-D runs
-    (:data:`FIGURES_3D`): trajectory3d, projections, errors3d, velocities,
-    controls, adaptive. 6-DOF runs (:data:`FIGURES_6DOF`): track, velocities,
+    (:func:`~auvpath.plots.three_d.figures3d`): trajectory3d, projections, errors3d, velocities,
+    controls, and adaptive (fuzzy, FSMC) or los (LOS controller). 6-DOF runs (:data:`FIGURES_6DOF`): track, velocities,
     attitude, actuators."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -31,7 +31,7 @@ def save_figures(result: Result, out_dir: str | os.PathLike[str], *, dpi: int = 
     if result.dimension == 6:
         figures = dict(FIGURES_6DOF)
     elif result.dimension == 3:
-        figures = dict(FIGURES_3D)
+        figures = figures3d(result)
     else:
         figures = dict(FIGURES)
         if _has_estimates(result):

@@ -285,6 +285,58 @@ def plot_adaptive(result: Result, ax: Any = None) -> Figure:
     return axes[0].figure  # type: ignore[return-value]
 
 
+def plot_los3d(result: Result, ax: _AxesArg = None) -> Figure:
+    """The 3-D LOS controller's references and estimates: psi with psi_d, theta
+    with theta_d, and the estimates against the crab angles they estimate — ALOS:
+    beta-hat_c with beta, alpha-hat_c with alpha (the flow angles of SPEC section 8
+    from the over-ground state); ILOS: y_int, z_int (four panels; given fewer
+    Axes, the first ones)."""
+    _require_3d(result, "plot_los3d")
+    a = result.arrays
+    if "psi_d" not in a or "theta_d" not in a:
+        raise ValueError("plot_los3d: not a run of the 3-D LOS controller (no psi_d, theta_d)")
+    axes = _axes(ax, 4, height=2.3)
+    t = result.t
+    alos = "beta_hat" in a
+    panels = [
+        ((("psi", "ψ", "tab:blue", "-"), ("psi_d", "ψ_d (LOS)", "k", "--")), "ψ [rad]"),
+        ((("theta", "θ", "tab:blue", "-"), ("theta_d", "θ_d (LOS)", "k", "--")), "θ [rad]"),
+    ]
+    if alos:
+        panels += [
+            ((("beta", "β (crab angle, from the state)", "tab:blue", "-"), ("beta_hat", "β̂_c", "k", "--")), "β [rad]"),
+            ((("alpha", "α (from the state)", "tab:blue", "-"), ("alpha_hat", "α̂_c", "k", "--")), "α [rad]"),
+        ]
+    else:
+        panels += [
+            ((("y_int", "y_int (ILOS)", "tab:blue", "-"),), "y_int [m]"),
+            ((("z_int", "z_int (ILOS)", "tab:blue", "-"),), "z_int [m]"),
+        ]
+    series = dict(a)
+    if len(result):  # psi is continuous, psi_d wraps with psi_p: draw psi_d on psi's branch
+        psi_d = np.unwrap(a["psi_d"])
+        series["psi_d"] = psi_d + 2.0 * np.pi * np.round((a["psi"][0] - psi_d[0]) / (2.0 * np.pi))
+    for i, (axis, (lines, ylabel)) in enumerate(zip(axes, panels, strict=False)):
+        _mark_sudden(axis, result)
+        for name, label, color, style in lines:
+            axis.plot(t, series[name], color=color, ls=style, lw=1.0 if style == "--" else 1.4, label=label)
+        title = _title(result, "LOS references and estimates") if i == 0 else None
+        _finish(axis, ylabel, title, xlabel="t [s]" if i == len(axes) - 1 else None)
+    return axes[0].figure  # type: ignore[return-value]
+
+
+def figures3d(result: Result) -> dict[str, Callable[[Result], Figure]]:
+    """The figures of a 3-D run: :data:`FIGURES_3D`, ``adaptive`` only when the run has
+    adaptive histories (fuzzy, FSMC), and ``los`` (:func:`plot_los3d`) for the LOS controller."""
+    figures = dict(FIGURES_3D)
+    a = result.arrays
+    if "g_hat" not in a and "rho" not in a:
+        del figures["adaptive"]
+    if "psi_d" in a:
+        figures["los"] = plot_los3d
+    return figures
+
+
 def plot_all3d(result: Result) -> Figure:
     """One figure with the 3-D plots: trajectory, projections, errors, u, q, r
     with their virtual inputs, and the three forces/moments."""

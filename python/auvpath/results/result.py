@@ -522,6 +522,20 @@ class Result:
                 values (chattering), and ``tv_tau_*_applied`` of the applied ones.
             ``min_vt`` (m/s), ``vt_positive``
                 Smallest total speed and whether it is > 0.
+            ``steady_ye``, ``steady_ze`` (m)
+                Mean of ye, ze over the last 20 % of the run
+                (``t >= t_0 + 0.8 (t_end - t_0)``): the steady offsets (a current's).
+            ``crab_beta``, ``crab_alpha`` (rad)
+                Mean of the flow angles beta, alpha of SPEC section 8 over the same
+                samples. The 3-D states are over ground, so once the vehicle holds a
+                straight line these are its horizontal and vertical crab angles
+                psi_p - psi and theta - theta_p (in a constant current, those the
+                current forces).
+            ``beta_hat``, ``alpha_hat`` (rad)
+                The 3-D LOS controller's final estimates of them: ``beta_hat``,
+                ``alpha_hat`` (ALOS); ``atan(kappa_h y_int / lookahead_h)``,
+                ``atan(kappa_v z_int / lookahead_v)`` (ILOS, the angles its
+                integrators supply at y_e = z_e = 0); ``None`` otherwise.
             ``status``, ``samples``
                 The run's status and number of samples.
 
@@ -583,7 +597,25 @@ class Result:
         min_vt = float(np.min(a["vt"])) if n else None
         out["min_vt"] = min_vt
         out["vt_positive"] = min_vt is not None and min_vt > 0
+        steady = t >= t[0] + 0.8 * (t[-1] - t[0]) if n else None
+        for key, name in (("steady_ye", "ye"), ("steady_ze", "ze"), ("crab_beta", "beta"), ("crab_alpha", "alpha")):
+            out[key] = float(np.mean(a[name][steady])) if steady is not None else None
+        out["beta_hat"], out["alpha_hat"] = self._crab_estimates()
         return out
+
+    def _crab_estimates(self) -> tuple[float | None, float | None]:
+        """The final crab-angle estimates of a 3-D LOS run (see :meth:`metrics_3d`)."""
+        a = self._arrays
+        if not len(self):
+            return None, None
+        if "beta_hat" in a and "alpha_hat" in a:
+            return float(a["beta_hat"][-1]), float(a["alpha_hat"][-1])
+        sc = self.scenario
+        if "y_int" in a and "z_int" in a and sc is not None and sc["controller.kind"] == "los":
+            horizontal = np.arctan(sc["controller.kappa_h"] * a["y_int"][-1] / sc["controller.lookahead_h"])
+            vertical = np.arctan(sc["controller.kappa_v"] * a["z_int"][-1] / sc["controller.lookahead_v"])
+            return float(horizontal), float(vertical)
+        return None, None
 
     def _sudden_disturbance(self) -> bool:
         sc = self.scenario

@@ -37,7 +37,7 @@ from auvpath.sim import simulate
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["COLUMNS", "COLUMNS_3D", "QUANTITIES", "QUANTITIES_3D", "Comparison", "compare"]
+__all__ = ["COLUMNS", "COLUMNS_3D", "COLUMNS_3D_CURRENT", "QUANTITIES", "QUANTITIES_3D", "Comparison", "compare"]
 
 #: Columns of :meth:`Comparison.table` besides the estimate errors:
 #: key -> (Markdown header, number format). Definitions in :meth:`Result.metrics`.
@@ -103,6 +103,21 @@ COLUMNS_3D: dict[str, tuple[str, str]] = {
     "tv_tau_r": ("TV τ_r [N·m]", ".4g"),
 }
 _FROM_METRICS_3D = {"rms_cross_track": "rms_cross_track_last_40"}
+#: The second 3-D table, written when a run is in an ocean current: the steady
+#: offsets, the crab angles against the LOS estimates, and the peak commands.
+#: Definitions in :meth:`Result.metrics_3d` (same keys).
+COLUMNS_3D_CURRENT: dict[str, tuple[str, str]] = {
+    "run": ("run", ""),
+    "steady_ye": ("mean y_e, last 20 % [m]", ".3e"),
+    "steady_ze": ("mean z_e, last 20 % [m]", ".3e"),
+    "crab_beta": ("crab angle β, last 20 % [rad]", ".5f"),
+    "beta_hat": ("estimate β̂_c [rad]", ".5f"),
+    "crab_alpha": ("crab angle α, last 20 % [rad]", ".2e"),
+    "alpha_hat": ("estimate α̂_c [rad]", ".2e"),
+    "peak_tau_u": ("peak abs(τ_u) [N]", ".4g"),
+    "peak_tau_q": ("peak abs(τ_q) [N·m]", ".4g"),
+    "peak_tau_r": ("peak abs(τ_r) [N·m]", ".4g"),
+}
 
 
 def _estimate_columns() -> list[str]:
@@ -174,7 +189,9 @@ class Comparison:
         without adaptation: of its model's constant value; see
         :meth:`Result.estimate_errors`). Values are plain Python types.
 
-        3-D runs: the keys of :data:`COLUMNS_3D` and ``message`` (no estimate errors)."""
+        3-D runs: the keys of :data:`COLUMNS_3D` and :data:`COLUMNS_3D_CURRENT`, ``current``
+        (whether the run is in an ocean current: then the Markdown has the second table)
+        and ``message`` (no estimate errors)."""
         if self.dimension == 3:
             return self._table3()
         rows = []
@@ -209,6 +226,9 @@ class Comparison:
             }
             for column in list(COLUMNS_3D)[5:]:
                 row[column] = metrics[_FROM_METRICS_3D.get(column, column)]
+            for column in list(COLUMNS_3D_CURRENT)[1:]:
+                row[column] = metrics[column]
+            row["current"] = sc is not None and sc["disturbance.kind"] in ("current", "current_series")
             row["message"] = result.message
             rows.append(row)
         return rows
@@ -230,6 +250,24 @@ class Comparison:
                 "limit (the applied value is clipped)."
             ),
         ]
+        if any(row["current"] for row in rows):
+            lines += [
+                "",
+                "## Under a current (steady state: the last 20 % of the run)",
+                "",
+                *_markdown_table(
+                    [header for header, _ in COLUMNS_3D_CURRENT.values()],
+                    rows,
+                    list(COLUMNS_3D_CURRENT),
+                    _format_metric_3d_current,
+                ),
+                "",
+                (
+                    "Crab angles: the flow angles β, α of SPEC §8 from the (over-ground) state, on a straight line "
+                    "ψ_p − ψ and θ − θ_p; estimates: the LOS controller's final β̂_c, α̂_c (ILOS: the angles "
+                    "atan(κ y_int/Δ), atan(κ z_int/Δ) its integrators supply)."
+                ),
+            ]
         failed = [row for row in rows if row["status"] != "ok"]
         if failed:
             lines += ["", "Failed runs (their metrics cover the samples before the failure):", ""]
@@ -341,6 +379,7 @@ def _formatter(columns: Mapping[str, tuple[str, str]]) -> Callable[[str, Any], s
 
 _format_metric = _formatter(COLUMNS)
 _format_metric_3d = _formatter(COLUMNS_3D)
+_format_metric_3d_current = _formatter(COLUMNS_3D_CURRENT)
 
 
 def _format_error(key: str, value: Any) -> str:

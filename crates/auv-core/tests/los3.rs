@@ -207,3 +207,127 @@ fn integrals_hold_while_their_torque_saturates() {
     let i = c.integrals();
     assert!(i[0] != 0.0 && i[1] != 0.0, "{i:?}");
 }
+
+/// Over the last 20 % of a Z21 Case 1 run in the 0.3 m/s cross current:
+/// mean y_e, z_e (m), RMS of sqrt(y_e² + z_e²) (m), mean flow angles β, α of
+/// SPEC §8 from the state (rad) and the final estimates.
+struct Steady {
+    ye: f64,
+    ze: f64,
+    rms: f64,
+    beta: f64,
+    alpha: f64,
+    est: [f64; 2],
+}
+
+fn case1_in_a_cross_current(cfg: Los3Config) -> Steady {
+    let plant = DoPanPlant::new(
+        DoPan::do_pan(),
+        Disturbance::Current {
+            velocity: [0.0, 0.3, 0.0],
+        },
+    )
+    .unwrap();
+    let path: Path3 = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0])
+        .unwrap()
+        .into();
+    let mut c = Los3::new(DoPan::do_pan(), path, cfg, 10.0).unwrap();
+    let sim = SimConfig::new(0.05, 300.0, 1).unwrap();
+    let x0 = State3::from([10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0]);
+    let (mut n, mut s) = (0usize, [0.0f64; 5]);
+    let mut est = [0.0; 2];
+    let out = run(&plant, &mut c, &x0, &sim, |k| {
+        if k.t >= 240.0 {
+            let g = &k.diagnostics.signals;
+            let (ye, ze) = (g.d_e[1], g.d_e[2]);
+            n += 1;
+            s[0] += ye;
+            s[1] += ze;
+            s[2] += ye * ye + ze * ze;
+            s[3] += g.beta;
+            s[4] += g.alpha;
+            est = k.diagnostics.estimates;
+        }
+    });
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let n = n as f64;
+    Steady {
+        ye: s[0] / n,
+        ze: s[1] / n,
+        rms: (s[2] / n).sqrt(),
+        beta: s[3] / n,
+        alpha: s[4] / n,
+        est,
+    }
+}
+
+/// Issue 9's 3-D number with its negative controls. On the Z21 Case 1 line in
+/// a 0.3 m/s current across it, ALOS holds the line (steady cross-track
+/// ≤ 5 cm) with β̂_c within 5 % of the horizontal crab angle β and α̂_c within
+/// 0.01 rad of the vertical one α (SPEC §8's flow angles of the
+/// ground-referenced state: ψ_p − ψ and θ − θ_p once on the line). Without
+/// adaptation (γ → 0) the current leaves the offset Δ_h tan β that the LOS
+/// angle must then supply; with the projection bound below the crab angle the
+/// estimate stops between M and M̂ and an offset Δ_h tan(β − β̂_c) remains.
+#[test]
+fn alos_3d_cross_current_number_and_negative_controls() {
+    let d = Los3Config::DEFAULT;
+    let ok = case1_in_a_cross_current(d);
+    eprintln!(
+        "3-D ALOS, Z21 Case 1, 0.3 m/s across, 240-300 s: mean y_e {:.2e} m, mean z_e {:.2e} m, RMS cross-track {:.2e} m; beta_hat {:.5} vs beta {:.5} ({:+.2e} rel.), alpha_hat {:.2e} vs alpha {:.2e} rad",
+        ok.ye, ok.ze, ok.rms, ok.est[0], ok.beta, ok.est[0] / ok.beta - 1.0, ok.est[1], ok.alpha
+    );
+    assert!(ok.rms <= 0.05 && ok.ye.abs() <= 0.05 && ok.ze.abs() <= 0.05);
+    assert!((ok.est[0] / ok.beta - 1.0).abs() <= 0.05);
+    assert!((ok.est[1] - ok.alpha).abs() <= 0.01);
+    // The current is felt: the crab angle is asin(0.3/4) within 1 % (the surge
+    // speed over ground along the line is then ≈ u_d).
+    assert!(
+        (ok.beta / (0.3f64 / 4.0).asin() - 1.0).abs() <= 0.01,
+        "{}",
+        ok.beta
+    );
+
+    // γ → 0: β̂_c stays ≈ 0 and the steady offset is Δ_h tan β (within 5 %).
+    let frozen = case1_in_a_cross_current(Los3Config {
+        gamma_h: 1e-12,
+        gamma_v: 1e-12,
+        ..d
+    });
+    let want = d.lookahead_h * frozen.beta.tan();
+    eprintln!(
+        "  gamma -> 0: mean y_e {:.4} m (Delta_h tan beta = {want:.4} m), beta_hat {:.1e}",
+        frozen.ye, frozen.est[0]
+    );
+    assert!(frozen.est[0].abs() < 1e-6);
+    assert!(
+        (frozen.ye / want - 1.0).abs() <= 0.05,
+        "{} vs {want}",
+        frozen.ye
+    );
+    assert!(
+        frozen.rms > 1.0,
+        "the 5 cm bound must fail without adaptation"
+    );
+
+    // M = 0.02 rad < β ≈ 0.075 rad: β̂_c stops in (M, M + ε], the offset is
+    // Δ_h tan(β − β̂_c) and the 5 % criterion fails.
+    let bound = case1_in_a_cross_current(Los3Config {
+        projection_bound: 0.02,
+        ..d
+    });
+    let want = d.lookahead_h * (bound.beta - bound.est[0]).tan();
+    eprintln!(
+        "  M = 0.02 rad: beta_hat {:.5} (M + eps = {:.5}), mean y_e {:.4} m (Delta_h tan(beta - beta_hat) = {want:.4} m)",
+        bound.est[0],
+        0.02 + d.projection_margin,
+        bound.ye
+    );
+    assert!(bound.est[0] > 0.02 && bound.est[0] <= 0.02 + d.projection_margin);
+    assert!(
+        (bound.ye / want - 1.0).abs() <= 0.05,
+        "{} vs {want}",
+        bound.ye
+    );
+    assert!(bound.rms > 0.05 && (bound.est[0] / bound.beta - 1.0).abs() > 0.05);
+}

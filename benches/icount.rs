@@ -8,7 +8,11 @@
 //!   criterion benches);
 //! - `dynamic_f32`: the same in f32;
 //! - `robust`: one robust (LJ08) tick on the Table I path, f64;
-//! - `fuzzy`: one adaptive-fuzzy 3-D tick on the Z21 helix, f64.
+//! - `fuzzy`: one adaptive-fuzzy 3-D tick on the Z21 helix, f64;
+//! - `los_alos`: one 2-D ALOS tick (guidance + yaw/surge autopilots) on the
+//!   Table I path, f64 (`tick/los_alos` of the criterion benches);
+//! - `los3_alos`: one 3-D ALOS tick (guidance + pitch/yaw/surge autopilots)
+//!   on the Z21 helix, f64 (`tick3d/los3_alos`).
 //!
 //! Each iteration starts from the same state (the target parameter and the
 //! adaptive states are restored), so every iteration does the same work and
@@ -16,7 +20,8 @@
 //! divided by `n` is the cost of one iteration, set-up and exit cancelled.
 
 use auv_core::control::{
-    AdaptiveFuzzy, Backstepping, Controller, FuzzyConfig, Gains2, Robust, RobustConfig,
+    AdaptiveFuzzy, Backstepping, Controller, FuzzyConfig, Gains2, Los, Los3, Los3Config, LosConfig,
+    Robust, RobustConfig,
 };
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Infante, Plant};
 use auv_core::path::{Helix, Path2, Path3, Polynomial};
@@ -102,9 +107,47 @@ fn fuzzy(n: usize) -> f64 {
     acc
 }
 
+fn los_alos(n: usize) -> f64 {
+    let (plant, ctrl, x) = ls07_after_5s::<f64>();
+    let start = Los::new(
+        plant,
+        Path2::from(Polynomial::table_i()),
+        LosConfig::DEFAULT,
+        ctrl.mu(),
+    )
+    .unwrap();
+    let mut c = start.clone();
+    let mut acc = 0.0;
+    for _ in 0..n {
+        c.clone_from(&start);
+        let (f, _) = c.step(black_box(&x), black_box(0.01)).unwrap();
+        acc += black_box(f).gamma;
+    }
+    acc
+}
+
+fn los3_alos(n: usize) -> f64 {
+    let veh = DoPan::do_pan();
+    let plant = DoPanPlant::new(veh, Disturbance::Z21 { sudden: true }).unwrap();
+    let helix: Path3 = Helix::z21_case2().into();
+    let mut start = Los3::new(veh, helix, Los3Config::DEFAULT, 0.0).unwrap();
+    let mut x =
+        SVector::<f64, 10>::from([90.0, -5.0, 45.0, -0.785, 2.356, 3.0, 0.0, 0.0, 0.0, 0.0]);
+    let cfg = SimConfig::new(0.05, 20.0, 1).unwrap();
+    run(&plant, &mut start, &x.clone(), &cfg, |s| x = *s.state);
+    let mut c = start.clone();
+    let mut acc = 0.0;
+    for _ in 0..n {
+        c.clone_from(&start);
+        let (f, _) = c.step(black_box(&x), black_box(0.05)).unwrap();
+        acc += black_box(f).tau_r;
+    }
+    acc
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: icount dynamic|dynamic_f32|robust|fuzzy N";
+    let usage = "usage: icount dynamic|dynamic_f32|robust|fuzzy|los_alos|los3_alos N";
     let (case, n) = match args.as_slice() {
         [_, case, n] => (case.as_str(), n.parse::<usize>().expect(usage)),
         _ => {
@@ -117,6 +160,8 @@ fn main() {
         "dynamic_f32" => dynamic::<f32>(n) as f64,
         "robust" => robust(n),
         "fuzzy" => fuzzy(n),
+        "los_alos" => los_alos(n),
+        "los3_alos" => los3_alos(n),
         _ => {
             eprintln!("{usage}");
             std::process::exit(2);

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from auvpath import Scenario, load_scenario, simulate
@@ -95,6 +97,18 @@ def test_ground_velocity_removes_the_dynamic_controllers_offset():
     assert kin.ok and abs(np.mean(kin.y1[tail])) <= 0.01
 
 
-def test_ground_velocity_is_not_offered_for_the_robust_controller():
-    rejects({"path": LINE, "controller": {"kind": "robust", "velocity": "ground"}}, "controller.velocity", "water")
+def test_ground_velocity_removes_the_robust_controllers_offset():
+    """The same line with the robust controller (exact model, default switching
+    and adaptation): offset with the water velocity (0.679 m, crates/auv-core/
+    tests/ground_robust.rs), <= 1 cm with the ground velocity."""
+    water = _cross({"kind": "robust"})
+    ground = _cross({"kind": "robust", "velocity": "ground"})
+    tail = water.t >= 320.0
+    assert np.mean(water.y1[tail]) > 0.1
+    assert abs(np.mean(ground.y1[tail])) <= 0.01
+    page = " ".join((Path(__file__).resolve().parents[1] / "docs" / "currents.md").read_text(encoding="utf-8").split())
+    assert f"steady offset of {np.mean(water.y1[tail]):.3f} m with the water velocity" in page
+
+
+def test_velocity_choices_are_checked():
     rejects({"path": LINE, "controller": {"kind": "dynamic", "velocity": "bottom"}}, "controller.velocity")

@@ -268,28 +268,3 @@ def test_docs_limits_table():
     free = auvpath.simulate("lj08_fig7_14_robust")
     assert f"commands Γ up to {np.abs(free.Gamma).max() / 1000:.0f} kN m" in text
 
-
-@pytest.mark.parametrize(
-    ("name", "overrides", "key"),
-    [
-        ("line_current_alos", {"sensors": {"dropout": 0.1}}, "controller.kind"),
-        ("line_current_ilos", {"vehicle": {"F_max": 500.0}}, "controller.kind"),
-        ("line_current_dynamic_water", {"faults": {"timeout": 2.0}}, "disturbance.kind"),
-        ("line_current_dynamic_ground", {"vehicle": {"Gamma_max": 200.0}}, "disturbance.kind"),
-    ],
-)
-def test_the_realistic_loop_rejects_los_and_currents(name, overrides, key):
-    # The realistic loop runs the Lapierre laws in still water: never a LOS
-    # controller or a current silently dropped.
-    rejects_override(name, overrides, key, "realistic")
-
-
-def test_the_realistic_bindings_reject_a_current():
-    b = auvpath.load_scenario("line_current_dynamic_water").build()
-    with pytest.raises(auvpath.ConfigError) as e:
-        _core.simulate_2d(b.plant, b.controller, b.initial, 0.05, 1.0, current=b.current, sensors=([0.0] * 6, 0, 0.1))
-    assert e.value.key == "current"
-    los = auvpath.load_scenario("line_current_alos").build()
-    with pytest.raises(auvpath.ConfigError) as e:
-        _core.simulate_2d(los.plant, los.controller, los.initial, 0.05, 1.0, limits=[500.0, 200.0, math.inf, math.inf])
-    assert e.value.key == "controller.kind"

@@ -289,7 +289,9 @@ class RobustController:
     three) limit the switching; ``p_bounds`` (7 x [lo, hi]) and ``d_bounds``
     (3 x [lo, hi]), given together, project the estimates; ``anti_windup``
     (default on) freezes the estimates of a saturated input (when the loop
-    reports the applied command, e.g. ``simulate_2d(limits=...)``).
+    reports the applied command, e.g. ``simulate_2d(limits=...)``);
+    ``velocity`` "water" or "ground" (the kinematic layer's velocity, as for
+    the dynamic controller).
     """
 
     def __new__(
@@ -319,6 +321,7 @@ class RobustController:
         p_bounds: Sequence[Sequence[float]] | None = None,
         d_bounds: Sequence[Sequence[float]] | None = None,
         anti_windup: bool = True,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> tuple[float, float]: ...
     @property
@@ -399,8 +402,12 @@ def simulate_2d(
     ``F_applied``, ``Gamma_applied``, ``fault_status`` (0 ok, 1 hold, 2 stale,
     3 recovered), ``y1_measured`` (NaN where the law did not run) and
     ``faults`` (dict: ok, hold, stale, recovered, dropouts; robust: also
-    ``frozen``, ticks of adaptation undone for F, Gamma); its s1, y1, psi_e
-    are the true state's.
+    ``frozen``, ticks of adaptation undone for F, Gamma; LOS: ``frozen`` =
+    [0, ticks of integrator updates undone for Gamma]); its s1, y1, psi_e
+    are the true state's (psi_e of the ground velocity for a controller in
+    ground mode). A ``current`` applies in the realistic loop too (the plant
+    moves with it; the sensors report the water-relative u, v of a DVL in
+    water-track).
     """
 
 @final
@@ -418,7 +425,7 @@ class SupervisedController:
 
     def __new__(
         cls,
-        controller: KinematicController | DynamicController | RobustController,
+        controller: KinematicController | DynamicController | RobustController | LosController,
         *,
         timeout: float = ...,
         gap_limit: float = ...,
@@ -439,6 +446,9 @@ class SupervisedController:
     def p_hat(self) -> list[float] | None: ...
     @property
     def d_hat(self) -> list[float] | None: ...
+    @property
+    def los_state(self) -> tuple[float, float] | None:
+        """The LOS controller's (yaw integral, y_int or beta-hat); None for the others."""
 
 def simulate_batch_2d(
     plants: Sequence[Infante | InfanteRich],

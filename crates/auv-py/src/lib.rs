@@ -926,7 +926,7 @@ controller_class! {
         q1 = LJ08_Q_BOUNDS[0], q2 = LJ08_Q_BOUNDS[1], q3 = LJ08_Q_BOUNDS[2],
         lambda_p = DEFAULT_LAMBDA_P, lambda_d = DEFAULT_LAMBDA_D,
         variant = "paper", q3_rule = "derived", switching = true, dwell_time = 0.0,
-        hysteresis = None, p_bounds = None, d_bounds = None, anti_windup = true
+        hysteresis = None, p_bounds = None, d_bounds = None, anti_windup = true, velocity = "water"
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -955,11 +955,14 @@ controller_class! {
         p_bounds: Option<[[f64; 2]; 7]>,
         d_bounds: Option<[[f64; 2]; 3]>,
         anti_windup: bool,
+        velocity: &str,
     ) -> PyResult<Self> {
         let r = rebuild!(py, Self, (model, path), {
             u_d, k1, k2, k3, k4, k5, k_delta, psi_a, mu0, q1, q2, q3, lambda_p, lambda_d,
-            variant, q3_rule, switching, dwell_time, hysteresis, p_bounds, d_bounds, anti_windup
+            variant, q3_rule, switching, dwell_time, hysteresis, p_bounds, d_bounds, anti_windup,
+            velocity
         });
+        let velocity = parse_velocity(velocity)?;
         let g = Gains2 { u_d, k1, k2, k3, k4, k5, k_delta, psi_a };
         let mut cfg = RobustConfig::new(g, [q1, q2, q3], lambda_p, lambda_d);
         cfg.variant = parse_variant(variant)?;
@@ -985,7 +988,7 @@ controller_class! {
             }
         };
         Robust::new(model.inner, path.inner.clone(), cfg, mu0)
-            .map(|c| Self::wrap(c, r))
+            .map(|c| Self::wrap(c.with_velocity(velocity), r))
             .map_err(config_err)
     }
 
@@ -1523,24 +1526,21 @@ fn simulate_2d<'py>(
     let x0 = Vector6::from(initial);
     let current = current_arg(current.as_ref())?;
     if limits.is_some() || sensors.is_some() || faults.is_some() {
-        if current.is_some() {
-            return Err(ConfigError::new_err((
-                "current: the realistic loop (limits, sensors, faults) runs without an ocean current; a run in a current takes the plain loop",
-                "current",
-            )));
-        }
-        if controller.cast::<PyLos>().is_ok() {
-            return Err(ConfigError::new_err((
-                "controller.kind = \"los\": the realistic loop (limits, sensors, faults) supervises the Lapierre controllers (kinematic, dynamic, robust) only",
-                "controller.kind",
-            )));
-        }
         let plant = plant_arg(plant)?;
         let opts = realistic::Options::new(limits, sensors, faults, seed)?;
-        let (rec, extra, outcome, adaptive) =
-            realistic::simulate(py, plant, controller, &opts, x0, cfg)?;
+        let (rec, extra, outcome, adaptive, los) =
+            realistic::simulate(py, plant, controller, current, &opts, x0, cfg)?;
         let rows = rec.cols[0].len();
+        let [psi_d, r_d, estimate] = rec.los;
         let d = run_dict(py, &COLUMNS_2D, rec.cols, &outcome)?;
+        if let Some(g) = los {
+            d.set_item("psi_d", PyArray1::from_vec(py, psi_d))?;
+            d.set_item("r_d", PyArray1::from_vec(py, r_d))?;
+            if let Some(name) = los_estimate_name(g) {
+                d.set_item(name, PyArray1::from_vec(py, estimate))?;
+            }
+            d.set_item("frozen", vec![0, extra.los_frozen])?;
+        }
         d.set_item("psi_wraps", rec.psi_wraps)?;
         if adaptive {
             d.set_item("q_hat", matrix(py, rec.q_hat, rows, 3)?)?;

@@ -6,17 +6,19 @@
 
 use crate::{
     check_dt, config_err, forces2, reduce, run_err, type_name, ConfigError, Plant2, PyDynamic,
-    PyKinematic, PyRobust, Rebuild, Record2,
+    PyKinematic, PyLos, PyRobust, Rebuild, Record2,
 };
 use auv_core::control::{
-    Backstepping, Controller, Diagnostics2, FaultCounts, FaultPolicy, Kinematic, Robust, Status,
-    Supervisor,
+    Backstepping, Controller, Diagnostics2, FaultCounts, FaultPolicy, Kinematic, Los,
+    LosDiagnostics, Robust, Status, Supervisor,
 };
 use auv_core::guidance::errors2;
-use auv_core::model::{Forces2, KinematicCommand, KinematicInfante};
+use auv_core::model::{
+    ground_velocity_body, Current2, Forces2, InCurrent, KinematicCommand, KinematicInfante, Plant,
+};
 use auv_core::path::{Frame2, Path, Path2};
 use auv_core::realistic::{
-    run_realistic, ActuatorLimits2, Actuators, Ideal, Limited2, RealSample, SensorConfig, Sensors,
+    run_realistic, ActuatorLimits2, Ideal, Limited2, RealSample, SensorConfig, Sensors,
 };
 use auv_core::sim::{Outcome, SimConfig};
 use nalgebra::Vector6;
@@ -103,6 +105,30 @@ impl Target for Kinematic<Path2> {
         self.path()
     }
 }
+impl Target for Los<Path2> {
+    fn target(&self) -> f64 {
+        self.mu()
+    }
+    fn follow(&self) -> &Path2 {
+        self.path()
+    }
+}
+
+/// The diagnostics every 2-D controller reports (the LOS controller's
+/// carry them in `common`).
+pub(crate) trait Common2 {
+    fn common(&self) -> &Diagnostics2;
+}
+impl Common2 for Diagnostics2 {
+    fn common(&self) -> &Diagnostics2 {
+        self
+    }
+}
+impl Common2 for LosDiagnostics {
+    fn common(&self) -> &Diagnostics2 {
+        &self.common
+    }
+}
 
 /// What a realistic run records beside the columns of a plain one.
 pub(crate) struct Extra {
@@ -113,6 +139,8 @@ pub(crate) struct Extra {
     pub counts: FaultCounts,
     pub dropouts: u64,
     pub frozen: [u64; 2],
+    /// LOS: ticks whose integrator updates the anti-windup undid.
+    pub los_frozen: u64,
 }
 
 impl Extra {
@@ -125,142 +153,229 @@ impl Extra {
             counts: FaultCounts::default(),
             dropouts: 0,
             frozen: [0; 2],
+            los_frozen: 0,
         }
     }
 }
 
 /// Record one realistic tick: the true state, and the path errors of the
-/// true state with respect to the target of the tick (metrics use these);
-/// the controller's own y1 (from its measurement) goes to `y1_measured`.
-fn push<C: Controller<6, Diagnostics = Diagnostics2> + Target>(
+/// true state with respect to the target of the tick (metrics use these;
+/// ψ of the true ground velocity for a controller in ground mode, as the plain
+/// loop records it); the controller's own y1 (from its measurement) goes to
+/// `y1_measured`.
+fn push<C: Controller<6> + Target>(
     rec: &mut Record2,
     extra: &mut Extra,
+    current: Option<&Current2>,
     s: &RealSample<'_, 6, C>,
     (f, gamma): (f64, f64),
     (fa, ga): (f64, f64),
-) {
+) where
+    C::Diagnostics: Common2,
+{
     let ran = matches!(s.status, Status::Ok | Status::Recovered);
-    let mu = if ran {
-        s.diagnostics.mu
-    } else {
-        s.controller.target()
-    };
-    let mut d = *s.diagnostics;
+    let diag = s.diagnostics.common();
+    let mu = if ran { diag.mu } else { s.controller.target() };
+    let mut d = *diag;
     let x = s.state;
     if let Some(frame) = Frame2::from_point(&s.controller.follow().point(mu)) {
-        let e = errors2(x[0], x[1], x[2], x[3], x[4], &frame);
+        let (u, v) = match current {
+            Some(c) if s.controller.uses_rates() => {
+                ground_velocity_body(x[2], x[3], x[4], c.velocity(s.t))
+            }
+            _ => (x[3], x[4]),
+        };
+        let e = errors2(x[0], x[1], x[2], u, v, &frame);
         d.mu = mu;
         d.s1 = e.s1;
         d.y1 = e.y1;
         d.psi_e = e.psi;
     }
-    extra
-        .y1_measured
-        .push(if ran { s.diagnostics.y1 } else { f64::NAN });
+    extra.y1_measured.push(if ran { diag.y1 } else { f64::NAN });
     rec.push(s.t, x, f, gamma, &d);
     extra.f_applied.push(fa);
     extra.gamma_applied.push(ga);
     extra.status.push(s.status as u8 as f64);
 }
 
-/// A force-driven controller through the realistic loop.
+/// A force-driven controller through the realistic loop, in the current if
+/// there is one (the plant moves with it, SPEC §13; without one the bare
+/// plant, as before).
 #[allow(clippy::too_many_arguments)]
 fn run_forces_real<C>(
     plant: Plant2,
+    current: Option<&Current2>,
     ctrl: C,
     opts: &Options,
     x0: &Vector6<f64>,
     cfg: &SimConfig,
-    mut each: impl FnMut(&mut Record2, &C),
-    n: usize,
-    adaptive: bool,
+    mut each: impl FnMut(&mut Record2, &RealSample<'_, 6, C>),
+    rec: Record2,
 ) -> PyResult<(Record2, Extra, Outcome)>
 where
-    C: Controller<6, Command = Forces2, Diagnostics = Diagnostics2> + Target + Send,
+    C: Controller<6, Command = Forces2> + Target + Send,
+    C::Diagnostics: Common2 + Default,
 {
+    let n = cfg.samples();
     let mut sup = Supervisor::new(ctrl, opts.policy(forces2(opts.faults.2))?);
     let mut sensors = Sensors::new(opts.sensors, opts.seed);
-    let mut rec = Record2::new(n, adaptive);
+    let mut rec = rec;
     let mut extra = Extra::new(n);
     let mut limited = opts.limits.map(Limited2::new);
     let mut sink = |s: &RealSample<'_, 6, C>| {
         push(
             &mut rec,
             &mut extra,
+            current,
             s,
             (s.command.f, s.command.gamma),
             (s.applied.f, s.applied.gamma),
         );
-        each(&mut rec, s.controller);
+        each(&mut rec, s);
     };
-    fn go<P, C, A, S>(
-        p: &P,
+    #[allow(clippy::too_many_arguments)]
+    fn go<P, C, S>(
+        p: P,
+        current: Option<&Current2>,
         sup: &mut Supervisor<C, 6>,
-        a: &mut A,
+        limited: Option<&mut Limited2>,
         sensors: &mut Sensors<6>,
         x0: &Vector6<f64>,
         cfg: &SimConfig,
         sink: S,
     ) -> Outcome
     where
-        P: auv_core::model::Plant<6, Input = Forces2>,
-        C: Controller<6, Command = Forces2, Diagnostics = Diagnostics2>,
-        A: Actuators<Forces2>,
+        P: Plant<6, Input = Forces2>,
+        C: Controller<6, Command = Forces2>,
+        C::Diagnostics: Default,
         S: FnMut(&RealSample<'_, 6, C>),
     {
-        run_realistic(p, sup, a, sensors, x0, cfg, sink)
+        fn with<P, C, S>(
+            p: &P,
+            sup: &mut Supervisor<C, 6>,
+            limited: Option<&mut Limited2>,
+            sensors: &mut Sensors<6>,
+            x0: &Vector6<f64>,
+            cfg: &SimConfig,
+            sink: S,
+        ) -> Outcome
+        where
+            P: Plant<6, Input = Forces2>,
+            C: Controller<6, Command = Forces2>,
+            C::Diagnostics: Default,
+            S: FnMut(&RealSample<'_, 6, C>),
+        {
+            match limited {
+                Some(a) => run_realistic(p, sup, a, sensors, x0, cfg, sink),
+                None => run_realistic(p, sup, &mut Ideal, sensors, x0, cfg, sink),
+            }
+        }
+        match current {
+            None => with(&p, sup, limited, sensors, x0, cfg, sink),
+            Some(c) => {
+                let p = InCurrent {
+                    plant: p,
+                    current: c.clone(),
+                };
+                with(&p, sup, limited, sensors, x0, cfg, sink)
+            }
+        }
     }
-    let out = match (&plant, limited.as_mut()) {
-        (Plant2::Base(p), Some(a)) => go(p, &mut sup, a, &mut sensors, x0, cfg, &mut sink),
-        (Plant2::Base(p), None) => go(p, &mut sup, &mut Ideal, &mut sensors, x0, cfg, &mut sink),
-        (Plant2::Rich(p), Some(a)) => go(p, &mut sup, a, &mut sensors, x0, cfg, &mut sink),
-        (Plant2::Rich(p), None) => go(p, &mut sup, &mut Ideal, &mut sensors, x0, cfg, &mut sink),
+    let (sens, lim) = (&mut sensors, limited.as_mut());
+    let out = match plant {
+        Plant2::Base(p) => go(p, current, &mut sup, lim, sens, x0, cfg, &mut sink),
+        Plant2::Rich(p) => go(p, current, &mut sup, lim, sens, x0, cfg, &mut sink),
     };
     extra.counts = sup.counts();
     extra.dropouts = sensors.dropouts();
     Ok((rec, extra, out))
 }
 
-/// The realistic branch of `simulate_2d`.
+/// What the realistic branch of `simulate_2d` returns: the records, the
+/// outcome, whether the run is adaptive (robust) and the LOS law (LOS).
+pub(crate) type RealRun = (
+    Record2,
+    Extra,
+    Outcome,
+    bool,
+    Option<auv_core::control::LosGuidance>,
+);
+
+/// The realistic branch of `simulate_2d`, in the current if there is one.
 pub(crate) fn simulate(
     py: Python<'_>,
     plant: Plant2,
     controller: &Bound<'_, PyAny>,
+    current: Option<Current2>,
     opts: &Options,
     x0: Vector6<f64>,
     cfg: SimConfig,
-) -> PyResult<(Record2, Extra, Outcome, bool)> {
+) -> PyResult<RealRun> {
     let n = cfg.samples();
+    let opts = *opts;
     if let Ok(c) = controller.cast::<PyDynamic>() {
         let ctrl = c.borrow().inner.clone();
-        let opts = *opts;
-        let (r, e, o) =
-            py.detach(move || run_forces_real(plant, ctrl, &opts, &x0, &cfg, |_, _| {}, n, false))?;
-        Ok((r, e, o, false))
-    } else if let Ok(c) = controller.cast::<PyRobust>() {
-        let ctrl = c.borrow().inner.clone();
-        let opts = *opts;
         let (r, e, o) = py.detach(move || {
-            let mut frozen = [0; 2];
-            let out = run_forces_real(
+            let rec = Record2::new(n, false);
+            run_forces_real(
                 plant,
+                current.as_ref(),
                 ctrl,
                 &opts,
                 &x0,
                 &cfg,
-                |rec, c: &Robust<Path2>| {
-                    rec.push_robust(c);
-                    frozen = c.frozen();
+                |_, _| {},
+                rec,
+            )
+        })?;
+        Ok((r, e, o, false, None))
+    } else if let Ok(c) = controller.cast::<PyRobust>() {
+        let ctrl = c.borrow().inner.clone();
+        let (r, e, o) = py.detach(move || {
+            let mut frozen = [0; 2];
+            let out = run_forces_real(
+                plant,
+                current.as_ref(),
+                ctrl,
+                &opts,
+                &x0,
+                &cfg,
+                |rec, s: &RealSample<'_, 6, Robust<Path2>>| {
+                    rec.push_robust(s.controller);
+                    frozen = s.controller.frozen();
                 },
-                n,
-                true,
+                Record2::new(n, true),
             );
             out.map(|(r, mut e, o)| {
                 e.frozen = frozen;
                 (r, e, o)
             })
         })?;
-        Ok((r, e, o, true))
+        Ok((r, e, o, true, None))
+    } else if let Ok(c) = controller.cast::<PyLos>() {
+        let ctrl = c.borrow().inner.clone();
+        let guidance = ctrl.config().guidance;
+        let (r, e, o) = py.detach(move || {
+            let mut frozen = 0;
+            let out = run_forces_real(
+                plant,
+                current.as_ref(),
+                ctrl,
+                &opts,
+                &x0,
+                &cfg,
+                |rec, s: &RealSample<'_, 6, Los<Path2>>| {
+                    rec.push_los(s.diagnostics);
+                    frozen = s.controller.frozen();
+                },
+                Record2::new(n, false).with_los(n),
+            );
+            out.map(|(r, mut e, o)| {
+                e.los_frozen = frozen;
+                (r, e, o)
+            })
+        })?;
+        Ok((r, e, o, false, Some(guidance)))
     } else if let Ok(c) = controller.cast::<PyKinematic>() {
         let Plant2::Base(base) = plant else {
             return Err(PyTypeError::new_err(
@@ -269,7 +384,7 @@ pub(crate) fn simulate(
         };
         if opts.limits.is_some() {
             return Err(ConfigError::new_err((
-                "limits: the kinematic controller commands u and r directly; actuator limits (F_max, Gamma_max) apply to force-driven controllers (dynamic, robust)",
+                "limits: the kinematic controller commands u and r directly; actuator limits (F_max, Gamma_max) apply to force-driven controllers (dynamic, robust, los)",
                 "limits",
             )));
         }
@@ -279,31 +394,39 @@ pub(crate) fn simulate(
             r: opts.faults.2[1],
         };
         let mut sup = Supervisor::new(ctrl, opts.policy(safe)?);
-        let opts = *opts;
         let (r, e, o) = py.detach(move || {
             let kplant = KinematicInfante(base);
             let mut sensors = Sensors::new(opts.sensors, opts.seed);
             let mut rec = Record2::new(n, false);
             let mut extra = Extra::new(n);
-            let out = run_realistic(
-                &kplant,
-                &mut sup,
-                &mut Ideal,
-                &mut sensors,
-                &x0,
-                &cfg,
-                |s: &RealSample<'_, 6, Kinematic<Path2>>| {
-                    push(&mut rec, &mut extra, s, (0.0, 0.0), (0.0, 0.0))
-                },
-            );
+            let sink = |s: &RealSample<'_, 6, Kinematic<Path2>>| {
+                push(
+                    &mut rec,
+                    &mut extra,
+                    current.as_ref(),
+                    s,
+                    (0.0, 0.0),
+                    (0.0, 0.0),
+                )
+            };
+            let out = match &current {
+                None => run_realistic(&kplant, &mut sup, &mut Ideal, &mut sensors, &x0, &cfg, sink),
+                Some(c) => {
+                    let p = InCurrent {
+                        plant: kplant,
+                        current: c.clone(),
+                    };
+                    run_realistic(&p, &mut sup, &mut Ideal, &mut sensors, &x0, &cfg, sink)
+                }
+            };
             extra.counts = sup.counts();
             extra.dropouts = sensors.dropouts();
             (rec, extra, out)
         });
-        Ok((r, e, o, false))
+        Ok((r, e, o, false, None))
     } else {
         Err(PyTypeError::new_err(format!(
-            "controller: expected KinematicController, DynamicController or RobustController, got {}",
+            "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
             type_name(controller)
         )))
     }
@@ -318,6 +441,7 @@ enum Supervised {
     Kinematic(Supervisor<Kinematic<Path2>, 6>),
     Dynamic(Supervisor<Backstepping<Path2>, 6>),
     Robust(Supervisor<Robust<Path2>, 6>),
+    Los(Supervisor<Los<Path2>, 6>),
 }
 
 /// Apply `$body` to the supervisor whatever the controller.
@@ -327,6 +451,7 @@ macro_rules! each {
             Supervised::Kinematic($s) => $body,
             Supervised::Dynamic($s) => $body,
             Supervised::Robust($s) => $body,
+            Supervised::Los($s) => $body,
         }
     };
 }
@@ -369,12 +494,16 @@ impl PySupervised {
             let p =
                 FaultPolicy::new(timeout, gap_limit, forces2(safe_command)).map_err(config_err)?;
             Supervised::Robust(Supervisor::new(c.borrow().inner.clone(), p))
+        } else if let Ok(c) = controller.cast::<PyLos>() {
+            let p =
+                FaultPolicy::new(timeout, gap_limit, forces2(safe_command)).map_err(config_err)?;
+            Supervised::Los(Supervisor::new(c.borrow().inner.clone(), p))
         } else if let Ok(c) = controller.cast::<PyKinematic>() {
             let p = FaultPolicy::new(timeout, gap_limit, kin(safe_command)).map_err(config_err)?;
             Supervised::Kinematic(Supervisor::new(c.borrow().inner.clone(), p))
         } else {
             return Err(PyTypeError::new_err(format!(
-                "controller: expected KinematicController, DynamicController or RobustController, got {}",
+                "controller: expected KinematicController, DynamicController, RobustController or LosController, got {}",
                 type_name(controller)
             )));
         };
@@ -432,6 +561,10 @@ impl PySupervised {
                 let t = s.step(x.as_ref(), dt).map_err(run_err)?;
                 Ok(((t.command.f, t.command.gamma), t.status.name()))
             }
+            Supervised::Los(s) => {
+                let t = s.step(x.as_ref(), dt).map_err(run_err)?;
+                Ok(((t.command.f, t.command.gamma), t.status.name()))
+            }
         }
     }
 
@@ -442,6 +575,7 @@ impl PySupervised {
             Supervised::Kinematic(s) => s.observe_applied(&kin(commanded), &kin(applied)),
             Supervised::Dynamic(s) => s.observe_applied(&forces2(commanded), &forces2(applied)),
             Supervised::Robust(s) => s.observe_applied(&forces2(commanded), &forces2(applied)),
+            Supervised::Los(s) => s.observe_applied(&forces2(commanded), &forces2(applied)),
         }
     }
 
@@ -453,6 +587,7 @@ impl PySupervised {
             Supervised::Kinematic(s) => s.start_from(&x, kin(applied)),
             Supervised::Dynamic(s) => s.start_from(&x, forces2(applied)),
             Supervised::Robust(s) => s.start_from(&x, forces2(applied)),
+            Supervised::Los(s) => s.start_from(&x, forces2(applied)),
         }
         .map_err(run_err)
     }
@@ -480,6 +615,15 @@ impl PySupervised {
     fn p_hat(&self) -> Option<Vec<f64>> {
         match &self.inner {
             Supervised::Robust(s) => Some(s.inner().p_hat().to_vec()),
+            _ => None,
+        }
+    }
+
+    /// The LOS controller's (∫ψ̃ dt, y_int or β̂) (None for the others).
+    #[getter]
+    fn los_state(&self) -> Option<(f64, f64)> {
+        match &self.inner {
+            Supervised::Los(s) => Some((s.inner().yaw_integral(), s.inner().estimate())),
             _ => None,
         }
     }

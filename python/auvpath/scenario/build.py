@@ -227,7 +227,7 @@ _CONTROLLERS_2D: dict[str, Callable[..., Any]] = {
 _GAINS_2D = {
     "kinematic": ("u_d", "k1", "k2", "k_delta", "psi_a", "velocity"),
     "dynamic": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a", "velocity"),
-    "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a"),
+    "robust": ("u_d", "k1", "k2", "k3", "k4", "k5", "k_delta", "psi_a", "velocity"),
     "los": (
         "guidance",
         "form",

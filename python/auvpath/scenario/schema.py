@@ -538,7 +538,7 @@ class DynamicController(_Controller2):
     k5: Number = _gain("k5")
     k_delta: Number = _gain("k_delta")
     psi_a: Number = _gain("psi_a")
-    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC + "; the robust controller: 'water' only")
+    velocity: choice("water", "ground") = _field("water", _VELOCITY_DOC)
 
 
 def _q_doc(q: str) -> str:
@@ -575,12 +575,6 @@ class RobustController(DynamicController):
 
     @model_validator(mode="after")
     def _options(self) -> RobustController:
-        if self.velocity != "water":
-            raise fail(
-                f" = {self.velocity!r}: the robust controller uses the water-relative velocity only "
-                "(the ground-velocity law is implemented for kind = 'kinematic' and 'dynamic')",
-                at=".velocity",
-            )
         for q in Q_NAMES:
             rel = f"{q}_rel"
             if getattr(self, q) is not None and getattr(self, rel) is not None:
@@ -1190,20 +1184,6 @@ class Scenario2D(_Scenario):
                 ": the kinematic controller commands u and r directly; actuator limits apply to the "
                 "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
                 at=f"vehicle.{given}",
-            )
-        realistic = self.vehicle.limits() is not None or self.sensors is not None or self.faults is not None  # type: ignore[attr-defined]
-        if realistic and self.controller.kind == "los":
-            raise fail(
-                " = 'los': the realistic loop (actuator limits, [sensors], [faults]) supervises the "
-                "Lapierre controllers (kind = 'kinematic', 'dynamic', 'robust') only; remove the realistic keys "
-                "or choose one of those",
-                at="controller.kind",
-            )
-        if realistic and self.disturbance.kind != "none":
-            raise fail(
-                f" = {self.disturbance.kind!r}: the realistic loop (actuator limits, [sensors], [faults]) runs "
-                "in still water; a run in a current takes the plain loop (remove the realistic keys or the current)",
-                at="disturbance.kind",
             )
         self._fill()
         return self

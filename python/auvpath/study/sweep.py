@@ -311,6 +311,8 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             one = builts[i]
             s = sc["simulation"]
             single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+            # The realistic loop runs in the row's current too (as simulate()).
+            current = {"current": one.current} if sc.dimension == 2 else {}
             outputs[i] = single(
                 one.plant,  # type: ignore[arg-type]
                 one.controller,  # type: ignore[arg-type]
@@ -318,6 +320,7 @@ def _run_chunk(task: _Task) -> _ChunkOut:
                 s["dt"],
                 s["duration"],
                 s["substeps"],
+                **current,
                 **extras.get(i, {}),
             )
     rows = []

@@ -33,13 +33,21 @@
 //! ψ̃‴ + k_r ψ̃″ + k_ψ ψ̃′ + k_i ψ̃ = (error of ṙ_d); the default gains place
 //! its three poles at −1 rad/s. The estimates (y_int, β̂) and ∫ψ̃ advance by
 //! forward Euler over the period; β̂ is then clipped to [−β_max, β_max] (its
-//! rate is 0 while it sits on a bound and the law pushes outwards). The 2-D
-//! plants have no actuator limits, so there is nothing to wind up.
+//! rate is 0 while it sits on a bound and the law pushes outwards).
+//!
+//! Under the realistic loop (`crate::realistic`, `control::Supervisor`):
+//! anti-windup by conditional integration — a tick whose applied Γ differs
+//! from the commanded one (a magnitude or rate limit) has its updates of ∫ψ̃
+//! and of the guidance state (y_int, β̂) undone ([`Controller::observe_applied`];
+//! counted by [`Los::frozen`]); after a gap (`recover`) the virtual target is
+//! re-initialised from the position and the ṙ_d filter restarts, while ∫ψ̃,
+//! y_int and β̂ are kept (they compensate the current and the yaw bias,
+//! which did not change during the gap).
 
 use super::kinematic::{layer1, Layer1};
 use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
 use crate::error::{finite, non_negative, positive, Error, RunError};
-use crate::guidance::{advance_target, ApproachAngle};
+use crate::guidance::{advance_target, project_target, ApproachAngle};
 use crate::math;
 use crate::model::{Forces2, Infante};
 use crate::path::Path;
@@ -187,6 +195,10 @@ pub struct Los<P> {
     rdot_d: f64,
     last_r_d: Option<f64>,
     wraps: WrapCounter,
+    /// (∫ψ̃, estimate) before the last tick's update (anti-windup).
+    prev: (f64, f64),
+    /// Ticks whose integrator updates the anti-windup undid.
+    frozen: u64,
 }
 
 impl<P: Path<2>> Los<P> {
@@ -216,7 +228,15 @@ impl<P: Path<2>> Los<P> {
             rdot_d: 0.0,
             last_r_d: None,
             wraps: WrapCounter::default(),
+            prev: (0.0, 0.0),
+            frozen: 0,
         })
+    }
+
+    /// Ticks whose updates of ∫ψ̃ and y_int/β̂ the anti-windup undid (a
+    /// saturated Γ).
+    pub fn frozen(&self) -> u64 {
+        self.frozen
     }
 
     /// The virtual-target parameter μ.
@@ -378,6 +398,7 @@ impl<P: Path<2>> Controller<6> for Los<P> {
         };
         self.rdot_d = rdot_d;
         self.last_r_d = Some(g.r_d);
+        self.prev = (self.yaw_integral, estimate);
         self.yaw_integral += dt * psi_tilde;
         self.estimate = next_estimate;
         self.mu = next_mu;
@@ -391,5 +412,25 @@ impl<P: Path<2>> Controller<6> for Los<P> {
         self.rdot_d = 0.0;
         self.last_r_d = None;
         self.wraps = WrapCounter::default();
+        self.prev = (0.0, 0.0);
+        self.frozen = 0;
+    }
+
+    /// After a gap: the target at the foot of the normal from the vehicle,
+    /// the ṙ_d filter restarted (module documentation).
+    fn recover(&mut self, x: &Vector6<f64>) -> Result<(), RunError> {
+        self.mu = project_target(&self.path, [x[0], x[1]], self.mu)?;
+        self.last_r_d = None;
+        self.rdot_d = 0.0;
+        Ok(())
+    }
+
+    /// Conditional integration: a saturated Γ undoes the tick's updates of
+    /// ∫ψ̃ and y_int/β̂.
+    fn observe_applied(&mut self, commanded: &Forces2, applied: &Forces2) {
+        if applied.gamma != commanded.gamma {
+            (self.yaw_integral, self.estimate) = self.prev;
+            self.frozen += 1;
+        }
     }
 }

@@ -48,10 +48,45 @@
 //!
 //! Estimates are advanced by forward Euler over the control period after the
 //! command is computed, then (optionally) projected onto user intervals.
+//!
+//! ## Ground velocity (issue 9 item 4, SPEC §13; [`Robust::with_velocity`])
+//!
+//! The kinematic layer may use the ground velocity ν_g = (u_g, v_g) =
+//! (u + a, v + b), (a, b) = R(ψ_B)ᵀ V_c the current in body axes; the kinetic
+//! rows (sway model, Γ, F) stay water-relative. With u̇_g = u̇ + r b and
+//! v̇_g = v̇ − r a (constant current: ȧ = r b, ḃ = −r a) and the sway model
+//! v̇ = q1 u v + q2 v|v| − q3 u r,
+//!
+//! ```text
+//! β̇_g = (u_g v̇_g − v_g u̇_g)/v_t² = q1 g1 + q2 g2 − q3 g3 r − c r − w
+//! g1 = u_g u v/v_t²,  g2 = u_g v|v|/v_t²,  g3 = u_g u/v_t²,  w = v_g u̇/v_t²
+//! c = (a u_g + b v_g)/v_t²,  h := 1 − c = (u u_g + v v_g)/v_t²
+//! ψ̇ = r + β̇_g − c_c ṡ = (h − q3 g3) r + q1 g1 + q2 g2 − w − c_c ṡ
+//! r̃_d = [f_r − q̂1 g1 − q̂2 g2 + w] / (h − q̂3 g3)
+//! ```
+//!
+//! (v_t, ψ, ṡ, f_r of the ground velocity). The regressors keep their place
+//! in the law, the denominator gains the known factor h (1 without current).
+//! With r = r̃_d + ε̃, ψ̇ − δ̇ = −k1(ψ−δ) + Δq1 g1 + Δq2 g2 − Δq3 g3 r +
+//! (h − q̂3 g3) ε̃: the switching cross term is the same (σ3 = (ψ−δ) r sgn g3;
+//! g3 > 0 while u u_g > 0) and the "lyapunov" variant's coupling is the new
+//! denominator, so V̇ keeps its form; the "paper" variant's residual cross
+//! term becomes −k5 (c + q̂3 g3)(ψ−δ) ε̃. The rate ṙ̃_d is again affine in the
+//! water-relative v̇ (v̇_g = v̇ − r a enters linearly; ü = −k4 u̇ has no ṙ):
+//!
+//! ```text
+//! ġ1 = (u̇_g u v + u_g u̇ v + u_g u v̇)/v_t² − k g1,   ġ2 = (u̇_g v|v| + 2 u_g |v| v̇)/v_t² − k g2
+//! ġ3 = (u̇_g u + u_g u̇)/v_t² − k g3,   ẇ = (v̇_g u̇ + v_g ü)/v_t² − k w
+//! ḣ = (u̇ u_g + u u̇_g + v̇ v_g + v v̇_g)/v_t² − k h,   k = 2 v̇_t/v_t,  v̇_t = (u_g u̇_g + v_g v̇_g)/v_t
+//! ```
+//!
+//! so R0 and R_v̇ come out as in still water, and the yaw regressor f keeps its
+//! entries (they multiply the water-relative kinetic terms).
 
-use super::kinematic::{layer1, Layer1};
+use super::kinematic::{layer1, layer1_in_current, Layer1};
 use super::{
-    check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter, MIN_DENOMINATOR,
+    check_input, check_mu0, Controller, Diagnostics2, Gains2, GroundFix, VelocityRef, WrapCounter,
+    MIN_DENOMINATOR,
 };
 use crate::error::{finite, Error, RunError};
 use crate::guidance::{advance_target_at, project_target, ApproachAngle};
@@ -231,6 +266,13 @@ fn regressors<T: Real>(u: T, v: T, vt2: T) -> [T; 3] {
     [u * u * v / vt2, u * v * v.abs() / vt2, u * u / vt2]
 }
 
+/// The ground-velocity regressors g1 = u_g u v/v_t², g2 = u_g v|v|/v_t²,
+/// g3 = u_g u/v_t² (v_t = |ν_g|).
+#[inline]
+fn regressors_ground<T: Real>(u: T, v: T, ug: T, vt2: T) -> [T; 3] {
+    [ug * u * v / vt2, ug * v * v.abs() / vt2, ug * u / vt2]
+}
+
 /// The robust controller of LJ08. Output: (F, Γ).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robust<P, T: Real = f64> {
@@ -256,6 +298,7 @@ pub struct Robust<P, T: Real = f64> {
     d_prev: SVector<T, 3>,
     /// Ticks whose adaptation was undone for a saturated F, Γ.
     frozen: [u64; 2],
+    ground: GroundFix<T>,
 }
 
 impl<P: Path<2, T>, T: Real> Robust<P, T> {
@@ -295,7 +338,22 @@ impl<P: Path<2, T>, T: Real> Robust<P, T> {
             p_prev: SVector::from(p0),
             d_prev: SVector::from(d0),
             frozen: [0; 2],
+            ground: GroundFix::default(),
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`]).
+    /// With [`VelocityRef::Ground`] the reference is that of the module
+    /// documentation's ground-velocity section: regressors and errors of
+    /// ν_g, denominator h − q̂3 g3.
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.ground.mode = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.ground.mode
     }
 
     /// p = [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] of a model.
@@ -356,19 +414,49 @@ impl<P: Path<2, T>, T: Real> Robust<P, T> {
 
     /// The first layer at state `x`, target `mu` (the denominator there is
     /// left at 1: the robust law forms its own, 1 − q̂3 g3).
-    fn geometry(&self, x: &Vector6<T>, mu: T) -> Result<Layer1<T>, RunError> {
+    ///
+    /// With the current `nc` = (a, b) (ground velocity) the layer is that of
+    /// [`layer1_in_current`] with q3 = 0 and v̇ = 0: its `denominator` is then
+    /// h = (u u_g + v v_g)/v_t², its `udot` u̇_g = u̇ + r b, its `vdot` −r a.
+    fn geometry(&self, x: &Vector6<T>, mu: T, nc: Option<[T; 2]>) -> Result<Layer1<T>, RunError> {
         let g = &self.cfg.gains;
         let udot = -g.k4 * (x[3] - g.u_d);
-        layer1(
-            &self.path,
-            g,
-            &self.approach,
-            x,
-            mu,
-            T::c(0.0),
-            udot,
-            T::c(0.0),
-        )
+        match nc {
+            None => layer1(
+                &self.path,
+                g,
+                &self.approach,
+                x,
+                mu,
+                T::c(0.0),
+                udot,
+                T::c(0.0),
+            ),
+            Some(nc) => layer1_in_current(
+                &self.path,
+                g,
+                &self.approach,
+                x,
+                mu,
+                T::c(0.0),
+                udot,
+                T::c(0.0),
+                nc,
+            ),
+        }
+    }
+
+    /// The switching functions' regressors and yaw rate: (g, r), water or
+    /// ground (σ3 = (ψ−δ) r sgn g3).
+    fn switching_inputs(x: &Vector6<T>, l: &Layer1<T>, nc: Option<[T; 2]>) -> ([T; 3], T) {
+        let vt2 = l.vt * l.vt;
+        match nc {
+            None => (regressors(x[3], x[4], vt2), x[5]),
+            Some([a, _]) => {
+                let g = regressors_ground(x[3], x[4], x[3] + a, vt2);
+                (g, if g[2] < T::c(0.0) { -x[5] } else { x[5] })
+            }
+        }
     }
 
     /// The kinematic reference r̃_d and its rate coefficients R0, R_v̇ at
@@ -379,8 +467,105 @@ impl<P: Path<2, T>, T: Real> Robust<P, T> {
         mu: T,
         q_hat: [T; 3],
     ) -> Result<Reference<T>, RunError> {
-        let l = self.geometry(x, mu)?;
+        let l = self.geometry(x, mu, None)?;
         self.reference_from(l, x, q_hat)
+    }
+
+    /// The ground-velocity reference (module documentation) with the current
+    /// `nc` = (a, b) in body axes: r̃_d and ṙ̃_d = R0 + R_v̇ v̇ (v̇ the
+    /// water-relative sway acceleration), denominator h − q̂3 g3.
+    pub fn reference_in_current(
+        &self,
+        x: &Vector6<T>,
+        mu: T,
+        q_hat: [T; 3],
+        nc: [T; 2],
+    ) -> Result<Reference<T>, RunError> {
+        let l = self.geometry(x, mu, Some(nc))?;
+        self.reference_ground(l, x, q_hat, nc)
+    }
+
+    fn reference_any(
+        &self,
+        l: Layer1<T>,
+        x: &Vector6<T>,
+        q_hat: [T; 3],
+        nc: Option<[T; 2]>,
+    ) -> Result<Reference<T>, RunError> {
+        match nc {
+            None => self.reference_from(l, x, q_hat),
+            Some(nc) => self.reference_ground(l, x, q_hat, nc),
+        }
+    }
+
+    fn reference_ground(
+        &self,
+        mut l: Layer1<T>,
+        x: &Vector6<T>,
+        q_hat: [T; 3],
+        nc: [T; 2],
+    ) -> Result<Reference<T>, RunError> {
+        let g = &self.cfg.gains;
+        let [a, b] = nc;
+        let (u, v, r) = (x[3], x[4], x[5]);
+        let (ug, vg) = (u + a, v + b);
+        let mut xg = *x;
+        xg[3] = ug;
+        xg[4] = vg;
+        let udot = -g.k4 * (u - g.u_d);
+        let uddot = -g.k4 * udot;
+        let ugdot = l.udot; // u̇ + r b
+        let vt = l.vt;
+        let vt2 = vt * vt;
+        let [g1, g2, g3] = regressors_ground(u, v, ug, vt2);
+        let h = l.denominator; // (u u_g + v v_g)/v_t²
+        let den = h - q_hat[2] * g3;
+        if !(den > T::c(MIN_DENOMINATOR)) {
+            return Err(RunError::SingularDenominator {
+                value: den.to_f64(),
+            });
+        }
+        let e = l.psi - l.delta;
+        let f_r = l.deltadot - g.k1 * e + l.cc * l.sdot;
+        let w = vg * udot / vt2; // v_g u̇ / v_t²
+        let num = f_r - q_hat[0] * g1 - q_hat[1] * g2 + w;
+        let r_tilde_d = num / den;
+
+        // ṙ̃_d at an assumed water-relative v̇ (affine in v̇).
+        let mut rate = |vdot: T| {
+            let vgdot = vdot - r * a;
+            l.set_vdot(&xg, vgdot);
+            let (sddot, _y1ddot, deltaddot) = l.second_order(g.k2);
+            let fr_dot =
+                deltaddot - g.k1 * (l.psidot - l.deltadot) + l.gc * l.sdot * l.sdot + l.cc * sddot;
+            let k = T::c(2.0) * l.vtdot / vt;
+            let g1dot = (ugdot * u * v + ug * udot * v + ug * u * vdot) / vt2 - k * g1;
+            let g2dot = (ugdot * v * v.abs() + T::c(2.0) * ug * v.abs() * vdot) / vt2 - k * g2;
+            let g3dot = (ugdot * u + ug * udot) / vt2 - k * g3;
+            let wdot = (vgdot * udot + vg * uddot) / vt2 - k * w;
+            let hdot = (udot * ug + u * ugdot + vdot * vg + v * vgdot) / vt2 - k * h;
+            let num_dot = fr_dot - q_hat[0] * g1dot - q_hat[1] * g2dot + wdot;
+            let den_dot = hdot - q_hat[2] * g3dot;
+            (num_dot - r_tilde_d * den_dot) / den
+        };
+        let r0 = rate(T::c(0.0));
+        let r_vdot = rate(T::c(1.0)) - r0;
+        l.set_vdot(&xg, -r * a);
+        Ok(Reference {
+            r_tilde_d,
+            r0,
+            r_vdot,
+            denominator: den,
+            g: [g1, g2, g3],
+            e,
+            udot,
+            s1: l.s1,
+            y1: l.y1,
+            psi: l.psi,
+            delta: l.delta,
+            vt,
+            sdot: l.sdot,
+        })
     }
 
     fn reference_from(
@@ -454,6 +639,19 @@ impl<P: Path<2, T>, T: Real> Robust<P, T> {
         mu: T,
     ) -> Result<(Forces2<T>, Reference<T>, T), RunError> {
         let rf = self.reference(x, mu, self.q_hat)?;
+        let (cmd, _, _, eps) = self.law(x, &rf)?;
+        Ok((cmd, rf, eps))
+    }
+
+    /// [`Self::evaluate`] with the ground-velocity reference in the current
+    /// `nc` = (a, b) (body axes).
+    pub fn evaluate_in_current(
+        &self,
+        x: &Vector6<T>,
+        mu: T,
+        nc: [T; 2],
+    ) -> Result<(Forces2<T>, Reference<T>, T), RunError> {
+        let rf = self.reference_in_current(x, mu, self.q_hat, nc)?;
         let (cmd, _, _, eps) = self.law(x, &rf)?;
         Ok((cmd, rf, eps))
     }
@@ -567,14 +765,23 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
     type Command = Forces2<T>;
     type Diagnostics = Diagnostics2<T>;
 
+    fn uses_rates(&self) -> bool {
+        self.ground.mode == VelocityRef::Ground
+    }
+
+    fn observe_rates(&mut self, xdot: &Vector6<T>) {
+        self.ground.inertial = Some([xdot[0], xdot[1]]);
+    }
+
     fn step(&mut self, x: &Vector6<T>, dt: T) -> Result<(Forces2<T>, Diagnostics2<T>), RunError> {
         check_input(x, dt)?;
         // The switching functions need only ψ − δ, g and r, which do not
         // depend on q̂: switch first, then form the reference with the new q̂.
-        let l = self.geometry(x, self.mu)?;
-        let vt2 = l.vt * l.vt;
-        self.switch(l.psi - l.delta, regressors(x[3], x[4], vt2), x[5]);
-        let rf = self.reference_from(l, x, self.q_hat)?;
+        let nc = self.ground.current_body(x);
+        let l = self.geometry(x, self.mu, nc)?;
+        let (gs, rs) = Self::switching_inputs(x, &l, nc);
+        self.switch(l.psi - l.delta, gs, rs);
+        let rf = self.reference_any(l, x, self.q_hat, nc)?;
         let (cmd, p_rate, d_rate, eps) = self.law(x, &rf)?;
         // Adaptation (forward Euler over the period), then projection.
         let mut p = self.p_hat + p_rate * dt;
@@ -632,6 +839,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
         self.p_prev = self.p_hat;
         self.d_prev = self.d_hat;
         self.frozen = [0; 2];
+        self.ground.inertial = None;
     }
 
     /// After a gap: the virtual target is re-initialised to the foot of the
@@ -655,10 +863,11 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Robust<P, T> {
     /// returns `applied`, and adaptation goes on from there.
     fn bumpless_start(&mut self, x: &Vector6<T>, applied: &Forces2<T>) -> Result<(), RunError> {
         self.recover(x)?;
-        let l = self.geometry(x, self.mu)?;
-        let vt2 = l.vt * l.vt;
-        self.switch(l.psi - l.delta, regressors(x[3], x[4], vt2), x[5]);
-        let rf = self.reference_from(l, x, self.q_hat)?;
+        let nc = self.ground.current_body(x);
+        let l = self.geometry(x, self.mu, nc)?;
+        let (gs, rs) = Self::switching_inputs(x, &l, nc);
+        self.switch(l.psi - l.delta, gs, rs);
+        let rf = self.reference_any(l, x, self.q_hat, nc)?;
         let (_, f, lv) = self.regressor_vectors(x, &rf);
         let mut p = self.p_hat;
         let mut d = self.d_hat;

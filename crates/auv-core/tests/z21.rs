@@ -23,6 +23,7 @@ use auv_core::control::{FlowRates, Kinematic3, Kinematic3Config, Kinematic3Out, 
 use auv_core::guidance::three::{errors3, errors3_rate, sin_difference_quotient, Errors3};
 use auv_core::integrate::rk4;
 use auv_core::math::wrap_angle;
+use auv_core::model::disturbance::current_body;
 use auv_core::model::do_pan::rotation;
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces3, Plant, State3};
 use auv_core::path::{Frame3, Helix, Line3, Path, Spline3};
@@ -1142,4 +1143,64 @@ fn bad_input_at_run_time_is_a_typed_status() {
         .unwrap()
         .step(&ok, 0.05)
         .is_ok());
+}
+
+/// The 3-D meaning of the velocity in a current (issue 9 item 4, SPEC §8,
+/// §13): the 5-DOF plant's ν is ground-referenced (its kinetics act on
+/// ν − R_IBᵀV_c), so the guidance layer of the Z21 controllers, which reads
+/// ν, already uses the ground velocity. Along a plant trajectory in a
+/// current (V_c = (0.3, −0.25, 0.05) m/s NED) on the helix, every identity
+/// of `check_identities` holds with ν (the IMU α̇, β̇ included); the error
+/// rate formed from the water-relative ν_r = ν − R_IBᵀV_c misses D[d_e] by
+/// the current (negative control).
+#[test]
+fn guidance_identities_hold_in_a_current_with_the_plants_ground_nu() {
+    let vc = [0.3, -0.25, 0.05];
+    let lp = OpenLoop {
+        plant: DoPanPlant::new(DoPan::do_pan(), Disturbance::Current { velocity: vc }).unwrap(),
+        path: Helix::z21_case2(),
+        k1: Kinematic3Config::PRACTICAL.k1,
+        surge: (80.0, 20.0),
+        theta_ref: (0.05, 0.006),
+        psi_ref: (PI / 2.0 + 0.15, 0.025),
+    };
+    let x0 = state(
+        [81.5, -1.0, 51.5, 0.05, PI / 2.0 + 0.15],
+        [2.0, -0.05, 0.04, 0.01, 0.04],
+    );
+    let z0 = join(&x0, 0.0);
+    check_identities("helix in a current", &lp, z0, 20.0);
+    // Negative control: the water-relative velocity's error rate.
+    let (h, tau) = (0.01, 1e-4);
+    let step = |t: f64, z: &Z, h: f64| lp.step(t, z, h);
+    let de = |_t: f64, z: &Z| {
+        let (x, varpi) = split(z);
+        geometry(&lp.path, &x, varpi, lp.k1).1.d_e.into()
+    };
+    let mut z = z0;
+    let mut miss: f64 = 0.0;
+    for k in 0..=1000 {
+        let t = k as f64 * h;
+        if k % 100 == 0 {
+            let (x, varpi) = split(&z);
+            let (d1, _) = central::<3>(&step, &de, t, &z, tau, &[]);
+            let nu_c = current_body(&vc, x[3], x[4]);
+            let mut xw = x;
+            for i in 0..3 {
+                xw[5 + i] -= nu_c[i];
+            }
+            let frame = Frame3::from_point(&lp.path.point(varpi)).unwrap();
+            // With the target's true rate ṡ, so that the only difference
+            // is v_F: that of ν_r misses the current's R_Fᵀ V_c.
+            let (_, _, sdot) = geometry(&lp.path, &x, varpi, lp.k1);
+            let (_, ew, _) = geometry(&lp.path, &xw, varpi, lp.k1);
+            let rate_w = errors3_rate(&ew, &frame, sdot);
+            for i in 0..3 {
+                miss = miss.max((d1[i] - rate_w[i]).abs());
+            }
+        }
+        z = lp.step(t, &z, h);
+    }
+    eprintln!("helix in a current: the water-relative error rate misses D[d_e] by up to {miss:.3} m/s (|V_c| = 0.39 m/s)");
+    assert!(miss > 0.1, "{miss:e}");
 }

@@ -100,6 +100,7 @@ def test_noise_dropouts_and_limits_keep_alos_on_the_line(runs):
         assert r.ok, name
         assert np.max(np.abs(r.y1[tail])) < 0.05, name  # bounded: 5 cm with 10 cm position noise
         assert abs(np.mean(r.beta_hat[tail]) / crab - 1.0) < 0.05, name  # beta-hat still the crab angle
+        assert np.max(np.abs(r.s1[tail])) < 0.3, name  # the target's jitter (docs/realistic.md)
     # Dropouts are counted: every held tick is a dropout (none lasts past the timeout).
     for name in ("dropouts", "all"):
         r = runs[name]

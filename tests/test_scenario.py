@@ -497,7 +497,14 @@ def test_bundled_current_runs_hold_their_offset(name):
         assert np.ptp(result.y1[tail]) < 1e-3 and abs(result.y1[-1]) > 0.1
 
 
-@pytest.mark.parametrize("name", [n for n in BUNDLED_2D if n not in OFFSET_RUNS])
+#: Bundled realistic runs whose s1 jitters above the 0.1 m settling threshold
+#: in steady state (noise on the measured position moves the virtual target,
+#: and it lags 7.5 cm per held tick at 1.5 m/s, dt = 0.05 s); their bounds are
+#: checked in tests/test_realistic_los.py.
+JITTERY_RUNS = {"line_current_alos_realistic"}
+
+
+@pytest.mark.parametrize("name", [n for n in BUNDLED_2D if n not in OFFSET_RUNS and n not in JITTERY_RUNS])
 def test_bundled_scenarios_run_and_converge(name):
     """End to end through the core: each bundled run completes and the
     path-following errors settle (the papers' qualitative claims)."""

@@ -493,6 +493,8 @@ def _run_chunk(task: _Task) -> _ChunkOut:
         sc = r.scenario
         s = sc["simulation"]
         single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+        # The realistic loop runs in the row's current too (as simulate()).
+        current = {"current": r.built.current} if sc.dimension == 2 else {}
         output = single(
             r.built.plant,
             r.built.controller,
@@ -500,6 +502,7 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             s["dt"],
             s["duration"],
             s["substeps"],
+            **current,
             **extras.get(i, {}),
         )
         result = Result.from_core(output, scenario=sc)

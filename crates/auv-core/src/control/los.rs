@@ -33,8 +33,17 @@
 //! ψ̃‴ + k_r ψ̃″ + k_ψ ψ̃′ + k_i ψ̃ = (error of ṙ_d); the default gains place
 //! its three poles at −1 rad/s. The estimates (y_int, β̂) and ∫ψ̃ advance by
 //! forward Euler over the period; β̂ is then clipped to [−β_max, β_max] (its
-//! rate is 0 while it sits on a bound and the law pushes outwards). The 2-D
-//! plants have no actuator limits, so there is nothing to wind up.
+//! rate is 0 while it sits on a bound and the law pushes outwards).
+//!
+//! Under the realistic loop (`crate::realistic`, `control::Supervisor`):
+//! anti-windup by conditional integration — a tick whose applied Γ differs
+//! from the commanded one (a magnitude or rate limit) has its updates of ∫ψ̃
+//! and of the guidance state (y_int, β̂) undone ([`Controller::observe_applied`];
+//! counted by [`Los::frozen`]); after a gap (`recover`) the virtual target is
+//! re-initialised from the position, the ṙ_d filter restarts and the yaw
+//! autopilot's ∫ψ̃ is reset (the integrator reset after a gap of firmware
+//! guidance), while y_int and β̂ are kept (they estimate the current's crab
+//! angle, which did not change during the gap).
 
 use super::kinematic::{layer1, Layer1};
 use super::{check_input, check_mu0, Controller, Diagnostics2, Gains2, WrapCounter};
@@ -205,6 +214,10 @@ pub struct Los<P, T: Real = f64> {
     rdot_d: T,
     last_r_d: Option<T>,
     wraps: WrapCounter<T>,
+    /// (∫ψ̃, estimate) before the last tick's update (anti-windup).
+    prev: (T, T),
+    /// Ticks whose integrator updates the anti-windup undid.
+    frozen: u64,
 }
 
 impl<P: Path<2, T>, T: Real> Los<P, T> {
@@ -235,7 +248,15 @@ impl<P: Path<2, T>, T: Real> Los<P, T> {
             rdot_d: T::zero(),
             last_r_d: None,
             wraps: WrapCounter::default(),
+            prev: (T::zero(), T::zero()),
+            frozen: 0,
         })
+    }
+
+    /// Ticks whose updates of ∫ψ̃ and y_int/β̂ the anti-windup undid (a
+    /// saturated Γ).
+    pub fn frozen(&self) -> u64 {
+        self.frozen
     }
 
     /// The virtual-target parameter μ.
@@ -394,6 +415,7 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Los<P, T> {
         };
         self.rdot_d = rdot_d;
         self.last_r_d = Some(g.r_d);
+        self.prev = (self.yaw_integral, estimate);
         self.yaw_integral += dt * psi_tilde;
         self.estimate = next_estimate;
         self.mu = next_mu;
@@ -407,6 +429,17 @@ impl<P: Path<2, T>, T: Real> Controller<6, T> for Los<P, T> {
         self.rdot_d = T::zero();
         self.last_r_d = None;
         self.wraps = WrapCounter::default();
+        self.prev = (T::zero(), T::zero());
+        self.frozen = 0;
+    }
+
+    /// Conditional integration: a saturated Γ undoes the tick's updates of
+    /// ∫ψ̃ and y_int/β̂.
+    fn observe_applied(&mut self, commanded: &Forces2<T>, applied: &Forces2<T>) {
+        if applied.gamma != commanded.gamma {
+            (self.yaw_integral, self.estimate) = self.prev;
+            self.frozen += 1;
+        }
     }
 
     /// After a measurement gap: the virtual target re-initialised at the

@@ -131,10 +131,10 @@
 #define AUV_LOS_ALOS 3
 
 // Words of [`AuvLosF64`].
-#define AUV_LOS_F64_WORDS 136
+#define AUV_LOS_F64_WORDS 139
 
 // Words of [`AuvLosF32`].
-#define AUV_LOS_F32_WORDS 76
+#define AUV_LOS_F32_WORDS 78
 
 // Words of [`AuvInfanteF64`].
 #define AUV_INFANTE_F64_WORDS 32

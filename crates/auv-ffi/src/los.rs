@@ -103,7 +103,7 @@ impl<T: Real> AuvLosDiagnostics<T> {
 }
 
 /// Words of [`AuvLosF64`].
-pub const AUV_LOS_F64_WORDS: usize = 136;
+pub const AUV_LOS_F64_WORDS: usize = 139;
 
 /// Caller-owned storage of an f64 LOS controller (opaque; 8-byte aligned).
 #[repr(C)]
@@ -113,7 +113,7 @@ pub struct AuvLosF64 {
 }
 
 /// Words of [`AuvLosF32`].
-pub const AUV_LOS_F32_WORDS: usize = 76;
+pub const AUV_LOS_F32_WORDS: usize = 78;
 
 /// Caller-owned storage of an f32 LOS controller (opaque; 8-byte aligned).
 #[repr(C)]

@@ -206,6 +206,9 @@ impl<T: Real> Current2<T> {
     /// V_c(t).
     #[inline]
     pub fn velocity(&self, t: T) -> [T; 2] {
+        // Without `alloc` there is no series: a constant does not read t.
+        #[cfg(not(feature = "alloc"))]
+        let _ = t;
         match self {
             Current2::Constant(v) => *v,
             #[cfg(feature = "alloc")]

@@ -68,6 +68,10 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
         lambda: _core.SupervisedController(_core.DynamicController(_core.Infante(), _line(), k3=2.0)),
     ),
     "Remus100": (lambda: _core.Remus100(current=[0.2, 0.1, 0.0]), lambda: _core.Remus100()),
+    "ActuatorDynamics": (
+        lambda: _core.ActuatorDynamics(rpm_time_constant=1.0, fin_time_constant=0.1, fin_rate_limit=0.2),
+        lambda: _core.ActuatorDynamics(),
+    ),
     "OpenLoop": (
         lambda: _core.OpenLoop.series([0.0, 10.0], [[1000.0, 0.1, 0.0], [1200.0, 0.0, 0.05]]),
         lambda: _core.OpenLoop.constant(1000.0, 0.1, 0.0),

@@ -289,3 +289,32 @@ fn six_dof_rk4_does_not_allocate() {
     assert!(ok);
     assert_eq!(n, 0, "{n} allocations in 500 RK4 steps");
 }
+
+#[test]
+fn actuated_six_dof_rk4_does_not_allocate() {
+    use auv_core::model::{Actuated, ActuatorDynamics, Actuators, Remus100, State6};
+    let dynamics = ActuatorDynamics {
+        rpm_time_constant: 1.0,
+        rpm_rate_limit: 200.0,
+        fin_time_constant: 0.1,
+        fin_rate_limit: 0.3,
+    };
+    let p = Actuated::new(Remus100::mss(), dynamics).unwrap();
+    let cmd = Actuators {
+        rpm: 1400.0,
+        delta_r: 0.2,
+        delta_s: -0.05,
+    };
+    let mut x6 = State6::zeros();
+    x6[6] = 2.0;
+    let x0 = p.initial(&x6, &Actuators::default());
+    let (n, ok) = count(|| {
+        let mut x = x0;
+        for k in 0..500 {
+            x = p.step(k as f64 * 0.05, &x, &cmd, 0.05, 1);
+        }
+        x.iter().all(|v| v.is_finite())
+    });
+    assert!(ok);
+    assert_eq!(n, 0, "{n} allocations in 500 actuated RK4 steps");
+}

@@ -21,6 +21,8 @@ __all__ = [
     "COLUMNS_2D",
     "COLUMNS_3D",
     "COLUMNS_6DOF",
+    "COLUMNS_6DOF_ACTUATED",
+    "ActuatorDynamics",
     "Circle",
     "Current",
     "Disturbance",
@@ -50,6 +52,7 @@ __all__ = [
     "simulate_2d",
     "simulate_3d",
     "simulate_6dof",
+    "simulate_6dof_actuated",
     "simulate_batch_2d",
 ]
 
@@ -59,6 +62,9 @@ COLUMNS_2D: list[str]
 COLUMNS_3D: list[str]
 #: Names of the arrays ``simulate_6dof`` returns, in order.
 COLUMNS_6DOF: list[str]
+#: Names of the arrays ``simulate_6dof_actuated`` returns: :data:`COLUMNS_6DOF` and the applied
+#: propeller and fin forces tau_X, tau_Y, tau_Z (N), tau_K, tau_M, tau_N (N m), body axes.
+COLUMNS_6DOF_ACTUATED: list[str]
 #: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
 CHANNELS_3D: list[str]
 
@@ -754,7 +760,11 @@ class Remus100:
     constant NED ``current`` (m/s). State (x, y, z, phi, theta, psi, u, v, w, p, q, r),
     command (rpm, delta_r, delta_s)."""
 
-    def __new__(cls, current: Sequence[float] = ...) -> Self: ...
+    def __new__(cls, current: Sequence[float] = ..., params: dict[str, Any] | None = None) -> Self:
+        """The MSS preset, or the vehicle of ``params`` (the nested dict of :meth:`params`:
+        hull, ``propeller``, ``fins``); a bad entry raises ConfigError keyed by its field."""
+    def params(self) -> dict[str, Any]:
+        """Every coefficient as a nested dict (the keys of ``[vehicle] model = "custom"``)."""
     def mass_matrix(self) -> list[list[float]]:
         """M = M_RB + M_A, 6x6, row-major."""
     def limits(self) -> tuple[float, float]:
@@ -779,6 +789,39 @@ class OpenLoop:
         """Samples at increasing times ``t``, rows (rpm, delta_r, delta_s), interpolated linearly."""
     def command(self, t: float) -> tuple[float, float, float]:
         """The command at time ``t``."""
+
+@final
+class ActuatorDynamics:
+    """First-order lags (s, 0: none) and rate limits (rpm/s, rad/s; inf: none) of the propeller
+    and the fins; a rate limit needs its channel's time constant > 0."""
+
+    def __new__(
+        cls,
+        rpm_time_constant: float = 0.0,
+        rpm_rate_limit: float = ...,
+        fin_time_constant: float = 0.0,
+        fin_rate_limit: float = ...,
+    ) -> Self: ...
+    def check_step(self, h: float) -> None:
+        """ConfigError when the RK4 step ``h`` = dt/substeps exceeds a nonzero time constant."""
+    @property
+    def is_off(self) -> bool:
+        """True when every channel is static."""
+
+def simulate_6dof_actuated(
+    plant: Remus100,
+    dynamics: ActuatorDynamics,
+    controller: OpenLoop,
+    initial: Sequence[float],
+    actuators: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+) -> dict[str, Any]:
+    """Whole 6-DOF open-loop run with actuator dynamics (GIL released). ``actuators`` = the
+    positions (rpm, delta_r, delta_s) at t = 0. Keys: the float64 arrays of
+    :data:`COLUMNS_6DOF_ACTUATED` (``*_applied``: the actuator states), ``status``, ``message``,
+    ``fail_step``."""
 
 def simulate_6dof(
     plant: Remus100,

@@ -82,6 +82,18 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     if sc.dimension == 2:
         realistic["current"] = built.current
     try:
+        if built.dynamics is not None:
+            output = _core.simulate_6dof_actuated(
+                built.plant,  # type: ignore[arg-type]
+                built.dynamics,
+                built.controller,  # type: ignore[arg-type]
+                built.initial,
+                built.actuators,  # type: ignore[arg-type]
+                sim["dt"],
+                sim["duration"],
+                sim["substeps"],
+            )
+            return Result.from_core(output, scenario=sc)
         output = run(
             built.plant,  # type: ignore[arg-type]
             built.controller,  # type: ignore[arg-type]

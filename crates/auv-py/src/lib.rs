@@ -25,6 +25,7 @@ use pyo3::types::{PyBool, PyDict};
 use pyo3::IntoPyObjectExt;
 use std::sync::Arc;
 
+mod actuated;
 mod batch;
 mod presets;
 mod realistic;
@@ -1603,5 +1604,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     three::register(m)?;
     batch::register(m)?;
     six::register(m)?;
+    actuated::register(m)?;
     Ok(())
 }

@@ -127,6 +127,10 @@ class Result:
     speed               m/s     sqrt(u^2 + v^2 + w^2), over ground
     ==================  ======  ================================================
 
+    With ``[actuators]`` (``_core.COLUMNS_6DOF_ACTUATED``) ``*_applied`` are the
+    actuator states, and ``tau_X``, ``tau_Y``, ``tau_Z`` (N), ``tau_K``, ``tau_M``,
+    ``tau_N`` (N m) the applied propeller and fin forces in body axes.
+
     A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
     the last sample computed; :attr:`status` and :attr:`message` say why.
     Whatever else the simulator reports that is not a time series (such as
@@ -422,7 +426,8 @@ class Result:
             ``max_abs_roll``, ``max_abs_pitch`` (rad), ``depth_change`` (m)
                 Largest ``|phi|``, ``|theta|``, and ``z_end - z_0``.
             ``saturated_share``
-                Share of the samples where any command differs from its applied value.
+                Share of the samples where any command differs from its applied value
+                (with ``[actuators]``: from the actuator state, so the lag counts too).
             ``status``, ``samples``
                 The run's status and number of samples.
         """

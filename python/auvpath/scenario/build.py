@@ -14,6 +14,7 @@ the entry named), and a vehicle that does not move at the start.
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import warnings
@@ -23,7 +24,15 @@ from typing import Any, NamedTuple, TypeVar
 from auvpath import _core
 from auvpath.errors import AuvPathWarning, ConfigError
 from auvpath.scenario.issues import combine
-from auvpath.scenario.schema import DO_PAN_KEYS, INFANTE_KEYS, Q_NAMES, STATE_KEYS_6DOF, VEHICLE_3D, VEHICLES_6DOF
+from auvpath.scenario.schema import (
+    CUSTOM_KEYS,
+    DO_PAN_KEYS,
+    INFANTE_KEYS,
+    Q_NAMES,
+    STATE_KEYS_6DOF,
+    VEHICLE_3D,
+    VEHICLES_6DOF,
+)
 
 __all__ = ["PARAMETER_GROUPS", "Built", "build", "q_bounds", "requalify"]
 
@@ -68,6 +77,10 @@ class Built(NamedTuple):
     #: ``"current_series"``), or None (still water: the bare plant). In 3-D the
     #: current is part of the plant (``DoPanPlant``).
     current: _core.Current | None = None
+    #: The actuator dynamics of a 6-DOF run with ``[actuators]``, else None (static actuators).
+    dynamics: _core.ActuatorDynamics | None = None
+    #: The actuator positions at t = 0 (rpm, delta_r, delta_s) with ``[actuators]``.
+    actuators: tuple[float, float, float] | None = None
 
 
 def requalify(error: ConfigError, prefix: str, rename: Mapping[str, str] | None = None) -> ConfigError:
@@ -403,12 +416,47 @@ def _openloop(ctrl: Mapping[str, Any]) -> _core.OpenLoop:
     return _core.OpenLoop.series(ctrl["t"], [list(row) for row in zip(*channels, strict=True)])
 
 
+#: Core field names that are not the scenario's key under ``vehicle.``.
+_VEHICLE6_RENAME = {f"inertia.{axis}": f"vehicle.inertia[{i}]" for i, axis in enumerate("xyz")}
+
+
+def _vehicle6(section: Mapping[str, Any]) -> _core.Remus100:
+    """The REMUS 100 preset, or a custom vehicle from its coefficients (the
+    core checks every range; its field names become ``vehicle.<field>``)."""
+    if section["model"] == "remus100":
+        return _core.Remus100(current=section["current"])
+    params = {key: section[key] for key in CUSTOM_KEYS if key in section}
+    try:
+        return _core.Remus100(current=section["current"], params=params)
+    except ConfigError as e:
+        bare = e.key or ""
+        if bare.startswith("vehicle."):
+            raise
+        key = _VEHICLE6_RENAME.get(bare, f"vehicle.{bare}")
+        message = key + e.message[len(bare) :] if e.message.startswith(bare) else f"{key}: {e.message}"
+        raise ConfigError(message, key=key) from None
+
+
 def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    plant = errors.attempt(lambda: _core.Remus100(current=data["vehicle"]["current"]))
+    plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
     controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
-    if plant is None or controller is None:
+    section = data.get("actuators")
+    dynamics = None
+    if section is not None:
+        limits = {k: section.get(k, math.inf) for k in ("rpm_rate_limit", "fin_rate_limit")}
+        times = {k: section[k] for k in ("rpm_time_constant", "fin_time_constant")}
+        dynamics = errors.attempt(lambda: _qualified(lambda: _core.ActuatorDynamics(**times, **limits), "actuators"))
+        sim = data["simulation"]
+        if dynamics is not None:
+            made = dynamics
+            errors.attempt(lambda: _qualified(lambda: made.check_step(sim["dt"] / sim["substeps"]), "actuators"))
+    if plant is None or controller is None or (section is not None and dynamics is None):
         return None
-    return Built(plant, None, controller, tuple(data["initial"][k] for k in STATE_KEYS_6DOF), None)
+    initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)
+    if section is None:
+        return Built(plant, None, controller, initial, None)
+    positions = (section["initial"][0], section["initial"][1], section["initial"][2])
+    return Built(plant, None, controller, initial, None, dynamics=dynamics, actuators=positions)
 
 
 def build(data: Mapping[str, Any]) -> Built:

@@ -181,6 +181,25 @@ _interval = _fixed(2, "an interval [lo, hi] of two numbers")
 _INTERVAL_SCHEMA = _array(_NUMBER_SCHEMA, 2)
 
 
+def matrix(n: int) -> Any:
+    """An n x n matrix: ``n`` rows of ``n`` numbers, or ``n`` numbers (its
+    diagonal); normalised to the rows."""
+    expected = f"{n} rows of {n} numbers, or a list of {n} numbers (the diagonal)"
+    row = _fixed(n, f"a row of {n} numbers")
+
+    def check(value: Any) -> list[list[float]]:
+        items = _sequence(value, expected)
+        if len(items) != n:
+            raise fail(f": has {len(items)} entries, expected {expected}")
+        if all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in items):
+            diagonal = [_number(v, f"[{i}]") for i, v in enumerate(items)]
+            return [[diagonal[i] if i == j else 0.0 for j in range(n)] for i in range(n)]
+        return [row(_sequence(r, f"a row of {n} numbers", f"[{i}]"), f"[{i}]") for i, r in enumerate(items)]
+
+    square = _array(_array(_NUMBER_SCHEMA, n), n)
+    return _type(check, {"anyOf": [square, _array(_NUMBER_SCHEMA, n)]})
+
+
 def intervals(n: int) -> Any:
     """A list of ``n`` intervals [lo, hi]."""
     expected = f"a list of {n} intervals [[lo, hi], ...]"

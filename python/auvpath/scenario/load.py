@@ -49,9 +49,73 @@ def _adapter() -> TypeAdapter[Any]:
     return TypeAdapter(schema.Scenario)
 
 
-def validate(config: Any, default_name: str = "scenario") -> dict[str, Any]:
+def _vehicle_file(config: Mapping[str, Any], base: Path) -> tuple[dict[str, Any], Path | None]:
+    """``config`` with ``vehicle.file`` read: the file's table (the keys of
+    ``[vehicle]`` at its top level) under the scenario's own ``[vehicle]``
+    keys, ``file`` removed; the file's path (None without one). ``model``
+    defaults to ``"custom"`` in a vehicle file."""
+    out = dict(config)
+    vehicle = out.get("vehicle")
+    if not isinstance(vehicle, Mapping) or "file" not in vehicle:
+        return out, None
+    name = vehicle["file"]
+    if not isinstance(name, str):
+        raise ConfigError(
+            f"vehicle.file = {show(name)}: wrong type {type(name).__name__}, expected a string (a path)",
+            key="vehicle.file",
+        )
+    path = Path(name) if Path(name).is_absolute() else base / name
+    try:
+        with path.open("rb") as f:
+            table = tomllib.load(f)
+    except OSError:
+        raise ConfigError(
+            f"vehicle.file = {name!r}: vehicle file not found ({path}; relative to the scenario file's directory)",
+            key="vehicle.file",
+        ) from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"vehicle.file = {name!r}: invalid TOML: {e}", key="vehicle.file") from None
+    if "file" in table:
+        raise ConfigError(
+            f"vehicle.file = {name!r}: a vehicle file cannot name another file (key 'file')", key="vehicle.file"
+        )
+    table.setdefault("model", "custom")
+    out["vehicle"] = _merge(table, {k: v for k, v in vehicle.items() if k != "file"})
+    return out, path
+
+
+def _noted(error: ConfigError, path: Path, inline: Mapping[str, Any]) -> ConfigError:
+    """``error`` with the vehicle file named after each problem of a
+    ``vehicle.`` key the file gave (not one the scenario gave itself)."""
+
+    def from_file(key: str | None) -> bool:
+        if not key or not key.startswith("vehicle."):
+            return False
+        return re.split(r"[.\[]", key[len("vehicle.") :])[0] not in inline
+
+    return combine(
+        [(e.key, f"{e.message} (vehicle file {path})" if from_file(e.key) else e.message) for e in error.errors]
+    )
+
+
+def _inline(config: Mapping[str, Any]) -> Mapping[str, Any]:
+    vehicle = config.get("vehicle")
+    return vehicle if isinstance(vehicle, Mapping) else {}
+
+
+def _base_dir(source: str | None) -> Path:
+    """The directory a scenario's relative paths start from."""
+    if source is None:
+        return Path.cwd()
+    if source.startswith("bundled:"):
+        return Path(str(_scenario_dir()))
+    return Path(source).parent
+
+
+def validate(config: Any, default_name: str = "scenario", *, base: Path | None = None) -> dict[str, Any]:
     """The normalised, defaults-filled configuration of ``config`` (no core
-    object built).
+    object built). ``vehicle.file`` is read relative to ``base`` (default:
+    the working directory) and its keys inlined.
 
     Raises
     ------
@@ -62,7 +126,14 @@ def validate(config: Any, default_name: str = "scenario") -> dict[str, Any]:
         raise ConfigError(
             f"scenario = {show(config)}: wrong type {type(config).__name__}, expected a table", key="scenario"
         )
-    raw = dict(config)
+    raw, path = _vehicle_file(config, Path.cwd() if base is None else base)
+    try:
+        return _validate(raw, default_name)
+    except ConfigError as e:
+        raise (e if path is None else _noted(e, path, _inline(config))) from None
+
+
+def _validate(raw: dict[str, Any], default_name: str) -> dict[str, Any]:
     raw.setdefault("name", default_name)
     try:
         model = _adapter().validate_python(raw)
@@ -185,9 +256,14 @@ class Scenario:
     __slots__ = ("_data", "_raw", "_source")
 
     def __init__(self, config: Mapping[str, Any], *, source: str | None = None, default_name: str = "scenario") -> None:
-        data = validate(config, default_name)
+        base = _base_dir(source)
+        data = validate(config, default_name, base=base)
         raw = copy.deepcopy(dict(config))
-        built = build(data)  # the Rust constructors validate the ranges
+        try:
+            built = build(data)  # the Rust constructors validate the ranges
+        except ConfigError as e:
+            _, path = _vehicle_file(config, base)
+            raise (e if path is None else _noted(e, path, _inline(config))) from None
         if data["vehicle"]["model"] not in (schema.VEHICLE_3D, *schema.VEHICLES_6DOF):
             warn_unbracketed(data["controller"], built.model)  # type: ignore[arg-type]
         if "name" not in raw:

@@ -60,6 +60,7 @@ from auvpath.scenario.fields import (
     finite,
     integer,
     intervals,
+    matrix,
     number,
     rows,
     show,
@@ -77,7 +78,7 @@ _LOS = _CONTROLLERS["los"]
 #: The vehicle model of the 3-D scenarios.
 VEHICLE_3D = "do_pan"
 #: The 6-DOF vehicle models (open-loop runs).
-VEHICLES_6DOF = ("remus100",)
+VEHICLES_6DOF = ("remus100", "custom")
 INFANTE_KEYS: tuple[str, ...] = tuple(_core.Infante.PARAMETER_NAMES)
 DO_PAN_KEYS: tuple[str, ...] = tuple(_core.DoPan.PARAMETER_NAMES)
 #: The terms of the richer plant besides the Infante parameters.
@@ -1083,6 +1084,135 @@ class Remus100Vehicle(Section):
     current: Point3 = _field([0.0, 0.0, 0.0], "constant current [north, east, down], NED, m/s")
 
 
+_REMUS = _core.Remus100().params()
+
+
+class LiftDragCoefficients(Section):
+    """Hull lift and drag in the vertical plane (Beard & McLain; docs: Vehicles):
+    CL = cl_alpha alpha, CD = cd0 + CL^2/(pi oswald aspect_ratio), force 1/2 rho U^2 area C."""
+
+    noun = "hull lift and drag (vehicle.lift_drag)"
+    what = " for vehicle.lift_drag"
+    area: Number = _field(..., "reference area S, m^2 (>= 0; 0: no lift and drag)")
+    cd0: Number = _field(..., "parasitic drag coefficient at alpha = 0 (>= 0)")
+    cl_alpha: Number = _field(..., "lift-curve slope, 1/rad (>= 0)")
+    aspect_ratio: Number = _field(..., "aspect ratio b^2/S (> 0)")
+    oswald: Number = _field(..., "Oswald efficiency of the induced drag (> 0)")
+
+
+class CrossFlowCoefficients(Section):
+    """Cross-flow drag by strips along the hull (Fossen 2021 section 6.5; docs: Vehicles)."""
+
+    noun = "cross-flow drag (vehicle.cross_flow)"
+    what = " for vehicle.cross_flow"
+    length: Number = _field(..., "hull length L, m (> 0), centred on the body origin")
+    diameter: Number = _field(..., "hull diameter d (the strips' height), m (> 0)")
+    strips: Annotated[Any, PlainValidator(integer), WithJsonSchema({"type": "integer"})] = _field(
+        20, "number of strips, 1 ... 1000"
+    )
+    rule: choice("midpoint", "stations") = _field(  # type: ignore[valid-type]
+        "midpoint", "'midpoint': strip midpoints; 'stations': MSS's strips + 1 end-weighted stations"
+    )
+    cd: Annotated[
+        Any,
+        PlainValidator(lambda v: v if v == "cylinder" else finite(v)),
+        WithJsonSchema({"anyOf": [{"type": "number"}, {"const": "cylinder"}]}),
+    ] = _field(..., "the strips' drag coefficient (>= 0), or 'cylinder': C_d(Re) of DNV-RP-C205 (MSS)")
+    re_length: Number | None = _field(None, "for cd = 'cylinder': the length in Re, m (> 0; MSS: the hull length)")
+    viscosity: Number | None = _field(None, "for cd = 'cylinder': kinematic viscosity, m^2/s (> 0; MSS: 1e-6)")
+
+    @model_validator(mode="after")
+    def _cylinder(self) -> CrossFlowCoefficients:
+        for key in ("re_length", "viscosity"):
+            if self.cd == "cylinder" and getattr(self, key) is None:
+                raise fail(": missing; required with cd = 'cylinder'", at=f".{key}")
+            if self.cd != "cylinder" and getattr(self, key) is not None:
+                raise fail(
+                    ": only with cd = 'cylinder' (a constant cd needs no Reynolds number); remove it", at=f".{key}"
+                )
+        return self
+
+
+class PropellerCoefficients(Section):
+    """A fixed-pitch propeller with K_T, K_Q linear in the advance number J (docs: Vehicles)."""
+
+    noun = "propeller (vehicle.propeller)"
+    what = " for vehicle.propeller"
+    diameter: Number = _field(..., "propeller diameter D_p, m (> 0)")
+    kt0: Number = _field(..., "thrust coefficient K_T at J = 0 (>= 0)")
+    kt_max: Number = _field(..., "K_T at J = j_max")
+    kq0: Number = _field(..., "torque coefficient K_Q at J = 0 (>= 0)")
+    kq_max: Number = _field(..., "K_Q at J = j_max")
+    j_max: Number = _field(..., "advance number of the linear fits' second point (> 0)")
+    advance_factor: Number = _field(1.0, "V_a = advance_factor U_r (1 - wake fraction), in (0, 1]")
+    thrust_deduction: Number = _field(0.0, "thrust deduction t, in [0, 1): thrust (1 - t) X_p")
+    roll_fraction: Number = _field(0.0, "fraction of the propeller torque applied as roll moment, [0, 1]")
+    rpm_max: Number = _field(..., "|rpm| limit (> 0)")
+
+
+class FinCoefficients(Section):
+    """A rudder and stern planes: lift 1/2 rho U^2 A CL_delta delta, drag ~ delta^2 (docs: Vehicles)."""
+
+    noun = "rudder and stern planes (vehicle.fins)"
+    what = " for vehicle.fins"
+    rudder_area: Number = _field(..., "rudder area A_r, m^2 (>= 0)")
+    rudder_cl: Number = _field(..., "rudder lift slope CL_delta_r, 1/rad (>= 0)")
+    rudder_x: Number = _field(..., "rudder position x_r from the body origin, m (< 0: aft)")
+    stern_area: Number = _field(..., "stern-plane area A_s, m^2 (>= 0)")
+    stern_cl: Number = _field(..., "stern-plane lift slope CL_delta_s, 1/rad (>= 0)")
+    stern_x: Number = _field(..., "stern-plane position x_s from the body origin, m")
+    delta_max: Number = _field(..., "deflection limit, rad, in (0, pi/2)")
+
+
+#: The keys of a custom vehicle the core's 6-DOF model consumes (besides model, file, current).
+CUSTOM_KEYS = tuple(_REMUS)
+
+
+class CustomVehicle(Section):
+    """Your own 6-DOF vehicle in Fossen's matrix form with a propeller, rudder and stern planes:
+    every coefficient inline, or read from ``file`` (a TOML file of these keys, validated the same
+    way; the scenario's own keys override it). The core checks the ranges (M = M_RB + M_A
+    symmetric positive definite, ...). docs: Vehicles, "Enter your own vehicle"."""
+
+    noun = "custom vehicle (model = 'custom')"
+    what = " for model = 'custom'"
+    model: Literal["custom"] = _field(..., "vehicle model: a 6-DOF vehicle of your own")
+    file: String | None = _field(
+        None, "a vehicle file (TOML, these keys at its top level), relative to the scenario file"
+    )
+    current: Point3 = _field([0.0, 0.0, 0.0], "constant current [north, east, down], NED, m/s")
+    rho: Number = _field(..., "water density, kg/m^3 (> 0)")
+    mass: Number = _field(..., "rigid-body mass m, kg (> 0)")
+    inertia: Point3 = _field(..., "principal moments of inertia about the CG [I_x, I_y, I_z], kg m^2 (> 0)")
+    r_g: Point3 = _field([0.0, 0.0, 0.0], "centre of gravity from the body origin, m")
+    r_b: Point3 = _field([0.0, 0.0, 0.0], "centre of buoyancy from the body origin, m")
+    weight: Number = _field(..., "weight W = m g, N (>= 0)")
+    buoyancy: Number = _field(..., "buoyancy B, N (>= 0)")
+    added_mass: matrix(6) = _field(  # type: ignore[valid-type]
+        [0.0] * 6, "added mass M_A: 6 rows of 6 (symmetric) or its diagonal, kg, kg m, kg m^2"
+    )
+    ca_mask: matrix(6) = _field(  # type: ignore[valid-type]
+        [[1.0] * 6 for _ in range(6)], "entries of C_A kept (1) or dropped (0), symmetric (6 rows of 6)"
+    )
+    linear_damping: vector(6) = _field(0.0, "linear damping diag(D), >= 0 (kg/s, kg m^2/s)")
+    surge_damping_decay: Number = _field(0.0, "k in D_11 exp(-k U_r), s/m (>= 0)")
+    quadratic_damping: vector(6) = _field(0.0, "quadratic damping d_i |nu_i| nu_i, >= 0")
+    max_pitch: Number = _field(
+        _REMUS["max_pitch"], "|theta| at which the run stops (Euler kinematics), rad, in (0, pi/2)"
+    )
+    lift_drag: LiftDragCoefficients | None = _field(None, "hull lift and drag; absent: none")
+    cross_flow: CrossFlowCoefficients | None = _field(None, "cross-flow drag; absent: none")
+    propeller: PropellerCoefficients = _field(..., "the propeller")
+    fins: FinCoefficients = _field(..., "the rudder and stern planes")
+
+
+Vehicle6 = tagged(
+    "vehicle",
+    "model",
+    {"remus100": Remus100Vehicle, "custom": CustomVehicle},
+)
+
+
 class OpenLoopController(Section):
     """Open-loop actuator commands: constant (numbers), or a time series (``t`` and lists of the
     same length, linearly interpolated, held outside); the plant saturates them."""
@@ -1107,6 +1237,27 @@ class OpenLoopController(Section):
             if isinstance(value, list) and len(value) != len(self.t):
                 raise fail(f": has {len(value)} entries, controller.t has {len(self.t)}", at=f".{key}")
         return self
+
+
+class Actuators6(Section):
+    """Actuator dynamics of a 6-DOF vehicle, plant side (docs: Vehicles, "Actuator dynamics"):
+    first-order lags with rate limits after the rpm and deflection limits. Absent: the static
+    actuators (the command acts at once, clamped)."""
+
+    what = " for a 6-DOF scenario"
+    rpm_time_constant: number(ge=0.0, unit=" s") = _field(0.0, "propeller speed time constant T_n, s (0: none)")
+    rpm_rate_limit: number(gt=0.0) | None = _field(
+        None, "propeller speed rate limit, rpm/s (absent: none; needs T_n > 0)"
+    )
+    fin_time_constant: number(ge=0.0, unit=" s") = _field(
+        0.0, "rudder and stern-plane time constant T_delta, s (0: none)"
+    )
+    fin_rate_limit: number(gt=0.0) | None = _field(
+        None, "rudder and stern-plane rate limit, rad/s (absent: none; needs T_delta > 0)"
+    )
+    initial: vector(3) = _field(
+        [0.0, 0.0, 0.0], "actuator positions at t = 0 [rpm, delta_r, delta_s] (rpm, rad), clamped to the limits"
+    )
 
 
 class Initial6(Section):
@@ -1137,7 +1288,7 @@ STATE_KEYS_6DOF = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q"
 # ------------------------------------------------------------------ scenarios
 
 TOP_KEYS = ("name", "description")
-SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation", "sensors", "faults")
+SECTIONS = ("vehicle", "path", "controller", "disturbance", "initial", "simulation", "sensors", "faults", "actuators")
 
 
 class _Scenario(Section):
@@ -1174,7 +1325,9 @@ class Scenario2D(_Scenario):
     initial: Initial2 = Field(default_factory=Initial2, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
     sensors: Sensors2 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
-    faults: Faults | None = Field(None, description="the fault policy (absent: the defaults, when a realistic section is given)")
+    faults: Faults | None = Field(
+        None, description="the fault policy (absent: the defaults, when a realistic section is given)"
+    )
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario2D:
@@ -1185,7 +1338,11 @@ class Scenario2D(_Scenario):
                 at="controller.kind",
             )
         if self.controller.kind == "kinematic" and self.vehicle.limits() is not None:  # type: ignore[attr-defined]
-            given = next(k for k in ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max") if getattr(self.vehicle, k) is not None)
+            given = next(
+                k
+                for k in ("F_max", "Gamma_max", "F_rate_max", "Gamma_rate_max")
+                if getattr(self.vehicle, k) is not None
+            )
             raise fail(
                 ": the kinematic controller commands u and r directly; actuator limits apply to the "
                 "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
@@ -1239,10 +1396,11 @@ class Scenario3D(_Scenario):
 class Scenario6DOF(_Scenario):
     """A 6-DOF open-loop scenario: the REMUS 100 under actuator commands (manoeuvring tests)."""
 
-    vehicle: Remus100Vehicle = Field(description="the plant: vehicle.model = 'remus100'")
+    vehicle: Vehicle6 = Field(description="the plant: vehicle.model = 'remus100' or 'custom'")
     controller: OpenLoopController = Field(default_factory=OpenLoopController, description="the actuator commands")
     initial: Initial6 = Field(default_factory=Initial6, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+    actuators: Actuators6 | None = Field(None, description="actuator dynamics (absent: static actuators)")
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:

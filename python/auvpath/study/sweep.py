@@ -311,6 +311,18 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             one = builts[i]
             s = sc["simulation"]
             single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+            if one.dynamics is not None:  # a 6-DOF run with [actuators]
+                outputs[i] = _core.simulate_6dof_actuated(
+                    one.plant,  # type: ignore[arg-type]
+                    one.dynamics,
+                    one.controller,  # type: ignore[arg-type]
+                    one.initial,
+                    one.actuators,  # type: ignore[arg-type]
+                    s["dt"],
+                    s["duration"],
+                    s["substeps"],
+                )
+                continue
             outputs[i] = single(
                 one.plant,  # type: ignore[arg-type]
                 one.controller,  # type: ignore[arg-type]

@@ -135,15 +135,22 @@ impl OpenLoop {
     pub fn schedule(&self) -> &Schedule {
         &self.schedule
     }
+
+    /// Back to t = 0 (the same as [`Controller::reset`], for any state size).
+    pub fn reset(&mut self) {
+        self.tick = 0;
+    }
 }
 
-impl Controller<12> for OpenLoop {
+/// Any plant state (the 12 of [`crate::model::Remus100`], the 15 of
+/// [`crate::model::Actuated`]): the command depends on time only.
+impl<const N: usize> Controller<N> for OpenLoop {
     type Command = Actuators<f64>;
     type Diagnostics = OpenLoopDiagnostics;
 
     fn step(
         &mut self,
-        x: &SVector<f64, 12>,
+        x: &SVector<f64, N>,
         dt: f64,
     ) -> Result<(Actuators<f64>, OpenLoopDiagnostics), RunError> {
         if !(dt > 0.0 && dt.is_finite()) {
@@ -158,7 +165,7 @@ impl Controller<12> for OpenLoop {
     }
 
     fn reset(&mut self) {
-        self.tick = 0;
+        OpenLoop::reset(self);
     }
 }
 

@@ -1,6 +1,7 @@
 //! Vehicle models (plants). A plant is pure: `derivative(&self, t, x, input)`
 //! with parameters validated at construction and inverse masses precomputed.
 
+pub mod actuators;
 pub mod current;
 pub mod disturbance;
 pub mod do_pan;
@@ -9,6 +10,7 @@ pub mod remus100;
 pub mod rich;
 pub mod six_dof;
 
+pub use actuators::{Actuated, ActuatorDynamics, State15};
 #[cfg(feature = "alloc")]
 pub use current::VelocitySeries;
 pub use current::{ground_velocity_body, Current2, InCurrent};

@@ -96,6 +96,17 @@ pub struct LiftDrag<T = f64> {
 }
 
 impl<T: Real> LiftDrag<T> {
+    /// No hull lift and drag (area 0; the other fields any valid value).
+    pub fn off() -> Self {
+        LiftDrag {
+            area: T::zero(),
+            cd0: T::zero(),
+            cl_alpha: T::zero(),
+            aspect_ratio: T::one(),
+            oswald: T::one(),
+        }
+    }
+
     /// (X, Z) for the relative velocity (u_r, w_r) and speed U_r.
     #[inline]
     pub fn forces(&self, rho: T, u_r: T, w_r: T, speed: T) -> (T, T) {
@@ -229,6 +240,17 @@ pub struct CrossFlow<T = f64> {
 }
 
 impl<T: Real> CrossFlow<T> {
+    /// No cross-flow drag (C_d = 0 on one strip of a unit hull).
+    pub fn off() -> Self {
+        CrossFlow {
+            length: T::one(),
+            diameter: T::one(),
+            strips: 1,
+            rule: StripRule::Midpoint,
+            cd: CrossFlowCd::Constant(T::zero()),
+        }
+    }
+
     /// The strip coefficient C_d for the relative velocity `nu_r`.
     pub fn coefficient(&self, nu_r: &Vector6<T>) -> T {
         match self.cd {

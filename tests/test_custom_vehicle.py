@@ -251,3 +251,51 @@ def test_the_worked_example_of_the_docs_runs() -> None:
     assert sc["vehicle"]["model"] == "custom"
     r = auvpath.simulate({**sc, "simulation": {"dt": 0.05, "duration": 60.0}})
     assert r.ok and r.u[-1] > 0.5 and r.r[-1] > 0.0
+
+
+def test_a_vehicle_file_in_the_reduced_infante_form(tmp_path: Path) -> None:
+    """``file`` works for the 2-D Infante model too: a file of its 13 coefficients (the preset's)
+    runs bit for bit as the preset; a bad coefficient in it is named."""
+    preset = _core.presets()["vehicle"]["infante"]
+    (tmp_path / "infante.toml").write_text(
+        'model = "infante"\n' + "".join(f"{k} = {v!r}\n" for k, v in preset.items()), encoding="utf-8"
+    )
+    base = auvpath.load_scenario("ls07_fig3_6", **{"simulation.duration": 5.0}).to_dict()
+    base["vehicle"] = {"file": "infante.toml"}
+    path = tmp_path / "sc.toml"
+    path.write_text(_toml(base), encoding="utf-8")
+    mine = auvpath.simulate(str(path))
+    ref = auvpath.simulate("ls07_fig3_6", **{"simulation.duration": 5.0})
+    assert mine.ok and mine.dimension == 2
+    for key, value in ref.arrays.items():
+        assert mine.arrays[key].tobytes() == value.tobytes(), key
+    with pytest.raises(ConfigError) as e:
+        load_scenario(path, **{"vehicle.m": -1.0})
+    assert e.value.key == "vehicle.m"
+
+
+def _toml(data: dict) -> str:
+    """A minimal TOML writer for a scenario dict (tables, numbers, strings, lists)."""
+
+    def value(v: object) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, (list, tuple)):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        return repr(v)
+
+    def table(prefix: str, d: dict) -> list[str]:
+        lines = [f"[{prefix}]"] if prefix else []
+        subs = []
+        for k, v in d.items():
+            if isinstance(v, dict):
+                subs.append((k, v))
+            else:
+                lines.append(f"{k} = {value(v)}")
+        for k, v in subs:
+            lines += table(f"{prefix}.{k}" if prefix else k, v)
+        return lines
+
+    return "\n".join(table("", data)) + "\n"

@@ -225,8 +225,17 @@ def _limit(what: str) -> Any:
     return _field(None, f"{what} (SPEC section 13), applied plant-side; absent: none")
 
 
+def _vehicle_file_field() -> Any:
+    return _field(
+        None,
+        "a vehicle file (TOML, the keys of this table at its top level), relative to the scenario "
+        "file; read by the loader, the scenario's own keys override it",
+    )
+
+
 class _Vehicle2(Section):
     what = ""
+    file: String | None = _vehicle_file_field()
     F_max: number(gt=0.0) | None = _limit("surge force limit |F| <= F_max, N")
     Gamma_max: number(gt=0.0) | None = _limit("yaw torque limit |Gamma| <= Gamma_max, N m")
     F_rate_max: number(gt=0.0) | None = _limit("surge force rate limit, N/s")
@@ -273,6 +282,7 @@ InfanteRichVehicle = create_model(
 
 class _Vehicle3(Section):
     what = " for model = 'do_pan'"
+    file: String | None = _vehicle_file_field()
 
 
 DoPanVehicle = create_model(
@@ -1177,9 +1187,7 @@ class CustomVehicle(Section):
     noun = "custom vehicle (model = 'custom')"
     what = " for model = 'custom'"
     model: Literal["custom"] = _field(..., "vehicle model: a 6-DOF vehicle of your own")
-    file: String | None = _field(
-        None, "a vehicle file (TOML, these keys at its top level), relative to the scenario file"
-    )
+    file: String | None = _vehicle_file_field()
     current: Point3 = _field([0.0, 0.0, 0.0], "constant current [north, east, down], NED, m/s")
     rho: Number = _field(..., "water density, kg/m^3 (> 0)")
     mass: Number = _field(..., "rigid-body mass m, kg (> 0)")

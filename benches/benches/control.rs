@@ -21,8 +21,8 @@ use auv_core::control::{
     Kinematic3Config, Los, Los3, Los3Config, LosConfig, LosGuidance, Robust, RobustConfig,
 };
 use auv_core::model::{
-    Actuators, Disturbance, DoPan, DoPanPlant, Forces2, Forces3, Infante, KinematicInfante, Plant,
-    Remus100, State6,
+    Actuated, ActuatorDynamics, Actuators, Disturbance, DoPan, DoPanPlant, Forces2, Forces3,
+    Infante, KinematicInfante, Plant, Remus100, State6,
 };
 use auv_core::path::{Helix, Path2, Path3, Polynomial};
 use auv_core::sim::{run, SimConfig};
@@ -203,6 +203,29 @@ fn ticks(c: &mut Criterion) {
     };
     g.bench_function("rk4_remus100_6dof", |b| {
         b.iter(|| remus.step(0.0, black_box(&x6), black_box(&a6), 0.05, 1))
+    });
+    // The same behind actuator dynamics (PVS's lags, a fin rate limit): the
+    // 15-state plant, actuator positions integrated with the vehicle.
+    let actuated = Actuated::new(
+        remus,
+        ActuatorDynamics {
+            rpm_time_constant: 1.0,
+            rpm_rate_limit: f64::INFINITY,
+            fin_time_constant: 0.1,
+            fin_rate_limit: 0.3,
+        },
+    )
+    .unwrap();
+    let x15 = actuated.initial(
+        &x6,
+        &Actuators {
+            rpm: 1300.0,
+            delta_r: 0.1,
+            delta_s: 0.0,
+        },
+    );
+    g.bench_function("rk4_remus100_6dof_actuated", |b| {
+        b.iter(|| actuated.step(0.0, black_box(&x15), black_box(&a6), 0.05, 1))
     });
     g.finish();
 

@@ -51,16 +51,35 @@ fn step_responses_match_the_first_order_solution() {
         e_fin = e_fin.max((x[13] - 0.2 * (1.0 - (-t / 0.1).exp())).abs());
         e_fin = e_fin.max((x[14] + 0.1 * (1.0 - (-t / 0.1).exp())).abs());
     }
-    // RK4's global error on ȧ = (A − a)/T: a local error A e^(−t/T) (h/T)⁵/120
-    // per step, summed over t/h steps: A (t/T) e^(−t/T) (h/T)⁴/120, largest at
-    // t = T: A (h/T)⁴/(120 e). The bound with 10 % margin:
-    let bound = |a: f64, z: f64| 1.1 * a * z.powi(4) / (120.0 * core::f64::consts::E);
-    assert!(e_rpm < bound(1000.0, dt / 1.0), "rpm error {e_rpm}");
-    assert!(e_fin < bound(0.2, dt / 0.1), "fin error {e_fin}");
-    assert!(
-        e_fin > 0.5 * bound(0.2, dt / 0.1),
-        "fin error {e_fin}: the bound is tight"
-    );
+    // RK4's global error on ȧ = (A − a)/T: to leading order a local error
+    // A e^(−t/T) (h/T)⁵/120 per step, summed over t/h steps:
+    // A (t/T) e^(−t/T) (h/T)⁴/120, largest at t = T: A (h/T)⁴/(120 e).
+    let lead = |a: f64, z: f64| a * z.powi(4) / (120.0 * core::f64::consts::E);
+    assert!(e_rpm < 1.1 * lead(1000.0, dt / 1.0), "rpm error {e_rpm}");
+    assert!(e_fin > 0.9 * lead(0.2, dt / 0.1), "fin error {e_fin}");
+    // Exactly: RK4 multiplies the distance to the target by
+    // P(z) = 1 + z + z²/2 + z³/6 + z⁴/24, z = −h/T, in each step, so the lag
+    // is a_k = A (1 − P^k): the fin states match it to rounding (the lag
+    // does not depend on the vehicle), and their largest distance to the
+    // first-order solution is max_k A |P^k − e^(kz)|.
+    let z = -dt / 0.1;
+    let pz = 1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z.powi(4) / 24.0;
+    let mut predicted = 0.0_f64;
+    for (k, x) in xs.iter().enumerate() {
+        let pk = pz.powi(k as i32);
+        assert!(
+            (x[13] - 0.2 * (1.0 - pk)).abs() < 1e-15,
+            "k = {k}: {}",
+            x[13]
+        );
+        assert!(
+            (x[14] + 0.1 * (1.0 - pk)).abs() < 1e-15,
+            "k = {k}: {}",
+            x[14]
+        );
+        predicted = predicted.max(0.2 * (pk - (k as f64 * z).exp()).abs());
+    }
+    assert!((e_fin - predicted).abs() < 1e-15, "{e_fin} vs {predicted}");
     // and halving h divides the fin error by about 16 (fourth order)
     let x0 = p.initial(&surge(1.0), &Actuators::default());
     let fine = run(&p, x0, cmd, dt / 2.0, 20);

@@ -11,7 +11,7 @@ from auvpath import _core
 from auvpath.errors import ConfigError
 from auvpath.results import Result
 from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
-from auvpath.scenario.build import requalify
+from auvpath.scenario.build import Built, requalify
 
 __all__ = ["simulate"]
 
@@ -75,13 +75,36 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
         The scenario or an override is invalid.
     """
     sc = load_scenario(scenario, **overrides)
-    built = sc.build()
+    return run_built(sc, sc.build())
+
+
+def run_built(sc: Scenario, built: Built, options: Mapping[str, Any] | None = None) -> Result:
+    """One run of a validated scenario ``sc`` already built (``sc.build()``).
+
+    The one dispatch from a scenario to the core's loops, shared by
+    `simulate` and the sweep's runs that do not go through the batch kernel:
+    2-D (ideal or realistic, ``options`` = `realistic_options` by default,
+    in the scenario's current), 3-D, 6-DOF, and 6-DOF with actuator dynamics.
+    """
     sim = sc["simulation"]
-    run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
-    realistic = realistic_options(sc) if sc.dimension == 2 else {}
-    if sc.dimension == 2:
-        realistic["current"] = built.current
     try:
+        if built.dynamics is not None:  # a 6-DOF run with [actuators]
+            output = _core.simulate_6dof_actuated(
+                built.plant,  # type: ignore[arg-type]
+                built.dynamics,
+                built.controller,  # type: ignore[arg-type]
+                built.initial,
+                built.actuators,  # type: ignore[arg-type]
+                sim["dt"],
+                sim["duration"],
+                sim["substeps"],
+            )
+            return Result.from_core(output, scenario=sc)
+        run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+        extra: dict[str, Any] = {}
+        if sc.dimension == 2:
+            extra = dict(realistic_options(sc) if options is None else options)
+            extra["current"] = built.current
         output = run(
             built.plant,  # type: ignore[arg-type]
             built.controller,  # type: ignore[arg-type]
@@ -89,7 +112,7 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
             sim["dt"],
             sim["duration"],
             sim["substeps"],
-            **realistic,
+            **extra,
         )
     except ConfigError as e:
         raise requalify(e, "simulation") from None

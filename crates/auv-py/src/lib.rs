@@ -25,6 +25,7 @@ use pyo3::types::{PyBool, PyDict};
 use pyo3::IntoPyObjectExt;
 use std::sync::Arc;
 
+mod actuated;
 mod batch;
 mod metrics;
 mod presets;
@@ -1605,5 +1606,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     batch::register(m)?;
     metrics::register(m)?;
     six::register(m)?;
+    actuated::register(m)?;
     Ok(())
 }

@@ -42,7 +42,7 @@ from auvpath.results import DEFAULT_THRESHOLD, Result
 from auvpath.results.result import METRIC_ORDER_2D
 from auvpath.scenario import Scenario, load_scenario, schema
 from auvpath.scenario.build import build, warn_unbracketed
-from auvpath.sim import realistic_options, simulate
+from auvpath.sim import realistic_options, run_built, simulate
 
 __all__ = [
     "RayExecutor",
@@ -491,21 +491,7 @@ def _run_chunk(task: _Task) -> _ChunkOut:
         if r.scenario is None:  # a fast row off the batch kernel: Result needs the Scenario
             r.scenario = load_scenario(task.scenario, **task.rows[i], **{"simulation.seed": task.seeds[i]})
         sc = r.scenario
-        s = sc["simulation"]
-        single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
-        # The realistic loop runs in the row's current too (as simulate()).
-        current = {"current": r.built.current} if sc.dimension == 2 else {}
-        output = single(
-            r.built.plant,
-            r.built.controller,
-            r.built.initial,
-            s["dt"],
-            s["duration"],
-            s["substeps"],
-            **current,
-            **extras.get(i, {}),
-        )
-        result = Result.from_core(output, scenario=sc)
+        result = run_built(sc, r.built, extras.get(i, {}))
         m = result.metrics_3d() if result.dimension == 3 else result.metrics()
         done[i] = (result.status, result.message, m, result.arrays)
     rows = []

@@ -5,6 +5,7 @@ pub mod current;
 pub mod disturbance;
 pub mod do_pan;
 pub mod infante;
+pub mod reduction;
 pub mod remus100;
 pub mod rich;
 pub mod six_dof;
@@ -17,6 +18,10 @@ pub use disturbance::Disturbance;
 pub use disturbance::Series;
 pub use do_pan::{DoPan, DoPanParams, DoPanPlant, Forces3, State3};
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
+pub use reduction::{
+    do_pan_form, infante_form, remus100_infante, ActuatedInfante, InfanteExtended,
+    InfanteExtension, ReductionOptions,
+};
 pub use remus100::{Actuators, Fins, Horizontal3, Propeller, Remus100, Remus100Params};
 pub use rich::{InfanteRich, RichTerms};
 pub use six_dof::{

@@ -3,6 +3,7 @@
 //! internal states (the virtual-target parameter μ, adaptive estimates).
 //! Construction validates gains; the step path never panics or allocates.
 
+pub mod allocation;
 pub mod backstepping;
 pub mod fsmc;
 pub mod fuzzy;
@@ -14,6 +15,7 @@ pub mod open_loop;
 pub mod robust;
 pub mod supervisor;
 
+pub use allocation::{Allocated, Allocation, DepthAutopilot, DepthGains, Saturation};
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};

@@ -13,6 +13,7 @@ pub mod los;
 pub mod los3;
 pub mod open_loop;
 pub mod robust;
+pub mod steering;
 pub mod supervisor;
 
 pub use allocation::{Allocated, Allocation, DepthAutopilot, DepthGains, Saturation};
@@ -27,6 +28,7 @@ pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
 pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
 pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
+pub use steering::{run_steered, SteerSample, SteeredPlant};
 pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
 
 use crate::error::{finite, positive, Error, RunError};

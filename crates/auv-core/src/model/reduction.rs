@@ -193,6 +193,26 @@ impl<T: Real> InfanteExtended<T> {
         &self.ext
     }
 
+    /// The controllers' design model at the design speed `u0` (> 0): the
+    /// Infante part with the extension folded into the SPEC §1 terms where
+    /// they are linear in the velocity at u = u0 —
+    /// X_uu += X_u e^(−k u0)/u0, Y_v += Y_vl/u0, N_r += N_rl/u0 — and the
+    /// strips' separable sway part (C_d at Re → 0) in Y_v|v|. Left out (the
+    /// controller's unmodelled dynamics): X_vr, N_r|r|, the strips' mixed
+    /// and yaw terms, the fin side force Y_Γ Γ.
+    pub fn design_model(&self, u0: T) -> Result<Infante<T>, Error> {
+        positive("design_speed", u0)?;
+        let e = &self.ext;
+        let mut p = *self.model.params();
+        p.X_uu += e.X_u * (-e.u_decay * u0).exp() / u0;
+        p.Y_v += e.Y_vl / u0;
+        p.N_r += e.N_rl / u0;
+        if let Some(cf) = &e.cross_flow {
+            p.Y_vv -= cross_flow_sway(e.rho, cf, T::zero());
+        }
+        Infante::new(p)
+    }
+
     /// Surge damping d_u (with the extension).
     #[inline]
     pub fn d_u(&self, u: T, v: T, r: T) -> T {

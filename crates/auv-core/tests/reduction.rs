@@ -56,6 +56,28 @@ fn reduced_diameter(v: &Remus100, model: InfanteExtended, deg: f64) -> f64 {
     )
 }
 
+/// The diameters of docs/vehicles.md's reduction table for δ_r = `deg`:
+/// (6-DOF, Infante form, without Y_Γ, separable), m.
+fn doc_row(deg: f64) -> [f64; 4] {
+    let doc = include_str!("../../../docs/vehicles.md");
+    let prefix = format!("| {deg}° | ");
+    let line = doc
+        .lines()
+        .find(|l| l.starts_with(&prefix))
+        .unwrap_or_else(|| panic!("no row {prefix} in docs/vehicles.md"));
+    let cells: Vec<f64> = line[prefix.len()..]
+        .split('|')
+        .filter(|c| !c.trim().is_empty())
+        .map(|c| {
+            let first = c.trim().split(' ').next().unwrap();
+            first
+                .parse()
+                .unwrap_or_else(|_| panic!("cell {c:?} of {line}"))
+        })
+        .collect();
+    [cells[0], cells[1], cells[2], cells[3]]
+}
+
 /// Issue 12: the reduced 3-DOF model in the Infante form against the full
 /// 6-DOF model on the same turn, turning diameter within 2 %. Negative
 /// controls: without the fin side force (Y_Γ = 0), and with the cross-flow
@@ -99,6 +121,13 @@ fn infante_form_turns_within_2_percent_of_the_6dof_model() {
         );
         assert!(rel.abs() <= 0.02, "{deg}: {d3} vs {d6}");
         assert!(rel0.abs() > 0.05, "negative control {deg}: {d0} vs {d6}");
+        // docs/vehicles.md prints the diameters with 2 decimals.
+        for (got, doc) in [d6, d3, d0, ds].iter().zip(doc_row(deg)) {
+            assert!(
+                (got - doc).abs() <= 0.005,
+                "docs/vehicles.md {deg}°: {got} vs {doc}"
+            );
+        }
         assert!(rels.abs() > 0.05, "negative control {deg}: {ds} vs {d6}");
     }
 }
@@ -134,6 +163,17 @@ fn infante_coefficients_match_hand_derivation() {
     for (got, want) in [(im.m_u, 32.764), (im.m_v, 62.194), (im.m_r, 7.815)] {
         assert!((got - want).abs() < 2e-3 * want, "{got} vs {want}");
     }
+    // docs/vehicles.md, 2 decimals (x_r 3).
+    for (got, doc) in [
+        (im.m_u, 32.79),
+        (im.m_v, 62.23),
+        (im.m_r, 7.82),
+        (im.m_ur, 31.93),
+        (ip.X_uu, -6.23),
+    ] {
+        assert!((got - doc).abs() <= 0.005, "{got} vs the docs' {doc}");
+    }
+    assert!((v.fins().rudder_x + 0.808).abs() <= 5e-4);
     // Surge drag ½ρ S C_D0 (u² + v²): X_uu = X_vv = −6.227 (PARAMETERS.md).
     let drag = 0.5 * p.rho * p.lift_drag.area * p.lift_drag.cd0;
     close(ip.X_uu, -drag, "X_uu");

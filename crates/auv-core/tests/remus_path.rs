@@ -119,18 +119,59 @@ fn gains() -> Gains2 {
     }
 }
 
+/// The row of docs/vehicles.md's results table for (controller, plant):
+/// (|y1|, |u − u_d|, |z − z_d|, rudder saturated %).
+fn doc_row(controller: &str, plant: &str) -> [f64; 4] {
+    let doc = include_str!("../../../docs/vehicles.md");
+    let prefix = format!("| {controller} | {plant} | ");
+    let line = doc
+        .lines()
+        .find(|l| l.starts_with(&prefix))
+        .unwrap_or_else(|| panic!("no row {prefix} in docs/vehicles.md"));
+    let cells: Vec<f64> = line[prefix.len()..]
+        .split('|')
+        .filter(|c| !c.trim().is_empty())
+        .map(|c| {
+            c.trim()
+                .trim_end_matches(" m/s")
+                .trim_end_matches(" m")
+                .trim_end_matches(" %")
+                .parse()
+                .unwrap_or_else(|_| panic!("cell {c:?} of {line}"))
+        })
+        .collect();
+    [cells[0], cells[1], cells[2], cells[3]]
+}
+
+/// The run against its docs row at the precision printed (4 decimals, the
+/// percentage 1).
+fn check_doc(controller: &str, plant: &str, st: &Stats) {
+    let row = doc_row(controller, plant);
+    let got = [st.y1_tail, st.u_tail, st.depth_err, 100.0 * st.sat_rudder];
+    for (i, (g, d)) in got.iter().zip(row).enumerate() {
+        let tol = if i == 3 { 0.05 } else { 5e-5 };
+        assert!(
+            (g - d).abs() <= tol + 1e-12,
+            "docs/vehicles.md {controller}/{plant} column {i}: {g} vs {d}"
+        );
+    }
+}
+
 fn report(name: &str, six: &Stats, red: &Stats) {
     println!(
         "{name}: 6-DOF plant: max |y1| (t >= 50 s) {:.4} m, max |u - u_d| {:.4} m/s, max |z - z_d| (t >= 20 s) {:.4} m, \
-         rudder saturated {:.1} % of ticks, rpm {:.1} %; reduced plant: max |y1| {:.4} m, rudder saturated {:.1} %",
+         rudder saturated {:.1} % of ticks, rpm {:.1} %; reduced plant: max |y1| {:.4} m, max |u - u_d| {:.4} m/s, rudder saturated {:.1} %",
         six.y1_tail,
         six.u_tail,
         six.depth_err,
         100.0 * six.sat_rudder,
         100.0 * six.sat_rpm,
         red.y1_tail,
+        red.u_tail,
         100.0 * red.sat_rudder
     );
+    assert_eq!(six.sat_rpm, 0.0);
+    assert_eq!(red.depth_err, 0.0);
 }
 
 #[test]
@@ -140,6 +181,8 @@ fn dynamic_controller_steers_the_remus_at_constant_depth() {
     let a = run(&six, &mut mk(), true, |d| d.y1);
     let b = run(&red, &mut mk(), true, |d| d.y1);
     report("dynamic", &a, &b);
+    check_doc("dynamic", "6-DOF", &a);
+    check_doc("dynamic", "reduced", &b);
     assert!(a.y1_tail < 0.03 && a.u_tail < 0.01, "{a:?}");
     assert!(a.depth_err < 0.03, "{a:?}");
     assert!(b.y1_tail < 0.03, "{b:?}");
@@ -173,6 +216,8 @@ fn robust_controller_steers_the_remus_at_constant_depth() {
     let a = run(&six, &mut mk(), true, |d| d.y1);
     let b = run(&red, &mut mk(), true, |d| d.y1);
     report("robust", &a, &b);
+    check_doc("robust", "6-DOF", &a);
+    check_doc("robust", "reduced", &b);
     assert!(a.y1_tail < 0.01 && a.u_tail < 0.01, "{a:?}");
     assert!(a.depth_err < 0.03, "{a:?}");
     assert!(b.y1_tail < 0.01, "{b:?}");
@@ -197,6 +242,8 @@ fn los_controller_steers_the_remus_at_constant_depth() {
     let a = run(&six, &mut mk(), true, |d| d.common.y1);
     let b = run(&red, &mut mk(), true, |d| d.common.y1);
     report("los", &a, &b);
+    check_doc("ALOS", "6-DOF", &a);
+    check_doc("ALOS", "reduced", &b);
     assert!(a.y1_tail < 3.0 && a.u_tail < 0.03, "{a:?}");
     assert!(a.depth_err < 0.03, "{a:?}");
     assert!(b.y1_tail < 3.0, "{b:?}");

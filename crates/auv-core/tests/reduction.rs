@@ -56,6 +56,16 @@ fn reduced_diameter(v: &Remus100, model: InfanteExtended, deg: f64) -> f64 {
     )
 }
 
+/// One REMUS 100 cross-flow station by hand: ½ρ d C_d Δx with MSS's 21
+/// stations weighted L/20 and C_d = C_d(Re → 0) κ(L/d) = 1.20769 · κ_sub(8.42)
+/// (DNV-RP-C205, κ interpolated between L/d = 5 and 10).
+fn strip_c_by_hand(rho: f64) -> f64 {
+    let (l, d) = (1.6, 0.19);
+    let ar: f64 = l / d;
+    let kappa = 0.62 + (0.68 - 0.62) * (ar - 5.0) / 5.0;
+    0.5 * rho * d * 1.20769 * kappa * (l / 20.0)
+}
+
 /// The diameters of docs/vehicles.md's reduction table for δ_r = `deg`:
 /// (6-DOF, Infante form, without Y_Γ, separable), m.
 fn doc_row(deg: f64) -> [f64; 4] {
@@ -213,6 +223,19 @@ fn infante_coefficients_match_hand_derivation() {
         CrossFlowCd::Constant(cd)
     );
 
+    // The design model at u0 = 1.5 m/s: the linear terms folded at u0.
+    let dm = red.design_model(1.5).unwrap();
+    let dp = dm.params();
+    close(dp.Y_v, -p.linear_damping[1] / 1.5, "design Y_v");
+    close(dp.N_r, -p.linear_damping[5] / 1.5, "design N_r");
+    close(
+        dp.X_uu,
+        ip.X_uu - p.linear_damping[0] * (-3.0f64 * 1.5).exp() / 1.5,
+        "design X_uu",
+    );
+    close(dp.Y_vv, -21.0 * strip_c_by_hand(p.rho), "design Y_v|v|");
+    assert_eq!(red.design_model(0.0).unwrap_err().field(), "design_speed");
+
     // The full C_A: Kirchhoff's terms, by hand.
     let mut pf = Remus100Params::<f64>::mss();
     pf.body.ca_mask = Matrix6::from_element(1.0);
@@ -358,13 +381,7 @@ fn do_pan_coefficients_match_hand_derivation() {
         0.5 * p.rho * p.lift_drag.area * p.lift_drag.cd0,
         "d_u2",
     );
-    // Cross-flow by hand: MSS's 21 stations weighted L/20, C_d = C_d(Re → 0)
-    // κ(L/d) = 1.20769 · κ_sub(8.42) (DNV-RP-C205, interpolated).
-    let (l, d) = (1.6, 0.19);
-    let ar: f64 = l / d;
-    let kappa = 0.62 + (0.68 - 0.62) * (ar - 5.0) / 5.0;
-    let c = 0.5 * p.rho * d * 1.20769 * kappa * (l / 20.0);
-    close(q.d_v2, 21.0 * c, "d_v2");
+    close(q.d_v2, 21.0 * strip_c_by_hand(p.rho), "d_v2");
     close(q.d_w2, q.d_v2, "d_w2 (an axisymmetric hull)");
     close(q.W, p.weight, "W");
     close(q.GM_L, 0.02, "GM_L = z_G");

@@ -21,6 +21,7 @@ __all__ = [
     "COLUMNS_2D",
     "COLUMNS_3D",
     "COLUMNS_6DOF",
+    "COLUMNS_STEERED",
     "Circle",
     "Current",
     "Disturbance",
@@ -47,10 +48,12 @@ __all__ = [
     "Waypoints3",
     "batch_threads",
     "presets",
+    "remus100_design_params",
     "simulate_2d",
     "simulate_3d",
     "simulate_6dof",
     "simulate_batch_2d",
+    "simulate_steered",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
@@ -59,6 +62,8 @@ COLUMNS_2D: list[str]
 COLUMNS_3D: list[str]
 #: Names of the arrays ``simulate_6dof`` returns, in order.
 COLUMNS_6DOF: list[str]
+#: Names of the arrays ``simulate_steered`` returns, in order.
+COLUMNS_STEERED: list[str]
 #: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
 CHANNELS_3D: list[str]
 
@@ -791,3 +796,25 @@ def simulate_6dof(
     """Whole 6-DOF open-loop run with the GIL released. ``initial`` = (x, y, z, phi, theta, psi,
     u, v, w, p, q, r). Keys: the float64 arrays of :data:`COLUMNS_6DOF`, ``status``, ``message``,
     ``fail_step``."""
+
+def simulate_steered(
+    vehicle: Remus100,
+    controller: DynamicController | RobustController | LosController,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+    *,
+    plant: str = "six_dof",
+    autopilot: Sequence[float] | None = None,
+) -> dict[str, Any]:
+    """A 2-D controller steering the REMUS 100 at constant depth through the allocation
+    (F, Gamma) -> (rpm, delta_r) and the depth autopilot on the stern planes, GIL released.
+    ``initial`` = (x, y, z, phi, theta, psi, u, v, w, p, q, r); ``plant`` ``"six_dof"`` or
+    ``"reduced"`` (the Infante-form reduction, same actuators); ``autopilot`` = (z_d, k_z,
+    k_zi, theta_max, k_theta, k_q) or None (delta_s = 0). Keys: the float64 arrays of
+    :data:`COLUMNS_STEERED` (saturation flags 1.0/0.0), ``status``, ``message``, ``fail_step``."""
+
+def remus100_design_params(vehicle: Remus100, design_speed: float) -> dict[str, float]:
+    """The Infante parameters of the REMUS 100's design model (its horizontal-plane reduction
+    with the extension folded at ``design_speed``, m/s)."""

@@ -44,6 +44,42 @@ def realistic_options(sc: Scenario) -> dict[str, Any]:
     return out
 
 
+def autopilot_arg(sc: Scenario) -> tuple[float, ...] | None:
+    """The ``autopilot`` argument of ``_core.simulate_steered``: (z_d, k_z, k_zi,
+    theta_max, k_theta, k_q), or None when ``autopilot.enabled = false``."""
+    ap = sc["autopilot"]
+    if not ap["enabled"]:
+        return None
+    return tuple(ap[k] for k in ("depth", "k_z", "k_zi", "theta_max", "k_theta", "k_q"))
+
+
+def steered_options(sc: Scenario) -> dict[str, Any]:
+    """The keywords of ``_core.simulate_steered`` (the plant and the autopilot)."""
+    return {"plant": sc["vehicle.plant"], "autopilot": autopilot_arg(sc)}
+
+
+def is_steered(sc: Scenario) -> bool:
+    """A 6-DOF scenario whose controller is a 2-D path-following law (not open loop)."""
+    return sc.dimension == 6 and sc["controller.kind"] != "open_loop"
+
+
+def _steered(sc: Scenario, built: Any) -> Result:
+    sim = sc["simulation"]
+    try:
+        output = _core.simulate_steered(
+            built.plant,
+            built.controller,
+            built.initial,
+            sim["dt"],
+            sim["duration"],
+            sim["substeps"],
+            **steered_options(sc),
+        )
+    except ConfigError as e:
+        raise requalify(e, "simulation") from None
+    return Result.from_core(output, scenario=sc)
+
+
 def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENARIO, /, **overrides: Any) -> Result:
     """Simulate a scenario with the Rust core (GIL released for the whole run).
 
@@ -63,7 +99,9 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
         The time series (``round(duration/dt) + 1`` samples for a complete
         run): those of ``_core.simulate_2d``, or for a 3-D scenario
         (``vehicle.model = "do_pan"``) of ``_core.simulate_3d``, for a 6-DOF
-        open-loop scenario (``vehicle.model = "remus100"``) of ``_core.simulate_6dof``. A run that
+        open-loop scenario (``vehicle.model = "remus100"``) of ``_core.simulate_6dof``, for the
+        REMUS 100 steered by a 2-D controller (``controller.kind`` = ``"dynamic"``,
+        ``"robust"``, ``"los"``) of ``_core.simulate_steered``. A run that
         fails (non-finite state or estimate, vanishing speed or denominator,
         irregular path, pitch beyond the limit) is **not** an exception: ``result.ok``
         is ``False`` and ``result.status`` / ``result.message`` say why; the
@@ -77,6 +115,8 @@ def simulate(scenario: str | Path | Mapping[str, Any] | Scenario = DEFAULT_SCENA
     sc = load_scenario(scenario, **overrides)
     built = sc.build()
     sim = sc["simulation"]
+    if is_steered(sc):
+        return _steered(sc, built)
     run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
     realistic = realistic_options(sc) if sc.dimension == 2 else {}
     if sc.dimension == 2:

@@ -29,6 +29,7 @@ mod batch;
 mod presets;
 mod realistic;
 mod six;
+mod steer;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -1603,5 +1604,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     three::register(m)?;
     batch::register(m)?;
     six::register(m)?;
+    steer::register(m)?;
     Ok(())
 }

@@ -7,6 +7,7 @@
 //! gives it.
 
 use auv_core::control::robust::{DEFAULT_LAMBDA_D, DEFAULT_LAMBDA_P, LJ08_Q_BOUNDS};
+use auv_core::control::DepthGains;
 use auv_core::control::{
     FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw, Gains2, Kinematic3Config, LosConfig, Q3Rule,
     RobustConfig, Variant,
@@ -184,6 +185,7 @@ pub(crate) const CONFIGS_3D: [Config3; 3] = [
 /// - `controller`: `ls07` (the 2-D gains, LS07 Table III), `robust` (the
 ///   gains plus the LJ08 options), `fuzzy` and `fsmc` each by `config`
 ///   (fuzzy: `practical`, `practical_si`, `paper`; fsmc: `practical`, `paper`);
+/// - `autopilot`: the REMUS 100 depth/pitch autopilot gains (`DepthGains::REMUS100`);
 /// - `disturbance`: `z21_sudden_window`, the [t0, t1] s of Z21's sudden extra.
 #[pyfunction]
 pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
@@ -220,5 +222,12 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "gap_limit" => auv_core::control::supervisor::DEFAULT_GAP_LIMIT,
         }),
         "sensors" => dict!(py, { "max_latency" => MAX_LATENCY }),
+        "autopilot" => dict!(py, {
+            "k_z" => DepthGains::REMUS100.k_z,
+            "k_zi" => DepthGains::REMUS100.k_zi,
+            "theta_max" => DepthGains::REMUS100.theta_max,
+            "k_theta" => DepthGains::REMUS100.k_theta,
+            "k_q" => DepthGains::REMUS100.k_q,
+        }),
     }))
 }

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import matplotlib.pyplot as plt
 
-from auvpath.plots.six_dof import FIGURES_6DOF
+from auvpath.plots.six_dof import FIGURES_6DOF, FIGURES_STEERED
 from auvpath.plots.three_d import FIGURES_3D
 from auvpath.plots.two_d import ESTIMATE_FIGURES, FIGURES, _has_estimates
 
@@ -24,12 +24,12 @@ def save_figures(result: Result, out_dir: str | os.PathLike[str], *, dpi: int = 
     q_hat, d_hat when the run has them (robust controller). 3-D runs
     (:data:`FIGURES_3D`): trajectory3d, projections, errors3d, velocities,
     controls, adaptive. 6-DOF runs (:data:`FIGURES_6DOF`): track, velocities,
-    attitude, actuators."""
+    attitude, actuators, and for a steered run (:data:`FIGURES_STEERED`) steering."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     if result.dimension == 6:
-        figures = dict(FIGURES_6DOF)
+        figures = dict(FIGURES_STEERED if "sat_rpm" in result.arrays else FIGURES_6DOF)
     elif result.dimension == 3:
         figures = dict(FIGURES_3D)
     else:

@@ -31,6 +31,14 @@ def plot_track6(result: Result, ax: _AxesArg = None) -> Figure:
     else:
         axes = _axes(ax, 2)
         plan, depth = axes[0], axes[1] if len(axes) > 1 else None  # type: ignore[assignment]
+    if "sat_rpm" in result.arrays and result.scenario is not None:
+        # a steered run: the path over the run's mu range (east right, north up)
+        mu = result.mu[np.isfinite(result.mu)]
+        if mu.size:
+            lo, hi = float(mu.min()), float(mu.max())
+            pad = 0.05 * (hi - lo) if hi > lo else 1.0
+            points = result.scenario.build().path.sample(np.linspace(lo - pad, hi + pad, 1000))  # type: ignore[union-attr]
+            plan.plot(points[:, 1], points[:, 0], "k--", lw=1.0, label="path")
     plan.plot(result.y, result.x, lw=1.5, label="vehicle")
     if len(result):
         plan.plot(result.y[:1], result.x[:1], "o", color="tab:green", label="start")
@@ -86,6 +94,36 @@ def plot_actuators6(result: Result, ax: _AxesArg = None) -> Figure:
     return axes[0].figure  # type: ignore[return-value]
 
 
+def plot_steering6(result: Result, ax: _AxesArg = None) -> Figure:
+    """A steered run (a 2-D controller on the REMUS 100): the cross-track error y1 and
+    the depth error, the demanded and achieved (F, Gamma), and the saturation of each
+    actuator (the ticks its command was clamped)."""
+    _require_6dof(result, "plot_steering6")
+    if "sat_rpm" not in result.arrays:
+        raise ValueError("plot_steering6: for a steered run (vehicle.model = 'remus100' with a 2-D controller)")
+    axes = _axes(ax, 4)
+    axes[0].plot(result.t, result.y1, lw=1.2, label="y1 (cross-track)")
+    sc = result.scenario
+    if sc is not None and sc["autopilot.enabled"]:
+        axes[0].plot(result.t, result.z - sc["autopilot.depth"], lw=1.2, label="z - z_d")
+    _finish(axes[0], "m", _title(result, "path and depth errors"))
+    if len(axes) > 1:
+        axes[1].plot(result.t, result.F, "--", lw=1.0, label="F demanded")
+        axes[1].plot(result.t, result.F_achieved, lw=1.2, label="F achieved")
+        _finish(axes[1], "N")
+    if len(axes) > 2:
+        axes[2].plot(result.t, result.Gamma, "--", lw=1.0, label="Γ demanded")
+        axes[2].plot(result.t, result.Gamma_achieved, lw=1.2, label="Γ achieved")
+        _finish(axes[2], "N m")
+    if len(axes) > 3:
+        for k, (name, label) in enumerate((("sat_rpm", "rpm"), ("sat_delta_r", "δ_r"), ("sat_delta_s", "δ_s"))):
+            share = 100.0 * float(np.mean(result.arrays[name])) if len(result) else 0.0
+            axes[3].step(result.t, result.arrays[name] + 1.5 * k, where="post", lw=1.0, label=f"{label} ({share:.1f} %)")
+        axes[3].set_yticks([])
+        _finish(axes[3], "saturated", xlabel="t [s]")
+    return axes[0].figure  # type: ignore[return-value]
+
+
 #: Figure name -> function, for a 6-DOF run.
 FIGURES_6DOF: dict[str, Callable[..., Figure]] = {
     "track": plot_track6,
@@ -93,6 +131,10 @@ FIGURES_6DOF: dict[str, Callable[..., Figure]] = {
     "attitude": plot_attitude6,
     "actuators": plot_actuators6,
 }
+
+
+#: Figure name -> function, for a steered run (the 6-DOF figures and the steering).
+FIGURES_STEERED: dict[str, Callable[..., Figure]] = {**FIGURES_6DOF, "steering": plot_steering6}
 
 
 def plot_all6(result: Result) -> Figure:

@@ -127,6 +127,19 @@ class Result:
     speed               m/s     sqrt(u^2 + v^2 + w^2), over ground
     ==================  ======  ================================================
 
+    A steered 6-DOF run (the REMUS 100 under a 2-D controller, ``controller.kind``
+    ``"dynamic"``, ``"robust"`` or ``"los"``) has those of ``_core.COLUMNS_STEERED``:
+    the above with ``rpm``, ``delta_r``, ``delta_s`` the allocated commands, plus
+
+    ==================  ======  ================================================
+    mu, s1, y1, psi_e   —       virtual-target parameter and path errors (m, rad)
+    F, Gamma            N, N m  the controller's demand
+    sat_rpm, ...        —       1.0 where the allocation clamped that actuator
+                                (``sat_delta_r``, ``sat_delta_s`` likewise)
+    F_achieved, ...     N, N m  the (F, Gamma) the clamped commands give
+    theta_d             rad     the depth autopilot's pitch reference
+    ==================  ======  ================================================
+
     A failed run is shorter than ``round(duration/dt) + 1`` samples and ends at
     the last sample computed; :attr:`status` and :attr:`message` say why.
     Whatever else the simulator reports that is not a time series (such as
@@ -661,13 +674,14 @@ class Result:
         ``"velocities"``, ``"controls"``, ``"adaptive"``
         (:data:`auvpath.plots.FIGURES_3D`); for a 6-DOF run ``"all"``,
         ``"track"``, ``"velocities"``, ``"attitude"``, ``"actuators"``
-        (:data:`auvpath.plots.FIGURES_6DOF`). Returns the figure.
+        (:data:`auvpath.plots.FIGURES_6DOF`), and for a steered run ``"steering"``
+        (:data:`auvpath.plots.FIGURES_STEERED`). Returns the figure.
         """
         from auvpath import plots as plotting  # matplotlib: only when a figure is made
 
         functions: dict[str, Callable[..., Figure]]
         if self.dimension == 6:
-            functions = dict(plotting.FIGURES_6DOF)
+            functions = dict(plotting.FIGURES_STEERED if "sat_rpm" in self._arrays else plotting.FIGURES_6DOF)
         elif self.dimension == 3:
             functions = dict(plotting.FIGURES_3D)
         else:

@@ -403,7 +403,26 @@ def _openloop(ctrl: Mapping[str, Any]) -> _core.OpenLoop:
     return _core.OpenLoop.series(ctrl["t"], [list(row) for row in zip(*channels, strict=True)])
 
 
+def _build_steered(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    """A 2-D controller on the REMUS 100: its model, ``[controller.model_error]`` included,
+    relative to the design model of the reduction (``design_params``), as a 2-D plant's."""
+    plant = errors.attempt(lambda: _core.Remus100(current=data["vehicle"]["current"]))
+    if plant is None:
+        return None
+    design = dict(data, vehicle=_core.remus100_design_params(plant, data["controller"]["u_d"]))
+    model = errors.attempt(lambda: _model2(design))
+    path = errors.attempt(lambda: _path2(data["path"]))
+    controller = None
+    if model is not None and path is not None:
+        controller = errors.attempt(lambda: _controller2(design, model, path))
+    if model is None or path is None or controller is None:
+        return None
+    return Built(plant, path, controller, tuple(data["initial"][k] for k in STATE_KEYS_6DOF), model)
+
+
 def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    if data["controller"]["kind"] != "open_loop":
+        return _build_steered(data, errors)
     plant = errors.attempt(lambda: _core.Remus100(current=data["vehicle"]["current"]))
     controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
     if plant is None or controller is None:

@@ -1254,23 +1254,129 @@ class Scenario6DOF(_Scenario):
         return super().unknown_key(key, value)
 
 
+# ------------------------------------------------------------------ steered 6-DOF scenarios
+
+#: The REMUS 100 depth/pitch autopilot gains of the core (``DepthGains::REMUS100``).
+_AUTOPILOT = PRESETS["autopilot"]
+#: The 2-D controllers that steer the REMUS 100 (through the allocation (F, Gamma) -> (rpm, delta_r)).
+STEERING_KINDS = ("dynamic", "robust", "los")
+STEERED_SECTIONS = ("vehicle", "path", "controller", "autopilot", "initial", "simulation")
+
+
+class SteeredRemus100Vehicle(Remus100Vehicle):
+    """The REMUS 100 steered by a 2-D controller: the plant integrated is the full 6-DOF
+    vehicle or its horizontal-plane reduction (Infante form) with the same actuators."""
+
+    plant: choice("six_dof", "reduced") = _field(
+        "six_dof", "the plant: 'six_dof' (the full vehicle) or 'reduced' (its Infante-form reduction, z held)"
+    )
+
+
+class Autopilot(Section):
+    """The depth/pitch autopilot on the stern planes (docs: Vehicles): an outer depth loop with
+    integral and anti-windup commanding the pitch theta_d, an inner pitch PD on delta_s."""
+
+    enabled: Boolean = _field(True, "false: delta_s = 0 (no depth control; a negative control)")
+    depth: Number | None = _field(None, "depth set-point z_d, m (NED, down positive; default: initial.z)")
+    k_z: Number = _field(_AUTOPILOT["k_z"], "depth-error gain, rad/m (>= 0)")
+    k_zi: Number = _field(_AUTOPILOT["k_zi"], "depth integral gain, rad/(m s) (>= 0)")
+    theta_max: Number = _field(_AUTOPILOT["theta_max"], "pitch-reference limit, rad, in (0, pi/2)")
+    k_theta: Number = _field(_AUTOPILOT["k_theta"], "pitch-error gain (>= 0)")
+    k_q: Number = _field(_AUTOPILOT["k_q"], "pitch-rate gain, s (>= 0)")
+
+
+class InitialSteered(Initial6):
+    """The initial state of a steered 6-DOF run (velocities over ground, body axes)."""
+
+    u: Number | None = Field(None, description="surge, m/s (default: controller.u_d)")
+    mu: Number = _field(0.0, "initial virtual-target parameter")
+
+
+def design_params(vehicle: Mapping[str, Any], u_d: float) -> dict[str, float]:
+    """The Infante parameters of the REMUS 100's design model at ``u_d`` (the core's
+    reduction, ``InfanteExtended::design_model``): the default ``[controller.model]``."""
+    if not (math.isfinite(u_d) and u_d > 0.0):
+        raise fail(
+            f" = {u_d}: out of range, allowed > 0 (the design speed of the REMUS 100's reduction)", at="controller.u_d"
+        )
+    plant = _core.Remus100(current=vehicle["current"])
+    return dict(_core.remus100_design_params(plant, u_d))
+
+
+class ScenarioSteered(_Scenario):
+    """The REMUS 100 steered at constant depth by a 2-D controller (dynamic, robust, LOS) designed
+    on its Infante-form reduction, through the allocation (F, Gamma) -> (rpm, delta_r) and the
+    depth autopilot on the stern planes."""
+
+    vehicle: SteeredRemus100Vehicle = Field(description="the plant: vehicle.model = 'remus100'")
+    path: Path2 = Field(description="the 2-D path to follow (at the autopilot's depth)")
+    controller: Controller2 = Field(description="the 2-D controller: kind = 'dynamic', 'robust' or 'los'")
+    autopilot: Autopilot = Field(default_factory=Autopilot, description="the depth/pitch autopilot")
+    initial: InitialSteered = Field(default_factory=InitialSteered, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("disturbance", "sensors", "faults"):
+            return (
+                f": not a section of steered REMUS 100 scenarios (vehicle.model = 'remus100' with a 2-D "
+                f"controller); the current is vehicle.current; remove [{key}]"
+            )
+        what = "section" if isinstance(value, Mapping) else "key"
+        return (
+            f": unknown {what}; allowed sections: {', '.join(STEERED_SECTIONS)}; top-level keys: {', '.join(TOP_KEYS)}"
+        )
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        if key == "controller":
+            return f": missing section [controller]; required, with kind = {', '.join(repr(k) for k in STEERING_KINDS)}"
+        return f": missing section [path]; required, with kind = {_kinds(PATHS_2D)}"
+
+    @model_validator(mode="after")
+    def _cross(self) -> ScenarioSteered:
+        if self.controller.kind not in STEERING_KINDS:
+            raise fail(
+                f" = {self.controller.kind!r}: the REMUS 100 is steered through the allocation of (F, Gamma); "
+                f"allowed {', '.join(repr(k) for k in STEERING_KINDS)} (or 'open_loop' for actuator commands)",
+                at="controller.kind",
+            )
+        if getattr(self.controller, "velocity", "water") != "water":
+            raise fail(
+                " = 'ground': the steered REMUS 100 runs with the water-relative velocity only",
+                at="controller.velocity",
+            )
+        self.controller.fill_model(design_params(self.vehicle.model_dump(), self.controller.u_d))
+        if self.initial.u is None:
+            self.initial.u = self.controller.u_d
+        if self.autopilot.depth is None:
+            self.autopilot.depth = self.initial.z
+        return self
+
+
 TAGGED["=2d"] = Scenario2D
 TAGGED["=3d"] = Scenario3D
 TAGGED["=6dof"] = Scenario6DOF
+TAGGED["=steer"] = ScenarioSteered
 
 
 def _dimension(value: Any) -> str:
     vehicle = value.get("vehicle") if isinstance(value, Mapping) else None
     model = vehicle.get("model") if isinstance(vehicle, Mapping) else None
     if model in VEHICLES_6DOF:
-        return "=6dof"
+        controller = value.get("controller")
+        kind = controller.get("kind", "open_loop") if isinstance(controller, Mapping) else "open_loop"
+        return "=6dof" if kind == "open_loop" else "=steer"
     return "=3d" if model == VEHICLE_3D else "=2d"
 
 
 #: The whole scenario format.
 Scenario = Annotated[
     Union[  # noqa: UP007
-        Annotated[Scenario2D, Tag("=2d")], Annotated[Scenario3D, Tag("=3d")], Annotated[Scenario6DOF, Tag("=6dof")]
+        Annotated[Scenario2D, Tag("=2d")],
+        Annotated[Scenario3D, Tag("=3d")],
+        Annotated[Scenario6DOF, Tag("=6dof")],
+        Annotated[ScenarioSteered, Tag("=steer")],
     ],
     Discriminator(_dimension),
 ]

@@ -39,7 +39,7 @@ from auvpath import _core
 from auvpath.errors import AuvPathWarning, ConfigError, SimulationError
 from auvpath.results import Result
 from auvpath.scenario import Scenario, load_scenario
-from auvpath.sim import realistic_options, simulate
+from auvpath.sim import is_steered, realistic_options, simulate, steered_options
 
 __all__ = [
     "RayExecutor",
@@ -311,6 +311,9 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             one = builts[i]
             s = sc["simulation"]
             single = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+            options = extras.get(i, {})
+            if is_steered(sc):  # a 2-D controller steering the REMUS 100
+                single, options = _core.simulate_steered, steered_options(sc)
             outputs[i] = single(
                 one.plant,  # type: ignore[arg-type]
                 one.controller,  # type: ignore[arg-type]
@@ -318,7 +321,7 @@ def _run_chunk(task: _Task) -> _ChunkOut:
                 s["dt"],
                 s["duration"],
                 s["substeps"],
-                **extras.get(i, {}),
+                **options,
             )
     rows = []
     keep = task.record
@@ -413,7 +416,7 @@ def default_metrics(scenario: Scenario) -> list[str]:
     :meth:`Result.metrics`, or ``metrics_3d`` in 3-D, besides ``status``)."""
     dt = scenario["simulation"]["dt"]
     probe = simulate(scenario, **{"simulation.duration": dt})
-    m = probe.metrics() if probe.dimension == 2 else probe.metrics_3d()
+    m = probe.metrics_3d() if probe.dimension == 3 else probe.metrics()
     return [k for k, v in m.items() if k != "status" and not isinstance(v, (list, tuple, dict))]
 
 

@@ -137,3 +137,15 @@ def test_a_swept_steered_run_equals_simulate() -> None:
             got = res.table.iloc[i][k]
             assert got == m[k] or (m[k] is None and math.isnan(got)), (k, got, m[k])  # None: NaN in the table
     assert not np.array_equal(traces["y1"].values[0], traces["y1"].values[1])  # the rows reach the runs
+
+
+def test_a_failing_run_says_when_and_why_and_keeps_its_samples() -> None:
+    # pitched up near the 85 deg limit, pitching further, no autopilot: the pitch passes the limit
+    r = auvpath.simulate(
+        "remus100_table_i_dynamic",
+        **{"initial.theta": 1.4, "initial.q": 1.0, "autopilot.enabled": False, "simulation.duration": 10.0},
+    )
+    assert not r.ok and r.status == "pitch_beyond_limit", (r.status, r.message)
+    # the samples before the failing step are kept, the last one rising towards the limit
+    assert 1 < len(r) < 501 and r.message.startswith(f"step {len(r)} ")
+    assert np.all(np.isfinite(r.theta)) and np.all(np.diff(r.theta) > 0.0) and r.theta[-1] > 1.45

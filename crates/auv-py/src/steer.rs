@@ -64,7 +64,7 @@ fn record<C>(
     x0: &State6,
     cfg: &SimConfig,
     common: impl Fn(&C::Diagnostics) -> &Diagnostics2,
-) -> (Cols, Outcome)
+) -> (Cols, Outcome, f64)
 where
     C: Controller<6, f64, Command = Forces2>,
 {
@@ -72,6 +72,7 @@ where
     let vehicle = *plant.vehicle();
     let mut cols: Cols = std::array::from_fn(|_| Vec::with_capacity(n));
     let mut ap = autopilot;
+    let mut last_theta = x0[4];
     let out = run_steered(
         plant,
         &mut ctrl,
@@ -123,9 +124,10 @@ where
             for (col, v) in cols.iter_mut().zip(row) {
                 col.push(v);
             }
+            last_theta = x[4];
         },
     );
-    (cols, out)
+    (cols, out, last_theta)
 }
 
 /// Run a 2-D controller (`DynamicController`, `RobustController` or
@@ -210,11 +212,19 @@ pub fn simulate_steered<'py>(
             crate::type_name(controller)
         )));
     };
-    let (cols, outcome) = py.detach(move || match ctrl {
+    let max_pitch = v.body().params().max_pitch;
+    let (cols, mut outcome, last_theta) = py.detach(move || match ctrl {
         C::Dynamic(c) => record(&plant, c, ap, &x0, &cfg, |d| d),
         C::Robust(c) => record(&plant, c, ap, &x0, &cfg, |d| d),
         C::Los(c) => record(&plant, c, ap, &x0, &cfg, |d| &d.common),
     });
+    // The plant's derivative is NaN beyond the pitch limit: name the cause
+    // (the last finite sample within 0.2 rad of the limit), as simulate_6dof.
+    if let Some(f) = outcome.failure.as_mut() {
+        if f.error == auv_core::RunError::NonFiniteState && last_theta.abs() > max_pitch - 0.2 {
+            f.error = auv_core::RunError::PitchLimit { theta: last_theta };
+        }
+    }
     run_dict(py, &COLUMNS_STEERED, cols, &outcome)
 }
 

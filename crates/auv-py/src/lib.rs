@@ -31,6 +31,7 @@ mod metrics;
 mod presets;
 mod realistic;
 mod six;
+mod steer;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -1607,5 +1608,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     metrics::register(m)?;
     six::register(m)?;
     actuated::register(m)?;
+    steer::register(m)?;
     Ok(())
 }

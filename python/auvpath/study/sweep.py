@@ -588,7 +588,7 @@ def default_metrics(scenario: Scenario) -> list[str]:
     :meth:`Result.metrics`, or ``metrics_3d`` in 3-D, besides ``status``)."""
     dt = scenario["simulation"]["dt"]
     probe = simulate(scenario, **{"simulation.duration": dt})
-    m = probe.metrics() if probe.dimension == 2 else probe.metrics_3d()
+    m = probe.metrics_3d() if probe.dimension == 3 else probe.metrics()
     return [k for k, v in m.items() if k != "status" and not isinstance(v, (list, tuple, dict))]
 
 

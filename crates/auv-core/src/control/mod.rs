@@ -3,6 +3,7 @@
 //! internal states (the virtual-target parameter μ, adaptive estimates).
 //! Construction validates gains; the step path never panics or allocates.
 
+pub mod allocation;
 pub mod backstepping;
 pub mod fsmc;
 pub mod fuzzy;
@@ -12,8 +13,10 @@ pub mod los;
 pub mod los3;
 pub mod open_loop;
 pub mod robust;
+pub mod steering;
 pub mod supervisor;
 
+pub use allocation::{Allocated, Allocation, DepthAutopilot, DepthGains, Saturation};
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
@@ -25,6 +28,7 @@ pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
 pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
 pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
+pub use steering::{run_steered, SteerSample, SteeredPlant};
 pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
 
 use crate::error::{finite, positive, Error, RunError};

@@ -181,6 +181,9 @@ NOISE_RUNS = {
     "dynamic": ("ls07_sensor_noise", {}),
     "robust (exact model)": ("ls07_sensor_noise", {"controller.kind": "robust"}),
     "robust (misestimated, LJ08)": ("lj08_fig7_14_robust", {"sensors.noise": SIGMA}),
+    "LOS, PLOS heading": ("ls07_sensor_noise", {"controller.kind": "los", "controller.guidance": "plos"}),
+    "LOS, ILOS": ("ls07_sensor_noise", {"controller.kind": "los", "controller.guidance": "ilos"}),
+    "LOS, ALOS": ("ls07_sensor_noise", {"controller.kind": "los", "controller.guidance": "alos"}),
 }
 
 

@@ -1,8 +1,11 @@
 //! Actuator dynamics in front of the 6-DOF vehicle: conversion only (the
 //! mathematics is `auv_core::model::actuators`).
 
-use crate::six::{PyOpenLoop, PyRemus100, COLUMNS_6DOF};
-use crate::{config_err, reduce, run_config, run_dict, ConfigError};
+use crate::six::{
+    check_initial_attitude, columns_6dof, name_pitch_limit, speed, PyOpenLoop, PyRemus100,
+    COLUMNS_6DOF,
+};
+use crate::{config_err, push_row, reduce, run_config, run_dict, ConfigError};
 use auv_core::model::{Actuated, ActuatorDynamics, Actuators, State15, State6};
 use auv_core::sim::run;
 use pyo3::prelude::*;
@@ -81,20 +84,7 @@ impl PyActuatorDynamics {
 /// The columns of a 6-DOF run with actuator dynamics: [`COLUMNS_6DOF`]
 /// (`*_applied` are the actuator states) plus the applied propeller and fin
 /// forces in body axes (N, N m).
-pub const COLUMNS_6DOF_ACTUATED: [&str; 26] = [
-    "t",
-    "x",
-    "y",
-    "z",
-    "phi",
-    "theta",
-    "psi",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
+pub const COLUMNS_6DOF_ACTUATED: [&str; 26] = columns_6dof![
     "rpm",
     "delta_r",
     "delta_s",
@@ -143,12 +133,7 @@ pub fn simulate_6dof_actuated<'py>(
         )));
     }
     let x12 = State6::from(initial);
-    if let Err(e) = p.vehicle().body().check_attitude(&x12) {
-        return Err(ConfigError::new_err((
-            format!("initial.theta: {e}; allowed |theta| < max_pitch (85 deg)"),
-            "initial.theta",
-        )));
-    }
+    check_initial_attitude(p.vehicle(), &x12)?;
     let a0 = Actuators {
         rpm: actuators[0],
         delta_r: actuators[1],
@@ -169,26 +154,18 @@ pub fn simulate_6dof_actuated<'py>(
             let a = Actuated::positions(&xh);
             let c = s.command;
             let tau = p.forces(&xh);
-            let speed = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8]).sqrt();
+            let speed = speed(x);
             let row = [
                 s.t, x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10], x[11],
                 c.rpm, c.delta_r, c.delta_s, a.rpm, a.delta_r, a.delta_s, speed, tau[0], tau[1],
                 tau[2], tau[3], tau[4], tau[5],
             ];
-            for (col, v) in cols.iter_mut().zip(row) {
-                col.push(v);
-            }
+            push_row(&mut cols, row);
             last = *x;
         });
         (cols, out, last)
     });
-    if let Some(f) = outcome.failure.as_mut() {
-        if f.error == auv_core::RunError::NonFiniteState
-            && last[4].abs() > p.vehicle().body().params().max_pitch - 0.2
-        {
-            f.error = auv_core::RunError::PitchLimit { theta: last[4] };
-        }
-    }
+    name_pitch_limit(p.vehicle(), &mut outcome, last[4]);
     run_dict(py, &COLUMNS_6DOF_ACTUATED, cols, &outcome)
 }
 

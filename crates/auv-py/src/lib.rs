@@ -284,6 +284,14 @@ macro_rules! controller_class {
 }
 pub(crate) use controller_class;
 
+/// Append one sample's `row` to the recorded columns, one value each.
+#[inline]
+pub(crate) fn push_row<const N: usize>(cols: &mut [Vec<f64>; N], row: [f64; N]) {
+    for (c, v) in cols.iter_mut().zip(row) {
+        c.push(v);
+    }
+}
+
 /// Fill a run's dict: the columns, then `status`, `message`, `fail_step`.
 pub(crate) fn run_dict<'py, const K: usize>(
     py: Python<'py>,
@@ -1196,9 +1204,7 @@ impl Record2 {
     }
     #[inline]
     fn push_los(&mut self, d: &LosDiagnostics) {
-        for (c, v) in self.los.iter_mut().zip([d.psi_d, d.r_d, d.estimate]) {
-            c.push(v);
-        }
+        push_row(&mut self.los, [d.psi_d, d.r_d, d.estimate]);
     }
     #[inline]
     fn push(&mut self, t: f64, x: &Vector6<f64>, f: f64, gamma: f64, d: &Diagnostics2) {
@@ -1222,9 +1228,7 @@ impl Record2 {
             d.vt,
             d.denominator,
         ];
-        for (c, v) in self.cols.iter_mut().zip(row) {
-            c.push(v);
-        }
+        push_row(&mut self.cols, row);
         self.psi_wraps = d.psi_wraps;
     }
     #[inline]

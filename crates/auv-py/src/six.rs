@@ -2,16 +2,16 @@
 //! conversion only (the mathematics is `auv_core::model::{six_dof, remus100}`).
 
 use crate::{
-    config_err, partial, plant_derivative, plant_step, reduce, run_config, run_dict, ConfigError,
-    Rebuild,
+    config_err, partial, plant_derivative, plant_step, push_row, reduce, run_config, run_dict,
+    ConfigError, Rebuild,
 };
 use auv_core::control::{OpenLoop, Schedule};
 use auv_core::model::{
     Actuators, CrossFlow, CrossFlowCd, Fins, LiftDrag, Propeller, Remus100, Remus100Params,
     SixDofParams, State6, StripRule,
 };
-use auv_core::sim::run;
-use nalgebra::{Matrix6, Vector3, Vector6};
+use auv_core::sim::{run, Outcome};
+use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::IntoPyObjectExt;
@@ -451,21 +451,52 @@ impl PyOpenLoop {
     }
 }
 
+/// `columns_6dof!["a", ...]`: the column names of a run on the 6-DOF
+/// vehicle, `t` and the state (x, y, z, phi, theta, psi, u, v, w, p, q, r)
+/// followed by the run's own columns.
+macro_rules! columns_6dof {
+    ($($extra:literal),* $(,)?) => {
+        [
+            "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+            $($extra),*
+        ]
+    };
+}
+pub(crate) use columns_6dof;
+
+/// ConfigError `initial.theta` when the initial state is at or beyond the
+/// vehicle's pitch limit (the 6-DOF kinematics are singular at |θ| = 90°).
+pub(crate) fn check_initial_attitude(v: &Remus100, x: &State6) -> PyResult<()> {
+    v.body().check_attitude(x).map_err(|e| {
+        ConfigError::new_err((
+            format!("initial.theta: {e}; allowed |theta| < max_pitch (85 deg)"),
+            "initial.theta",
+        ))
+    })
+}
+
+/// The plant's derivative is NaN beyond the pitch limit: name the cause of
+/// a non-finite state when the last finite sample's pitch `last_theta` is
+/// within 0.2 rad of the limit.
+pub(crate) fn name_pitch_limit(v: &Remus100, outcome: &mut Outcome, last_theta: f64) {
+    if let Some(f) = outcome.failure.as_mut() {
+        if f.error == auv_core::RunError::NonFiniteState
+            && last_theta.abs() > v.body().params().max_pitch - 0.2
+        {
+            f.error = auv_core::RunError::PitchLimit { theta: last_theta };
+        }
+    }
+}
+
+/// The speed through the water |(u, v, w)| of a state whose elements 6..9
+/// are the body velocities (the 6-DOF state, or one extending it).
+#[inline]
+pub(crate) fn speed<const N: usize>(x: &SVector<f64, N>) -> f64 {
+    (x[6] * x[6] + x[7] * x[7] + x[8] * x[8]).sqrt()
+}
+
 /// The columns of a 6-DOF open-loop run, in order.
-pub const COLUMNS_6DOF: [&str; 20] = [
-    "t",
-    "x",
-    "y",
-    "z",
-    "phi",
-    "theta",
-    "psi",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
+pub const COLUMNS_6DOF: [&str; 20] = columns_6dof![
     "rpm",
     "delta_r",
     "delta_s",
@@ -491,12 +522,7 @@ pub fn simulate_6dof<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let p = plant.inner;
-    if let Err(e) = p.body().check_attitude(&State6::from(initial)) {
-        return Err(ConfigError::new_err((
-            format!("initial.theta: {e}; allowed |theta| < max_pitch (85 deg)"),
-            "initial.theta",
-        )));
-    }
+    check_initial_attitude(&p, &State6::from(initial))?;
     let mut ctrl = controller.inner.clone();
     let n = cfg.samples();
     let x0 = State6::from(initial);
@@ -507,27 +533,17 @@ pub fn simulate_6dof<'py>(
             let x = s.state;
             let a = p.applied(s.command);
             let c = s.command;
-            let speed = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8]).sqrt();
+            let speed = speed(x);
             let row = [
                 s.t, x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10], x[11],
                 c.rpm, c.delta_r, c.delta_s, a.rpm, a.delta_r, a.delta_s, speed,
             ];
-            for (col, v) in cols.iter_mut().zip(row) {
-                col.push(v);
-            }
+            push_row(&mut cols, row);
             last = *x;
         });
         (cols, out, last)
     });
-    // The plant's derivative is NaN beyond the pitch limit: name the cause.
-    if let Some(f) = outcome.failure.as_mut() {
-        if f.error == auv_core::RunError::NonFiniteState {
-            // (the last finite sample within 0.2 rad of the limit)
-            if last[4].abs() > p.body().params().max_pitch - 0.2 {
-                f.error = auv_core::RunError::PitchLimit { theta: last[4] };
-            }
-        }
-    }
+    name_pitch_limit(&p, &mut outcome, last[4]);
     run_dict(py, &COLUMNS_6DOF, cols, &outcome)
 }
 

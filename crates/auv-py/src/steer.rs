@@ -2,9 +2,10 @@
 //! only (the mathematics is `auv_core::control::{steering, allocation}` and
 //! `auv_core::model::reduction`).
 
-use crate::six::PyRemus100;
+use crate::six::{check_initial_attitude, columns_6dof, name_pitch_limit, speed, PyRemus100};
 use crate::{
-    config_err, params_dict, run_config, run_dict, ConfigError, PyDynamic, PyLos, PyRobust,
+    config_err, params_dict, push_row, run_config, run_dict, ConfigError, PyDynamic, PyLos,
+    PyRobust,
 };
 use auv_core::control::{
     run_steered, Controller, DepthAutopilot, DepthGains, Diagnostics2, SteerSample, SteeredPlant,
@@ -20,20 +21,7 @@ use pyo3::types::PyDict;
 /// errors, the controller's demand (F, Γ), the allocated actuator commands
 /// (as commanded and as the plant applies them), the saturation flags (1.0
 /// clamped, 0.0 not), the achieved (F, Γ), the autopilot's θ_d and the speed.
-pub const COLUMNS_STEERED: [&str; 32] = [
-    "t",
-    "x",
-    "y",
-    "z",
-    "phi",
-    "theta",
-    "psi",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
+pub const COLUMNS_STEERED: [&str; 32] = columns_6dof![
     "mu",
     "s1",
     "y1",
@@ -86,7 +74,6 @@ where
             let applied = vehicle.applied(a);
             let sat = &s.allocated.saturated;
             let flag = |b: bool| if b { 1.0 } else { 0.0 };
-            let speed = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8]).sqrt();
             let row = [
                 s.t,
                 x[0],
@@ -119,11 +106,9 @@ where
                 s.allocated.achieved.f,
                 s.allocated.achieved.gamma,
                 s.theta_d,
-                speed,
+                speed(x),
             ];
-            for (col, v) in cols.iter_mut().zip(row) {
-                col.push(v);
-            }
+            push_row(&mut cols, row);
             last_theta = x[4];
         },
     );
@@ -158,12 +143,7 @@ pub fn simulate_steered<'py>(
     let x0 = State6::from(initial);
     let plant = match plant {
         "six_dof" => {
-            if let Err(e) = v.body().check_attitude(&x0) {
-                return Err(ConfigError::new_err((
-                    format!("initial.theta: {e}; allowed |theta| < max_pitch (85 deg)"),
-                    "initial.theta",
-                )));
-            }
+            check_initial_attitude(&v, &x0)?;
             SteeredPlant::SixDof(v)
         }
         "reduced" => SteeredPlant::Reduced(ActuatedInfante {
@@ -212,19 +192,12 @@ pub fn simulate_steered<'py>(
             crate::type_name(controller)
         )));
     };
-    let max_pitch = v.body().params().max_pitch;
     let (cols, mut outcome, last_theta) = py.detach(move || match ctrl {
         C::Dynamic(c) => record(&plant, c, ap, &x0, &cfg, |d| d),
         C::Robust(c) => record(&plant, c, ap, &x0, &cfg, |d| d),
         C::Los(c) => record(&plant, c, ap, &x0, &cfg, |d| &d.common),
     });
-    // The plant's derivative is NaN beyond the pitch limit: name the cause
-    // (the last finite sample within 0.2 rad of the limit), as simulate_6dof.
-    if let Some(f) = outcome.failure.as_mut() {
-        if f.error == auv_core::RunError::NonFiniteState && last_theta.abs() > max_pitch - 0.2 {
-            f.error = auv_core::RunError::PitchLimit { theta: last_theta };
-        }
-    }
+    name_pitch_limit(&v, &mut outcome, last_theta);
     run_dict(py, &COLUMNS_STEERED, cols, &outcome)
 }
 

@@ -5,8 +5,8 @@
 use crate::presets::{Config3, CONFIGS_3D};
 use crate::{
     config_err, controller_class, matrix, named_dict, partial, plant_derivative, plant_step,
-    rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides, ConfigError,
-    Rebuild,
+    push_row, rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides,
+    ConfigError, Rebuild,
 };
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
@@ -1166,13 +1166,9 @@ impl Record3 {
             applied.tau_r,
             g.vt,
         ];
-        for (c, v) in self.cols.iter_mut().zip(row) {
-            c.push(v);
-        }
+        push_row(&mut self.cols, row);
         let extra = [g.psi_d, g.theta_d, d.estimates[0], d.estimates[1]];
-        for (c, v) in self.los.iter_mut().zip(extra) {
-            c.push(v);
-        }
+        push_row(&mut self.los, extra);
     }
     #[inline]
     fn push(&mut self, t: f64, x: &State, cmd: &Forces3, applied: &Forces3, d: &Diagnostics3) {
@@ -1214,9 +1210,7 @@ impl Record3 {
             applied.tau_r,
             k.vt,
         ];
-        for (c, v) in self.cols.iter_mut().zip(row) {
-            c.push(v);
-        }
+        push_row(&mut self.cols, row);
     }
 }
 

@@ -40,10 +40,7 @@ impl PyActuatorDynamics {
     }
 
     /// Pickles as the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let d = self.inner;
         let (rpm_time_constant, rpm_rate_limit) = (d.rpm_time_constant, d.rpm_rate_limit);
         let (fin_time_constant, fin_rate_limit) = (d.fin_time_constant, d.fin_rate_limit);
@@ -63,10 +60,7 @@ impl PyActuatorDynamics {
 
     /// Equal: the same dynamics.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// ConfigError when the RK4 step `h` = dt/substeps exceeds a nonzero time constant.

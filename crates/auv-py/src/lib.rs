@@ -86,12 +86,25 @@ macro_rules! rebuild {
 }
 pub(crate) use rebuild;
 
+/// What `__reduce__` returns: (callable, arguments).
+pub(crate) type Reduced<'py> = PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)>;
+
 /// `__reduce__` of a rebuildable object: `(partial, ())`.
-pub(crate) fn reduce<'py>(
-    py: Python<'py>,
-    r: &Rebuild,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+pub(crate) fn reduce<'py>(py: Python<'py>, r: &Rebuild) -> Reduced<'py> {
     Ok((r.bind(py).clone(), pyo3::types::PyTuple::empty(py)))
+}
+
+/// `__eq__` of a frozen class compared by a field: true when `other` is
+/// of the same class and its `field` equals `this`'s.
+pub(crate) fn same_inner<T, I>(this: &T, other: &Bound<'_, PyAny>, field: impl Fn(&T) -> &I) -> bool
+where
+    T: pyo3::PyClass<Frozen = pyo3::pyclass::boolean_struct::True> + Sync,
+    I: PartialEq,
+{
+    other
+        .cast::<T>()
+        .map(|o| field(o.get()) == field(this))
+        .unwrap_or(false)
 }
 
 /// A construction error as `ConfigError(message, key)`.
@@ -210,12 +223,18 @@ pub(crate) fn plant_step<const N: usize, P: Plant<N>>(
 /// Declares a step-level controller class of `auvpath._core`: the struct
 /// wrapping the core controller and the last tick's diagnostics, a `wrap`
 /// constructor, and the methods every controller has (`step`, `reset`);
-/// the body adds `#[new]` and the class's own getters.
+/// the body adds `#[new]` and the class's own getters. The optional
+/// `target = mu;` adds the getter `mu`, the core's `mu()` (the
+/// virtual-target parameter of a 2-D controller); `diagnostics = f;` adds
+/// the getter `diagnostics` as `f(py, &last)` (a class whose diagnostics
+/// add keys writes its own in the body).
 macro_rules! controller_class {
     (
         $(#[$doc:meta])*
         $rust:ident($name:literal, $inner:ty, $diag:ty, state = $n:literal)
         step -> $cmd_ty:ty = |$c:ident| $cmd:expr;
+        $(target = $mu:ident;)?
+        $(diagnostics = $diag_fn:path;)?
         { $($body:tt)* }
     ) => {
         $(#[$doc])*
@@ -252,10 +271,7 @@ macro_rules! controller_class {
             /// its initial state only (after construction or `reset()`):
             /// the states `step` advances are not carried, so a stepped
             /// controller refuses rather than come back silently reset.
-            fn __reduce__<'py>(
-                &self,
-                py: Python<'py>,
-            ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+            fn __reduce__<'py>(&self, py: Python<'py>) -> $crate::Reduced<'py> {
                 let mut fresh = self.inner.clone();
                 fresh.reset();
                 if fresh != self.inner || self.last != <$diag>::default() {
@@ -277,6 +293,22 @@ macro_rules! controller_class {
                     })
                     .unwrap_or(false)
             }
+
+            $(
+                /// Diagnostics of the last tick.
+                #[getter]
+                fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                    $diag_fn(py, &self.last)
+                }
+            )?
+
+            $(
+                /// The current virtual-target parameter μ.
+                #[getter]
+                fn $mu(&self) -> f64 {
+                    self.inner.$mu()
+                }
+            )?
 
             $($body)*
         }
@@ -374,10 +406,7 @@ impl PyInfante {
     }
 
     /// Pickle support: `Infante(**params)`.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let r = partial(
             py.get_type::<Self>().as_any(),
             vec![],
@@ -388,10 +417,7 @@ impl PyInfante {
 
     /// Equal: the same parameters.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// Parameter names, in order.
@@ -515,10 +541,7 @@ struct PyPath {
 #[pymethods]
 impl PyPath {
     /// Pickle support: the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
@@ -699,6 +722,8 @@ controller_class! {
     /// Kinematic controller (LS07 Prop. 1): `step(state, dt) -> (u_cmd, r_cmd)`.
     PyKinematic("KinematicController", Kinematic<Path2>, Diagnostics2, state = 6)
     step -> (f64, f64) = |c| (c.u, c.r);
+    target = mu;
+    diagnostics = diagnostics_dict;
     {
         #[new]
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
@@ -723,17 +748,6 @@ controller_class! {
                 .map_err(config_err)
         }
 
-        /// Diagnostics of the last tick.
-        #[getter]
-        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-            diagnostics_dict(py, &self.last)
-        }
-
-        /// The current virtual-target parameter μ.
-        #[getter]
-        fn mu(&self) -> f64 {
-            self.inner.mu()
-        }
     }
 }
 
@@ -741,6 +755,8 @@ controller_class! {
     /// Dynamic backstepping controller (LS07 Prop. 2): `step(state, dt) -> (F, Gamma)`.
     PyDynamic("DynamicController", Backstepping<Path2>, Diagnostics2, state = 6)
     step -> (f64, f64) = |c| (c.f, c.gamma);
+    target = mu;
+    diagnostics = diagnostics_dict;
     {
         #[new]
         #[pyo3(signature = (model, path, *, u_d = Gains2::LS07.u_d, k1 = Gains2::LS07.k1, k2 = Gains2::LS07.k2, k3 = Gains2::LS07.k3, k4 = Gains2::LS07.k4, k5 = Gains2::LS07.k5, k_delta = Gains2::LS07.k_delta, psi_a = Gains2::LS07.psi_a, mu0 = 0.0, velocity = "water"))]
@@ -768,17 +784,6 @@ controller_class! {
                 .map_err(config_err)
         }
 
-        /// Diagnostics of the last tick.
-        #[getter]
-        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-            diagnostics_dict(py, &self.last)
-        }
-
-        /// The current virtual-target parameter μ.
-        #[getter]
-        fn mu(&self) -> f64 {
-            self.inner.mu()
-        }
     }
 }
 
@@ -822,6 +827,7 @@ controller_class! {
     /// and the surge law of LS07: `step(state, dt) -> (F, Gamma)`.
     PyLos("LosController", Los<Path2>, LosDiagnostics, state = 6)
     step -> (f64, f64) = |c| (c.f, c.gamma);
+    target = mu;
     {
         #[new]
         #[pyo3(signature = (
@@ -877,12 +883,6 @@ controller_class! {
             Ok(d)
         }
 
-        /// The current virtual-target parameter μ.
-        #[getter]
-        fn mu(&self) -> f64 {
-            self.inner.mu()
-        }
-
         /// y_int (ILOS, m), beta_hat (ALOS, rad), 0 for PLOS.
         #[getter]
         fn estimate(&self) -> f64 {
@@ -927,6 +927,7 @@ controller_class! {
     /// `step(state, dt) -> (F, Gamma)`. The initial p̂, d̂ come from `model`.
     PyRobust("RobustController", Robust<Path2>, Diagnostics2, state = 6)
     step -> (f64, f64) = |c| (c.f, c.gamma);
+    target = mu;
     {
 
     #[new]
@@ -1034,11 +1035,6 @@ controller_class! {
     fn switches(&self) -> Vec<u64> {
         self.inner.switches().to_vec()
     }
-    /// The current virtual-target parameter μ.
-    #[getter]
-    fn mu(&self) -> f64 {
-        self.inner.mu()
-    }
     /// p of a model, [m_r, m_r q3, m_r q1, m_r q2, N_v, N_v|v|, N_r] (to compare estimates with).
     #[staticmethod]
     fn p_of(model: PyRef<'_, PyInfante>) -> Vec<f64> {
@@ -1087,10 +1083,7 @@ impl PyInfanteRich {
     }
 
     /// Pickle support: `InfanteRich(base, munk=…, N_rr=…, surge_coriolis=…)`.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let base = PyInfante {
             inner: *self.inner.base(),
         };
@@ -1108,10 +1101,7 @@ impl PyInfanteRich {
 
     /// Equal: the same base model and terms.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// The base model's parameters.
@@ -1303,18 +1293,12 @@ impl PyCurrent {
         self.inner.velocity(t)
     }
     /// Pickle support: the static constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
     /// Equal: the same current (constant value or samples).
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 }
 

@@ -519,10 +519,7 @@ impl PySupervised {
 
     /// Pickles as the constructor call (its initial state only: the running
     /// state of the policy and of the controller is not carried).
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let mut fresh = self.inner.clone();
         each!(&mut fresh, s => s.reset());
         match &self.rebuild {

@@ -54,10 +54,7 @@ impl PyRemus100 {
     }
 
     /// Pickles as the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let c = self.inner.current;
         let current = [c[0], c[1], c[2]];
         let params = params_dict(py, &self.params_of())?;
@@ -73,10 +70,7 @@ impl PyRemus100 {
 
     /// Equal: the same vehicle in the same current.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// The mass matrix M = M_RB + M_A (6×6, row-major).
@@ -429,19 +423,13 @@ impl PyOpenLoop {
     }
 
     /// Pickles as the static constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
     /// Equal: the same schedule.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// The command at time `t`.

@@ -62,10 +62,7 @@ impl PyDoPan {
     }
 
     /// Pickle support: `DoPan(**params)`.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let r = partial(
             py.get_type::<Self>().as_any(),
             vec![],
@@ -76,10 +73,7 @@ impl PyDoPan {
 
     /// Equal: the same parameters.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// Parameter names, in order.
@@ -202,19 +196,13 @@ impl PyDisturbance {
     }
 
     /// Pickle support: the static constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
     /// Equal: the same kind and data.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
     /// The kind name.
     #[getter]
@@ -256,19 +244,13 @@ impl PyDoPanPlant {
     }
 
     /// Pickle support: the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
     /// Equal: the same vehicle and disturbance.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// ẋ for state (x, y, z, theta, psi, u, v, w, q, r), commanded (tau_u, tau_q, tau_r), time t.
@@ -309,10 +291,7 @@ pub struct PyPath3 {
 #[pymethods]
 impl PyPath3 {
     /// Pickle support: the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 

@@ -5,8 +5,8 @@
 use crate::presets::{Config3, CONFIGS_3D};
 use crate::{
     config_err, controller_class, matrix, named_dict, partial, plant_derivative, plant_step,
-    rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides, ConfigError,
-    Rebuild,
+    push_row, rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides,
+    ConfigError, Rebuild,
 };
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
@@ -62,10 +62,7 @@ impl PyDoPan {
     }
 
     /// Pickle support: `DoPan(**params)`.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         let r = partial(
             py.get_type::<Self>().as_any(),
             vec![],
@@ -76,10 +73,7 @@ impl PyDoPan {
 
     /// Equal: the same parameters.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// Parameter names, in order.
@@ -202,19 +196,13 @@ impl PyDisturbance {
     }
 
     /// Pickle support: the static constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
     /// Equal: the same kind and data.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
     /// The kind name.
     #[getter]
@@ -256,19 +244,13 @@ impl PyDoPanPlant {
     }
 
     /// Pickle support: the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
     /// Equal: the same vehicle and disturbance.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
+        crate::same_inner(self, other, |o: &Self| &o.inner)
     }
 
     /// ẋ for state (x, y, z, theta, psi, u, v, w, q, r), commanded (tau_u, tau_q, tau_r), time t.
@@ -309,10 +291,7 @@ pub struct PyPath3 {
 #[pymethods]
 impl PyPath3 {
     /// Pickle support: the constructor call.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> crate::Reduced<'py> {
         reduce(py, &self.rebuild)
     }
 
@@ -1166,13 +1145,9 @@ impl Record3 {
             applied.tau_r,
             g.vt,
         ];
-        for (c, v) in self.cols.iter_mut().zip(row) {
-            c.push(v);
-        }
+        push_row(&mut self.cols, row);
         let extra = [g.psi_d, g.theta_d, d.estimates[0], d.estimates[1]];
-        for (c, v) in self.los.iter_mut().zip(extra) {
-            c.push(v);
-        }
+        push_row(&mut self.los, extra);
     }
     #[inline]
     fn push(&mut self, t: f64, x: &State, cmd: &Forces3, applied: &Forces3, d: &Diagnostics3) {
@@ -1214,9 +1189,7 @@ impl Record3 {
             applied.tau_r,
             k.vt,
         ];
-        for (c, v) in self.cols.iter_mut().zip(row) {
-            c.push(v);
-        }
+        push_row(&mut self.cols, row);
     }
 }
 

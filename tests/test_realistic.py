@@ -165,8 +165,13 @@ def test_bad_realistic_keys(overrides, key, fragment):
     rejects_override("ls07_fig3_6", overrides, key, fragment)
 
 
-def test_3d_scenarios_reject_sensors():
-    rejects_override("z21_case2_practical", {"sensors": {"dropout": 0.1}}, "sensors", "2-D")
+def test_3d_scenarios_take_3d_sensors():
+    # The 3-D noise has the ten 5-DOF states (tests/test_realistic3d.py): a 2-D list is refused.
+    rejects_override("z21_case2_practical", {"sensors": {"noise": SIGMA}}, "sensors.noise", "expected 10")
+    sc = auvpath.load_scenario("z21_case2_practical", **{"sensors.dropout": 0.1})
+    assert sc["sensors.noise"] == [0.0] * 10 and sc["sensors.dropout"] == 0.1
+    sc = auvpath.load_scenario("z21_case2_practical", **{"faults.timeout": 2.0})
+    assert sc["faults.safe_command"] == [0.0, 0.0, 0.0]
 
 
 def test_noise_by_state_name_is_the_list():

@@ -21,6 +21,8 @@ PAPER = ["z21_case1_a_paper", "z21_case2_paper"]
 FSMC = ["z21_case1_a_fsmc", "z21_case2_fsmc"]
 #: Issue 9: the Z21 cases in an ocean current, fuzzy against 3-D ALOS (tests/test_los3.py, test_docs_los.py).
 CURRENT = [f"z21_case{c}_current_{k}" for c in (1, 2) for k in ("fuzzy", "alos")]
+#: Issue 10: Z21 Case 1 with sensor noise (tests/test_realistic3d.py).
+REALISTIC = ["z21_case1_sensor_noise"]
 BUNDLED_3D = sorted(n for n in auvpath.bundled_scenarios() if n.startswith("z21_"))
 LIMITS = ("tau_u_max", "tau_q_max", "tau_r_max")
 CHANNELS = ("tau_u", "tau_q", "tau_r")
@@ -42,7 +44,7 @@ def run(name: str, dt: float | None = None) -> Result:
 
 
 def test_bundled_3d_set():
-    assert set(BUNDLED_3D) == {*PRACTICAL, *OTHER_FUZZY, *PAPER, *FSMC, *CURRENT}
+    assert set(BUNDLED_3D) == {*PRACTICAL, *OTHER_FUZZY, *PAPER, *FSMC, *CURRENT, *REALISTIC}
     for name in BUNDLED_3D:
         assert load_scenario(name).dimension == 3
     assert load_scenario("ls07_fig3_6").dimension == 2

@@ -57,6 +57,7 @@ __all__ = [
     "remus100_design_params",
     "simulate_2d",
     "simulate_3d",
+    "simulate_3d_realistic",
     "simulate_6dof",
     "simulate_6dof_actuated",
     "simulate_batch_2d",
@@ -868,6 +869,31 @@ def simulate_3d(
     alphadot, betadot, V are NaN), and ``status`` ("ok", "pitch_beyond_limit",
     "non_finite_estimate", ...), ``message``, ``fail_step``. A failed run
     never raises; it returns what it computed.
+    """
+
+def simulate_3d_realistic(
+    plant: DoPanPlant,
+    controller: FuzzyController | FsmcController | Los3Controller,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+    *,
+    sensors: tuple[Sequence[float], int, float] | None = None,
+    faults: tuple[float, float, Sequence[float]] | None = None,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """A 3-D run in the realistic loop (SPEC section 13; docs/realistic.md), GIL released.
+
+    ``sensors`` = (noise standard deviations of (x, y, z, theta, psi, u, v, w, q, r),
+    latency in ticks, dropout probability) or None (the state itself); ``faults`` =
+    (timeout s, gap_limit s, safe_command (tau_u, tau_q, tau_r)) or None (the defaults);
+    ``seed``: the sensors' random stream. The controller sees the measurement. Keys: those
+    of :func:`simulate_3d` (states and path errors of the true state), plus
+    ``fault_status`` (0 ok, 1 hold, 2 stale, 3 recovered), ``xe_measured``,
+    ``ye_measured``, ``ze_measured`` (the controller's own errors, NaN where the law did
+    not run) and ``faults`` = dict(ok, hold, stale, recovered, dropouts). Bad settings:
+    ConfigError naming the key (``noise``, ``latency``, ``dropout``, ``timeout``, ...).
     """
 
 @final

@@ -44,6 +44,22 @@ def realistic_options(sc: Scenario) -> dict[str, Any]:
     return out
 
 
+def realistic_options_3d(sc: Scenario) -> dict[str, Any]:
+    """The keywords of ``_core.simulate_3d_realistic`` (SPEC section 13): ``[sensors]``,
+    ``[faults]`` and the seed; none when the scenario has neither (the plain
+    ``_core.simulate_3d``, bit for bit as before)."""
+    out: dict[str, Any] = {}
+    sensors = _optional(sc, "sensors")
+    if sensors is not None:
+        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+    faults = _optional(sc, "faults")
+    if faults is not None:
+        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    if out:
+        out["seed"] = sc["simulation"]["seed"]
+    return out
+
+
 def autopilot_arg(sc: Scenario) -> tuple[float, ...] | None:
     """The ``autopilot`` argument of ``_core.simulate_steered``: (z_d, k_z, k_zi,
     theta_max, k_theta, k_q), or None when ``autopilot.enabled = false``."""
@@ -141,11 +157,15 @@ def run_built(sc: Scenario, built: Built, options: Mapping[str, Any] | None = No
                 sim["substeps"],
             )
             return Result.from_core(output, scenario=sc)
-        run = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
+        run: Any = {2: _core.simulate_2d, 3: _core.simulate_3d, 6: _core.simulate_6dof}[sc.dimension]
         extra: dict[str, Any] = {}
         if sc.dimension == 2:
             extra = dict(realistic_options(sc) if options is None else options)
             extra["current"] = built.current
+        elif sc.dimension == 3:
+            extra = dict(realistic_options_3d(sc) if options is None else options)
+            if extra:  # [sensors] or [faults]: the realistic 3-D loop
+                run = _core.simulate_3d_realistic
         output = run(
             built.plant,  # type: ignore[arg-type]
             built.controller,  # type: ignore[arg-type]

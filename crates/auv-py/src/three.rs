@@ -27,6 +27,8 @@ use pyo3::IntoPyObjectExt;
 
 type State = SVector<f64, 10>;
 
+mod realistic;
+
 fn forces(c: [f64; 3]) -> Forces3 {
     Forces3 {
         tau_u: c[0],
@@ -1342,6 +1344,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFsmc>()?;
     m.add_class::<PyLos3>()?;
     m.add_function(wrap_pyfunction!(simulate_3d, m)?)?;
+    m.add_function(wrap_pyfunction!(realistic::simulate_3d_realistic, m)?)?;
     m.add("COLUMNS_3D", COLUMNS_3D.to_vec())?;
     m.add("CHANNELS_3D", CHANNELS_3D.to_vec())?;
     Ok(())

@@ -1046,28 +1046,54 @@ class Simulation(Section):
 
 #: The 2-D state, in the order of the noise list.
 STATE_KEYS_2D = ("x", "y", "psi", "u", "v", "r")
+#: The 3-D (5-DOF Do & Pan) state, in the order of the noise list.
+STATE_KEYS_3D = ("x", "y", "z", "theta", "psi", "u", "v", "w", "q", "r")
 _MAX_LATENCY = PRESETS["sensors"]["max_latency"]
 _FAULTS = PRESETS["faults"]
 
 
-def _noise(value: Any) -> list[float]:
-    """Standard deviations in state order, or a table by state name (others 0)."""
+def _noise_in(keys: tuple[str, ...], value: Any) -> list[float]:
+    """Standard deviations in the order of ``keys``, or a table by state name (others 0)."""
     if isinstance(value, Mapping):
-        out = [0.0] * len(STATE_KEYS_2D)
+        out = [0.0] * len(keys)
         for key, v in value.items():
-            if key not in STATE_KEYS_2D:
-                raise fail(f".{key}: unknown state; allowed: {', '.join(STATE_KEYS_2D)}")
-            out[STATE_KEYS_2D.index(key)] = finite(v)
+            if key not in keys:
+                raise fail(f".{key}: unknown state; allowed: {', '.join(keys)}")
+            out[keys.index(key)] = finite(v)
     else:
         if isinstance(value, (str, bytes)) or not isinstance(value, list | tuple):
-            raise fail(f" = {show(value)}: expected a list of {len(STATE_KEYS_2D)} numbers or a table by state name")
-        if len(value) != len(STATE_KEYS_2D):
-            raise fail(f": has {len(value)} entries, expected {len(STATE_KEYS_2D)} ({', '.join(STATE_KEYS_2D)})")
+            raise fail(f" = {show(value)}: expected a list of {len(keys)} numbers or a table by state name")
+        if len(value) != len(keys):
+            raise fail(f": has {len(value)} entries, expected {len(keys)} ({', '.join(keys)})")
         out = [finite(v) for v in value]
-    for key, v in zip(STATE_KEYS_2D, out, strict=True):
+    for key, v in zip(keys, out, strict=True):
         if not v >= 0.0:
             raise fail(f".{key} = {v}: out of range, allowed [0, inf) (a standard deviation)")
     return out
+
+
+def _noise(value: Any) -> list[float]:
+    """The 2-D noise: ``[x, y, psi, u, v, r]`` or a table by state name."""
+    return _noise_in(STATE_KEYS_2D, value)
+
+
+def _noise3(value: Any) -> list[float]:
+    """The 3-D noise: the ten 5-DOF states ``[x, y, z, theta, psi, u, v, w, q, r]`` or a table."""
+    return _noise_in(STATE_KEYS_3D, value)
+
+
+def _noise_schema(keys: tuple[str, ...]) -> dict[str, Any]:
+    n = len(keys)
+    return {
+        "anyOf": [
+            {"type": "array", "items": {"type": "number", "minimum": 0}, "minItems": n, "maxItems": n},
+            {
+                "type": "object",
+                "properties": {k: {"type": "number", "minimum": 0} for k in keys},
+                "additionalProperties": False,
+            },
+        ]
+    }
 
 
 def _latency(value: Any) -> int:
@@ -1088,22 +1114,9 @@ class Sensors2(Section):
     """What the controller sees (SPEC section 13): the state with Gaussian noise,
     a latency and dropouts, drawn from simulation.seed. Metrics use the true state."""
 
-    noise: Annotated[
-        Any,
-        PlainValidator(_noise),
-        WithJsonSchema(
-            {
-                "anyOf": [
-                    {"type": "array", "items": {"type": "number", "minimum": 0}, "minItems": 6, "maxItems": 6},
-                    {
-                        "type": "object",
-                        "properties": {k: {"type": "number", "minimum": 0} for k in STATE_KEYS_2D},
-                        "additionalProperties": False,
-                    },
-                ]
-            }
-        ),
-    ] = _field([0.0] * 6, "noise std devs [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s) or a table by state name")
+    noise: Annotated[Any, PlainValidator(_noise), WithJsonSchema(_noise_schema(STATE_KEYS_2D))] = _field(
+        [0.0] * 6, "noise std devs [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s) or a table by state name"
+    )
     latency: Annotated[
         Any, PlainValidator(_latency), WithJsonSchema({"type": "integer", "minimum": 0, "maximum": _MAX_LATENCY})
     ] = _field(0, "ticks between the state and its measurement")
@@ -1122,6 +1135,23 @@ class Faults(Section):
         _FAULTS["gap_limit"], "a gap longer than this, s: integrators reset, target re-initialised (recovered)"
     )
     safe_command: vector(2) = _field([0.0, 0.0], "the command when stale: (F, Gamma), or (u, r) for the kinematic law")
+
+
+class Sensors3(Sensors2):
+    """What a 3-D controller sees (SPEC section 13): the ten 5-DOF states with Gaussian noise,
+    a latency and dropouts, drawn from simulation.seed. Metrics use the true state."""
+
+    noise: Annotated[Any, PlainValidator(_noise3), WithJsonSchema(_noise_schema(STATE_KEYS_3D))] = _field(
+        [0.0] * 10,
+        "noise std devs [x, y, z, theta, psi, u, v, w, q, r] (m, m, m, rad, rad, m/s, m/s, m/s, rad/s, rad/s) "
+        "or a table by state name",
+    )
+
+
+class Faults3(Faults):
+    """The fault policy of a 3-D controller (docs/realistic.md)."""
+
+    safe_command: vector(3) = _field([0.0, 0.0, 0.0], "the command when stale: (tau_u, tau_q, tau_r)")
 
 
 # ------------------------------------------------------------------ 6-DOF open-loop scenarios
@@ -1413,15 +1443,10 @@ class Scenario3D(_Scenario):
     disturbance: Disturbance = Field(default_factory=NoDisturbance, description="applied by the plant")
     initial: Initial3 = Field(default_factory=Initial3, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
-
-    @classmethod
-    def unknown_key(cls, key: str, value: Any) -> str:
-        if key in ("sensors", "faults"):
-            return (
-                f": realistic sensors and the fault policy in the simulation loop are implemented for 2-D "
-                f"scenarios (the 3-D plant saturates its inputs itself, [vehicle] tau_*_max); remove [{key}]"
-            )
-        return super().unknown_key(key, value)
+    sensors: Sensors3 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
+    faults: Faults3 | None = Field(
+        None, description="the fault policy (absent: the defaults, when [sensors] is given)"
+    )
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:

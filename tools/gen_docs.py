@@ -96,8 +96,8 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
     ("[autopilot] (6-DOF, steered)", [("", "Autopilot")]),
     ("[initial]", [("2-D", "Initial2"), ("3-D", "Initial3"), ("6-DOF", "Initial6"), ("6-DOF, steered", "InitialSteered")]),
     ("[simulation]", [("", "Simulation")]),
-    ("[sensors] (2-D)", [("", "Sensors2")]),
-    ("[faults] (2-D)", [("", "Faults")]),
+    ("[sensors]", [("2-D", "Sensors2"), ("3-D", "Sensors3")]),
+    ("[faults]", [("2-D", "Faults"), ("3-D", "Faults3")]),
     ("[actuators] (6-DOF)", [("", "Actuators6")]),
 ]
 

@@ -206,95 +206,59 @@ static const real X0_2[6] = {-20, 30, 0, 0.5, 0, 0};
 static const real DT_2 = (real)0.01;
 #endif
 
-#ifdef FW_WITH_DYNAMIC
-static TYPE(Dynamic) dynamic;
-static int run_dynamic(int trace, int ticks) {
-    TYPE(DynamicConfig) cfg;
-    if (API(dynamic, default_config)(&cfg) || API(dynamic, init)(&dynamic) ||
-        API(dynamic, configure)(&dynamic, &cfg) || infante_setup())
-        return fail(-1, 0);
-    real x[6];
-    memcpy(x, X0_2, sizeof x);
-    for (int k = 0; k < ticks; ++k) {
-        TYPE(Forces2) cmd = {0, 0};
-        uint32_t status = 0;
-#ifndef FW_NO_CONTROLLER
-        STEP(trace, API(dynamic, step)(&dynamic, x, DT_2, &cmd, 0));
-        if (status) return fail(k, status);
-#endif
-        if (!trace) {
-            out("T ");
-            out_u32((uint32_t)k);
-            out_real(cmd.f);
-            out_real(cmd.gamma);
-            out("\n");
-        }
-        status = API(infante, step)(&infante, x, &cmd, DT_2, 1);
-        if (status) return fail(k, status);
+/* One closed loop of a 2-D controller (dynamic, robust, LOS) on the Infante
+ * plant, written once: RUN_2D(los, Los) defines `los` and `run_los`, which
+ * configures it with the C API's defaults and runs `ticks` ticks from X0_2,
+ * printing each command unless `trace` (the instruction count's run). A
+ * macro rather than a function taking the step, so the traced call is a
+ * direct one, as the firmware would make it. */
+#define RUN_2D(name, Name)                                                        \
+    static TYPE(Name) name;                                                       \
+    static int run_##name(int trace, int ticks) {                                 \
+        TYPE(Name##Config) cfg;                                                   \
+        if (API(name, default_config)(&cfg) || API(name, init)(&name) ||          \
+            API(name, configure)(&name, &cfg) || infante_setup())                 \
+            return fail(-1, 0);                                                   \
+        real x[6];                                                                \
+        memcpy(x, X0_2, sizeof x);                                                \
+        for (int k = 0; k < ticks; ++k) {                                         \
+            TYPE(Forces2) cmd = {0, 0};                                           \
+            uint32_t status = 0;                                                  \
+            CONTROLLER_STEP(API(name, step)(&name, x, DT_2, &cmd, 0))             \
+            if (!trace) {                                                         \
+                out("T ");                                                        \
+                out_u32((uint32_t)k);                                             \
+                out_real(cmd.f);                                                  \
+                out_real(cmd.gamma);                                              \
+                out("\n");                                                        \
+            }                                                                     \
+            status = API(infante, step)(&infante, x, &cmd, DT_2, 1);              \
+            if (status) return fail(k, status);                                   \
+        }                                                                         \
+        return 0;                                                                 \
     }
-    return 0;
-}
+
+/* The controller's step, traced; absent from the base image that the
+ * instruction count subtracts. */
+#ifndef FW_NO_CONTROLLER
+#define CONTROLLER_STEP(call)                                                     \
+    STEP(trace, call);                                                            \
+    if (status) return fail(k, status);
+#else
+#define CONTROLLER_STEP(call)
+#endif
+
+#ifdef FW_WITH_DYNAMIC
+RUN_2D(dynamic, Dynamic)
 #endif
 
 #ifdef FW_WITH_ROBUST
-static TYPE(Robust) robust;
-static int run_robust(int trace, int ticks) {
-    TYPE(RobustConfig) cfg;
-    if (API(robust, default_config)(&cfg) || API(robust, init)(&robust) ||
-        API(robust, configure)(&robust, &cfg) || infante_setup())
-        return fail(-1, 0);
-    real x[6];
-    memcpy(x, X0_2, sizeof x);
-    for (int k = 0; k < ticks; ++k) {
-        TYPE(Forces2) cmd = {0, 0};
-        uint32_t status = 0;
-#ifndef FW_NO_CONTROLLER
-        STEP(trace, API(robust, step)(&robust, x, DT_2, &cmd, 0));
-        if (status) return fail(k, status);
-#endif
-        if (!trace) {
-            out("T ");
-            out_u32((uint32_t)k);
-            out_real(cmd.f);
-            out_real(cmd.gamma);
-            out("\n");
-        }
-        status = API(infante, step)(&infante, x, &cmd, DT_2, 1);
-        if (status) return fail(k, status);
-    }
-    return 0;
-}
+RUN_2D(robust, Robust)
 #endif
 
 #ifdef FW_WITH_LOS
 /* The LOS controller with the C API's defaults: ALOS on the Table I path. */
-static TYPE(Los) los;
-static int run_los(int trace, int ticks) {
-    TYPE(LosConfig) cfg;
-    if (API(los, default_config)(&cfg) || API(los, init)(&los) ||
-        API(los, configure)(&los, &cfg) || infante_setup())
-        return fail(-1, 0);
-    real x[6];
-    memcpy(x, X0_2, sizeof x);
-    for (int k = 0; k < ticks; ++k) {
-        TYPE(Forces2) cmd = {0, 0};
-        uint32_t status = 0;
-#ifndef FW_NO_CONTROLLER
-        STEP(trace, API(los, step)(&los, x, DT_2, &cmd, 0));
-        if (status) return fail(k, status);
-#endif
-        if (!trace) {
-            out("T ");
-            out_u32((uint32_t)k);
-            out_real(cmd.f);
-            out_real(cmd.gamma);
-            out("\n");
-        }
-        status = API(infante, step)(&infante, x, &cmd, DT_2, 1);
-        if (status) return fail(k, status);
-    }
-    return 0;
-}
+RUN_2D(los, Los)
 #endif
 
 #ifdef FW_WITH_FUZZY

@@ -321,6 +321,58 @@ fn fuzzy_and_do_pan_steps_are_the_core_steps() {
     }
 }
 
+/// After a measurement gap beyond `gap_limit` (the default 0.5 s) the C
+/// fuzzy controller recovers: the recovered tick's target is the foot of the
+/// normal from the vehicle on the Z21 Case 1 line (ϖ = x, the arc length
+/// from (0, 5, 50), x_e = 0), 4 m ahead of where the target was when the
+/// measurements stopped (before issue 10's 3-D recovery the status read
+/// recovered and the target stayed behind).
+#[test]
+fn fuzzy_recovers_the_target_after_a_gap() {
+    let mut cfg = MaybeUninit::uninit();
+    let mut c = Box::new(AuvFuzzyF64 {
+        opaque: [0; AUV_FUZZY_F64_WORDS],
+    });
+    let plant = DoPanPlant::new(DoPan::do_pan(), Disturbance::None).unwrap();
+    let dt = 0.05;
+    // SAFETY: valid storage and pointers (NULL where the API allows it).
+    unsafe {
+        assert_eq!(auv_fuzzy_f64_default_config(cfg.as_mut_ptr()), AUV_OK);
+        let mut cfg = cfg.assume_init();
+        cfg.timeout = 2.0;
+        assert_eq!(auv_fuzzy_f64_init(&mut *c), AUV_OK);
+        assert_eq!(auv_fuzzy_f64_configure(&mut *c, &cfg), AUV_OK);
+        let mut x = SVector::<f64, 10>::from(X0_3);
+        let mut diag = AuvFuzzyDiagnosticsF64::default();
+        let mut before = f64::NAN;
+        for k in 0..260 {
+            let gap = (200..220).contains(&k);
+            let mut cmd = AuvForces3F64::default();
+            let p = if gap { std::ptr::null() } else { x.as_ptr() };
+            let st = auv_fuzzy_f64_step(&mut *c, p, dt, &mut cmd, &mut diag);
+            match k {
+                200 => before = diag.varpi,
+                220 => {
+                    assert_eq!(st, AUV_RECOVERED);
+                    assert!(diag.d_e[0].abs() < 1e-9, "x_e = {}", diag.d_e[0]);
+                    assert!(
+                        (diag.varpi - x[0]).abs() < 1e-9,
+                        "{} vs {}",
+                        diag.varpi,
+                        x[0]
+                    );
+                    assert!(diag.varpi - before > 3.5, "{} vs {before}", diag.varpi);
+                }
+                _ if gap => assert_eq!(st, AUV_HOLD, "tick {k}"),
+                _ => assert_eq!(st, AUV_OK, "tick {k}"),
+            }
+            x = plant.step(k as f64 * dt, &x, &Forces3::from(cmd), dt, 1);
+        }
+        // And on the line again.
+        assert!(diag.d_e.iter().all(|e| e.abs() < 0.5), "{diag:?}");
+    }
+}
+
 /// The f32 API is the core's f32 controller, and an f32 block is not an f64 one.
 #[test]
 fn f32_dynamic_steps_are_the_core_f32_steps() {

@@ -16,7 +16,7 @@
 //! controller ([`FuzzyBasis`]).
 
 use super::fuzzy::{FuzzyBasis, NODES};
-use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, RateFilter};
+use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter};
 use super::Controller;
 use crate::error::{non_negative, positive, Error, RunError};
 use crate::math;
@@ -117,18 +117,18 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
     }
 }
 
-impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
-    type Command = Forces3<T>;
-    type Diagnostics = Diagnostics3<T>;
-
-    fn step(
-        &mut self,
+impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
+    /// The bracket v of each channel's law (τ_j = v_j/g_j − ρ̂_j), the gains
+    /// g and the errors e at `x`, from the kinematic layer's tick `k` and the
+    /// filtered q̇_d, ṙ_d. Pure.
+    #[inline]
+    fn model_part(
+        &self,
         x: &SVector<T, 10>,
-        dt: T,
-    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
-        let k = self.kin.step(x, dt)?;
-        let qd_dot = self.qd_f.update(k.q_d, dt);
-        let rd_dot = self.rd_f.update(k.r_d, dt);
+        k: &Kinematic3Out<T>,
+        qd_dot: T,
+        rd_dot: T,
+    ) -> ([T; 3], [T; 3], [T; 3]) {
         let free = self.model.kinetics(x, &Forces3::default(), &[T::c(0.0); 5]);
         let f = [free[0], free[3], free[4]];
         let p = self.model.params();
@@ -141,6 +141,23 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
             qd_dot - f[1] - kf[2] * e[1] - k.theta_e + k.theta_app - kf[3] * math::signum0(e[1]),
             rd_dot - f[2] - kf[4] * e[2] - k.psi_e + k.psi_app - kf[5] * math::signum0(e[2]),
         ];
+        (v, g, e)
+    }
+}
+
+impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Diagnostics3<T>;
+
+    fn step(
+        &mut self,
+        x: &SVector<T, 10>,
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
+        let k = self.kin.step(x, dt)?;
+        let qd_dot = self.qd_f.update(k.q_d, dt);
+        let rd_dot = self.rd_f.update(k.r_d, dt);
+        let (v, g, e) = self.model_part(x, &k, qd_dot, rd_dot);
         let mut tau = [T::c(0.0); 3];
         let mut xi = self.xi;
         for i in 0..3 {
@@ -173,6 +190,48 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
         self.qd_f.reset();
         self.rd_f.reset();
     }
+
+    /// After a measurement gap: the kinematic layer recovers
+    /// ([`Kinematic3::recover`]: ϖ at the foot of the normal from the
+    /// position, the α̇, β̇ filters restarted) and the q̇_d, ṙ_d filters
+    /// restart (a backward difference across the gap, with q_d, r_d of a
+    /// target that moved, would be a spike; the next tick reads
+    /// q̇_d = ṙ_d = 0, as the first). The weights ξ̂ are kept: ρ̂ = ξ̂ᵀS
+    /// estimates the disturbance of the vehicle (the model's
+    /// g ξ*ᵀS), which the gap did not change — a parameter estimate, not an
+    /// integral of a path error.
+    fn recover(&mut self, x: &SVector<T, 10>) -> Result<(), RunError> {
+        self.kin.recover(x)?;
+        self.qd_f.reset();
+        self.rd_f.reset();
+        Ok(())
+    }
+
+    /// Bumpless start: [`Controller::recover`] at `x`, then the smallest
+    /// change of each channel's ξ̂ (along S(e)) that makes the first command
+    /// at `x` the applied one: τ_j = v_j/g_j − ξ̂_jᵀS_j solved for ξ̂_jᵀS_j,
+    /// ξ̂_j += S_j (v_j/g_j − τ_a,j − ξ̂_jᵀS_j)/|S_j|².
+    fn bumpless_start(&mut self, x: &SVector<T, 10>, applied: &Forces3<T>) -> Result<(), RunError> {
+        self.recover(x)?;
+        // The first tick: the filters just restarted read 0 for any dt.
+        let k = self.kin.peek(x, T::c(1.0))?;
+        let (v, g, e) = self.model_part(x, &k, T::c(0.0), T::c(0.0));
+        let tau = [applied.tau_u, applied.tau_q, applied.tau_r];
+        let mut xi = self.xi;
+        for i in 0..3 {
+            let s = self.basis[i].eval(e[i]);
+            let ss = s.dot(&s);
+            if ss > T::c(0.0) {
+                xi[i] += s * ((v[i] / g[i] - tau[i] - xi[i].dot(&s)) / ss);
+            }
+        }
+        if !xi.iter().all(|w| w.iter().all(|v| v.is_finite())) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.xi = xi;
+        Ok(())
+    }
+
     fn uses_rates(&self) -> bool {
         self.kin.uses_rates()
     }

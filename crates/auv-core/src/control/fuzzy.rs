@@ -513,6 +513,59 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for AdaptiveFuzzy<P, T> {
         self.kin.reset();
         self.ch = Self::initial_channels(&self.cfg);
     }
+
+    /// After a measurement gap: the kinematic layer recovers
+    /// ([`Kinematic3::recover`]: ϖ at the foot of the normal from the
+    /// position, the α̇, β̇ filters restarted). The estimates ξ̂, D̂, ĝ are
+    /// kept: they estimate the unknown dynamics f′, the bound of the
+    /// disturbance and approximation error, and the input gain (Z21
+    /// eq. 27–32) — properties of the vehicle and its load, which the gap
+    /// did not change (as the robust law keeps p̂, d̂) — not integrals of a
+    /// path error. The law has no other state.
+    fn recover(&mut self, x: &SVector<T, 10>) -> Result<(), RunError> {
+        self.kin.recover(x)
+    }
+
+    /// Bumpless start: [`Controller::recover`] at `x`, then, for the
+    /// certainty-equivalent law ([`FuzzyLaw::CertaintyEquivalent`]), the
+    /// smallest change of each channel's ξ̂ (along S(∇_e)) that makes the
+    /// first command at `x` the applied one: the law
+    /// τ = −[k ∇_e + ξ̂ᵀS + tanh(∇_e/ϵ) D̂](1 + ĝ) b solved for ξ̂ᵀS,
+    ///
+    /// ```text
+    /// a = −τ_a/((1 + ĝ) b) − k ∇_e − tanh(∇_e/ϵ) D̂,   ξ̂ += S (a − ξ̂ᵀS)/|S|²
+    /// ```
+    /// The bound forms (paper, practical_si) see ξ̂ only through
+    /// sign(∇_e)|ξ̂ᵀS|, which cannot reach every command (its sign is that of
+    /// −∇_e): they start as after a gap, the first command the law's.
+    fn bumpless_start(&mut self, x: &SVector<T, 10>, applied: &Forces3<T>) -> Result<(), RunError> {
+        self.kin.recover(x)?;
+        let FuzzyLaw::CertaintyEquivalent { boundary, .. } = self.cfg.law else {
+            return Ok(());
+        };
+        // The first tick's virtual inputs (the filters just restarted: the
+        // same for any dt).
+        let k = self.kin.peek(x, T::c(1.0))?;
+        let errors = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
+        let tau = [applied.tau_u, applied.tau_q, applied.tau_r];
+        let mut next = self.ch;
+        for i in 0..3 {
+            let c = &mut next[i];
+            let (e, s) = (errors[i], self.basis[i].eval(errors[i]));
+            let gain = (T::c(1.0) + c.g) * self.cfg.scale[i];
+            let a = -tau[i] / gain - self.cfg.k[i] * e - math::tanh(e / boundary[i]) * c.d;
+            let ss = s.dot(&s);
+            if ss > T::c(0.0) {
+                c.xi += s * ((a - c.xi.dot(&s)) / ss);
+            }
+        }
+        if !next.iter().all(|c| c.xi.iter().all(|v| v.is_finite())) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.ch = next;
+        Ok(())
+    }
+
     fn uses_rates(&self) -> bool {
         self.kin.uses_rates()
     }

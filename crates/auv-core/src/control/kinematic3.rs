@@ -24,10 +24,10 @@
 
 use super::{check_mu0, Controller};
 use crate::error::{finite, positive, Error, RunError};
-use crate::guidance::advance_target;
 use crate::guidance::three::{
     errors3, errors3_rate, sin_difference_quotient, ApproachAngles3, Errors3,
 };
+use crate::guidance::{advance_target, project_target};
 use crate::math;
 use crate::model::do_pan::rotation;
 use crate::path::{Frame3, Path};
@@ -263,6 +263,30 @@ impl<P: Path<3, T>, T: Real> Kinematic3<P, T> {
         self.last_rates = None;
     }
 
+    /// After a measurement gap (the fuzzy and FSMC laws' recovery): ϖ
+    /// re-initialised at the foot of the normal from the position of `x`
+    /// ([`project_target`], Newton seeded at the current ϖ), and the α̇, β̇
+    /// filters restarted (their state is the flow angles of before the gap,
+    /// and a backward difference across it would be a spike; the next tick
+    /// reads α̇ = β̇ = 0, as the first). The IMU reading of
+    /// [`Self::observe_rates`] is kept: it is the coming tick's.
+    pub fn recover(&mut self, x: &SVector<T, 10>) -> Result<(), RunError> {
+        self.varpi = project_target(&self.path, [x[0], x[1], x[2]], self.varpi)?;
+        self.alpha_f.reset();
+        self.beta_f.reset();
+        Ok(())
+    }
+
+    /// The tick at `x` without advancing anything (ϖ and the filters are
+    /// restored): what [`Self::step`] would return now. For the bumpless
+    /// starts, which solve for the first command.
+    pub(crate) fn peek(&mut self, x: &SVector<T, 10>, dt: T) -> Result<Kinematic3Out<T>, RunError> {
+        let saved = (self.varpi, self.alpha_f, self.beta_f);
+        let out = self.step(x, dt);
+        (self.varpi, self.alpha_f, self.beta_f) = saved;
+        out
+    }
+
     /// Store the plant's state derivative (IMU) for the next tick.
     pub fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.last_rates = Some(*xdot);
@@ -437,6 +461,10 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Kinematic3<P, T> {
     }
     fn reset(&mut self) {
         Kinematic3::reset(self)
+    }
+    /// [`Kinematic3::recover`].
+    fn recover(&mut self, x: &SVector<T, 10>) -> Result<(), RunError> {
+        Kinematic3::recover(self, x)
     }
     fn uses_rates(&self) -> bool {
         Kinematic3::uses_rates(self)

@@ -39,8 +39,8 @@
 
 use super::{check_input, Controller};
 use crate::error::{finite, non_negative, positive, Error, RunError};
-use crate::guidance::advance_target;
 use crate::guidance::three::{errors3, errors3_rate};
+use crate::guidance::{advance_target, project_target};
 use crate::math;
 use crate::model::{DoPan, Forces3, State3};
 use crate::path::{Frame3, Path};
@@ -427,5 +427,68 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         self.integrals = [T::zero(); 2];
         self.filters = [T::zero(); 2];
         self.last = None;
+    }
+
+    /// After a measurement gap: ϖ re-initialised at the foot of the normal
+    /// from the position ([`project_target`], Newton seeded at the current
+    /// ϖ), the autopilots' integrals ∫ψ̃, ∫θ̃ reset (error integrals, reset
+    /// after a gap as firmware guidance does) and the ṙ_d, q̇_d filters
+    /// restarted (their backward difference would span the gap; the next
+    /// tick reads ṙ_d = q̇_d = 0, as the first). The guidance estimates
+    /// (β̂_c, α̂_c) or (y_int, z_int) are kept: they estimate the crab and
+    /// the flight-path offset of the current, which the gap did not change
+    /// (as the 2-D LOS law keeps β̂, y_int).
+    fn recover(&mut self, x: &State3<T>) -> Result<(), RunError> {
+        self.varpi = project_target(&self.path, [x[0], x[1], x[2]], self.varpi)?;
+        self.integrals = [T::zero(); 2];
+        self.filters = [T::zero(); 2];
+        self.last = None;
+        Ok(())
+    }
+
+    /// Bumpless start: [`Controller::recover`] at `x`, then the integrals
+    /// chosen so that the first command's τ_r, τ_q are the applied ones (the
+    /// back-calculation of a PID's bumpless transfer; with ṙ_d = q̇_d = 0 on
+    /// that tick):
+    ///
+    /// ```text
+    /// ∫ψ̃ = (−k_r (r − r_d) − k_ψ ψ̃ − f_r − τ_r,a/m66) / k_iψ,   likewise ∫θ̃ with q, θ, m55
+    /// ```
+    /// An autopilot without integral action (k_i = 0) keeps ∫ = 0: its first
+    /// command is the law's. The surge law has no state: τ_u is the law's.
+    fn bumpless_start(&mut self, x: &State3<T>, applied: &Forces3<T>) -> Result<(), RunError> {
+        self.recover(x)?;
+        check_input(x, T::one())?;
+        let g = self.guidance(x, self.varpi, self.estimates)?;
+        let c = self.cfg;
+        let (theta, psi, q, r) = (x[3], x[4], x[8], x[9]);
+        let r_d = math::cos(theta) * g.psi_d_dot;
+        let q_d = g.theta_d_dot;
+        let psi_t = math::wrap_angle(psi - g.psi_d);
+        let theta_t = math::wrap_angle(theta - g.theta_d);
+        let f0 = self.model.kinetics(x, &Forces3::default(), &[T::zero(); 5]);
+        let p = self.model.params();
+        let solve = |k_i: T, rest: T| {
+            if k_i > T::zero() {
+                rest / k_i
+            } else {
+                T::zero()
+            }
+        };
+        let integrals = [
+            solve(
+                c.k_i_psi,
+                -c.k_r * (r - r_d) - c.k_psi * psi_t - f0[4] - applied.tau_r / p.m66,
+            ),
+            solve(
+                c.k_i_theta,
+                -c.k_q * (q - q_d) - c.k_theta * theta_t - f0[3] - applied.tau_q / p.m55,
+            ),
+        ];
+        if !integrals.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.integrals = integrals;
+        Ok(())
     }
 }

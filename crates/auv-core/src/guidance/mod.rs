@@ -22,6 +22,7 @@ use crate::integrate::rk4_scalar_from;
 use crate::math;
 use crate::path::{Frame2, Path};
 use crate::Real;
+use nalgebra::SVector;
 
 pub mod three;
 
@@ -130,39 +131,52 @@ pub fn advance_target_at<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
 /// Iterations of [`project_target`] (Newton converges in 3–5 near the path).
 const PROJECT_ITERATIONS: usize = 12;
 
-/// Re-initialise the virtual target from the vehicle position `q`: the
-/// parameter near `mu` where the along-track error vanishes, s1(μ) = 0 (the
-/// foot of the normal from q to the path), by Newton's method on
+/// Re-initialise the virtual target from the vehicle position `q`, in the
+/// plane (D = 2) or in space (D = 3): the parameter near the seed `mu` where
+/// the along-track error vanishes, s1(μ) = 0 (the foot of the normal from q
+/// to the path, a stationary point of ½|q − P(μ)|², whose μ-derivative is
+/// (P − q)·P′ = −|P′| s1), by Newton's method on
 ///
 /// ```text
-/// s1(μ) = T(μ)·(q − P(μ)),   ds1/dμ = −|P′| (1 − c_c y1)
+/// s1(μ) = t·(q − P(μ)),   t = P′/|P′|
+/// ds1/dμ = −|P′| (1 − κ·(q − P)),   κ = (P″ − (P″·t) t)/|P′|²
 /// ```
-/// (from dT/dμ = |P′| c_c N, dP/dμ = |P′| T). Where 1 − c_c y1 < ½ (the
-/// vehicle near or beyond the centre of curvature, where Newton would head
-/// for a maximum of the distance) the step is μ += s1/|P′|, a descent step of
-/// |q − P(μ)|² (its μ-derivative is −2|P′| s1). A fixed number of iterations,
-/// no allocation; the result is finite or an error.
-pub fn project_target<T: Real, P: Path<2, T> + ?Sized>(
+/// (κ is the curvature vector: dt/dμ = |P′| κ; in the plane κ·(q − P) = c_c y1,
+/// so ds1/dμ = −|P′|(1 − c_c y1)). Where 1 − κ·(q − P) < ½ (the vehicle near
+/// or beyond the centre of curvature, where Newton would head for a maximum
+/// of the distance) the step is μ += s1/|P′|, a descent step of |q − P(μ)|².
+/// A fixed number of iterations, no allocation; the result is finite or an
+/// error.
+pub fn project_target<T: Real, const D: usize, P: Path<D, T> + ?Sized>(
     path: &P,
-    q: [T; 2],
+    q: [T; D],
     mu: T,
 ) -> Result<T, RunError> {
     let not_regular = |mu: T| RunError::PathNotRegular { mu: mu.to_f64() };
     let mut mu = finite("mu", mu).map_err(|_| not_regular(mu))?;
     let (one, half) = (T::c(1.0), T::c(0.5));
+    let q = SVector::<T, D>::from(q);
     // Converged when s1 is at the rounding level of the coordinates.
-    let tol = T::c(4.0) * T::EPSILON * (one + q[0].abs() + q[1].abs());
+    let tol = T::c(4.0) * T::EPSILON * (one + q.iter().fold(T::c(0.0), |a, v| a + v.abs()));
     for _ in 0..PROJECT_ITERATIONS {
-        let frame = Frame2::from_point(&path.point(mu)).ok_or_else(|| not_regular(mu))?;
-        let e = errors2(q[0], q[1], frame.psi_f, one, T::c(0.0), &frame);
-        let curv = one - frame.cc * e.y1;
-        let slope = frame.speed * if curv > half { curv } else { one };
-        let next = mu + e.s1 / slope;
+        let pt = path.point(mu);
+        let speed = pt.d1.norm();
+        // The regularity test of the path frames (Frame2, Frame3).
+        if !(speed > T::c(1e-12)) {
+            return Err(not_regular(mu));
+        }
+        let t = pt.d1 / speed;
+        let d = q - pt.p;
+        let s1 = t.dot(&d);
+        let kappa_d = (pt.d2.dot(&d) - pt.d2.dot(&t) * s1) / (speed * speed);
+        let curv = one - kappa_d;
+        let slope = speed * if curv > half { curv } else { one };
+        let next = mu + s1 / slope;
         if !next.is_finite() {
             return Err(not_regular(mu));
         }
         mu = next;
-        if e.s1.abs() <= tol {
+        if s1.abs() <= tol {
             break;
         }
     }
@@ -224,5 +238,117 @@ mod tests {
     fn project_target_finds_the_foot_of_the_normal() {
         foot_of_the_normal::<f64>(1e-9);
         foot_of_the_normal::<f32>(1e-3);
+    }
+
+    /// Check that `mu` is the foot of the normal from `q` on `path` in
+    /// precision `T`: the orthogonality (P(μ) − q)·P′(μ) = 0 to `k` rounding
+    /// units of the coordinates (|s1| ≤ k ε (1 + |q|₁)), and a local minimum
+    /// of the distance (1 − κ·(q − P) > 0, and |q − P| larger 5 cm of arc to
+    /// either side). Returns |s1| in units of that tolerance (infinity where
+    /// μ is not a local minimum).
+    fn is_foot<T: Real, const D: usize, P: Path<D, T>>(path: &P, q: [T; D], mu: T, k: f64) -> f64 {
+        let qv = SVector::<T, D>::from(q).map(|v| v.to_f64());
+        let at = |m: f64| {
+            let pt = path.point(T::c(m));
+            (
+                pt.p.map(|v| v.to_f64()),
+                pt.d1.map(|v| v.to_f64()),
+                pt.d2.map(|v| v.to_f64()),
+            )
+        };
+        let m = mu.to_f64();
+        let (p, d1, d2) = at(m);
+        let speed = d1.norm();
+        let s1 = (p - qv).dot(&d1) / speed;
+        let tol = k * T::EPSILON.to_f64() * (1.0 + qv.abs().sum());
+        let t = d1 / speed;
+        let d = qv - p;
+        let curv = 1.0 - (d2.dot(&d) - d2.dot(&t) * t.dot(&d)) / (speed * speed);
+        let h = 0.05 / speed;
+        let dist2 = |m: f64| (qv - at(m).0).norm_squared();
+        let minimum = curv > 0.0 && dist2(m - h) > dist2(m) && dist2(m + h) > dist2(m);
+        if minimum {
+            s1.abs() / tol
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The 3-D projection on a helix, a line and (with `alloc`) a waypoint
+    /// spline, from points off the path and seeds off the foot.
+    fn foot_of_the_normal_3d<T: Real>() {
+        use crate::path::{Helix, Line3};
+        let c = T::c;
+        let k = 4.0;
+        // Z21 Case 2's helix (R = 80 m, |P′| = 20.95 m per unit ϖ).
+        let helix = Helix::<T>::new([c(0.0), c(0.0)], c(80.0), c(0.2618), c(50.0), c(0.5)).unwrap();
+        for (base, off, seed) in [
+            (3.0, [2.0, -3.0, 1.5], 2.5),
+            (3.0, [-6.0, 4.0, -5.0], 3.4),
+            (-1.2, [0.5, 0.5, 8.0], -1.0),
+            (10.0, [20.0, 10.0, -3.0], 9.2),
+        ] {
+            let p = helix.point(c(base)).p;
+            let q = [p[0] + c(off[0]), p[1] + c(off[1]), p[2] + c(off[2])];
+            let mu = project_target(&helix, q, c(seed)).unwrap();
+            assert!(is_foot(&helix, q, mu, k) <= 1.0, "helix {base}: mu = {mu}");
+            // Negative controls: neither the seed nor a point 0.02 (0.4 m
+            // of arc) from the result passes.
+            assert!(is_foot(&helix, q, c(seed), k) > 1e3, "seed {seed}");
+            assert!(is_foot(&helix, q, mu + c(0.02), k) > 1e3);
+        }
+        // An oblique line: the foot is known, ϖ = (q − start)·e.
+        let line = Line3::<T>::new([c(1.0), c(-2.0), c(30.0)], [c(3.0), c(4.0), c(-1.2)]).unwrap();
+        let q = [c(25.0), c(10.0), c(31.0)];
+        let mu = project_target(&line, q, c(0.0)).unwrap();
+        let e = [3.0, 4.0, -1.2];
+        let n: f64 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        let exact = (24.0 * e[0] + 12.0 * e[1] + 1.0 * e[2]) / n.sqrt();
+        assert!(
+            (mu.to_f64() - exact).abs() < k * T::EPSILON.to_f64() * 100.0,
+            "{mu} {exact}"
+        );
+        assert!(is_foot(&line, q, mu, k) <= 1.0);
+        assert!(is_foot(&line, q, c(exact - 1.0), k) > 1e3);
+        #[cfg(feature = "alloc")]
+        {
+            let pts = [
+                [0.0, 0.0, 10.0],
+                [20.0, 5.0, 12.0],
+                [40.0, -5.0, 15.0],
+                [60.0, 10.0, 12.0],
+                [80.0, 0.0, 10.0],
+            ]
+            .map(|p| p.map(c));
+            let spline = crate::path::Spline3::<T>::new(&pts).unwrap();
+            for (base, off, seed) in [
+                (15.0, [1.0, 2.5, -1.0], 11.0),
+                (47.0, [-2.0, 3.0, 2.0], 52.0),
+                (70.0, [0.5, -4.0, 0.5], 66.0),
+            ] {
+                let p = spline.point(c(base)).p;
+                let q = [p[0] + c(off[0]), p[1] + c(off[1]), p[2] + c(off[2])];
+                let mu = project_target(&spline, q, c(seed)).unwrap();
+                assert!(
+                    is_foot(&spline, q, mu, k) <= 1.0,
+                    "spline {base}: mu = {mu}"
+                );
+                assert!(is_foot(&spline, q, c(seed), k) > 1e3, "seed {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn project_target_finds_the_foot_of_the_normal_in_3d() {
+        foot_of_the_normal_3d::<f64>();
+        foot_of_the_normal_3d::<f32>();
+    }
+
+    #[test]
+    fn project_target_rejects_a_non_finite_seed() {
+        use crate::path::Line3;
+        let line = Line3::<f64>::new([0.0; 3], [1.0, 0.0, 0.0]).unwrap();
+        let err = project_target(&line, [1.0, 2.0, 3.0], f64::NAN).unwrap_err();
+        assert!(matches!(err, RunError::PathNotRegular { .. }));
     }
 }

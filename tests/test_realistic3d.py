@@ -151,6 +151,68 @@ def test_bad_keys_name_themselves():
     assert e.value.key == "safe_command"
 
 
+#: Z21 Case 2's helix from a start 2 m off it, heading along it at 4 m/s (the
+#: scenario's own start pitches 45 degrees, too far for a dropout study).
+ON_HELIX = {
+    "initial.x": 82.0,
+    "initial.y": -2.0,
+    "initial.z": 51.0,
+    "initial.theta": 0.0,
+    "initial.psi": 1.6,
+    "initial.u": 4.0,
+}
+
+
+def test_gaps_reinitialise_the_3d_target_at_the_foot_of_the_normal():
+    # The fuzzy controller on the helix with 30 % dropouts and a gap limit of
+    # 0.12 s: a valid tick after two or more dropped ones (a gap of 0.15 s or
+    # more) recovers.
+    over = {**ON_HELIX, "simulation.duration": 60.0, "sensors.dropout": 0.3, "faults.timeout": 10.0}
+    r = auvpath.simulate("z21_case2_practical", **over, **{"faults.gap_limit": 0.12})
+    assert r.ok, r.message
+    rec = np.flatnonzero(r.fault_status == 3)
+    assert len(rec) == r.info["faults"]["recovered"] > 20
+    assert (r.fault_status[rec - 1] == 1).all() and (r.fault_status[rec - 2] == 1).all()
+    # The recovered tick's target is the foot of the normal from the vehicle:
+    # the law's along-track error vanishes (no noise: the measured errors are
+    # the true ones) ...
+    assert np.abs(r.xe_measured[rec]).max() < 1e-9
+    assert np.abs(r.xe[rec]).max() < 1e-9
+    # ... to which the target jumped from where the held ticks left it (it
+    # does not advance while ticks are held; the vehicle went on).
+    assert (r.varpi[rec - 1] == r.varpi[rec - 2]).all()
+    assert (r.varpi[rec] != r.varpi[rec - 1]).all()
+    assert np.median(r.varpi[rec] - r.varpi[rec - 1]) > 0.01
+    # The path errors stay bounded.
+    late = r.t >= 20.0
+    assert np.abs(r.ye[late]).max() < 0.5 and np.abs(r.ze[late]).max() < 0.5
+    # Negative control: the same run never recovering (the states advanced
+    # over each gap instead). On the same ticks the target is not at the foot
+    # of the normal, and the run stops at the pitch limit.
+    n = auvpath.simulate("z21_case2_practical", **over, **{"faults.gap_limit": 1e9})
+    assert n.info["faults"]["recovered"] == 0
+    same = rec[rec < len(n.t)]
+    assert len(same) > 5
+    assert np.median(np.abs(n.xe_measured[same])) > 0.1
+    assert not n.ok and "pitch" in n.message
+
+
+def test_a_short_gap_limit_costs_the_3d_alos_its_integrators():
+    # docs/realistic.md: 50 % dropouts, gap_limit 0.12 s on the helix in a
+    # current: 142 recoveries in 60 s, each restarting the autopilots'
+    # integrals; largest |ye| over the last 20 s 2.0 m against 0.74 m.
+    over = {**ON_HELIX, "simulation.duration": 60.0, "sensors.dropout": 0.5, "faults.timeout": 10.0}
+    r = auvpath.simulate("z21_case2_current_alos", **over, **{"faults.gap_limit": 0.12})
+    n = auvpath.simulate("z21_case2_current_alos", **over, **{"faults.gap_limit": 1e9})
+    assert r.ok and n.ok
+    assert r.info["faults"]["recovered"] == 142 and n.info["faults"]["recovered"] == 0
+    late = r.t >= 40.0
+    assert f"{np.abs(r.ye[late]).max():.1f}" == "2.0"
+    assert f"{np.abs(n.ye[late]).max():.2f}" == "0.74"
+    for text in ("(142\nrecoveries in 60 s)", "0.74 m (never recovering) to 2.0 m"):
+        assert text.replace("\n", " ") in " ".join(PAGE.split()), text
+
+
 # ------------------------------------------------ the tables of docs/realistic.md
 
 

@@ -13,7 +13,8 @@ use auv_core::control::{
 use auv_core::guidance::project_target;
 use auv_core::model::{Disturbance, DoPan, DoPanPlant, Forces3, Plant, State3};
 use auv_core::path::{Helix, Path, Path3};
-use auv_core::RunError;
+use auv_core::{Real, RunError};
+use nalgebra::SVector;
 
 /// Z21 Case 2's helix (R = 80 m, c = 0.2618 rad, z0 = 50 m, dz = 0.5 m).
 fn helix() -> Path3 {
@@ -73,10 +74,14 @@ impl PathErrors for Los3Diagnostics {
 /// (nothing), everything else delegated.
 #[derive(Clone)]
 struct NoRecover<C>(C);
-impl<C: Controller<10>> Controller<10> for NoRecover<C> {
+impl<T: Real, C: Controller<10, T>> Controller<10, T> for NoRecover<C> {
     type Command = C::Command;
     type Diagnostics = C::Diagnostics;
-    fn step(&mut self, x: &State3, dt: f64) -> Result<(C::Command, C::Diagnostics), RunError> {
+    fn step(
+        &mut self,
+        x: &SVector<T, 10>,
+        dt: T,
+    ) -> Result<(C::Command, C::Diagnostics), RunError> {
         self.0.step(x, dt)
     }
     fn reset(&mut self) {
@@ -85,7 +90,7 @@ impl<C: Controller<10>> Controller<10> for NoRecover<C> {
     fn uses_rates(&self) -> bool {
         self.0.uses_rates()
     }
-    fn observe_rates(&mut self, xdot: &State3) {
+    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.0.observe_rates(xdot)
     }
 }
@@ -492,4 +497,116 @@ fn bumpless_start_continues_the_applied_command() {
     let plain = first(los3(), &x, &applied, false);
     assert!(far(&plain));
     assert_eq!(cmd.tau_u, plain.tau_u);
+}
+
+/// The same recovery in f32 (the firmware precision): 30 s on the helix, a
+/// 3 s gap (held, then the zero safe command), then the recovered tick's
+/// target is the foot of the normal to the f32 rounding of the coordinates
+/// (|x_e| ≤ 4 ε (1 + |p|₁) ≈ 1e-4 m); recovery disabled, it is metres off.
+#[test]
+fn f32_controllers_recover_at_the_foot_of_the_normal() {
+    type F = f32;
+    fn xe_after_gap<C>(ctrl: C, dt: F) -> F
+    where
+        C: Controller<10, F, Command = Forces3<F>>,
+        C::Diagnostics: Default + Copy,
+        C::Diagnostics: Into<[F; 3]>,
+    {
+        let plant = DoPanPlant::<F>::new(DoPan::do_pan(), Disturbance::None).unwrap();
+        let policy = FaultPolicy::new(1.0, 0.5, Forces3::default()).unwrap();
+        let mut sup = Supervisor::new(ctrl, policy);
+        let mut x: SVector<F, 10> = x0().map(|v| v as F);
+        let (start, end) = ((30.0 / dt).round() as usize, (33.0 / dt).round() as usize);
+        for k in 0..=end {
+            let meas = (k < start || k >= end).then_some(x);
+            let tick = sup.step(meas.as_ref(), dt).unwrap();
+            if k == end {
+                assert_eq!(tick.status, Status::Recovered);
+                return tick.diagnostics.into()[0].abs();
+            }
+            x = plant.step(k as F * dt, &x, &tick.command, dt, 1);
+        }
+        unreachable!()
+    }
+    let helix = || Helix::<F>::new([0.0, 0.0], 80.0, 0.2618, 50.0, 0.5).unwrap();
+    let fz = || AdaptiveFuzzy::new(helix(), FuzzyConfig::PRACTICAL.cast(), 0.0).unwrap();
+    let fs = || {
+        let cfg = FsmcConfig {
+            kinematic: Kinematic3Config::PRACTICAL,
+            ..FsmcConfig::Z21
+        };
+        FuzzySmc::new(DoPan::<F>::do_pan(), helix(), cfg.cast(), 0.0).unwrap()
+    };
+    let lo = || {
+        Los3::new(
+            DoPan::<F>::do_pan(),
+            helix(),
+            Los3Config::DEFAULT.cast(),
+            0.0,
+        )
+        .unwrap()
+    };
+    let tol = 4.0 * F::EPSILON * (1.0 + 80.0 + 80.0 + 60.0);
+    let results = [
+        (
+            "fuzzy",
+            xe_after_gap(D(fz()), 0.05),
+            xe_after_gap(D(NoRecover(fz())), 0.05),
+        ),
+        (
+            "FSMC",
+            xe_after_gap(D(fs()), 0.01),
+            xe_after_gap(D(NoRecover(fs())), 0.01),
+        ),
+        (
+            "ALOS",
+            xe_after_gap(L(lo()), 0.05),
+            xe_after_gap(L(NoRecover(lo())), 0.05),
+        ),
+    ];
+    for (name, with, without) in results {
+        eprintln!("f32 {name}: |x_e| at the recovered tick {with:.1e} m with recovery, {without:.2} m without");
+        assert!(with <= tol, "{name}: {with} > {tol}");
+        assert!(without > 1.0, "{name}: {without}");
+    }
+}
+
+/// A 3-D controller whose diagnostics give x_e, y_e, z_e (the f32 test's
+/// adapters: `D` for the Lapierre-layer laws, `L` for the LOS).
+struct D<C>(C);
+struct L<C>(C);
+#[derive(Clone, Copy, Default)]
+struct De([f32; 3]);
+impl From<De> for [f32; 3] {
+    fn from(d: De) -> [f32; 3] {
+        d.0
+    }
+}
+impl<C: Controller<10, f32, Diagnostics = Diagnostics3<f32>>> Controller<10, f32> for D<C> {
+    type Command = C::Command;
+    type Diagnostics = De;
+    fn step(&mut self, x: &SVector<f32, 10>, dt: f32) -> Result<(C::Command, De), RunError> {
+        let (c, d) = self.0.step(x, dt)?;
+        Ok((c, De([d.kin.xe, d.kin.ye, d.kin.ze])))
+    }
+    fn reset(&mut self) {
+        self.0.reset()
+    }
+    fn recover(&mut self, x: &SVector<f32, 10>) -> Result<(), RunError> {
+        self.0.recover(x)
+    }
+}
+impl<C: Controller<10, f32, Diagnostics = Los3Diagnostics<f32>>> Controller<10, f32> for L<C> {
+    type Command = C::Command;
+    type Diagnostics = De;
+    fn step(&mut self, x: &SVector<f32, 10>, dt: f32) -> Result<(C::Command, De), RunError> {
+        let (c, d) = self.0.step(x, dt)?;
+        Ok((c, De(d.signals.d_e)))
+    }
+    fn reset(&mut self) {
+        self.0.reset()
+    }
+    fn recover(&mut self, x: &SVector<f32, 10>) -> Result<(), RunError> {
+        self.0.recover(x)
+    }
 }

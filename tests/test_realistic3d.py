@@ -209,8 +209,9 @@ def test_a_short_gap_limit_costs_the_3d_alos_its_integrators():
     late = r.t >= 40.0
     assert f"{np.abs(r.ye[late]).max():.1f}" == "2.0"
     assert f"{np.abs(n.ye[late]).max():.2f}" == "0.74"
-    for text in ("(142\nrecoveries in 60 s)", "0.74 m (never recovering) to 2.0 m"):
-        assert text.replace("\n", " ") in " ".join(PAGE.split()), text
+    page = " ".join(PAGE.split())
+    for text in ("(142 recoveries in 60 s)", "0.74 m (never recovering) to 2.0 m"):
+        assert text in page, text
 
 
 # ------------------------------------------------ the tables of docs/realistic.md

@@ -14,6 +14,12 @@
 //! disturbance written g_j ξ*ᵀS_j. q̇_d, ṙ_d by filtered differentiation;
 //! u̇_d = 0 (constant u_d). The fuzzy bases are those of the adaptive
 //! controller ([`FuzzyBasis`]).
+//!
+//! Fault policy ([`super::supervisor`]). After a measurement gap the
+//! kinematic layer recovers (ϖ at the 3-D foot of the normal, α̇, β̇
+//! filters restarted) and the q̇_d, ṙ_d filters restart; ξ̂ is kept (ρ̂
+//! estimates the disturbance, which a gap does not change). The bumpless
+//! start moves each ξ̂ along S so that the first command is the applied one.
 
 use super::fuzzy::{FuzzyBasis, NODES};
 use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter};

@@ -56,6 +56,17 @@
 //! advanced by forward Euler over the control period after the command
 //! ([`FuzzyConfig::channel_law`] gives the law of one tick as a pure
 //! function: the command and the estimates' rates).
+//!
+//! Fault policy ([`super::supervisor`]). After a measurement gap
+//! ([`Controller::recover`]) the kinematic layer recovers: ϖ at the 3-D
+//! foot of the normal from the position, the α̇, β̇ filters restarted. ξ̂,
+//! D̂, ĝ are kept: they estimate the unknown dynamics, the disturbance bound
+//! and the input gain — the vehicle's, which a gap does not change — not an
+//! integral of a path error. The bumpless start (certainty-equivalent law)
+//! moves each ξ̂ along S so that the first command is the applied one. No
+//! anti-windup beyond the law's own: Z21 models the saturated input as an
+//! unknown gain, which ĝ estimates (freezing it under saturation would undo
+//! that design).
 
 use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config};
 use super::Controller;

@@ -21,6 +21,11 @@
 //! y_{k+1} = y_k + (1 − e^{−dt/T_f})(α_k − y_k), α̇ ≈ (α_k − y_k)/T_f.
 //! Option: exact rates from the IMU (the plant's accelerations and angular
 //! rates, [`Controller::observe_rates`]).
+//!
+//! After a measurement gap ([`Kinematic3::recover`], the fault policy of the
+//! fuzzy and FSMC laws) ϖ is re-initialised at the foot of the normal from
+//! the position ([`crate::guidance::project_target`]) and the α̇, β̇
+//! filters restart.
 
 use super::{check_mu0, Controller};
 use crate::error::{finite, positive, Error, RunError};

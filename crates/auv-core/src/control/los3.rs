@@ -36,6 +36,14 @@
 //! an integral ∫ψ̃ (∫θ̃) does not advance in a tick whose commanded τ_r (τ_q)
 //! exceeds the model's limit (conditional integration). The estimates and
 //! integrals advance by forward Euler.
+//!
+//! Fault policy ([`super::supervisor`]). After a measurement gap ϖ is
+//! re-initialised at the 3-D foot of the normal from the position
+//! ([`crate::guidance::project_target`]), the error integrals ∫ψ̃, ∫θ̃ reset
+//! and the ṙ_d, q̇_d filters restarted; the guidance estimates (β̂_c, α̂_c or
+//! y_int, z_int: the current's crab and flight-path offset) are kept, as in
+//! 2-D. The bumpless start back-calculates ∫ψ̃, ∫θ̃ so that the first τ_r,
+//! τ_q are the applied ones.
 
 use super::{check_input, Controller};
 use crate::error::{finite, non_negative, positive, Error, RunError};

@@ -124,6 +124,11 @@ def test_the_batch_kernel_metrics_are_result_metrics():
     lean = _core.simulate_batch_2d(*args, threads=1, arrays=False, **kw)
     assert "t" not in lean and list(lean["offsets"]) == [0] * (len(CASES) + 1)
     assert list(lean["samples"]) == list(np.diff(out["offsets"]))
+    # The metrics-only runs record nothing (the metrics are accumulated as
+    # they go): what they keep of the loop is still the recorded runs'.
+    for k in ("status", "message", "fail_step", "psi_wraps", "switches"):
+        assert lean[k] == out[k], k
+    assert any(s is not None and sum(s) for s in lean["switches"])  # a robust run that switched
     assert sorted(out["metrics"]) == sorted(METRIC_ORDER_2D) == sorted([*_core.METRICS_2D, *_core.METRIC_FLAGS_2D])
     for j, (name, over) in enumerate(CASES):
         m = simulate(name, **over).metrics()

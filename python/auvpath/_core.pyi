@@ -503,7 +503,9 @@ def simulate_batch_2d(
     :data:`METRICS_2D` (NaN where undefined, and for an invalid run) and of
     :data:`METRIC_FLAGS_2D` (1.0, 0.0, or NaN for an invalid run). With
     ``arrays = False`` the per-sample arrays are not returned (``offsets``
-    all 0): a metrics-only chunk.
+    all 0): a metrics-only chunk, whose runs record nothing (their metrics
+    accumulated as they go, the same values bit for bit; a run that stops
+    early is run again with its record).
     A run that fails, or whose loop settings are out of range
     (``status = "config_error"``), is an entry, never an exception; a wrong
     object type raises TypeError. The pool is rebuilt in a forked child.

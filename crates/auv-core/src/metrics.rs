@@ -17,7 +17,10 @@
 //! * peaks and minima propagate NaN (as a NaN sample means the run's
 //!   diagnostics are not trustworthy there): a NaN anywhere gives NaN.
 //!
-//! Everything is `f64` and allocation-free.
+//! Everything is `f64` and allocation-free. The metrics are accumulated
+//! sample by sample ([`Online2`]): [`metrics_2d`] feeds it a record, the
+//! batch kernel of a metrics-only sweep feeds it the run as it goes (no
+//! record at all); the two give the same values bit for bit.
 
 use crate::math::{atan, sqrt};
 
@@ -169,94 +172,303 @@ fn abs(x: f64) -> f64 {
     }
 }
 
-/// max |x_k| (NaN if any is NaN); `values` is not empty.
-fn peak_abs(values: &[f64]) -> f64 {
-    let mut m = 0.0;
-    for &x in values {
+/// The LOS controller's crab-angle estimate of an online run: which law's
+/// (the value itself is the [`Tick2::estimate`] of each tick).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Crab {
+    /// No estimate (PLOS, the Lapierre controllers).
+    #[default]
+    None,
+    /// ALOS: the estimate is β̂ itself.
+    Alos,
+    /// ILOS: the estimate is atan(κ y_int / Δ) of the integral state y_int.
+    Ilos {
+        /// κ, the integral gain.
+        kappa: f64,
+        /// Δ, the lookahead distance, m.
+        lookahead: f64,
+    },
+}
+
+/// One sample of a 2-D run, as the metrics read it (a series the run does
+/// not have: any value, it is masked by [`Present2`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tick2 {
+    /// Sample time, s.
+    pub t: f64,
+    /// Along-track error, m.
+    pub s1: f64,
+    /// Cross-track error, m.
+    pub y1: f64,
+    /// Surge speed, m/s.
+    pub u: f64,
+    /// Velocity-to-tangent angle ψ, rad.
+    pub psi_e: f64,
+    /// Surge force, N.
+    pub f: f64,
+    /// Yaw torque, N m.
+    pub gamma: f64,
+    /// Total speed, m/s.
+    pub vt: f64,
+    /// Yaw-law denominator.
+    pub denominator: f64,
+    /// The LOS estimate (y_int or β̂; see [`Crab`]).
+    pub estimate: f64,
+}
+
+/// Which series a run has (the `Some`s of a [`Series2`]); a run of the
+/// batch kernel has them all.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Present2 {
+    /// Sample times.
+    pub t: bool,
+    /// s1.
+    pub s1: bool,
+    /// y1.
+    pub y1: bool,
+    /// u.
+    pub u: bool,
+    /// ψ.
+    pub psi_e: bool,
+    /// F.
+    pub f: bool,
+    /// Γ.
+    pub gamma: bool,
+    /// v_t.
+    pub vt: bool,
+    /// The denominator.
+    pub denominator: bool,
+}
+
+impl Present2 {
+    /// Every series.
+    pub const ALL: Present2 = Present2 {
+        t: true,
+        s1: true,
+        y1: true,
+        u: true,
+        psi_e: true,
+        f: true,
+        gamma: true,
+        vt: true,
+        denominator: true,
+    };
+}
+
+/// max |x| so far, NaN once a NaN was seen (NaN propagates: see the module).
+#[derive(Clone, Copy, Debug)]
+struct PeakAbs(f64);
+
+impl PeakAbs {
+    #[inline]
+    fn push(&mut self, x: f64) {
         if x.is_nan() {
-            return f64::NAN;
-        }
-        if abs(x) > m {
-            m = abs(x);
-        }
-    }
-    m
-}
-
-/// min x_k (NaN if any is NaN); `values` is not empty.
-fn minimum(values: &[f64]) -> f64 {
-    let mut m = f64::INFINITY;
-    for &x in values {
-        if x.is_nan() {
-            return f64::NAN;
-        }
-        if x < m {
-            m = x;
+            self.0 = f64::NAN;
+        } else if abs(x) > self.0 {
+            // NaN > x is false: once NaN, it stays NaN.
+            self.0 = abs(x);
         }
     }
-    m
 }
 
-/// The selected samples of `values`: those whose time is ≥ `from`.
-fn selected<'a>(t: &'a [f64], values: &'a [f64], from: f64) -> impl Iterator<Item = f64> + 'a {
-    t.iter()
-        .zip(values)
-        .filter(move |(tk, _)| **tk >= from)
-        .map(|(_, v)| *v)
-}
+/// min x so far, NaN once a NaN was seen.
+#[derive(Clone, Copy, Debug)]
+struct Minimum(f64);
 
-/// √(mean x²) of `x − offset` over the samples with t ≥ `from`.
-fn rms_from(t: &[f64], values: &[f64], offset: f64, from: f64) -> f64 {
-    let (mut sum, mut count) = (0.0, 0usize);
-    for x in selected(t, values, from) {
-        sum += (x - offset) * (x - offset);
-        count += 1;
-    }
-    sqrt(sum / count as f64)
-}
-
-/// mean x over the samples with t ≥ `from`.
-fn mean_from(t: &[f64], values: &[f64], from: f64) -> f64 {
-    let (mut sum, mut count) = (0.0, 0usize);
-    for x in selected(t, values, from) {
-        sum += x;
-        count += 1;
-    }
-    sum / count as f64
-}
-
-/// Σ |x_{k+1} − x_k| over consecutive samples of `values`.
-fn total_variation(values: impl Iterator<Item = f64>) -> f64 {
-    let mut sum = 0.0;
-    let mut prev: Option<f64> = None;
-    for x in values {
-        if let Some(p) = prev {
-            sum += abs(x - p);
+impl Minimum {
+    #[inline]
+    fn push(&mut self, x: f64) {
+        if x.is_nan() || self.0.is_nan() {
+            self.0 = f64::NAN;
+        } else if x < self.0 {
+            self.0 = x;
         }
-        prev = Some(x);
     }
-    sum
 }
 
-/// The first time from which `inside` holds at every later sample (`None`
-/// if it does not hold at the last).
-fn settled_from(
-    t: &[f64],
-    inside: impl DoubleEndedIterator<Item = bool> + ExactSizeIterator,
-) -> Option<f64> {
-    let n = t.len();
-    let mut first = n;
-    for (k, ok) in inside.enumerate().rev() {
-        if !ok {
-            break;
+/// Σ |x_{k+1} − x_k| over the samples pushed, in order.
+#[derive(Clone, Copy, Debug, Default)]
+struct Variation {
+    sum: f64,
+    prev: Option<f64>,
+}
+
+impl Variation {
+    #[inline]
+    fn push(&mut self, x: f64) {
+        if let Some(p) = self.prev {
+            self.sum += abs(x - p);
         }
-        first = k;
+        self.prev = Some(x);
     }
-    // `first == n`: the last sample is outside the band.
-    (first < n).then(|| t[first])
 }
 
-/// The metrics of a run of `n` samples (see the module's definitions).
+/// The metrics of a 2-D run accumulated sample by sample (no record): what
+/// each needs as the run goes — the band's entry time, sums over the last
+/// half and the tail (whose bounds follow from the first and last sample
+/// times, given in advance), peaks, minima, variations, the last values.
+///
+/// Fed the samples of a record in order it gives bit for bit the values of
+/// [`metrics_2d`] on that record ([`metrics_2d`] is this accumulator on the
+/// record's slices): the same sums in the same order.
+#[derive(Clone, Copy, Debug)]
+pub struct Online2 {
+    present: Present2,
+    threshold: f64,
+    u_d: Option<f64>,
+    crab: Crab,
+    /// First time of the last half, first time of the tail, s.
+    half: f64,
+    tail: f64,
+    n: usize,
+    /// The start of the current stretch inside the band (None: outside).
+    settled: Option<f64>,
+    last: Tick2,
+    half_count: usize,
+    sum_y1_sq: f64,
+    sum_u_error_sq: f64,
+    tail_count: usize,
+    sum_y1_tail: f64,
+    sum_psi_tail: f64,
+    peak_f: PeakAbs,
+    peak_gamma: PeakAbs,
+    tv_f: Variation,
+    tv_gamma: Variation,
+    tv_f_half: Variation,
+    tv_gamma_half: Variation,
+    min_vt: Minimum,
+    min_denominator: Minimum,
+}
+
+impl Online2 {
+    /// An accumulator for a run whose samples run from `t_first` to
+    /// `t_last` (the record's first and last sample times: the bounds of
+    /// the last half and the tail); `threshold`, `u_d` as in [`metrics_2d`].
+    pub fn new(
+        t_first: f64,
+        t_last: f64,
+        present: Present2,
+        threshold: f64,
+        u_d: Option<f64>,
+        crab: Crab,
+    ) -> Self {
+        Online2 {
+            present,
+            threshold,
+            u_d,
+            crab,
+            half: 0.5 * (t_first + t_last),
+            tail: t_first + 0.8 * (t_last - t_first),
+            n: 0,
+            settled: None,
+            last: Tick2::default(),
+            half_count: 0,
+            sum_y1_sq: 0.0,
+            sum_u_error_sq: 0.0,
+            tail_count: 0,
+            sum_y1_tail: 0.0,
+            sum_psi_tail: 0.0,
+            peak_f: PeakAbs(0.0),
+            peak_gamma: PeakAbs(0.0),
+            tv_f: Variation::default(),
+            tv_gamma: Variation::default(),
+            tv_f_half: Variation::default(),
+            tv_gamma_half: Variation::default(),
+            min_vt: Minimum(f64::INFINITY),
+            min_denominator: Minimum(f64::INFINITY),
+        }
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> usize {
+        self.n
+    }
+
+    /// The next sample.
+    #[inline]
+    pub fn push(&mut self, s: &Tick2) {
+        self.n += 1;
+        self.last = *s;
+        // Settling: the start of the stretch inside the band that reaches
+        // the current sample (a sample outside ends it).
+        let inside = abs(s.y1) < self.threshold && abs(s.s1) < self.threshold;
+        if !inside {
+            self.settled = None;
+        } else if self.settled.is_none() {
+            self.settled = Some(s.t);
+        }
+        let u_d = self.u_d.unwrap_or(0.0);
+        if s.t >= self.half {
+            self.half_count += 1;
+            self.sum_y1_sq += s.y1 * s.y1;
+            self.sum_u_error_sq += (s.u - u_d) * (s.u - u_d);
+            self.tv_f_half.push(s.f);
+            self.tv_gamma_half.push(s.gamma);
+        }
+        if s.t >= self.tail {
+            self.tail_count += 1;
+            self.sum_y1_tail += s.y1;
+            self.sum_psi_tail += s.psi_e;
+        }
+        self.peak_f.push(s.f);
+        self.peak_gamma.push(s.gamma);
+        self.tv_f.push(s.f);
+        self.tv_gamma.push(s.gamma);
+        self.min_vt.push(s.vt);
+        self.min_denominator.push(s.denominator);
+    }
+
+    /// The metrics of the samples pushed; `completed`: the run reached its
+    /// end (a failed run has no settling time).
+    pub fn finish(&self, completed: bool) -> Metrics2 {
+        if self.n == 0 {
+            return Metrics2::default();
+        }
+        let p = self.present;
+        let last = &self.last;
+        let when = |ok: bool, v: f64| ok.then_some(v);
+        let rms = |sum: f64, count: usize| sqrt(sum / count as f64);
+        let mean = |sum: f64, count: usize| sum / count as f64;
+        let speed = p.u && self.u_d.is_some();
+        let crab_estimate = match self.crab {
+            Crab::None => None,
+            Crab::Alos => Some(last.estimate),
+            // SPEC §12: the ILOS integral state holds the crab angle as
+            // atan(κ y_int / Δ) once the vehicle keeps its line.
+            Crab::Ilos { kappa, lookahead } => Some(atan(kappa * last.estimate / lookahead)),
+        };
+        let min_vt = when(p.vt, self.min_vt.0);
+        let min_denominator = when(p.denominator, self.min_denominator.0);
+        Metrics2 {
+            settling_time: if completed && p.t && p.s1 && p.y1 {
+                self.settled
+            } else {
+                None
+            },
+            final_s1: when(p.s1, last.s1),
+            final_y1: when(p.y1, last.y1),
+            final_u_error: when(speed, abs(last.u - self.u_d.unwrap_or(0.0))),
+            rms_y1_last_half: when(p.t && p.y1, rms(self.sum_y1_sq, self.half_count)),
+            rms_u_error_last_half: when(p.t && speed, rms(self.sum_u_error_sq, self.half_count)),
+            peak_f: when(p.f, self.peak_f.0),
+            peak_gamma: when(p.gamma, self.peak_gamma.0),
+            tv_f: when(p.f, self.tv_f.sum),
+            tv_gamma: when(p.gamma, self.tv_gamma.sum),
+            tv_f_last_half: when(p.t && p.f, self.tv_f_half.sum),
+            tv_gamma_last_half: when(p.t && p.gamma, self.tv_gamma_half.sum),
+            steady_y1: when(p.t && p.y1, mean(self.sum_y1_tail, self.tail_count)),
+            crab_angle: when(p.t && p.psi_e, -mean(self.sum_psi_tail, self.tail_count)),
+            crab_estimate,
+            min_vt,
+            min_denominator,
+            vt_positive: min_vt.is_some_and(|m| m > 0.0),
+            denominators_positive: min_denominator.is_some_and(|m| m > 0.0),
+        }
+    }
+}
+
+/// The metrics of a run of `n` samples (see the module's definitions): the
+/// record's samples fed to [`Online2`], in order.
 ///
 /// `completed`: the run reached its end (a failed run has no settling
 /// time); `threshold` the band θ of the settling time, m; `u_d` the desired
@@ -272,71 +484,45 @@ pub fn metrics_2d(
     if n == 0 {
         return Metrics2::default();
     }
-    let last = |x: Option<&[f64]>| x.map(|v| v[n - 1]);
-    let t = s.t;
-    // Bounds of the last half and of the tail (t is sampled at t_k = k dt).
-    let half = t.map(|t| 0.5 * (t[0] + t[n - 1]));
-    let tail = t.map(|t| t[0] + 0.8 * (t[n - 1] - t[0]));
-    let settling_time = match (completed, t, s.s1, s.y1) {
-        (true, Some(t), Some(s1), Some(y1)) => settled_from(
-            t,
-            s1.iter()
-                .zip(y1)
-                .map(|(a, b)| abs(*b) < threshold && abs(*a) < threshold),
-        ),
-        _ => None,
+    let present = Present2 {
+        t: s.t.is_some(),
+        s1: s.s1.is_some(),
+        y1: s.y1.is_some(),
+        u: s.u.is_some(),
+        psi_e: s.psi_e.is_some(),
+        f: s.f.is_some(),
+        gamma: s.gamma.is_some(),
+        vt: s.vt.is_some(),
+        denominator: s.denominator.is_some(),
     };
-    let rms_half = |values: Option<&[f64]>, offset: f64| match (t, half, values) {
-        (Some(t), Some(h), Some(v)) => Some(rms_from(t, v, offset, h)),
-        _ => None,
-    };
-    let tv = |values: Option<&[f64]>| values.map(|v| total_variation(v.iter().copied()));
-    let tv_half = |values: Option<&[f64]>| match (t, half, values) {
-        (Some(t), Some(h), Some(v)) => Some(total_variation(selected(t, v, h))),
-        _ => None,
-    };
-    let mean_tail = |values: Option<&[f64]>| match (t, tail, values) {
-        (Some(t), Some(from), Some(v)) => Some(mean_from(t, v, from)),
-        _ => None,
-    };
-    let (final_u_error, rms_u_error_last_half) = match (u_d, s.u) {
-        (Some(u_d), Some(u)) => (Some(abs(u[n - 1] - u_d)), rms_half(Some(u), u_d)),
-        _ => (None, None),
-    };
-    let crab_estimate = match crab {
-        CrabEstimate::None => None,
-        CrabEstimate::Alos(beta_hat) => Some(beta_hat[n - 1]),
-        // SPEC §12: the ILOS integral state holds the crab angle as
-        // atan(κ y_int / Δ) once the vehicle keeps its line.
+    // Bounds of the last half and of the tail (no times: no windowed metric).
+    let (first, last) = s.t.map_or((0.0, 0.0), |t| (t[0], t[n - 1]));
+    let (kind, estimate) = match crab {
+        CrabEstimate::None => (Crab::None, None),
+        CrabEstimate::Alos(b) => (Crab::Alos, Some(b)),
         CrabEstimate::Ilos {
             y_int,
             kappa,
             lookahead,
-        } => Some(atan(kappa * y_int[n - 1] / lookahead)),
+        } => (Crab::Ilos { kappa, lookahead }, Some(y_int)),
     };
-    let min_vt = s.vt.map(minimum);
-    let min_denominator = s.denominator.map(minimum);
-    Metrics2 {
-        settling_time,
-        final_s1: last(s.s1),
-        final_y1: last(s.y1),
-        final_u_error,
-        rms_y1_last_half: rms_half(s.y1, 0.0),
-        rms_u_error_last_half,
-        peak_f: s.f.map(peak_abs),
-        peak_gamma: s.gamma.map(peak_abs),
-        tv_f: tv(s.f),
-        tv_gamma: tv(s.gamma),
-        tv_f_last_half: tv_half(s.f),
-        tv_gamma_last_half: tv_half(s.gamma),
-        steady_y1: mean_tail(s.y1),
-        crab_angle: mean_tail(s.psi_e).map(|m| -m),
-        crab_estimate,
-        min_vt,
-        min_denominator,
-        vt_positive: min_vt.is_some_and(|m| m > 0.0),
-        denominators_positive: min_denominator.is_some_and(|m| m > 0.0),
+    let mut acc = Online2::new(first, last, present, threshold, u_d, kind);
+    let at = |x: Option<&[f64]>, k: usize| x.map_or(0.0, |v| v[k]);
+    for k in 0..n {
+        acc.push(&Tick2 {
+            t: at(s.t, k),
+            s1: at(s.s1, k),
+            y1: at(s.y1, k),
+            u: at(s.u, k),
+            psi_e: at(s.psi_e, k),
+            f: at(s.f, k),
+            gamma: at(s.gamma, k),
+            vt: at(s.vt, k),
+            denominator: at(s.denominator, k),
+            estimate: at(estimate, k),
+        });
     }
+    acc.finish(completed)
 }
 
 #[cfg(test)]

@@ -12,14 +12,18 @@
 //! With `u_d` given, each run's metrics (`auv_core::metrics::metrics_2d`,
 //! the function `Result.metrics()` calls) are computed on the pool too and
 //! returned as one float64 array per metric; with `arrays = False` the
-//! per-sample channels are not returned at all (a metrics-only sweep).
+//! per-sample channels are not recorded at all (a metrics-only sweep): each
+//! run feeds its samples to the metrics accumulator (`Online2`, the one
+//! `metrics_2d` runs on a record), so it allocates no per-sample buffer —
+//! except a run that stops early, run again with its record (the bounds of
+//! its last half are those of its truncated record, not known in advance).
 
 use crate::{
-    current_arg, los_estimate_name, run_2d, run_args_2d, run_config, status_name, ConfigError,
-    Ctrl2, Plant2, Record2, COLUMNS_2D,
+    current_arg, los_estimate_name, run_2d, run_2d_online, run_args_2d, run_config, status_name,
+    ConfigError, Ctrl2, Plant2, Record2, COLUMNS_2D,
 };
 use auv_core::control::LosGuidance;
-use auv_core::metrics::{metrics_2d, CrabEstimate, Metrics2, Series2};
+use auv_core::metrics::{metrics_2d, Crab, CrabEstimate, Metrics2, Online2, Present2, Series2};
 use auv_core::model::Current2;
 use auv_core::sim::{Outcome, SimConfig};
 use nalgebra::Vector6;
@@ -108,9 +112,8 @@ enum Job {
         cfg: SimConfig,
         /// The metrics' settings, if wanted.
         metrics: Option<MetricArgs>,
-        /// Return the arrays (else the record is dropped once the metrics
-        /// are computed: a metrics-only chunk holds one run's record per
-        /// thread, not the chunk's).
+        /// Return the arrays (else, with `metrics`, nothing is recorded: the
+        /// metrics are accumulated as the run goes).
         keep: bool,
     },
     /// Its loop could not be set up: (status, message).
@@ -186,6 +189,28 @@ enum Done {
     Invalid(&'static str, String),
 }
 
+/// The LOS estimate the metrics read, for the LOS law of a run.
+fn crab(los: Option<LosGuidance>, ilos: Option<(f64, f64)>) -> Crab {
+    match (los, ilos) {
+        (Some(LosGuidance::Alos), _) => Crab::Alos,
+        (Some(LosGuidance::Ilos), Some((kappa, lookahead))) => Crab::Ilos { kappa, lookahead },
+        _ => Crab::None,
+    }
+}
+
+/// A record with no samples: what a metrics-only run returns.
+fn no_samples(switches: [u64; 3], psi_wraps: u32) -> Record2 {
+    Record2 {
+        cols: std::array::from_fn(|_| Vec::new()),
+        q_hat: Vec::new(),
+        p_hat: Vec::new(),
+        d_hat: Vec::new(),
+        switches,
+        psi_wraps,
+        los: std::array::from_fn(|_| Vec::new()),
+    }
+}
+
 fn execute(job: Job) -> Done {
     match job {
         Job::Ready {
@@ -199,21 +224,36 @@ fn execute(job: Job) -> Done {
         } => {
             let adaptive = ctrl.adaptive();
             let los = ctrl.los();
+            if let (false, Some(a)) = (keep, metrics.as_ref()) {
+                // Metrics only: accumulated as the run goes, nothing recorded.
+                // The windows' bounds are those of the complete run's record
+                // (t_k = k dt, k = 0..N: sim::run); a run that stops early
+                // has other bounds, and is run again below with its record
+                // (the same run: the loop is deterministic).
+                let t_last = cfg.steps as f64 * cfg.dt;
+                let mut acc = Online2::new(
+                    0.0,
+                    t_last,
+                    Present2::ALL,
+                    a.threshold,
+                    Some(a.u_d),
+                    crab(los, a.ilos),
+                );
+                let (out, counts) =
+                    run_2d_online(plant, ctrl.clone(), current.as_ref(), &x0, &cfg, &mut acc);
+                if out.failure.is_none() && acc.samples() == cfg.samples() {
+                    let m = acc.finish(true);
+                    let rec = no_samples(counts.switches, counts.psi_wraps);
+                    return Done::Ran(rec, out.samples, out, adaptive, los, Some(m));
+                }
+            }
             let (rec, out) = run_2d(plant, ctrl, current.as_ref(), &x0, &cfg);
             let m = metrics.map(|a| run_metrics(&rec, &out, los, &a));
             let samples = rec.cols[0].len();
             let rec = if keep {
                 rec
             } else {
-                Record2 {
-                    cols: std::array::from_fn(|_| Vec::new()),
-                    q_hat: Vec::new(),
-                    p_hat: Vec::new(),
-                    d_hat: Vec::new(),
-                    switches: rec.switches,
-                    psi_wraps: rec.psi_wraps,
-                    los: std::array::from_fn(|_| Vec::new()),
-                }
+                no_samples(rec.switches, rec.psi_wraps)
             };
             Done::Ran(rec, samples, out, adaptive, los, m)
         }

@@ -10,6 +10,7 @@ use auv_core::control::{
     Backstepping, Controller, Diagnostics2, Gains2, Kinematic, Los, LosConfig, LosDiagnostics,
     LosGuidance, Projection, Q3Rule, Robust, RobustConfig, Variant, VelocityRef,
 };
+use auv_core::metrics::{Online2, Tick2};
 use auv_core::model::{
     Current2, Forces2, InCurrent, Infante, InfanteParams, InfanteRich, KinematicCommand,
     KinematicInfante, Plant, RichTerms, VelocitySeries,
@@ -1480,6 +1481,101 @@ pub(crate) fn run_2d(
             (rec, out)
         }
     }
+}
+
+/// What a metrics-only run keeps of its loop besides the metrics: the
+/// robust controller's switch counts and the ψ wraps (as a `Record2`).
+pub(crate) struct Counts2 {
+    pub(crate) switches: [u64; 3],
+    pub(crate) psi_wraps: u32,
+}
+
+/// The run of [`run_2d`] with nothing recorded: each sample goes to the
+/// metrics accumulator `acc` instead (the same values `Record2::push` and
+/// `push_los` store, the same order), so a metrics-only run allocates no
+/// per-sample buffer.
+pub(crate) fn run_2d_online(
+    plant: Plant2,
+    ctrl: Ctrl2,
+    current: Option<&Current2>,
+    x0: &Vector6<f64>,
+    cfg: &SimConfig,
+    acc: &mut Online2,
+) -> (Outcome, Counts2) {
+    let mut counts = Counts2 {
+        switches: [0; 3],
+        psi_wraps: 0,
+    };
+    // The channels of `Record2::push` the metrics read (u is the state's 4th).
+    let tick =
+        |t: f64, x: &Vector6<f64>, f: f64, gamma: f64, d: &Diagnostics2, estimate: f64| Tick2 {
+            t,
+            s1: d.s1,
+            y1: d.y1,
+            u: x[3],
+            psi_e: d.psi_e,
+            f,
+            gamma,
+            vt: d.vt,
+            denominator: d.denominator,
+            estimate,
+        };
+    let out = match ctrl {
+        Ctrl2::Dynamic(mut ctrl) => run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
+            acc.push(&tick(
+                s.t,
+                s.state,
+                s.command.f,
+                s.command.gamma,
+                s.diagnostics,
+                0.0,
+            ));
+            counts.psi_wraps = s.diagnostics.psi_wraps;
+        }),
+        Ctrl2::Robust(mut ctrl) => run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
+            acc.push(&tick(
+                s.t,
+                s.state,
+                s.command.f,
+                s.command.gamma,
+                s.diagnostics,
+                0.0,
+            ));
+            counts.psi_wraps = s.diagnostics.psi_wraps;
+            counts.switches = s.controller.switches();
+        }),
+        Ctrl2::Los(mut ctrl) => run_forces(plant, current, &mut ctrl, x0, cfg, |s| {
+            let d = s.diagnostics;
+            acc.push(&tick(
+                s.t,
+                s.state,
+                s.command.f,
+                s.command.gamma,
+                &d.common,
+                d.estimate,
+            ));
+            counts.psi_wraps = d.common.psi_wraps;
+        }),
+        Ctrl2::Kinematic(mut ctrl) => {
+            // `run_args_2d` admits the kinematic controller on the base model only.
+            let base = match plant {
+                Plant2::Base(b) => b,
+                Plant2::Rich(r) => *r.base(),
+            };
+            run_in(
+                KinematicInfante(base),
+                current,
+                &mut ctrl,
+                x0,
+                cfg,
+                |s: &auv_core::sim::Sample<'_, 6, Kinematic<Path2>>| {
+                    acc.push(&tick(s.t, s.state, 0.0, 0.0, s.diagnostics, 0.0));
+                    counts.psi_wraps = s.diagnostics.psi_wraps;
+                },
+            )
+        }
+    };
+    (out, counts)
 }
 
 /// Run a whole scenario in Rust (GIL released) and return a dict of float64

@@ -507,6 +507,8 @@ def test_auto_chunk_size_bounds(config, ticks):
     work = int(impl.CHUNK_SECONDS / (ticks * impl.TICK_SECONDS))
     memory = impl.CHUNK_BYTES // ((ticks + 1) * 8 * 31)
     assert sweep.auto_chunk_size(sc, 10**8, 1) == min(work, memory)
+    # a metrics-only sweep records nothing: a second of work, whatever the arrays
+    assert sweep.auto_chunk_size(sc, 10**8, 1, recording=False) == work
     # ... and at least four chunks per worker when there are enough runs
     for n, workers in [(100, 1), (100, 2), (1000, 8), (3, 2)]:
         size = sweep.auto_chunk_size(sc, n, workers)

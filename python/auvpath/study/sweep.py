@@ -217,8 +217,10 @@ class _Task:
     #: The validated, defaults-filled base scenario (``Scenario.to_dict()``).
     scenario: dict[str, Any]
     run_ids: list[int]
-    rows: list[dict[str, Any]]
-    seeds: list[int]
+    #: The chunk's rows of the design (its overrides: :attr:`rows`).
+    design: pd.DataFrame
+    #: The root seed (its runs' seeds: :attr:`seeds`).
+    seed: int
     metrics: list[str]
     record: Record | None
     threads: int | None
@@ -226,6 +228,15 @@ class _Task:
     #: Per row: its overrides may be patched into ``scenario`` directly
     #: (checked by :func:`_fast_rows`), else the row is validated in full.
     fast: list[bool] | None = None
+    #: The overrides and the seed of each run, filled by :meth:`open` in
+    #: the worker (not in the driving process, where they would be serial
+    #: work before the first chunk starts).
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    seeds: list[int] = field(default_factory=list)
+
+    def open(self) -> None:
+        self.rows = _design_rows(self.design)
+        self.seeds = [run_seed(self.seed, i) for i in self.run_ids]
 
 
 @dataclass
@@ -467,6 +478,7 @@ def _kernel_metrics(out: Mapping[str, Any], j: int, cols: Mapping[str, list[Any]
 
 def _run_chunk(task: _Task) -> _ChunkOut:
     """Run one chunk (module level: executors pickle it by name)."""
+    task.open()
     n = len(task.run_ids)
     runs = [_set_up(task, i) for i in range(n)]
     # The batch kernel runs the plain 2-D loop; a run with actuator limits,
@@ -697,15 +709,17 @@ def _workers(executor: Any) -> int:
     return os.cpu_count() or 1
 
 
-def auto_chunk_size(scenario: Scenario, n: int, workers: int) -> int:
+def auto_chunk_size(scenario: Scenario, n: int, workers: int, recording: bool = True) -> int:
     """About :data:`CHUNK_SECONDS` of one core's work per chunk (from the run's ticks),
-    at most :data:`CHUNK_BYTES` of arrays, and at least four chunks per
-    worker when there are enough runs."""
+    at most :data:`CHUNK_BYTES` of arrays when the runs record (``recording``:
+    a sweep with ``record``; a metrics-only run records nothing), and at least
+    four chunks per worker when there are enough runs."""
     sim = scenario["simulation"]
     ticks = max(1, round(sim["duration"] / sim["dt"])) * sim["substeps"]
     per_run = ticks * TICK_SECONDS
     size = max(1, int(CHUNK_SECONDS / per_run))
-    size = min(size, max(1, CHUNK_BYTES // ((ticks + 1) * 8 * 31)))
+    if recording:
+        size = min(size, max(1, CHUNK_BYTES // ((ticks + 1) * 8 * 31)))
     return max(1, min(size, math.ceil(n / (4 * max(1, workers)))))
 
 
@@ -942,11 +956,9 @@ def run(
     keep = _record(record)
     chosen = list(metrics) if metrics is not None else default_metrics(base)
     n = len(frame)
-    rows = _design_rows(frame)
-    seeds = [run_seed(seed, i) for i in range(n)]
     workers = 1 if executor is None else _workers(executor)
     if chunk_size == "auto":
-        size = auto_chunk_size(base, n, workers)
+        size = auto_chunk_size(base, n, workers, recording=keep is not None)
     elif isinstance(chunk_size, int) and not isinstance(chunk_size, bool) and chunk_size >= 1:
         size = chunk_size
     else:
@@ -958,7 +970,7 @@ def run(
     if out is not None:
         manifest = {
             "scenario": _hash(base_dict),
-            "design": _hash(rows),
+            "design": _hash(_design_rows(frame)),
             "seed": int(seed),
             "n": n,
             "metrics": chosen,
@@ -975,8 +987,8 @@ def run(
         _Task(
             base_dict,
             ids,
-            [rows[i] for i in ids],
-            [seeds[i] for i in ids],
+            frame.iloc[ids],
+            int(seed),
             chosen,
             keep,
             task_threads,

@@ -620,6 +620,24 @@ def test_patched_and_fully_validated_rows_give_the_same_table(monkeypatch):
         assert (pd.isna(t.loc[3, k]) and alone[k] is None) or t.loc[3, k] == alone[k], k
 
 
+def test_a_chunk_builds_the_sections_no_override_changes_once():
+    # build(data, parts): the plant, current and path of a section that is
+    # the same dict (the patched runs share the base's untouched sections)
+    # are the same frozen objects; a patched section is built again.
+    from auvpath.scenario.build import Parts, build
+
+    data = load_scenario("line_current_alos").to_dict()
+    parts = Parts()
+    a = build(impl._patch(data, {"controller.model_error.m": 0.1}), parts)
+    b = build(impl._patch(data, {"controller.model_error.m": -0.2, "initial.y": 2.0}), parts)
+    assert a.plant is b.plant and a.path is b.path and a.current is b.current
+    assert a.controller is not b.controller and a.model != b.model
+    c = build(impl._patch(data, {"vehicle.m": 2500.0, "disturbance.velocity": [0.1, 0.0]}), parts)
+    assert c.plant is not b.plant and c.current is not b.current and c.path is b.path
+    assert c.plant == build(impl._patch(data, {"vehicle.m": 2500.0})).plant != b.plant
+    assert c.current == build(impl._patch(data, {"disturbance.velocity": [0.1, 0.0]})).current
+
+
 # ---------------------------------------------------------------- traces in Zarr
 
 

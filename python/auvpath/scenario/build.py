@@ -309,11 +309,35 @@ def _current2(section: Mapping[str, Any]) -> _core.Current | None:
     return _qualified(make, "disturbance")
 
 
-def _build2(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    plant = errors.attempt(lambda: _plant2(data["vehicle"]))
-    current = errors.attempt(lambda: _current2(data["disturbance"]))
+class Parts:
+    """Core objects already built, by the scenario section they come from:
+    for many builds of one base (a sweep's chunk). A run's overrides are
+    patched into copies of the sections they change, the others are the
+    base's own dicts, so a section that *is* (identity) the one an object
+    was built from gives that object again — the core objects are frozen,
+    and building one is a function of its section alone."""
+
+    def __init__(self) -> None:
+        self._made: dict[str, tuple[Mapping[str, Any], Any]] = {}
+
+    def get(self, name: str, section: Mapping[str, Any], make: Callable[[Mapping[str, Any]], T]) -> T:
+        hit = self._made.get(name)
+        if hit is not None and hit[0] is section:
+            return hit[1]  # type: ignore[no-any-return]
+        made = make(section)
+        self._made[name] = (section, made)
+        return made
+
+
+def _part(parts: Parts | None, name: str, data: Mapping[str, Any], make: Callable[[Mapping[str, Any]], T]) -> T:
+    return make(data[name]) if parts is None else parts.get(name, data[name], make)
+
+
+def _build2(data: Mapping[str, Any], errors: _Errors, parts: Parts | None = None) -> Built | None:
+    plant = errors.attempt(lambda: _part(parts, "vehicle", data, _plant2))
+    current = errors.attempt(lambda: _part(parts, "disturbance", data, _current2))
     model = errors.attempt(lambda: _model2(data))
-    path = errors.attempt(lambda: _path2(data["path"]))
+    path = errors.attempt(lambda: _part(parts, "path", data, _path2))
     controller = None
     if model is not None and path is not None:
         controller = errors.attempt(lambda: _controller2(data, model, path))
@@ -481,8 +505,10 @@ def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     return Built(plant, None, controller, initial, None, dynamics=dynamics, actuators=positions)
 
 
-def build(data: Mapping[str, Any]) -> Built:
-    """The core objects of a validated scenario (its normalised dict).
+def build(data: Mapping[str, Any], parts: Parts | None = None) -> Built:
+    """The core objects of a validated scenario (its normalised dict);
+    ``parts``: the 2-D plant, current and path reused across the builds of
+    one base (see :class:`Parts`).
 
     Raises
     ------
@@ -491,8 +517,10 @@ def build(data: Mapping[str, Any]) -> Built:
     """
     errors = _Errors()
     model = data["vehicle"]["model"]
-    make = _build6 if model in VEHICLES_6DOF else _build3 if model == VEHICLE_3D else _build2
-    built = make(data, errors)
+    if model in VEHICLES_6DOF or model == VEHICLE_3D:
+        built = (_build6 if model in VEHICLES_6DOF else _build3)(data, errors)
+    else:
+        built = _build2(data, errors, parts)
     errors.raise_any()
     assert built is not None
     return built

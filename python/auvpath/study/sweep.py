@@ -41,7 +41,7 @@ from auvpath.errors import AuvPathWarning, ConfigError, SimulationError
 from auvpath.results import DEFAULT_THRESHOLD, Result
 from auvpath.results.result import METRIC_ORDER_2D
 from auvpath.scenario import Scenario, load_scenario, schema
-from auvpath.scenario.build import build, warn_unbracketed
+from auvpath.scenario.build import Parts, build, warn_unbracketed
 from auvpath.sim import realistic_options, run_built, simulate
 
 __all__ = [
@@ -291,10 +291,11 @@ class _Run:
         return 6 if model in schema.VEHICLES_6DOF else 3 if model == schema.VEHICLE_3D else 2
 
 
-def _set_up(task: _Task, i: int) -> _Run:
+def _set_up(task: _Task, i: int, parts: Parts | None = None) -> _Run:
     """Run ``i`` of ``task``: its overrides patched into the validated base
     (a fast row: the Rust constructors of :func:`build` check the ranges the
-    core has), or validated in full."""
+    core has; the plant, current and path of sections no override changes
+    are the chunk's ``parts``), or validated in full."""
     run = _Run()
     row = {**task.rows[i], "simulation.seed": task.seeds[i]}
     try:
@@ -306,7 +307,7 @@ def _set_up(task: _Task, i: int) -> _Run:
                 # numbers of the schema: as its validator normalises them
                 over = {k: float(v) for k, v in task.rows[i].items()}
                 data = run.data = _patch(task.scenario, {**over, "simulation.seed": task.seeds[i]})
-                run.built = build(data)
+                run.built = build(data, parts)
                 if run.dimension == 2:  # as Scenario() does
                     warn_unbracketed(data["controller"], run.built.model)
             else:
@@ -480,7 +481,8 @@ def _run_chunk(task: _Task) -> _ChunkOut:
     """Run one chunk (module level: executors pickle it by name)."""
     task.open()
     n = len(task.run_ids)
-    runs = [_set_up(task, i) for i in range(n)]
+    parts = Parts()
+    runs = [_set_up(task, i, parts) for i in range(n)]
     # The batch kernel runs the plain 2-D loop; a run with actuator limits,
     # sensors or a fault policy (SPEC section 13) takes the realistic loop of
     # simulate(), one by one, like the 3-D runs.

@@ -507,19 +507,38 @@ pub fn metrics_2d(
         } => (Crab::Ilos { kappa, lookahead }, Some(y_int)),
     };
     let mut acc = Online2::new(first, last, present, threshold, u_d, kind);
-    let at = |x: Option<&[f64]>, k: usize| x.map_or(0.0, |v| v[k]);
+    // A series the run does not have reads another one's samples (masked by
+    // `present`): the loop has no branch per series. No series at all: no
+    // sample is pushed, and every metric is undefined.
+    let all = [
+        s.t,
+        s.s1,
+        s.y1,
+        s.u,
+        s.psi_e,
+        s.f,
+        s.gamma,
+        s.vt,
+        s.denominator,
+        estimate,
+    ];
+    let Some(filler) = all.into_iter().flatten().next() else {
+        return acc.finish(completed);
+    };
+    let [t, s1, y1, u, psi_e, f, gamma, vt, denominator, estimate] =
+        all.map(|x| &x.unwrap_or(filler)[..n]);
     for k in 0..n {
         acc.push(&Tick2 {
-            t: at(s.t, k),
-            s1: at(s.s1, k),
-            y1: at(s.y1, k),
-            u: at(s.u, k),
-            psi_e: at(s.psi_e, k),
-            f: at(s.f, k),
-            gamma: at(s.gamma, k),
-            vt: at(s.vt, k),
-            denominator: at(s.denominator, k),
-            estimate: at(estimate, k),
+            t: t[k],
+            s1: s1[k],
+            y1: y1[k],
+            u: u[k],
+            psi_e: psi_e[k],
+            f: f[k],
+            gamma: gamma[k],
+            vt: vt[k],
+            denominator: denominator[k],
+            estimate: estimate[k],
         });
     }
     acc.finish(completed)

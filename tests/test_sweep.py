@@ -507,6 +507,8 @@ def test_auto_chunk_size_bounds(config, ticks):
     work = int(impl.CHUNK_SECONDS / (ticks * impl.TICK_SECONDS))
     memory = impl.CHUNK_BYTES // ((ticks + 1) * 8 * 31)
     assert sweep.auto_chunk_size(sc, 10**8, 1) == min(work, memory)
+    # a metrics-only sweep records nothing: a second of work, whatever the arrays
+    assert sweep.auto_chunk_size(sc, 10**8, 1, recording=False) == work
     # ... and at least four chunks per worker when there are enough runs
     for n, workers in [(100, 1), (100, 2), (1000, 8), (3, 2)]:
         size = sweep.auto_chunk_size(sc, n, workers)
@@ -616,6 +618,24 @@ def test_patched_and_fully_validated_rows_give_the_same_table(monkeypatch):
     alone = simulate(base, **patched.overrides(3)).metrics()
     for k in patched.table.columns[7:]:
         assert (pd.isna(t.loc[3, k]) and alone[k] is None) or t.loc[3, k] == alone[k], k
+
+
+def test_a_chunk_builds_the_sections_no_override_changes_once():
+    # build(data, parts): the plant, current and path of a section that is
+    # the same dict (the patched runs share the base's untouched sections)
+    # are the same frozen objects; a patched section is built again.
+    from auvpath.scenario.build import Parts, build
+
+    data = load_scenario("line_current_alos").to_dict()
+    parts = Parts()
+    a = build(impl._patch(data, {"controller.model_error.m": 0.1}), parts)
+    b = build(impl._patch(data, {"controller.model_error.m": -0.2, "initial.y": 2.0}), parts)
+    assert a.plant is b.plant and a.path is b.path and a.current is b.current
+    assert a.controller is not b.controller and a.model != b.model
+    c = build(impl._patch(data, {"vehicle.m": 2500.0, "disturbance.velocity": [0.1, 0.0]}), parts)
+    assert c.plant is not b.plant and c.current is not b.current and c.path is b.path
+    assert c.plant == build(impl._patch(data, {"vehicle.m": 2500.0})).plant != b.plant
+    assert c.current == build(impl._patch(data, {"disturbance.velocity": [0.1, 0.0]})).current
 
 
 # ---------------------------------------------------------------- traces in Zarr

@@ -41,7 +41,7 @@ from auvpath.errors import AuvPathWarning, ConfigError, SimulationError
 from auvpath.results import DEFAULT_THRESHOLD, Result
 from auvpath.results.result import METRIC_ORDER_2D
 from auvpath.scenario import Scenario, load_scenario, schema
-from auvpath.scenario.build import build, warn_unbracketed
+from auvpath.scenario.build import Parts, build, warn_unbracketed
 from auvpath.sim import realistic_options, run_built, simulate
 
 __all__ = [
@@ -217,8 +217,10 @@ class _Task:
     #: The validated, defaults-filled base scenario (``Scenario.to_dict()``).
     scenario: dict[str, Any]
     run_ids: list[int]
-    rows: list[dict[str, Any]]
-    seeds: list[int]
+    #: The chunk's rows of the design (its overrides: :attr:`rows`).
+    design: pd.DataFrame
+    #: The root seed (its runs' seeds: :attr:`seeds`).
+    seed: int
     metrics: list[str]
     record: Record | None
     threads: int | None
@@ -226,6 +228,15 @@ class _Task:
     #: Per row: its overrides may be patched into ``scenario`` directly
     #: (checked by :func:`_fast_rows`), else the row is validated in full.
     fast: list[bool] | None = None
+    #: The overrides and the seed of each run, filled by :meth:`open` in
+    #: the worker (not in the driving process, where they would be serial
+    #: work before the first chunk starts).
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    seeds: list[int] = field(default_factory=list)
+
+    def open(self) -> None:
+        self.rows = _design_rows(self.design)
+        self.seeds = [run_seed(self.seed, i) for i in self.run_ids]
 
 
 @dataclass
@@ -280,10 +291,11 @@ class _Run:
         return 6 if model in schema.VEHICLES_6DOF else 3 if model == schema.VEHICLE_3D else 2
 
 
-def _set_up(task: _Task, i: int) -> _Run:
+def _set_up(task: _Task, i: int, parts: Parts | None = None) -> _Run:
     """Run ``i`` of ``task``: its overrides patched into the validated base
     (a fast row: the Rust constructors of :func:`build` check the ranges the
-    core has), or validated in full."""
+    core has; the plant, current and path of sections no override changes
+    are the chunk's ``parts``), or validated in full."""
     run = _Run()
     row = {**task.rows[i], "simulation.seed": task.seeds[i]}
     try:
@@ -295,7 +307,7 @@ def _set_up(task: _Task, i: int) -> _Run:
                 # numbers of the schema: as its validator normalises them
                 over = {k: float(v) for k, v in task.rows[i].items()}
                 data = run.data = _patch(task.scenario, {**over, "simulation.seed": task.seeds[i]})
-                run.built = build(data)
+                run.built = build(data, parts)
                 if run.dimension == 2:  # as Scenario() does
                     warn_unbracketed(data["controller"], run.built.model)
             else:
@@ -467,8 +479,10 @@ def _kernel_metrics(out: Mapping[str, Any], j: int, cols: Mapping[str, list[Any]
 
 def _run_chunk(task: _Task) -> _ChunkOut:
     """Run one chunk (module level: executors pickle it by name)."""
+    task.open()
     n = len(task.run_ids)
-    runs = [_set_up(task, i) for i in range(n)]
+    parts = Parts()
+    runs = [_set_up(task, i, parts) for i in range(n)]
     # The batch kernel runs the plain 2-D loop; a run with actuator limits,
     # sensors or a fault policy (SPEC section 13) takes the realistic loop of
     # simulate(), one by one, like the 3-D runs.
@@ -697,15 +711,17 @@ def _workers(executor: Any) -> int:
     return os.cpu_count() or 1
 
 
-def auto_chunk_size(scenario: Scenario, n: int, workers: int) -> int:
+def auto_chunk_size(scenario: Scenario, n: int, workers: int, recording: bool = True) -> int:
     """About :data:`CHUNK_SECONDS` of one core's work per chunk (from the run's ticks),
-    at most :data:`CHUNK_BYTES` of arrays, and at least four chunks per
-    worker when there are enough runs."""
+    at most :data:`CHUNK_BYTES` of arrays when the runs record (``recording``:
+    a sweep with ``record``; a metrics-only run records nothing), and at least
+    four chunks per worker when there are enough runs."""
     sim = scenario["simulation"]
     ticks = max(1, round(sim["duration"] / sim["dt"])) * sim["substeps"]
     per_run = ticks * TICK_SECONDS
     size = max(1, int(CHUNK_SECONDS / per_run))
-    size = min(size, max(1, CHUNK_BYTES // ((ticks + 1) * 8 * 31)))
+    if recording:
+        size = min(size, max(1, CHUNK_BYTES // ((ticks + 1) * 8 * 31)))
     return max(1, min(size, math.ceil(n / (4 * max(1, workers)))))
 
 
@@ -942,11 +958,9 @@ def run(
     keep = _record(record)
     chosen = list(metrics) if metrics is not None else default_metrics(base)
     n = len(frame)
-    rows = _design_rows(frame)
-    seeds = [run_seed(seed, i) for i in range(n)]
     workers = 1 if executor is None else _workers(executor)
     if chunk_size == "auto":
-        size = auto_chunk_size(base, n, workers)
+        size = auto_chunk_size(base, n, workers, recording=keep is not None)
     elif isinstance(chunk_size, int) and not isinstance(chunk_size, bool) and chunk_size >= 1:
         size = chunk_size
     else:
@@ -958,7 +972,7 @@ def run(
     if out is not None:
         manifest = {
             "scenario": _hash(base_dict),
-            "design": _hash(rows),
+            "design": _hash(_design_rows(frame)),
             "seed": int(seed),
             "n": n,
             "metrics": chosen,
@@ -975,8 +989,8 @@ def run(
         _Task(
             base_dict,
             ids,
-            [rows[i] for i in ids],
-            [seeds[i] for i in ids],
+            frame.iloc[ids],
+            int(seed),
             chosen,
             keep,
             task_threads,

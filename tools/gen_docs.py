@@ -33,6 +33,7 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
             ("3-D scenario", "Scenario3D"),
             ("6-DOF open-loop scenario", "Scenario6DOF"),
             ("6-DOF steered scenario (a 2-D controller on the REMUS 100)", "ScenarioSteered"),
+            ("6-DOF steered scenario (a 3-D controller on the REMUS 100)", "ScenarioSteered3"),
         ],
     ),
     (
@@ -94,7 +95,7 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
         ],
     ),
     ("[autopilot] (6-DOF, steered)", [("", "Autopilot")]),
-    ("[initial]", [("2-D", "Initial2"), ("3-D", "Initial3"), ("6-DOF", "Initial6"), ("6-DOF, steered", "InitialSteered")]),
+    ("[initial]", [("2-D", "Initial2"), ("3-D", "Initial3"), ("6-DOF", "Initial6"), ("6-DOF, steered", "InitialSteered"), ("6-DOF, steered in 3-D", "InitialSteered3")]),
     ("[simulation]", [("", "Simulation")]),
     ("[sensors]", [("2-D", "Sensors2"), ("3-D", "Sensors3")]),
     ("[faults]", [("2-D", "Faults"), ("3-D", "Faults3")]),

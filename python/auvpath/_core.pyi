@@ -23,6 +23,7 @@ __all__ = [
     "COLUMNS_6DOF",
     "COLUMNS_6DOF_ACTUATED",
     "COLUMNS_STEERED",
+    "COLUMNS_STEERED3",
     "METRICS_2D",
     "METRIC_FLAGS_2D",
     "ActuatorDynamics",
@@ -55,6 +56,7 @@ __all__ = [
     "metrics_2d",
     "presets",
     "remus100_design_params",
+    "remus100_do_pan_params",
     "simulate_2d",
     "simulate_3d",
     "simulate_3d_realistic",
@@ -62,6 +64,7 @@ __all__ = [
     "simulate_6dof_actuated",
     "simulate_batch_2d",
     "simulate_steered",
+    "simulate_steered3",
 ]
 
 #: Names of the arrays ``simulate_2d`` returns, in order.
@@ -75,6 +78,8 @@ COLUMNS_6DOF: list[str]
 COLUMNS_6DOF_ACTUATED: list[str]
 #: Names of the arrays ``simulate_steered`` returns, in order.
 COLUMNS_STEERED: list[str]
+#: Names of the arrays ``simulate_steered3`` returns, in order.
+COLUMNS_STEERED3: list[str]
 #: The actuated channels of the 3-D vehicle (columns; ``<name>_applied`` after saturation).
 CHANNELS_3D: list[str]
 
@@ -998,3 +1003,26 @@ def simulate_steered(
 def remus100_design_params(vehicle: Remus100, design_speed: float) -> dict[str, float]:
     """The Infante parameters of the REMUS 100's design model (its horizontal-plane reduction
     with the extension folded at ``design_speed``, m/s)."""
+
+def simulate_steered3(
+    vehicle: Remus100,
+    controller: FuzzyController | FsmcController | Los3Controller,
+    initial: Sequence[float],
+    dt: float,
+    duration: float,
+    substeps: int = 1,
+    *,
+    plant: str = "six_dof",
+    dynamics: ActuatorDynamics | None = None,
+    actuators: Sequence[float] = ...,
+) -> dict[str, Any]:
+    """A 3-D controller steering the REMUS 100 through the allocation (tau_u, tau_q, tau_r) ->
+    (rpm, delta_s, delta_r), GIL released. ``initial`` = (x, y, z, phi, theta, psi, u, v, w, p,
+    q, r); ``plant`` ``"six_dof"`` (behind ``dynamics`` from the positions ``actuators`` if
+    given) or ``"reduced"`` (the Do & Pan-form reduction, same actuators). Keys: the float64
+    arrays of :data:`COLUMNS_STEERED3` (a LOS run adds ``psi_d``, ``theta_d`` and its two
+    estimates), ``status``, ``message``, ``fail_step``."""
+
+def remus100_do_pan_params(vehicle: Remus100, design_speed: float) -> dict[str, float]:
+    """The Do & Pan parameters of the REMUS 100's 5-DOF design model at ``design_speed`` (m/s),
+    with the actuators' limits at that speed."""

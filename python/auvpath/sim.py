@@ -12,6 +12,7 @@ from auvpath.errors import ConfigError
 from auvpath.results import Result
 from auvpath.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from auvpath.scenario.build import Built, requalify
+from auvpath.scenario.schema import is_steered3
 
 __all__ = ["simulate"]
 
@@ -75,8 +76,28 @@ def steered_options(sc: Scenario) -> dict[str, Any]:
 
 
 def is_steered(sc: Scenario) -> bool:
-    """A 6-DOF scenario whose controller is a 2-D path-following law (not open loop)."""
+    """A 6-DOF scenario whose controller is a path-following law (2-D or 3-D, not open loop)."""
     return sc.dimension == 6 and sc["controller.kind"] != "open_loop"
+
+
+def _steered3(sc: Scenario, built: Any) -> Result:
+    sim = sc["simulation"]
+    extra: dict[str, Any] = {"plant": sc["vehicle.plant"]}
+    if built.dynamics is not None:
+        extra.update(dynamics=built.dynamics, actuators=built.actuators)
+    try:
+        output = _core.simulate_steered3(
+            built.plant,
+            built.controller,
+            built.initial,
+            sim["dt"],
+            sim["duration"],
+            sim["substeps"],
+            **extra,
+        )
+    except ConfigError as e:
+        raise requalify(e, "simulation") from None
+    return Result.from_core(output, scenario=sc)
 
 
 def _steered(sc: Scenario, built: Any) -> Result:
@@ -142,8 +163,8 @@ def run_built(sc: Scenario, built: Built, options: Mapping[str, Any] | None = No
     the REMUS 100 steered by a 2-D controller.
     """
     sim = sc["simulation"]
-    if is_steered(sc):  # the REMUS 100 under a 2-D controller
-        return _steered(sc, built)
+    if is_steered(sc):  # the REMUS 100 under a 2-D or a 3-D controller
+        return _steered3(sc, built) if is_steered3(sc.to_dict()) else _steered(sc, built)
     try:
         if built.dynamics is not None:  # a 6-DOF run with [actuators]
             output = _core.simulate_6dof_actuated(

@@ -32,6 +32,7 @@ mod presets;
 mod realistic;
 mod six;
 mod steer;
+mod steer3;
 mod three;
 
 pyo3::import_exception!(auvpath.errors, ConfigError);
@@ -147,7 +148,7 @@ fn float_arg(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<f64> {
     })
 }
 
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
         .name()
         .map(|n| n.to_string())
@@ -1597,5 +1598,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     six::register(m)?;
     actuated::register(m)?;
     steer::register(m)?;
+    steer3::register(m)?;
     Ok(())
 }

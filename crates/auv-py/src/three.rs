@@ -111,7 +111,7 @@ impl PyDoPan {
     }
 }
 
-fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn params_dict<'py>(py: Python<'py>, p: &DoPanParams) -> PyResult<Bound<'py, PyDict>> {
     named_dict(py, &DoPanParams::NAMES, &p.to_array())
 }
 
@@ -891,7 +891,7 @@ fn parse_los3_guidance(guidance: &str) -> PyResult<Los3Guidance> {
 }
 
 /// The names of the estimate columns of a 3-D LOS run.
-fn los3_estimate_names(g: Los3Guidance) -> [&'static str; 2] {
+pub(crate) fn los3_estimate_names(g: Los3Guidance) -> [&'static str; 2] {
     match g {
         Los3Guidance::Alos => ["beta_hat", "alpha_hat"],
         Los3Guidance::Ilos => ["y_int", "z_int"],

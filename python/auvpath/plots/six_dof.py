@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from auvpath.plots._common import _axes, _AxesArg, _finish, _title
@@ -33,7 +34,8 @@ def plot_track6(result: Result, ax: _AxesArg = None) -> Figure:
         plan, depth = axes[0], axes[1] if len(axes) > 1 else None  # type: ignore[assignment]
     if "sat_rpm" in result.arrays and result.scenario is not None:
         # a steered run: the path over the run's mu range (east right, north up)
-        mu = result.mu[np.isfinite(result.mu)]
+        param = result.arrays["mu" if "mu" in result.arrays else "varpi"]  # 2-D or 3-D steered
+        mu = param[np.isfinite(param)]
         if mu.size:
             lo, hi = float(mu.min()), float(mu.max())
             pad = 0.05 * (hi - lo) if hi > lo else 1.0
@@ -97,10 +99,13 @@ def plot_actuators6(result: Result, ax: _AxesArg = None) -> Figure:
 def plot_steering6(result: Result, ax: _AxesArg = None) -> Figure:
     """A steered run (a 2-D controller on the REMUS 100): the cross-track error y1 and
     the depth error, the demanded and achieved (F, Gamma), and the saturation of each
-    actuator (the ticks its command was clamped)."""
+    actuator (the ticks its command was clamped). A 3-D steered run: the path-frame
+    errors (x_e, y_e, z_e), the demanded and achieved tau_u, tau_q, tau_r, the saturation."""
     _require_6dof(result, "plot_steering6")
     if "sat_rpm" not in result.arrays:
         raise ValueError("plot_steering6: for a steered run (vehicle.model = 'remus100' with a 2-D controller)")
+    if "ze" in result.arrays:
+        return _steering3(result, ax)
     axes = _axes(ax, 4)
     axes[0].plot(result.t, result.y1, lw=1.2, label="y1 (cross-track)")
     sc = result.scenario
@@ -116,11 +121,31 @@ def plot_steering6(result: Result, ax: _AxesArg = None) -> Figure:
         axes[2].plot(result.t, result.Gamma_achieved, lw=1.2, label="Γ achieved")
         _finish(axes[2], "N m")
     if len(axes) > 3:
-        for k, (name, label) in enumerate((("sat_rpm", "rpm"), ("sat_delta_r", "δ_r"), ("sat_delta_s", "δ_s"))):
-            share = 100.0 * float(np.mean(result.arrays[name])) if len(result) else 0.0
-            axes[3].step(result.t, result.arrays[name] + 1.5 * k, where="post", lw=1.0, label=f"{label} ({share:.1f} %)")
-        axes[3].set_yticks([])
-        _finish(axes[3], "saturated", xlabel="t [s]")
+        _saturation(result, axes[3])
+    return axes[0].figure  # type: ignore[return-value]
+
+
+def _saturation(result: Result, ax: Axes) -> None:
+    for k, (name, label) in enumerate((("sat_rpm", "rpm"), ("sat_delta_r", "δ_r"), ("sat_delta_s", "δ_s"))):
+        share = 100.0 * float(np.mean(result.arrays[name])) if len(result) else 0.0
+        ax.step(result.t, result.arrays[name] + 1.5 * k, where="post", lw=1.0, label=f"{label} ({share:.1f} %)")
+    ax.set_yticks([])
+    _finish(ax, "saturated", xlabel="t [s]")
+
+
+def _steering3(result: Result, ax: _AxesArg) -> Figure:
+    """A 3-D steered run: the path-frame errors, each demanded against achieved force, saturation."""
+    axes = _axes(ax, 5)
+    for name, label in (("xe", "x_e (along)"), ("ye", "y_e (cross)"), ("ze", "z_e (vertical)")):
+        axes[0].plot(result.t, result.arrays[name], lw=1.2, label=label)
+    _finish(axes[0], "m", _title(result, "path errors"))
+    for k, (name, label, unit) in enumerate((("tau_u", "τ_u", "N"), ("tau_q", "τ_q", "N m"), ("tau_r", "τ_r", "N m"))):
+        if len(axes) > k + 1:
+            axes[k + 1].plot(result.t, result.arrays[name], "--", lw=1.0, label=f"{label} demanded")
+            axes[k + 1].plot(result.t, result.arrays[f"{name}_achieved"], lw=1.2, label=f"{label} achieved")
+            _finish(axes[k + 1], unit)
+    if len(axes) > 4:
+        _saturation(result, axes[4])
     return axes[0].figure  # type: ignore[return-value]
 
 

@@ -423,7 +423,10 @@ class Result:
                 Largest ``|phi|``, ``|theta|``, and ``z_end - z_0``.
             ``saturated_share``
                 Share of the samples where any command differs from its applied value
-                (with ``[actuators]``: from the actuator state, so the lag counts too).
+                (with ``[actuators]``: from the actuator state, so the lag counts too);
+                for a steered run also where the allocation clamped an actuator
+                (``sat_rpm``, ``sat_delta_r``, ``sat_delta_s``: the allocation clamps
+                before the plant, so command and applied value agree there).
             ``status``, ``samples``
                 The run's status and number of samples.
         """
@@ -455,6 +458,8 @@ class Result:
         saturated = np.zeros(n, dtype=bool)
         for name in ("rpm", "delta_r", "delta_s"):
             saturated |= a[name] != a[f"{name}_applied"]
+            if f"sat_{name}" in a:  # a steered run: the allocation clamps before the plant
+                saturated |= a[f"sat_{name}"] != 0.0
         out.update(
             steady_speed=float(np.mean(tail)),
             final_u=float(a["u"][-1]),

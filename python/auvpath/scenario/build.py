@@ -32,6 +32,7 @@ from auvpath.scenario.schema import (
     STATE_KEYS_6DOF,
     VEHICLE_3D,
     VEHICLES_6DOF,
+    is_steered3,
 )
 
 __all__ = ["PARAMETER_GROUPS", "Built", "build", "q_bounds", "requalify"]
@@ -457,11 +458,29 @@ def _build_steered(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     return Built(plant, path, controller, tuple(data["initial"][k] for k in STATE_KEYS_6DOF), model)
 
 
-def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    if data["controller"]["kind"] != "open_loop":
-        return _build_steered(data, errors)
+def _build_steered3(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    """A 3-D controller on the REMUS 100: its model, ``[controller.model_error]`` included,
+    relative to the 5-DOF design model of the reduction (``design_params3``), as a 3-D plant's."""
     plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
-    controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
+    section = data.get("actuators")
+    dynamics = _dynamics(data, errors)
+    if plant is None or (section is not None and dynamics is None):
+        return None
+    design = dict(data, vehicle=_core.remus100_do_pan_params(plant, data["controller"]["u_d"]))
+    model = errors.attempt(lambda: _model3(design))
+    path = errors.attempt(lambda: _path3(data["path"]))
+    controller = None
+    if model is not None and path is not None:
+        controller = errors.attempt(lambda: _controller3(design, path, model))
+    if model is None or path is None or controller is None:
+        return None
+    initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)
+    positions = None if section is None else tuple(section["initial"])
+    return Built(plant, path, controller, initial, model, dynamics=dynamics, actuators=positions)  # type: ignore[arg-type]
+
+
+def _dynamics(data: Mapping[str, Any], errors: _Errors) -> _core.ActuatorDynamics | None:
+    """The ``[actuators]`` dynamics (checked against the RK4 step), or None without the section."""
     section = data.get("actuators")
     dynamics = None
     if section is not None:
@@ -472,6 +491,18 @@ def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
         if dynamics is not None:
             made = dynamics
             errors.attempt(lambda: _qualified(lambda: made.check_step(sim["dt"] / sim["substeps"]), "actuators"))
+    return dynamics
+
+
+def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
+    if is_steered3(data):
+        return _build_steered3(data, errors)
+    if data["controller"]["kind"] != "open_loop":
+        return _build_steered(data, errors)
+    plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
+    controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
+    section = data.get("actuators")
+    dynamics = _dynamics(data, errors)
     if plant is None or controller is None or (section is not None and dynamics is None):
         return None
     initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)

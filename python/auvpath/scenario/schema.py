@@ -784,9 +784,12 @@ class Los3Controller(_Controller):
     kappa_h: Number = _los3("kappa_h", "ILOS integral gain kappa_h (horizontal)")
     kappa_v: Number = _los3("kappa_v", "ILOS integral gain kappa_v (vertical)")
     projection_bound: Number = _los3(
-        "projection_bound", "ALOS projection bound M on abs(beta-hat_c), abs(alpha-hat_c), rad, in (0, pi/2) (20 deg, MSS)"
+        "projection_bound",
+        "ALOS projection bound M on abs(beta-hat_c), abs(alpha-hat_c), rad, in (0, pi/2) (20 deg, MSS)",
     )
-    projection_margin: Number = _los3("projection_margin", "margin epsilon of the projection (M-hat = M + epsilon), rad")
+    projection_margin: Number = _los3(
+        "projection_margin", "margin epsilon of the projection (M-hat = M + epsilon), rad"
+    )
     k_psi: Number = _los3("k_psi", "yaw autopilot heading gain, 1/s^2")
     k_r: Number = _los3("k_r", "yaw autopilot yaw-rate gain, 1/s")
     k_i_psi: Number = _los3("k_i_psi", "yaw autopilot integral gain, 1/s^3 (>= 0)")
@@ -1444,9 +1447,7 @@ class Scenario3D(_Scenario):
     initial: Initial3 = Field(default_factory=Initial3, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
     sensors: Sensors3 | None = Field(None, description="noisy, delayed, dropping measurements (absent: the state)")
-    faults: Faults3 | None = Field(
-        None, description="the fault policy (absent: the defaults, when [sensors] is given)"
-    )
+    faults: Faults3 | None = Field(None, description="the fault policy (absent: the defaults, when [sensors] is given)")
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:
@@ -1573,10 +1574,97 @@ class ScenarioSteered(_Scenario):
         return self
 
 
+# ------------------------------------------------------------------ 3-D steered 6-DOF scenarios
+
+#: The 3-D controllers that steer the REMUS 100 (through the allocation (tau_u, tau_q, tau_r) ->
+#: (rpm, delta_s, delta_r)).
+STEERING_KINDS_3D = KINDS_3D
+STEERED3_SECTIONS = ("vehicle", "path", "controller", "initial", "simulation", "actuators")
+
+
+class InitialSteered3(Initial6):
+    """The initial state of a 3-D steered 6-DOF run (velocities over ground, body axes)."""
+
+    u: Number | None = Field(None, description="surge, m/s (default: controller.u_d)")
+    varpi: Number = _field(0.0, "initial path parameter")
+
+
+def design_params3(vehicle: Mapping[str, Any], u_d: float) -> dict[str, float]:
+    """The Do & Pan parameters of the REMUS 100's 5-DOF design model at ``u_d`` (the core's
+    reduction ``remus100_do_pan``, with the actuators' limits at ``u_d``): the default
+    ``[controller.model]`` of a 3-D controller steering it."""
+    if not (math.isfinite(u_d) and u_d > 0.0):
+        raise fail(
+            f" = {u_d}: out of range, allowed > 0 (the design speed of the REMUS 100's reduction)", at="controller.u_d"
+        )
+    plant = _core.Remus100(current=vehicle["current"])
+    return dict(_core.remus100_do_pan_params(plant, u_d))
+
+
+class ScenarioSteered3(_Scenario):
+    """The REMUS 100 steered in 3-D by a 5-DOF controller (fuzzy, FSMC, 3-D LOS) designed on its
+    Do & Pan-form reduction, through the allocation (tau_u, tau_q, tau_r) -> (rpm, delta_s, delta_r);
+    roll left to the vehicle's passive stability."""
+
+    vehicle: SteeredRemus100Vehicle = Field(description="the plant: vehicle.model = 'remus100'")
+    path: Path3 = Field(description="the 3-D path to follow")
+    controller: Controller3 = Field(description="the 3-D controller: kind = 'fuzzy', 'fsmc' or 'los'")
+    initial: InitialSteered3 = Field(default_factory=InitialSteered3, description="the initial state")
+    simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+    actuators: Actuators6 | None = Field(
+        None, description="actuator dynamics (absent: static actuators; the full 6-DOF plant only)"
+    )
+
+    @classmethod
+    def unknown_key(cls, key: str, value: Any) -> str:
+        if key in ("disturbance", "sensors", "faults", "autopilot"):
+            why = (
+                "the 3-D controller commands the pitch moment itself (no depth autopilot)"
+                if key == "autopilot"
+                else "the current is vehicle.current"
+            )
+            return (
+                f": not a section of 3-D steered REMUS 100 scenarios (vehicle.model = 'remus100' with a 3-D "
+                f"controller); {why}; remove [{key}]"
+            )
+        what = "section" if isinstance(value, Mapping) else "key"
+        return (
+            f": unknown {what}; allowed sections: {', '.join(STEERED3_SECTIONS)}; top-level keys: {', '.join(TOP_KEYS)}"
+        )
+
+    @classmethod
+    def missing_key(cls, key: str) -> str:
+        if key == "controller":
+            return f": missing section [controller]; required, with kind = {_kinds(dict.fromkeys(KINDS_3D))}"
+        return f": missing section [path]; required, with kind = {_kinds(PATHS_3D)}"
+
+    @model_validator(mode="after")
+    def _cross(self) -> ScenarioSteered3:
+        if self.actuators is not None and self.vehicle.plant == "reduced":
+            raise fail(
+                ": the reduced plant has static actuators; remove [actuators] or set vehicle.plant = 'six_dof'",
+                at="actuators",
+            )
+        self.controller.fill_model(design_params3(self.vehicle.model_dump(), self.controller.u_d))  # type: ignore[attr-defined]
+        if self.initial.u is None:
+            self.initial.u = self.controller.u_d  # type: ignore[attr-defined]
+        return self
+
+
 TAGGED["=2d"] = Scenario2D
 TAGGED["=3d"] = Scenario3D
 TAGGED["=6dof"] = Scenario6DOF
 TAGGED["=steer"] = ScenarioSteered
+TAGGED["=steer3"] = ScenarioSteered3
+
+
+def is_steered3(data: Mapping[str, Any]) -> bool:
+    """A 6-DOF scenario (raw or normalised dict) steered by a 3-D controller: ``fuzzy`` or
+    ``fsmc`` (3-D only), or ``los`` on a 3-D path (on a 2-D path: the 2-D LOS controller)."""
+    controller, path = data.get("controller"), data.get("path")
+    kind = controller.get("kind") if isinstance(controller, Mapping) else None
+    path_kind = path.get("kind") if isinstance(path, Mapping) else None
+    return kind in ("fuzzy", "fsmc") or (kind == "los" and path_kind in PATHS_3D)
 
 
 def _dimension(value: Any) -> str:
@@ -1585,7 +1673,9 @@ def _dimension(value: Any) -> str:
     if model in VEHICLES_6DOF:
         controller = value.get("controller")
         kind = controller.get("kind", "open_loop") if isinstance(controller, Mapping) else "open_loop"
-        return "=6dof" if kind == "open_loop" else "=steer"
+        if kind == "open_loop":
+            return "=6dof"
+        return "=steer3" if is_steered3(value) else "=steer"
     return "=3d" if model == VEHICLE_3D else "=2d"
 
 
@@ -1596,6 +1686,7 @@ Scenario = Annotated[
         Annotated[Scenario3D, Tag("=3d")],
         Annotated[Scenario6DOF, Tag("=6dof")],
         Annotated[ScenarioSteered, Tag("=steer")],
+        Annotated[ScenarioSteered3, Tag("=steer3")],
     ],
     Discriminator(_dimension),
 ]

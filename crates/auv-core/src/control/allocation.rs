@@ -20,6 +20,27 @@
 //!             rpm = 60 n, clamped to ±rpm_max
 //! ```
 //!
+//! # Allocation (τ_u, τ_q, τ_r) → (n, δ_s, δ_r) (the 5-DOF laws)
+//!
+//! The 3-D controllers (SPEC §9–§12) command the surge force τ_u and the
+//! pitch and yaw moments τ_q, τ_r of the Do & Pan form (SPEC §7). The same
+//! actuator model, each moment from its own fin:
+//!
+//! ```text
+//! stern planes: M = −x_s Z_s = x_s q_s δ_s,  q_s = ½ρ (u_r² + w_r²) A_s CL_δs
+//!               ⇒ δ_s = τ_q / (x_s q_s),  clamped to ±δ_max   (x_s < 0: δ_s > 0 pitches nose down)
+//! rudder:       N = −x_r q_r δ_r            ⇒ δ_r = τ_r / (−x_r q_r), clamped
+//! propeller:    (1 − t) X_p(n, V_a) = τ_u − X_fin(δ_r, δ_s)   (as above)
+//! ```
+//!
+//! [`Allocation::allocate3`]; the achieved (τ_u, τ_q, τ_r) are the rows
+//! (X, M, N) of the forward model at the clamped commands. The fins' side
+//! forces (Y_r = −q_r δ_r, Z_s = −q_s δ_s) and the propeller's roll torque
+//! are not demanded by the 5-DOF laws; they act on the plant as they
+//! physically do ([`Allocated3::tau`]). [`Allocation::limits3`]: the (τ_u,
+//! τ_q, τ_r) the actuators can give at a speed, the limits of the design
+//! model.
+//!
 //! The rudder is allocated first because its drag loads the propeller. Each
 //! actuator reports whether it saturated ([`Saturation`]), and
 //! [`Allocated::achieved`] is the (F, Γ) the clamped actuators give (the
@@ -51,7 +72,7 @@
 
 use crate::error::{finite, non_negative, Error};
 use crate::model::remus100::{Actuators, Remus100};
-use crate::model::Forces2;
+use crate::model::{Forces2, Forces3};
 use crate::Real;
 use nalgebra::Vector6;
 
@@ -75,6 +96,21 @@ pub struct Allocated<T: Real = f64> {
     pub saturated: Saturation,
     /// The (F, Γ) the commands give at ν_r (the forward actuator model).
     pub achieved: Forces2<T>,
+}
+
+/// The result of one 3-D allocation ([`Allocation::allocate3`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Allocated3<T: Real = f64> {
+    /// The actuator commands (within their limits).
+    pub actuators: Actuators<T>,
+    /// Which of them were clamped.
+    pub saturated: Saturation,
+    /// The (τ_u, τ_q, τ_r) the commands give at ν_r (rows X, M, N of the
+    /// forward actuator model).
+    pub achieved: Forces3<T>,
+    /// The whole generalized force of the commands at ν_r (X, Y, Z, K, M, N):
+    /// with the side forces and the roll torque the 5-DOF laws do not demand.
+    pub tau: Vector6<T>,
 }
 
 /// (F, Γ) → (rpm, δ_r) for a [`Remus100`]-type vehicle (module docs).
@@ -128,47 +164,61 @@ impl<T: Real> Allocation<T> {
         }
     }
 
+    /// The fins' dynamic-pressure gains (q_r, q_s) at ν_r (module docs).
+    #[inline]
+    fn fin_pressures(&self, nu_r: &Vector6<T>) -> (T, T) {
+        let fins = self.vehicle.fins();
+        let rho = self.vehicle.body().params().rho;
+        let (u, vv, w) = (nu_r[0], nu_r[1], nu_r[2]);
+        let half = T::c(0.5) * rho;
+        let qr = half * (u * u + vv * vv) * fins.rudder_area * fins.rudder_cl;
+        let qs = half * (u * u + w * w) * fins.stern_area * fins.stern_cl;
+        (qr, qs)
+    }
+
+    /// The fin angle giving `moment` with the moment per radian `gain`,
+    /// clamped; no flow (gain 0): 0, saturated unless the moment is 0.
+    #[inline]
+    fn fin_angle(&self, moment: T, gain: T) -> (T, bool) {
+        if gain != T::zero() {
+            clamp(moment / gain, self.vehicle.fins().delta_max)
+        } else {
+            (T::zero(), moment != T::zero())
+        }
+    }
+
+    /// The rpm giving the surge force `f` with the fins' drag `x_fin`
+    /// (clamped), and whether it saturated.
+    #[inline]
+    fn rpm_for(&self, nu_r: &Vector6<T>, f: T, x_fin: T) -> (T, bool) {
+        let pr = self.vehicle.propeller();
+        let (u, vv, w) = (nu_r[0], nu_r[1], nu_r[2]);
+        let xp = (f - x_fin) / (T::one() - pr.thrust_deduction);
+        let speed = (u * u + vv * vv + w * w).sqrt();
+        let va = pr.advance_factor * speed;
+        match self.propeller_speed(xp, va) {
+            Some(n) => clamp(T::c(60.0) * n, pr.rpm_max),
+            None => (T::zero(), f != x_fin),
+        }
+    }
+
     /// Allocate the demand (F, Γ) at the water-relative velocity `nu_r`, with
     /// the stern-plane command `delta_s` (clamped, its drag included).
     #[inline]
     pub fn allocate(&self, nu_r: &Vector6<T>, demand: &Forces2<T>, delta_s: T) -> Allocated<T> {
         let v = &self.vehicle;
         let fins = v.fins();
-        let pr = v.propeller();
-        let rho = v.body().params().rho;
-        let (u, vv, w) = (nu_r[0], nu_r[1], nu_r[2]);
-        let half = T::c(0.5) * rho;
-        let qr = half * (u * u + vv * vv) * fins.rudder_area * fins.rudder_cl;
-        let qs = half * (u * u + w * w) * fins.stern_area * fins.stern_cl;
+        let (qr, qs) = self.fin_pressures(nu_r);
         let mut sat = Saturation::default();
         // Rudder: N = −x_r q_r δ_r.
-        let gain = -fins.rudder_x * qr;
-        let delta_r = if gain != T::zero() {
-            let (d, s) = clamp(demand.gamma / gain, fins.delta_max);
-            sat.delta_r = s;
-            d
-        } else {
-            sat.delta_r = demand.gamma != T::zero();
-            T::zero()
-        };
+        let (delta_r, s) = self.fin_angle(demand.gamma, -fins.rudder_x * qr);
+        sat.delta_r = s;
         let (delta_s, s) = clamp(delta_s, fins.delta_max);
         sat.delta_s = s;
         // Propeller: (1 − t) X_p = F − X_fin.
         let x_fin = -qr * delta_r * delta_r - qs * delta_s * delta_s;
-        let xp = (demand.f - x_fin) / (T::one() - pr.thrust_deduction);
-        let speed = (u * u + vv * vv + w * w).sqrt();
-        let va = pr.advance_factor * speed;
-        let rpm = match self.propeller_speed(xp, va) {
-            Some(n) => {
-                let (r, s) = clamp(T::c(60.0) * n, pr.rpm_max);
-                sat.rpm = s;
-                r
-            }
-            None => {
-                sat.rpm = demand.f != x_fin;
-                T::zero()
-            }
-        };
+        let (rpm, s) = self.rpm_for(nu_r, demand.f, x_fin);
+        sat.rpm = s;
         let actuators = Actuators {
             rpm,
             delta_r,
@@ -183,6 +233,65 @@ impl<T: Real> Allocation<T> {
                 gamma: tau[5],
             },
         }
+    }
+
+    /// Allocate the 5-DOF demand (τ_u, τ_q, τ_r) at the water-relative
+    /// velocity `nu_r` (module docs): δ_s from the pitch moment, δ_r from the
+    /// yaw moment, then the rpm with both fins' drag.
+    #[inline]
+    pub fn allocate3(&self, nu_r: &Vector6<T>, demand: &Forces3<T>) -> Allocated3<T> {
+        let v = &self.vehicle;
+        let fins = v.fins();
+        let (qr, qs) = self.fin_pressures(nu_r);
+        // Stern planes: M = x_s q_s δ_s; rudder: N = −x_r q_r δ_r.
+        let (delta_s, sat_s) = self.fin_angle(demand.tau_q, fins.stern_x * qs);
+        let (delta_r, sat_r) = self.fin_angle(demand.tau_r, -fins.rudder_x * qr);
+        let x_fin = -qr * delta_r * delta_r - qs * delta_s * delta_s;
+        let (rpm, sat_n) = self.rpm_for(nu_r, demand.tau_u, x_fin);
+        let actuators = Actuators {
+            rpm,
+            delta_r,
+            delta_s,
+        };
+        let tau = v.actuator_forces(nu_r, &actuators);
+        Allocated3 {
+            actuators,
+            saturated: Saturation {
+                rpm: sat_n,
+                delta_r: sat_r,
+                delta_s: sat_s,
+            },
+            achieved: Forces3 {
+                tau_u: tau[0],
+                tau_q: tau[4],
+                tau_r: tau[5],
+            },
+            tau,
+        }
+    }
+
+    /// The largest (τ_u, τ_q, τ_r) the actuators give in straight flight at
+    /// the surge speed `u0` through the water: τ_u at rpm_max with the fins
+    /// level, |τ_q| and |τ_r| at full deflection (the forward model). The
+    /// limits of the design model of a 3-D controller on this vehicle.
+    pub fn limits3(&self, u0: T) -> [T; 3] {
+        let v = &self.vehicle;
+        let z = T::zero();
+        let nu = Vector6::new(u0, z, z, z, z, z);
+        let full_thrust = Actuators {
+            rpm: v.propeller().rpm_max,
+            delta_r: z,
+            delta_s: z,
+        };
+        let dm = v.fins().delta_max;
+        let full_fins = Actuators {
+            rpm: z,
+            delta_r: dm,
+            delta_s: dm,
+        };
+        let thrust = v.actuator_forces(&nu, &full_thrust);
+        let fins = v.actuator_forces(&nu, &full_fins);
+        [thrust[0], fins[4].abs(), fins[5].abs()]
     }
 }
 

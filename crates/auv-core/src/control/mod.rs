@@ -16,7 +16,7 @@ pub mod robust;
 pub mod steering;
 pub mod supervisor;
 
-pub use allocation::{Allocated, Allocation, DepthAutopilot, DepthGains, Saturation};
+pub use allocation::{Allocated, Allocated3, Allocation, DepthAutopilot, DepthGains, Saturation};
 pub use backstepping::{Backstepping, Signals};
 pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
@@ -28,7 +28,9 @@ pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
 pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
 pub use open_loop::{OpenLoop, OpenLoopDiagnostics, Schedule};
 pub use robust::{Projection, Q3Rule, Robust, RobustConfig, Variant};
-pub use steering::{run_steered, SteerSample, SteeredPlant};
+pub use steering::{
+    five_dof, run_steered, run_steered3, SteerSample, SteerSample3, SteeredPlant, SteeredPlant3,
+};
 pub use supervisor::{FaultCounts, FaultPolicy, Status, Supervisor, Tick};
 
 use crate::error::{finite, positive, Error, RunError};

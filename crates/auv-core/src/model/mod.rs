@@ -21,8 +21,8 @@ pub use disturbance::Series;
 pub use do_pan::{DoPan, DoPanParams, DoPanPlant, Forces3, State3};
 pub use infante::{Forces2, Infante, InfanteParams, KinematicCommand, KinematicInfante};
 pub use reduction::{
-    do_pan_form, infante_form, remus100_infante, ActuatedInfante, InfanteExtended,
-    InfanteExtension, ReductionOptions,
+    do_pan_form, infante_form, remus100_do_pan, remus100_infante, ActuatedDoPan, ActuatedInfante,
+    InfanteExtended, InfanteExtension, ReductionOptions,
 };
 pub use remus100::{Actuators, Fins, Horizontal3, Propeller, Remus100, Remus100Params};
 pub use rich::{InfanteRich, RichTerms};

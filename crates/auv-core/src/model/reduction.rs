@@ -564,3 +564,116 @@ impl<T: Real> Plant<6, T> for ActuatedInfante<T> {
         self.model.derivative(t, x, &self.forces(x, cmd))
     }
 }
+
+/// The 5-DOF design model of a REMUS-100-type vehicle at the design speed
+/// `u0` (m/s, > 0): [`do_pan_form`] of its hull (C_d of the cross-flow at
+/// Re → 0, D₁₁ faded at U₀ = u0) with the input limits the actuators give
+/// at u0 ([`crate::control::Allocation::limits3`]: τ_u at rpm_max, τ_q and
+/// τ_r at full fin deflection). The default `[controller.model]` of a 3-D
+/// controller steering the vehicle.
+pub fn remus100_do_pan<T: Real>(vehicle: &Remus100<T>, u0: T) -> Result<DoPan<T>, Error> {
+    positive("design_speed", u0)?;
+    let limits = crate::control::Allocation::new(*vehicle).limits3(u0);
+    do_pan_form(
+        vehicle.body(),
+        &ReductionOptions {
+            freeze_cross_flow_cd: None,
+            rudder_x: None,
+            design_speed: u0,
+        },
+        limits,
+    )
+}
+
+/// The Do & Pan-form reduction driven by a REMUS-100-type vehicle's
+/// propeller and fins, in the vehicle's constant current: the plant
+/// `plant = "reduced"` of a 3-D steered scenario. State
+/// `[x, y, z, θ, ψ, u, v, w, q, r]` (velocities over ground, as
+/// [`DoPanPlant`](super::DoPanPlant) in a current).
+///
+/// ```text
+/// ν_c = R_IBᵀ(θ, ψ) V_c,  ν_r = (u, v, w) − ν_c                    (the current, SPEC §13)
+/// τ = τ_prop + τ_fins at (u_r, v_r, w_r, 0, q, r) of the applied actuators   (Remus100::actuator_forces)
+/// (u̇_r, v̇_r, ẇ_r, q̇, ṙ) = the Do & Pan kinetics at ν_r with (τ_u, τ_q, τ_r) = (X, M, N)
+///                         and the fins' side forces Y, Z in the sway and heave rows
+/// ν̇ = ν̇_r + ν̇_c,  ν̇_c = −ω_e × ν_c;  the kinematics over ground
+/// ```
+///
+/// Dropped with the form: roll (the propeller torque K), the off-diagonal
+/// m z_G coupling, hull lift in heave and pitch, the cross-flow pitch and
+/// yaw damping (module docs). Its own input limits are not used: the
+/// actuators' (rpm, δ) limits are the plant's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatedDoPan<T: Real = f64> {
+    /// The reduced model (its τ limits unused).
+    pub model: DoPan<T>,
+    /// The vehicle whose actuators drive it (and whose current it is in).
+    pub vehicle: Remus100<T>,
+}
+
+impl<T: Real> ActuatedDoPan<T> {
+    /// ν_c in body axes and the water-relative 6-vector (u_r, v_r, w_r, 0, q, r) at `x`.
+    #[inline]
+    pub fn relative_velocity(&self, x: &super::State3<T>) -> (nalgebra::Vector3<T>, Vector6<T>) {
+        let c = self.vehicle.current;
+        let nu_c = super::disturbance::current_body(&[c[0], c[1], c[2]], x[3], x[4]);
+        let z = T::zero();
+        let nu_r = Vector6::new(
+            x[5] - nu_c[0],
+            x[6] - nu_c[1],
+            x[7] - nu_c[2],
+            z,
+            x[8],
+            x[9],
+        );
+        (nu_c, nu_r)
+    }
+
+    /// The generalized force of the commanded actuators (saturated) at `x`.
+    #[inline]
+    pub fn forces(&self, x: &super::State3<T>, cmd: &Actuators<T>) -> Vector6<T> {
+        let (_, nu_r) = self.relative_velocity(x);
+        self.vehicle
+            .actuator_forces(&nu_r, &self.vehicle.applied(cmd))
+    }
+}
+
+impl<T: Real> Plant<10, T> for ActuatedDoPan<T> {
+    type Input = Actuators<T>;
+
+    #[inline]
+    fn derivative(&self, _t: T, x: &super::State3<T>, cmd: &Actuators<T>) -> super::State3<T> {
+        let (nu_c, nu_r) = self.relative_velocity(x);
+        let tau = self
+            .vehicle
+            .actuator_forces(&nu_r, &self.vehicle.applied(cmd));
+        let mut xr = *x;
+        xr[5] = nu_r[0];
+        xr[6] = nu_r[1];
+        xr[7] = nu_r[2];
+        let applied = super::Forces3 {
+            tau_u: tau[0],
+            tau_q: tau[4],
+            tau_r: tau[5],
+        };
+        let z = T::zero();
+        let a = self
+            .model
+            .kinetics(&xr, &applied, &[z, tau[1], tau[2], z, z]);
+        let (theta, q, r) = (x[3], x[8], x[9]);
+        let c = super::disturbance::current_body_rate(&nu_c, theta, q, r);
+        let vel = self.model.inertial_velocity(x);
+        super::State3::from([
+            vel[0],
+            vel[1],
+            vel[2],
+            q,
+            r / math::cos(theta),
+            a[0] + c[0],
+            a[1] + c[1],
+            a[2] + c[2],
+            a[3],
+            a[4],
+        ])
+    }
+}

@@ -149,3 +149,23 @@ def test_a_failing_run_says_when_and_why_and_keeps_its_samples() -> None:
     # the samples before the failing step are kept, the last one rising towards the limit
     assert 1 < len(r) < 501 and r.message.startswith(f"step {len(r)} ")
     assert np.all(np.isfinite(r.theta)) and np.all(np.diff(r.theta) > 0.0) and r.theta[-1] > 1.45
+
+
+def test_steered_run_behind_actuator_dynamics() -> None:
+    lag = {"actuators": {"rpm_time_constant": 1.0, "fin_time_constant": 0.1, "fin_rate_limit": 0.5}}
+    static = auvpath.simulate("remus100_table_i_dynamic", **{"simulation.duration": 30.0})
+    off = auvpath.simulate("remus100_table_i_dynamic", **{"simulation.duration": 30.0, "actuators": {}})
+    for key in ("x", "y", "z", "rpm", "delta_r_applied"):  # zero time constants: the static plant
+        assert np.array_equal(static.arrays[key], off.arrays[key]), key
+    r = auvpath.simulate("remus100_table_i_dynamic", **lag)
+    assert r.ok
+    # the applied columns are the actuator states: lagging, within the rate limit
+    assert not np.array_equal(r.delta_r, r.delta_r_applied)
+    assert np.abs(np.diff(r.delta_r_applied)).max() <= 0.5 * 0.02 + 1e-12
+    assert np.abs(r.y1[r.t >= 50.0]).max() < 0.1  # still on the path
+    # a steered run's saturated_share counts the allocation's clamps, not the lag
+    clamped = (r.sat_rpm != 0.0) | (r.sat_delta_r != 0.0) | (r.sat_delta_s != 0.0)
+    assert r.metrics()["saturated_share"] == float(np.mean(clamped)) < 0.5
+    with pytest.raises(ConfigError) as e:
+        auvpath.simulate("remus100_table_i_dynamic", **lag, **{"vehicle.plant": "reduced"})
+    assert e.value.key == "actuators"

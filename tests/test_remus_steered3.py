@@ -52,6 +52,10 @@ def test_each_3d_controller_converges_on_the_remus(kind: str) -> None:
         assert abs(g - d) <= tol + 1e-12, (kind, i, g, d)
     # started 3 m above and 5 m outside: the errors were large at first
     assert np.abs(r.ye[:100]).max() > 1.0 or np.abs(r.ze[:100]).max() > 1.0
+    # per actuator (docs/vehicles.md: rudder 0.7 / 7.8 / 10.5 %, stern planes 0.3 / 0.3 / 60.9 %)
+    rudder, stern = {"alos": (0.7, 0.3), "fuzzy": (7.8, 0.3), "fsmc": (10.5, 60.9)}[kind]
+    assert abs(100.0 * r.sat_delta_r.mean() - rudder) <= 0.05 and abs(100.0 * r.sat_delta_s.mean() - stern) <= 0.05
+    assert not r.sat_rpm.any()
     # roll is left to the passive stability: small, recorded
     assert 0.0 < np.abs(r.phi).max() < 0.05 and np.all(np.isfinite(r.p))
 
@@ -81,7 +85,9 @@ def test_the_design_model_is_the_reduction() -> None:
     design = dict(_core.remus100_do_pan_params(_core.Remus100(), U_D))
     assert {k: v for k, v in sc["controller.model"].items() if k != "model"} == design
     # the input limits are the actuators' at u_d: thrust at 1525 rpm, fins at 20 deg
-    assert 60.0 < design["tau_u_max"] < 70.0 and 2.5 < design["tau_q_max"] < 3.5 and 2.0 < design["tau_r_max"] < 2.5
+    # (docs/vehicles.md: 66.6 N, 3.03 N m and 2.16 N m at 1.5 m/s)
+    assert round(design["tau_u_max"], 1) == 66.6
+    assert round(design["tau_q_max"], 2) == 3.03 and round(design["tau_r_max"], 2) == 2.16
     # a 2-D path keeps the 2-D LOS controller
     assert load_scenario("remus100_table_i_los")["controller"]["kind"] == "los"
     assert "lookahead" in load_scenario("remus100_table_i_los")["controller"]
@@ -141,3 +147,40 @@ def test_a_swept_steered3_run_equals_simulate() -> None:
         for key in record:
             assert np.array_equal(res.traces[key].values[i], alone.arrays[key]), key
     assert not np.array_equal(res.traces["ye"].values[0], res.traces["ye"].values[1])
+
+
+LAGS = {"actuators": {"rpm_time_constant": 1.0, "fin_time_constant": 0.1, "fin_rate_limit": 0.5}}
+
+
+def _lag_row(name: str) -> list[float]:
+    prefix = f"| `{name}` | "
+    line = next(ln for ln in DOC.read_text(encoding="utf-8").splitlines() if ln.startswith(prefix))
+    cells = [c.strip() for c in line[len(prefix) :].split("|") if c.strip()]
+    return [float(v) for v in re.findall(r"(\d+\.\d+) m", cells[1])]
+
+
+@pytest.mark.parametrize(
+    "name",
+    [f"remus100_table_i_{k}" for k in ("dynamic", "robust", "los")] + [f"remus100_helix_{k}" for k in KINDS],
+)
+def test_steered_runs_behind_the_lags_give_the_docs_table(name: str) -> None:
+    r = auvpath.simulate(name, **LAGS)
+    assert r.ok, r.message
+    if "ze" in r.arrays:
+        t = r.t >= SETTLED
+        got = [float(np.abs(r.ye[t]).max()), float(np.abs(r.ze[t]).max())]
+    else:
+        got = [float(np.abs(r.y1[r.t >= 50.0]).max())]
+    doc = _lag_row(name)
+    assert len(doc) == len(got)
+    for g, d in zip(got, doc, strict=True):
+        assert abs(g - d) <= 5e-5 + 1e-12, (name, g, d)
+
+
+@pytest.mark.parametrize(("kind", "ye"), [("alos", 6.4), ("fuzzy", 4.0), ("fsmc", 4.4)])
+def test_on_the_reduced_plant_every_controller_saturates(kind: str, ye: float) -> None:
+    # docs/vehicles.md: the Munk moments of the Do & Pan form; rpm and rudder about 99 % saturated
+    r = auvpath.simulate(f"remus100_helix_{kind}", **{"vehicle.plant": "reduced"})
+    assert r.ok
+    assert round(float(np.abs(r.ye[r.t >= SETTLED]).max()), 1) == ye
+    assert r.sat_rpm.mean() > 0.98 and r.sat_delta_r.mean() > 0.98

@@ -992,11 +992,14 @@ def simulate_steered(
     *,
     plant: str = "six_dof",
     autopilot: Sequence[float] | None = None,
+    dynamics: ActuatorDynamics | None = None,
+    actuators: Sequence[float] = ...,
 ) -> dict[str, Any]:
     """A 2-D controller steering the REMUS 100 at constant depth through the allocation
     (F, Gamma) -> (rpm, delta_r) and the depth autopilot on the stern planes, GIL released.
-    ``initial`` = (x, y, z, phi, theta, psi, u, v, w, p, q, r); ``plant`` ``"six_dof"`` or
-    ``"reduced"`` (the Infante-form reduction, same actuators); ``autopilot`` = (z_d, k_z,
+    ``initial`` = (x, y, z, phi, theta, psi, u, v, w, p, q, r); ``plant`` ``"six_dof"`` (behind
+    ``dynamics`` from the positions ``actuators`` if given; ``*_applied`` are then the actuator
+    states) or ``"reduced"`` (the Infante-form reduction, same actuators); ``autopilot`` = (z_d, k_z,
     k_zi, theta_max, k_theta, k_q) or None (delta_s = 0). Keys: the float64 arrays of
     :data:`COLUMNS_STEERED` (saturation flags 1.0/0.0), ``status``, ``message``, ``fail_step``."""
 

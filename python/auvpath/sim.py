@@ -70,9 +70,13 @@ def autopilot_arg(sc: Scenario) -> tuple[float, ...] | None:
     return tuple(ap[k] for k in ("depth", "k_z", "k_zi", "theta_max", "k_theta", "k_q"))
 
 
-def steered_options(sc: Scenario) -> dict[str, Any]:
-    """The keywords of ``_core.simulate_steered`` (the plant and the autopilot)."""
-    return {"plant": sc["vehicle.plant"], "autopilot": autopilot_arg(sc)}
+def steered_options(sc: Scenario, built: Any = None) -> dict[str, Any]:
+    """The keywords of ``_core.simulate_steered`` (the plant, the autopilot and, with
+    ``[actuators]``, the dynamics and initial positions of ``built``)."""
+    out: dict[str, Any] = {"plant": sc["vehicle.plant"], "autopilot": autopilot_arg(sc)}
+    if built is not None and built.dynamics is not None:
+        out.update(dynamics=built.dynamics, actuators=built.actuators)
+    return out
 
 
 def is_steered(sc: Scenario) -> bool:
@@ -110,7 +114,7 @@ def _steered(sc: Scenario, built: Any) -> Result:
             sim["dt"],
             sim["duration"],
             sim["substeps"],
-            **steered_options(sc),
+            **steered_options(sc, built),
         )
     except ConfigError as e:
         raise requalify(e, "simulation") from None

@@ -248,3 +248,57 @@ fn los_controller_steers_the_remus_at_constant_depth() {
     assert!(a.depth_err < 0.03, "{a:?}");
     assert!(b.y1_tail < 3.0, "{b:?}");
 }
+
+/// The 2-D steered loop behind actuator dynamics: with every time constant
+/// zero it is the static plant bit for bit; with PVS's lags (T_n = 1 s,
+/// T_δ = 0.1 s, 0.5 rad/s) the fins move within their rate limit and the
+/// run still follows the path (max |y1| after 50 s below 0.1 m).
+#[test]
+fn steered_runs_behind_actuator_dynamics() {
+    use auv_core::model::{Actuated, ActuatorDynamics, Actuators};
+    let v = Remus100::mss();
+    let cfg = SimConfig::new(0.02, 100.0, 1).unwrap();
+    let rec = |plant: &SteeredPlant| {
+        let mut ctrl = Backstepping::new(design_model(), table_i_scaled(S), gains(), 0.0).unwrap();
+        let mut ap = DepthAutopilot::new(DepthGains::REMUS100, x0()[2]).unwrap();
+        let mut out = Vec::new();
+        let o = run_steered(plant, &mut ctrl, Some(&mut ap), &x0(), &cfg, |s| {
+            out.push((*s.state, *s.positions, s.diagnostics.y1, s.t))
+        });
+        assert!(o.failure.is_none(), "{:?}", o.failure);
+        out
+    };
+    let a = rec(&SteeredPlant::SixDof(v));
+    let off = Actuated::new(v, ActuatorDynamics::off()).unwrap();
+    let b = rec(&SteeredPlant::Actuated(off, Actuators::default()));
+    assert_eq!(a.len(), 5001);
+    assert!(a.iter().zip(&b).all(|(p, q)| p.0 == q.0 && p.1 == q.1));
+    let lag = ActuatorDynamics {
+        rpm_time_constant: 1.0,
+        rpm_rate_limit: f64::INFINITY,
+        fin_time_constant: 0.1,
+        fin_rate_limit: 0.5,
+    };
+    let pos0 = Actuators {
+        rpm: 1000.0,
+        delta_r: 0.0,
+        delta_s: 0.0,
+    };
+    let c = rec(&SteeredPlant::Actuated(
+        Actuated::new(v, lag).unwrap(),
+        pos0,
+    ));
+    let rate = c
+        .windows(2)
+        .map(|w| (w[1].1.delta_r - w[0].1.delta_r).abs())
+        .fold(0.0, f64::max);
+    assert!(rate <= 0.5 * 0.02 + 1e-12, "{rate}");
+    let tail = c
+        .iter()
+        .filter(|s| s.3 >= 50.0)
+        .map(|s| s.2.abs())
+        .fold(0.0, f64::max);
+    println!("dynamic controller behind PVS's actuator lags: max |y1|, t >= 50 s: {tail:.4} m");
+    assert!(tail < 0.1, "{tail}");
+    assert!(c.iter().zip(&a).any(|(p, q)| p.0 != q.0));
+}

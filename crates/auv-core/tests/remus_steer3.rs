@@ -334,3 +334,50 @@ fn reduced_plant_matches_the_6dof_rows_in_straight_flight() {
         assert!((d5[i] - d6[j]).abs() < 1e-12);
     }
 }
+
+/// Why the reduced plant is not a faithful REMUS: the Do & Pan form has the
+/// Munk moments (m11 − m22) u v and (m33 − m11) u w, which MSS's REMUS drops,
+/// and at 1.5 m/s (m22 − m11) u = 44 N m per m/s of sway against the rudder's
+/// 2.16 N m. On the reduction the LOS run stays metres off the helix with the
+/// rudder saturated; with m22 = m33 = m11 in the plant (the Munk moments
+/// vanish) the same run converges to a millimetre.
+#[test]
+fn the_reduced_plant_fails_by_its_munk_moments() {
+    let v = Remus100::mss();
+    let ye = |plant: &SteeredPlant3| {
+        let cfg = SimConfig::new(0.02, 200.0, 1).unwrap();
+        let (mut ye, mut sat) = (0.0f64, 0.0);
+        run_steered3(
+            plant,
+            &mut los(&v),
+            &x0(),
+            &Actuators::default(),
+            &cfg,
+            |s| {
+                if s.t >= 120.0 {
+                    ye = ye.max(s.diagnostics.signals.d_e[1].abs());
+                }
+                sat += f64::from(u8::from(s.allocated.saturated.delta_r));
+            },
+        );
+        (ye, sat / 10001.0)
+    };
+    let model = remus100_do_pan(&v, U_D).unwrap();
+    let p = *model.params();
+    assert!(((p.m22 - p.m11) * U_D - 44.1).abs() < 0.1);
+    let (e, s) = ye(&SteeredPlant3::Reduced(ActuatedDoPan { model, vehicle: v }));
+    println!("reduced plant: max |y_e|, t >= 120 s: {e:.4} m, rudder saturated {s:.3}");
+    assert!(e > 5.0 && s > 0.9);
+    let no_munk = auv_core::model::DoPan::new(auv_core::model::DoPanParams {
+        m22: p.m11,
+        m33: p.m11,
+        ..p
+    })
+    .unwrap();
+    let (e, s) = ye(&SteeredPlant3::Reduced(ActuatedDoPan {
+        model: no_munk,
+        vehicle: v,
+    }));
+    println!("reduced plant without Munk moments: {e:.4} m, rudder saturated {s:.3}");
+    assert!(e < 0.01 && s < 0.05);
+}

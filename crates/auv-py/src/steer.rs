@@ -2,6 +2,7 @@
 //! only (the mathematics is `auv_core::control::{steering, allocation}` and
 //! `auv_core::model::reduction`).
 
+use crate::actuated::PyActuatorDynamics;
 use crate::six::{check_initial_attitude, columns_6dof, name_pitch_limit, speed, PyRemus100};
 use crate::{
     config_err, params_dict, push_row, run_config, run_dict, ConfigError, PyDynamic, PyLos,
@@ -10,7 +11,7 @@ use crate::{
 use auv_core::control::{
     run_steered, Controller, DepthAutopilot, DepthGains, Diagnostics2, SteerSample, SteeredPlant,
 };
-use auv_core::model::{remus100_infante, ActuatedInfante, Forces2, State6};
+use auv_core::model::{remus100_infante, Actuated, ActuatedInfante, Actuators, Forces2, State6};
 use auv_core::path::Path2;
 use auv_core::sim::{Outcome, SimConfig};
 use pyo3::exceptions::PyTypeError;
@@ -57,7 +58,6 @@ where
     C: Controller<6, f64, Command = Forces2>,
 {
     let n = cfg.samples();
-    let vehicle = *plant.vehicle();
     let mut cols: Cols = std::array::from_fn(|_| Vec::with_capacity(n));
     let mut ap = autopilot;
     let mut last_theta = x0[4];
@@ -71,7 +71,7 @@ where
             let x = s.state;
             let d = common(s.diagnostics);
             let a = &s.allocated.actuators;
-            let applied = vehicle.applied(a);
+            let applied = s.positions;
             let sat = &s.allocated.saturated;
             let flag = |b: bool| if b { 1.0 } else { 0.0 };
             let row = [
@@ -120,12 +120,13 @@ where
 /// `remus100_design_params`) steering the REMUS 100 at constant depth, in
 /// Rust (GIL released): a dict of float64 arrays (`COLUMNS_STEERED`) plus
 /// `status`, `message`, `fail_step`; a failing run keeps the samples up to
-/// the failure. `plant = "six_dof"` integrates the full 6-DOF vehicle,
-/// `"reduced"` its horizontal-plane reduction (Infante form) with the same
-/// actuators. `autopilot = (z_d, k_z, k_zi, theta_max, k_theta, k_q)`: the
+/// the failure. `plant = "six_dof"` integrates the full 6-DOF vehicle
+/// (behind `dynamics` if given, from the actuator positions `actuators`;
+/// `*_applied` are then the actuator states), `"reduced"` its
+/// horizontal-plane reduction (Infante form) with the same actuators. `autopilot = (z_d, k_z, k_zi, theta_max, k_theta, k_q)`: the
 /// depth/pitch autopilot on the stern planes; `None`: δ_s = 0.
 #[pyfunction]
-#[pyo3(signature = (vehicle, controller, initial, dt, duration, substeps = 1, *, plant = "six_dof", autopilot = None))]
+#[pyo3(signature = (vehicle, controller, initial, dt, duration, substeps = 1, *, plant = "six_dof", autopilot = None, dynamics = None, actuators = [0.0, 0.0, 0.0]))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_steered<'py>(
     py: Python<'py>,
@@ -137,20 +138,28 @@ pub fn simulate_steered<'py>(
     substeps: u32,
     plant: &str,
     autopilot: Option<[f64; 6]>,
+    dynamics: Option<PyRef<'py, PyActuatorDynamics>>,
+    actuators: [f64; 3],
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let v = vehicle.inner;
     let x0 = State6::from(initial);
-    let plant = match plant {
-        "six_dof" => {
+    let plant = match (plant, dynamics) {
+        ("six_dof", None) => {
             check_initial_attitude(&v, &x0)?;
             SteeredPlant::SixDof(v)
         }
-        "reduced" => SteeredPlant::Reduced(ActuatedInfante {
+        ("six_dof", Some(d)) => {
+            check_initial_attitude(&v, &x0)?;
+            let (a, a0) = actuated_plant(v, &d, dt, substeps, actuators)?;
+            SteeredPlant::Actuated(a, a0)
+        }
+        ("reduced", None) => SteeredPlant::Reduced(ActuatedInfante {
             model: remus100_infante(&v, None).map_err(config_err)?,
             vehicle: v,
         }),
-        other => {
+        ("reduced", Some(_)) => return Err(reduced_with_dynamics()),
+        (other, _) => {
             return Err(ConfigError::new_err((
                 format!("vehicle.plant = {other:?}: unknown, allowed 'six_dof', 'reduced'"),
                 "vehicle.plant",
@@ -199,6 +208,45 @@ pub fn simulate_steered<'py>(
     });
     name_pitch_limit(&v, &mut outcome, last_theta);
     run_dict(py, &COLUMNS_STEERED, cols, &outcome)
+}
+
+/// The 6-DOF plant behind `dynamics` (checked against the RK4 step
+/// dt/substeps) and the initial actuator positions `actuators` (finite):
+/// errors under `actuators.*`.
+pub(crate) fn actuated_plant(
+    v: auv_core::model::Remus100,
+    dynamics: &PyActuatorDynamics,
+    dt: f64,
+    substeps: u32,
+    actuators: [f64; 3],
+) -> PyResult<(Actuated, Actuators)> {
+    let a = Actuated::new(v, dynamics.inner).map_err(config_err)?;
+    if let Err(e) = a.check_step(dt / f64::from(substeps.max(1))) {
+        return Err(ConfigError::new_err((
+            format!("actuators.{e}"),
+            format!("actuators.{}", e.field()),
+        )));
+    }
+    if !actuators.iter().all(|x| x.is_finite()) {
+        return Err(ConfigError::new_err((
+            "actuators.initial: must be finite",
+            "actuators.initial",
+        )));
+    }
+    let a0 = Actuators {
+        rpm: actuators[0],
+        delta_r: actuators[1],
+        delta_s: actuators[2],
+    };
+    Ok((a, a0))
+}
+
+/// ConfigError `actuators`: the reduced plants have static actuators.
+pub(crate) fn reduced_with_dynamics() -> PyErr {
+    ConfigError::new_err((
+        "actuators: the reduced plant has static actuators; remove [actuators] or set vehicle.plant = 'six_dof'",
+        "actuators",
+    ))
 }
 
 /// The Infante-form design model of the REMUS 100 (its horizontal-plane

@@ -4,12 +4,13 @@
 
 use crate::actuated::PyActuatorDynamics;
 use crate::six::{check_initial_attitude, columns_6dof, name_pitch_limit, speed, PyRemus100};
+use crate::steer::{actuated_plant, reduced_with_dynamics};
 use crate::three::{los3_estimate_names, PyFsmc, PyFuzzy, PyLos3};
 use crate::{config_err, push_row, run_config, run_dict, type_name, ConfigError};
 use auv_core::control::{
     run_steered3, Controller, Diagnostics3, Los3Diagnostics, SteerSample3, SteeredPlant3,
 };
-use auv_core::model::{remus100_do_pan, Actuated, ActuatedDoPan, Actuators, Forces3, State6};
+use auv_core::model::{remus100_do_pan, ActuatedDoPan, Actuators, Forces3, State6};
 use auv_core::path::Path3;
 use auv_core::sim::{Outcome, SimConfig};
 use numpy::PyArray1;
@@ -203,17 +204,7 @@ pub fn simulate_steered3<'py>(
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let v = vehicle.inner;
     let x0 = State6::from(initial);
-    if !actuators.iter().all(|a| a.is_finite()) {
-        return Err(ConfigError::new_err((
-            "actuators.initial: must be finite",
-            "actuators.initial",
-        )));
-    }
-    let a0 = Actuators {
-        rpm: actuators[0],
-        delta_r: actuators[1],
-        delta_s: actuators[2],
-    };
+    let mut a0 = Actuators::default();
     // One value per run, moved once: boxing would add an allocation for nothing.
     #[allow(clippy::large_enum_variant)]
     enum C {
@@ -246,27 +237,15 @@ pub fn simulate_steered3<'py>(
         }
         ("six_dof", Some(d)) => {
             check_initial_attitude(&v, &x0)?;
-            let a = Actuated::new(v, d.inner).map_err(config_err)?;
-            if let Err(e) = a.check_step(dt / f64::from(substeps.max(1))) {
-                return Err(ConfigError::new_err((
-                    format!("actuators.{e}"),
-                    format!("actuators.{}", e.field()),
-                )));
-            }
+            let (a, p0) = actuated_plant(v, &d, dt, substeps, actuators)?;
+            a0 = p0;
             SteeredPlant3::Actuated(a)
         }
-        ("reduced", None) => {
-            SteeredPlant3::Reduced(ActuatedDoPan {
-                model: remus100_do_pan(&v, u_d).map_err(config_err)?,
-                vehicle: v,
-            })
-        }
-        ("reduced", Some(_)) => {
-            return Err(ConfigError::new_err((
-                "actuators: the reduced plant has static actuators; remove [actuators] or set vehicle.plant = 'six_dof'",
-                "actuators",
-            )))
-        }
+        ("reduced", None) => SteeredPlant3::Reduced(ActuatedDoPan {
+            model: remus100_do_pan(&v, u_d).map_err(config_err)?,
+            vehicle: v,
+        }),
+        ("reduced", Some(_)) => return Err(reduced_with_dynamics()),
         (other, _) => {
             return Err(ConfigError::new_err((
                 format!("vehicle.plant = {other:?}: unknown, allowed 'six_dof', 'reduced'"),

@@ -423,10 +423,12 @@ class Result:
                 Largest ``|phi|``, ``|theta|``, and ``z_end - z_0``.
             ``saturated_share``
                 Share of the samples where any command differs from its applied value
-                (with ``[actuators]``: from the actuator state, so the lag counts too);
-                for a steered run also where the allocation clamped an actuator
-                (``sat_rpm``, ``sat_delta_r``, ``sat_delta_s``: the allocation clamps
-                before the plant, so command and applied value agree there).
+                (with ``[actuators]``: from the actuator state, so the lag counts too).
+                A steered run: the share of samples where the allocation clamped an
+                actuator (any of ``sat_rpm``, ``sat_delta_r``, ``sat_delta_s``): it clamps
+                before the plant, so command and applied value agree for static
+                actuators, and behind ``[actuators]`` the continuously moving commands
+                always lead the positions (the lag is not counted).
             ``status``, ``samples``
                 The run's status and number of samples.
         """
@@ -456,10 +458,9 @@ class Result:
             x, y = a["x"][half], a["y"][half]
             diameter = float(0.5 * ((x.max() - x.min()) + (y.max() - y.min())))
         saturated = np.zeros(n, dtype=bool)
+        steered = "sat_rpm" in a  # the allocation clamps before the plant and reports it
         for name in ("rpm", "delta_r", "delta_s"):
-            saturated |= a[name] != a[f"{name}_applied"]
-            if f"sat_{name}" in a:  # a steered run: the allocation clamps before the plant
-                saturated |= a[f"sat_{name}"] != 0.0
+            saturated |= a[f"sat_{name}"] != 0.0 if steered else a[name] != a[f"{name}_applied"]
         out.update(
             steady_speed=float(np.mean(tail)),
             final_u=float(a["u"][-1]),

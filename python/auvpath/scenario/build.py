@@ -445,7 +445,9 @@ def _build_steered(data: Mapping[str, Any], errors: _Errors) -> Built | None:
     """A 2-D controller on the REMUS 100: its model, ``[controller.model_error]`` included,
     relative to the design model of the reduction (``design_params``), as a 2-D plant's."""
     plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
-    if plant is None:
+    section = data.get("actuators")
+    dynamics = _dynamics(data, errors)
+    if plant is None or (section is not None and dynamics is None):
         return None
     design = dict(data, vehicle=_core.remus100_design_params(plant, data["controller"]["u_d"]))
     model = errors.attempt(lambda: _model2(design))
@@ -455,7 +457,9 @@ def _build_steered(data: Mapping[str, Any], errors: _Errors) -> Built | None:
         controller = errors.attempt(lambda: _controller2(design, model, path))
     if model is None or path is None or controller is None:
         return None
-    return Built(plant, path, controller, tuple(data["initial"][k] for k in STATE_KEYS_6DOF), model)
+    initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)
+    positions = None if section is None else tuple(section["initial"])
+    return Built(plant, path, controller, initial, model, dynamics=dynamics, actuators=positions)  # type: ignore[arg-type]
 
 
 def _build_steered3(data: Mapping[str, Any], errors: _Errors) -> Built | None:

@@ -1480,7 +1480,7 @@ class Scenario6DOF(_Scenario):
 _AUTOPILOT = PRESETS["autopilot"]
 #: The 2-D controllers that steer the REMUS 100 (through the allocation (F, Gamma) -> (rpm, delta_r)).
 STEERING_KINDS = ("dynamic", "robust", "los")
-STEERED_SECTIONS = ("vehicle", "path", "controller", "autopilot", "initial", "simulation")
+STEERED_SECTIONS = ("vehicle", "path", "controller", "autopilot", "initial", "simulation", "actuators")
 
 
 class SteeredRemus100Vehicle(Remus100Vehicle):
@@ -1523,6 +1523,14 @@ def design_params(vehicle: Mapping[str, Any], u_d: float) -> dict[str, float]:
     return dict(_core.remus100_design_params(plant, u_d))
 
 
+def _static_on_reduced(plant: str, actuators: Actuators6 | None) -> None:
+    if actuators is not None and plant == "reduced":
+        raise fail(
+            ": the reduced plant has static actuators; remove [actuators] or set vehicle.plant = 'six_dof'",
+            at="actuators",
+        )
+
+
 class ScenarioSteered(_Scenario):
     """The REMUS 100 steered at constant depth by a 2-D controller (dynamic, robust, LOS) designed
     on its Infante-form reduction, through the allocation (F, Gamma) -> (rpm, delta_r) and the
@@ -1534,6 +1542,9 @@ class ScenarioSteered(_Scenario):
     autopilot: Autopilot = Field(default_factory=Autopilot, description="the depth/pitch autopilot")
     initial: InitialSteered = Field(default_factory=InitialSteered, description="the initial state")
     simulation: Simulation = Field(default_factory=Simulation, description="the fixed-rate loop")
+    actuators: Actuators6 | None = Field(
+        None, description="actuator dynamics (absent: static actuators; the full 6-DOF plant only)"
+    )
 
     @classmethod
     def unknown_key(cls, key: str, value: Any) -> str:
@@ -1555,6 +1566,7 @@ class ScenarioSteered(_Scenario):
 
     @model_validator(mode="after")
     def _cross(self) -> ScenarioSteered:
+        _static_on_reduced(self.vehicle.plant, self.actuators)
         if self.controller.kind not in STEERING_KINDS:
             raise fail(
                 f" = {self.controller.kind!r}: the REMUS 100 is steered through the allocation of (F, Gamma); "
@@ -1640,11 +1652,7 @@ class ScenarioSteered3(_Scenario):
 
     @model_validator(mode="after")
     def _cross(self) -> ScenarioSteered3:
-        if self.actuators is not None and self.vehicle.plant == "reduced":
-            raise fail(
-                ": the reduced plant has static actuators; remove [actuators] or set vehicle.plant = 'six_dof'",
-                at="actuators",
-            )
+        _static_on_reduced(self.vehicle.plant, self.actuators)
         self.controller.fill_model(design_params3(self.vehicle.model_dump(), self.controller.u_d))  # type: ignore[attr-defined]
         if self.initial.u is None:
             self.initial.u = self.controller.u_d  # type: ignore[attr-defined]

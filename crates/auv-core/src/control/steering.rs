@@ -10,7 +10,8 @@
 //!                 → plant.step (RK4, actuators held) → x_{k+1}
 //! ```
 //!
-//! The plant is the full 6-DOF [`Remus100`] or the horizontal-plane reduction
+//! The plant is the full 6-DOF [`Remus100`] (with or without actuator
+//! dynamics, [`Actuated`]) or the horizontal-plane reduction
 //! [`ActuatedInfante`] driven by the same actuators ([`SteeredPlant`]): the
 //! same controller, allocation and actuator model on both, so the difference
 //! of the two runs is the unmodelled out-of-plane dynamics. For the reduced
@@ -35,6 +36,9 @@ pub enum SteeredPlant<T: Real = f64> {
     SixDof(Remus100<T>),
     /// Its horizontal-plane reduction (Infante form) with the same actuators.
     Reduced(ActuatedInfante<T>),
+    /// The full 6-DOF vehicle behind actuator dynamics (state 15), from the
+    /// actuator positions given (clamped to the limits).
+    Actuated(Actuated<T>, Actuators<T>),
 }
 
 impl<T: Real> SteeredPlant<T> {
@@ -43,6 +47,7 @@ impl<T: Real> SteeredPlant<T> {
         match self {
             SteeredPlant::SixDof(v) => v,
             SteeredPlant::Reduced(r) => &r.vehicle,
+            SteeredPlant::Actuated(a, _) => a.vehicle(),
         }
     }
 }
@@ -60,6 +65,9 @@ pub struct SteerSample<'a, C: Controller<6, T>, T: Real = f64> {
     pub demand: &'a Forces2<T>,
     /// The allocation: actuator commands, saturation, achieved (F, Γ).
     pub allocated: &'a Allocated<T>,
+    /// The actuator positions acting at t_k (with actuator dynamics: their
+    /// state; otherwise the clamped command of the tick).
+    pub positions: &'a Actuators<T>,
     /// The autopilot's pitch reference θ_d, rad (0 without autopilot).
     pub theta_d: T,
     /// The controller's diagnostics.
@@ -97,12 +105,20 @@ where
             x[i] = T::zero();
         }
     }
+    let mut x15 = match plant {
+        SteeredPlant::Actuated(a, p0) => a.initial(&x, p0),
+        _ => State15::zeros(),
+    };
     let mut xr = planar(&x);
     let mut failure = None;
     let mut samples = 0;
     for k in 0..=cfg.steps {
         let t = T::from_count(k) * cfg.dt;
-        if !x.iter().all(|v| v.is_finite()) {
+        let finite = match plant {
+            SteeredPlant::Actuated(..) => x15.iter().all(|v| v.is_finite()),
+            _ => x.iter().all(|v| v.is_finite()),
+        };
+        if !finite {
             failure = Some(Failure {
                 step: k,
                 t,
@@ -110,8 +126,8 @@ where
             });
             break;
         }
-        if let SteeredPlant::SixDof(v) = plant {
-            if let Err(error) = v.body().check_attitude(&x) {
+        if !matches!(plant, SteeredPlant::Reduced(_)) {
+            if let Err(error) = vehicle.body().check_attitude(&x) {
                 failure = Some(Failure { step: k, t, error });
                 break;
             }
@@ -129,12 +145,22 @@ where
         };
         let nu_r = vehicle.body().relative_velocity(&x, &current);
         let allocated = alloc.allocate(&nu_r, &demand, delta_s);
+        let positions = match plant {
+            SteeredPlant::Actuated(a, _) => {
+                // The channels without a time constant take the command at once.
+                let mut held = x15;
+                a.hold(&mut held, &allocated.actuators);
+                Actuated::positions(&held)
+            }
+            _ => vehicle.applied(&allocated.actuators),
+        };
         sink(&SteerSample {
             k,
             t,
             state: &x,
             demand: &demand,
             allocated: &allocated,
+            positions: &positions,
             theta_d,
             diagnostics: &diagnostics,
             controller,
@@ -149,6 +175,10 @@ where
                     for (i, j) in [(0, 0), (1, 1), (2, 5), (3, 6), (4, 7), (5, 11)] {
                         x[j] = xr[i];
                     }
+                }
+                SteeredPlant::Actuated(a, _) => {
+                    x15 = a.step(t, &x15, &cmd, cfg.dt, cfg.substeps);
+                    x = x15.fixed_rows::<12>(0).into_owned();
                 }
             }
         }

@@ -36,6 +36,12 @@
 //! an integral ∫ψ̃ (∫θ̃) does not advance in a tick whose commanded τ_r (τ_q)
 //! exceeds the model's limit (conditional integration). The estimates and
 //! integrals advance by forward Euler.
+//!
+//! On a path of straight legs ([`Polyline3`](crate::path::Polyline3), MSS's
+//! waypoint missions) the target switches to the next leg when it passes
+//! the leg's end or, first, when the vehicle is within the switching radius
+//! of the next waypoint ([`Path::switch_leg`], at the start of a tick); the
+//! estimates and integrals are kept across a switch, as MSS keeps β̂_c, α̂_c.
 
 use super::{check_input, Controller};
 use crate::error::{finite, non_negative, positive, Error, RunError};
@@ -354,6 +360,15 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
 
     fn step(&mut self, x: &State3<T>, dt: T) -> Result<(Forces3<T>, Los3Diagnostics<T>), RunError> {
         check_input(x, dt)?;
+        // A path of straight legs (Polyline3) moves the target on to the next
+        // leg inside MSS's switching radius; every smooth path leaves ϖ.
+        // The estimates β̂_c, α̂_c and the integrals carry over (as in MSS).
+        if let Some(next) = self
+            .path
+            .switch_leg(self.varpi, &Vector3::new(x[0], x[1], x[2]))
+        {
+            self.varpi = next;
+        }
         let g = self.guidance(x, self.varpi, self.estimates)?;
         let c = self.cfg;
         let (theta, psi, u, q, r) = (x[3], x[4], x[5], x[8], x[9]);

@@ -22,12 +22,12 @@
 //! (h = 0: ψ_p undefined, c1 unbounded); [`Frame3::from_point`] returns
 //! `None` there.
 
-#[cfg(feature = "alloc")]
-use super::Spline3;
 use super::{Helix, Line3, Path, PathPoint};
+#[cfg(feature = "alloc")]
+use super::{Polyline3, Spline3};
 use crate::math;
 use crate::Real;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 
 /// The path frame {F} at a point of a 3-D path.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,6 +99,9 @@ pub enum Path3<T: Real = f64> {
     Helix(Helix<T>),
     #[cfg(feature = "alloc")]
     Spline(Spline3<T>),
+    /// Straight legs between waypoints (MSS's missions).
+    #[cfg(feature = "alloc")]
+    Polyline(Polyline3<T>),
 }
 
 impl<T: Real> Path<3, T> for Path3<T> {
@@ -109,6 +112,8 @@ impl<T: Real> Path<3, T> for Path3<T> {
             Path3::Helix(p) => p.point(mu),
             #[cfg(feature = "alloc")]
             Path3::Spline(p) => p.point(mu),
+            #[cfg(feature = "alloc")]
+            Path3::Polyline(p) => p.point(mu),
         }
     }
     #[inline]
@@ -118,6 +123,19 @@ impl<T: Real> Path<3, T> for Path3<T> {
             Path3::Helix(p) => p.speed(mu),
             #[cfg(feature = "alloc")]
             Path3::Spline(p) => p.speed(mu),
+            #[cfg(feature = "alloc")]
+            Path3::Polyline(p) => p.speed(mu),
+        }
+    }
+    #[inline]
+    fn switch_leg(&self, mu: T, p: &SVector<T, 3>) -> Option<T> {
+        match self {
+            #[cfg(feature = "alloc")]
+            Path3::Polyline(l) => l.switch_leg(mu, p),
+            _ => {
+                let _ = (mu, p);
+                None
+            }
         }
     }
 }
@@ -136,5 +154,11 @@ impl<T: Real> From<Helix<T>> for Path3<T> {
 impl<T: Real> From<Spline3<T>> for Path3<T> {
     fn from(p: Spline3<T>) -> Self {
         Path3::Spline(p)
+    }
+}
+#[cfg(feature = "alloc")]
+impl<T: Real> From<Polyline3<T>> for Path3<T> {
+    fn from(p: Polyline3<T>) -> Self {
+        Path3::Polyline(p)
     }
 }

@@ -20,6 +20,8 @@ mod frame3;
 mod helix;
 mod line;
 mod line3;
+#[cfg(feature = "alloc")]
+mod polyline;
 mod polynomial;
 #[cfg(feature = "alloc")]
 mod spline;
@@ -29,6 +31,8 @@ pub use frame3::{Frame3, Path3};
 pub use helix::Helix;
 pub use line::Line;
 pub use line3::Line3;
+#[cfg(feature = "alloc")]
+pub use polyline::Polyline3;
 pub use polynomial::{Polynomial, MAX_COEFFS};
 #[cfg(feature = "alloc")]
 pub use spline::{Spline, Spline2, Spline3};
@@ -59,6 +63,16 @@ pub trait Path<const D: usize, T: Real = f64> {
     #[inline]
     fn speed(&self, mu: T) -> T {
         self.point(mu).d1.norm()
+    }
+
+    /// A path of straight legs may move the virtual target on to its next
+    /// leg when the vehicle at `p` is near the leg's end (MSS's switching
+    /// radius, [`Polyline3`]): the new parameter, or `None` (every smooth
+    /// path, the default).
+    #[inline]
+    fn switch_leg(&self, mu: T, p: &SVector<T, D>) -> Option<T> {
+        let _ = (mu, p);
+        None
     }
 }
 
@@ -171,5 +185,9 @@ impl<const D: usize, T: Real, Q: Path<D, T> + ?Sized> Path<D, T> for &Q {
     #[inline]
     fn speed(&self, mu: T) -> T {
         (**self).speed(mu)
+    }
+    #[inline]
+    fn switch_leg(&self, mu: T, p: &SVector<T, D>) -> Option<T> {
+        (**self).switch_leg(mu, p)
     }
 }

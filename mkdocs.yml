@@ -22,6 +22,7 @@ nav:
   - Ocean currents: currents.md
   - Realistic conditions: realistic.md
   - Vehicles (6-DOF, REMUS 100): vehicles.md
+  - MSS's ALOS waypoint mission: mss-mission.md
   - Gallery: gallery.md
   - Studies: studies.md
   - Python API: api.md

@@ -92,6 +92,10 @@ FACTORIES: dict[str, tuple[Callable[[], Any], Callable[[], Any]]] = {
         lambda: _core.Waypoints3([[0.0, 0.0, 0.0], [10.0, 0.0, 1.0], [20.0, 5.0, 2.0]]),
         lambda: _core.Waypoints3([[0.0, 0.0, 0.0], [10.0, 0.0, 1.0], [20.0, 5.0, 3.0]]),
     ),
+    "Polyline3": (
+        lambda: _core.Polyline3([[0.0, 0.0, 0.0], [10.0, 0.0, 1.0], [20.0, 5.0, 2.0]], switch_radius=2.0),
+        lambda: _core.Polyline3([[0.0, 0.0, 0.0], [10.0, 0.0, 1.0], [20.0, 5.0, 2.0]]),
+    ),
     "FuzzyController": (
         lambda: _core.FuzzyController(_line3(), config="practical", k4=2.0, model=_core.DoPan(m11=210.0)),
         lambda: _core.FuzzyController(_line3(), config="practical", k4=2.0),

@@ -45,6 +45,7 @@ __all__ = [
     "OpenLoop",
     "Path",
     "Path3",
+    "Polyline3",
     "Polynomial",
     "Remus100",
     "RobustController",
@@ -658,6 +659,18 @@ class Waypoints3(Path3):
     @property
     def knots(self) -> list[float]:
         """Varpi at each waypoint."""
+
+@final
+class Polyline3(Path3):
+    """Straight legs between 3-D waypoints; varpi = arc length. The 3-D LOS
+    controller moves its target to the next leg when the vehicle is within
+    ``switch_radius`` of the next waypoint (MSS's R_switch) or passes the
+    leg's end."""
+
+    def __new__(cls, points: Sequence[Sequence[float]], switch_radius: float = 0.0) -> Self: ...
+    @property
+    def knots(self) -> list[float]:
+        """Varpi at each waypoint (the cumulative leg lengths)."""
 
 @final
 class FuzzyController:

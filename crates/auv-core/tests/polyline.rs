@@ -177,7 +177,8 @@ struct Mission {
     /// Per switch (to leg 1 … 5): time, and the vehicle's distance to the
     /// waypoint at the switching tick and at the tick before, m.
     switches: Vec<(f64, f64, f64)>,
-    /// Per leg: max |y_e|, max |z_e| from 100 s after its switch to the next.
+    /// Per leg: max |y_e|, max |z_e| over its second half (ϖ from the
+    /// leg's midpoint to its end; the last leg: from its midpoint on).
     straight: [(f64, f64); 6],
     /// Last leg, last 100 s: mean β̂_c, α̂_c, mean u, ψ, θ.
     est: [f64; 2],
@@ -206,7 +207,8 @@ fn mission(cfg: Los3Config) -> Mission {
         u: 0.0,
         ye: 0.0,
     };
-    let (mut leg, mut since, mut prev_dist) = (0usize, 0.0f64, 0.0f64);
+    let knots = poly.knots().to_vec();
+    let (mut leg, mut prev_dist) = (0usize, 0.0f64);
     let (mut n, mut s) = (0.0f64, [0.0f64; 4]);
     let out = run(&plant, &mut c, &x0, &sim, |k| {
         let p = Vector3::new(k.state[0], k.state[1], k.state[2]);
@@ -220,10 +222,10 @@ fn mission(cfg: Los3Config) -> Mission {
         let l = poly.leg(d.varpi);
         if l != leg {
             m.switches.push((k.t, dist(l), prev_dist));
-            (leg, since) = (l, k.t);
+            leg = l;
         }
         prev_dist = dist((leg + 1).min(6));
-        if k.t >= since + 100.0 {
+        if d.varpi >= 0.5 * (knots[leg] + knots[leg + 1]) {
             let st = &mut m.straight[leg];
             st.0 = st.0.max(d.signals.d_e[1].abs());
             st.1 = st.1.max(d.signals.d_e[2].abs());
@@ -278,10 +280,11 @@ fn mss_config() -> Los3Config {
 /// M = 20°, R_switch = 5 m; u_d = 2 m/s, close to the REMUS 100 at MSS's
 /// 1300 rpm) on the Do & Pan plant: every waypoint is reached within
 /// R_switch, in order; each switch happens at the first tick inside the
-/// circle; from 100 s after a switch the errors stay small; β̂_c, α̂_c end at
-/// the crab angles the current forces on the last leg. Without adaptation
-/// (γ → 0) the last leg keeps the offset Δ_h tan β_c (within 1 %) and the
-/// 0.15 m bound fails.
+/// circle; on the second half of each leg after the first the errors stay
+/// below 0.15 m (leg 0, started at 1 m/s with zero estimates, below 4 m);
+/// β̂_c, α̂_c end at the crab angles the current forces on the last leg.
+/// Without adaptation (γ → 0) the last leg keeps the offset Δ_h tan β_c
+/// (within 1 %) and every leg stays more than 3 m off.
 #[test]
 fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
     let m = mission(mss_config());
@@ -308,12 +311,17 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
         assert!(*inside < R_SWITCH && *before >= R_SWITCH);
     }
     for (leg, (ye, ze)) in m.straight.iter().enumerate() {
-        eprintln!(
-            "leg {leg}, from 100 s after its switch: max |y_e| {ye:.4} m, max |z_e| {ze:.4} m"
-        );
+        eprintln!("leg {leg}, second half: max |y_e| {ye:.4} m, max |z_e| {ze:.4} m");
     }
+    // Leg 0 starts at 1 m/s with zero estimates: β̂_c is still adapting there.
+    let later = &m.straight[1..];
     assert!(
-        m.straight.iter().all(|(ye, ze)| *ye < 0.15 && *ze < 0.15),
+        later.iter().all(|(ye, ze)| *ye < 0.15 && *ze < 0.15),
+        "{:?}",
+        m.straight
+    );
+    assert!(
+        m.straight[0].0 < 4.0 && m.straight[0].1 < 4.0,
         "{:?}",
         m.straight
     );
@@ -351,7 +359,8 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
         frozen.ye
     );
     assert!(
-        frozen.straight[5].0 > 1.0,
-        "the 0.15 m bound must fail without adaptation"
+        frozen.straight.iter().all(|(ye, _)| *ye > 3.0),
+        "the 0.15 m bound must fail on every leg without adaptation: {:?}",
+        frozen.straight
     );
 }

@@ -15,7 +15,7 @@ use auv_core::control::{
 use auv_core::model::{
     Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series, VelocitySeries,
 };
-use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Spline3};
+use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Polyline3, Spline3};
 use auv_core::sim::{run, Outcome, SimConfig};
 use auv_core::RunError;
 use nalgebra::SVector;
@@ -414,6 +414,38 @@ impl PyWaypoints3 {
         ))
     }
     /// ϖ at each waypoint.
+    #[getter]
+    fn knots(&self) -> Vec<f64> {
+        self.knots.clone()
+    }
+}
+
+/// Straight legs between 3-D waypoints; ϖ = arc length. The 3-D LOS
+/// controller moves its target to the next leg when the vehicle is within
+/// `switch_radius` of the next waypoint (MSS's R_switch) or passes the leg's
+/// end.
+#[pyclass(name = "Polyline3", module = "auvpath._core", extends = PyPath3, frozen)]
+pub struct PyPolyline3 {
+    knots: Vec<f64>,
+}
+
+#[pymethods]
+impl PyPolyline3 {
+    #[new]
+    #[pyo3(signature = (points, switch_radius = 0.0))]
+    fn new(py: Python<'_>, points: Vec<[f64; 3]>, switch_radius: f64) -> PyResult<(Self, PyPath3)> {
+        let rebuild = rebuild!(py, PyPolyline3, (points), { switch_radius });
+        let s = Polyline3::new(&points, switch_radius).map_err(config_err)?;
+        let knots = s.knots().to_vec();
+        Ok((
+            PyPolyline3 { knots },
+            PyPath3 {
+                inner: s.into(),
+                rebuild,
+            },
+        ))
+    }
+    /// ϖ at each waypoint (the cumulative leg lengths).
     #[getter]
     fn knots(&self) -> Vec<f64> {
         self.knots.clone()
@@ -1313,6 +1345,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyLine3>()?;
     m.add_class::<PyHelix>()?;
     m.add_class::<PyWaypoints3>()?;
+    m.add_class::<PyPolyline3>()?;
     m.add_class::<PyFuzzy>()?;
     m.add_class::<PyFsmc>()?;
     m.add_class::<PyLos3>()?;

@@ -325,15 +325,95 @@ def plot_los3d(result: Result, ax: _AxesArg = None) -> Figure:
     return axes[0].figure  # type: ignore[return-value]
 
 
+def _waypoints(result: Result) -> np.ndarray | None:
+    """The (n, 3) waypoints of a ``polyline3d`` or ``waypoints3d`` path, else None."""
+    sc = result.scenario
+    if sc is None or sc["path.kind"] not in ("polyline3d", "waypoints3d"):
+        return None
+    return np.asarray(sc["path.points"], dtype=float)
+
+
+def plot_mission3d(result: Result, ax: _AxesArg = None) -> Figure:
+    """A waypoint mission (``path.kind = "polyline3d"`` or ``"waypoints3d"``): the plan
+    (east y across, north x up, the waypoints numbered, the switching circles of a
+    polyline), the depth against the path's depth at the target, the cross- and
+    vertical-track errors with the times the target passes each waypoint, and the
+    actuator commands (delta_r, delta_s when the run has them, else tau_u, tau_q,
+    tau_r as fractions of their limits). Four Axes, or the ones given."""
+    _require_3d(result, "plot_mission3d")
+    wp = _waypoints(result)
+    if wp is None:
+        raise ValueError("plot_mission3d: the path is not a waypoint path (path.kind = 'polyline3d' or 'waypoints3d')")
+    if ax is None:
+        fig = plt.figure(figsize=(13, 9), layout="constrained")
+        grid = fig.add_gridspec(3, 2, height_ratios=(1.3, 1.0, 1.0))
+        axes = [fig.add_subplot(grid[0, :]), fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])]
+        axes.append(fig.add_subplot(grid[2, :], sharex=axes[1]))
+    else:
+        axes = _axes(ax, 4)
+    sc = result.scenario
+    assert sc is not None
+    path = sc.build().path
+    t = result.t
+    plan = axes[0]
+    points = _path3(result)
+    if points is not None:
+        plan.plot(points[:, 1], points[:, 0], "k--", lw=1.0, label="path", zorder=3)
+    plan.plot(result.y, result.x, lw=1.5, label="vehicle")
+    plan.plot(wp[:, 1], wp[:, 0], "o", color="tab:red", ms=5, label="waypoints", zorder=4)
+    radius = sc["path.switch_radius"] if sc["path.kind"] == "polyline3d" else 0.0
+    for i, w in enumerate(wp):
+        plan.annotate(
+            f"{i} (z = {w[2]:g} m)", (w[1], w[0]), textcoords="offset points", xytext=(4, 6), fontsize="small"
+        )
+        if radius > 0.0:
+            plan.add_patch(plt.Circle((w[1], w[0]), radius, fill=False, color="tab:red", lw=0.8))
+    plan.set_aspect("equal", adjustable="datalim")
+    plan.set_xlabel("east y [m]")
+    _finish(plan, "north x [m]", _title(result, "waypoint mission (plan)"), xlabel=None)
+    # Depth: the vehicle's and the path's at the target P(varpi).
+    depth = axes[1] if len(axes) > 1 else None
+    passes = t[1:][np.diff(np.searchsorted(np.asarray(path.knots), result.varpi, side="right")) != 0]
+    if depth is not None:
+        target = path.sample(result.varpi)[:, 2] if len(result) else np.empty(0)
+        depth.plot(t, result.z, lw=1.4, label="z (vehicle)")
+        depth.plot(t, target, "k--", lw=1.0, label="z of P(ϖ) (path)")
+        depth.invert_yaxis()
+        _finish(depth, "z [m] (depth)", "depth", xlabel="t [s]")
+    if len(axes) > 2:
+        err = axes[2]
+        err.plot(t, result.ye, lw=1.2, label="y_e (cross-track)")
+        err.plot(t, result.ze, lw=1.2, label="z_e (vertical-track)")
+        for k, tp in enumerate(passes):
+            err.axvline(tp, color="0.6", lw=0.8, ls=":", label="target passes a waypoint" if k == 0 else None)
+        _finish(err, "error [m]", "path errors", xlabel="t [s]")
+    if len(axes) > 3:
+        act = axes[3]
+        a = result.arrays
+        if "delta_r" in a and "delta_s" in a:
+            for name, label in (("delta_r", "δ_r (rudder)"), ("delta_s", "δ_s (stern planes)")):
+                act.plot(t, np.degrees(a[name]), lw=1.0, label=label)
+            _finish(act, "fin command [deg]", "actuator commands", xlabel="t [s]")
+        else:
+            limits = _limits3(result) or (1.0, 1.0, 1.0)
+            for (name, label, _), lim in zip(_CHANNEL_LABELS, limits, strict=True):
+                act.plot(t, getattr(result, f"{name}_applied") / lim, lw=1.0, label=f"{label} / {lim:g}")
+            _finish(act, "applied / limit [-]", "actuator commands (fractions of the limits)", xlabel="t [s]")
+    return axes[0].figure  # type: ignore[return-value]
+
+
 def figures3d(result: Result) -> dict[str, Callable[[Result], Figure]]:
     """The figures of a 3-D run: :data:`FIGURES_3D`, ``adaptive`` only when the run has
-    adaptive histories (fuzzy, FSMC), and ``los`` (:func:`plot_los3d`) for the LOS controller."""
+    adaptive histories (fuzzy, FSMC), ``los`` (:func:`plot_los3d`) for the LOS controller and
+    ``mission`` (:func:`plot_mission3d`) on a waypoint path."""
     figures = dict(FIGURES_3D)
     a = result.arrays
     if "g_hat" not in a and "rho" not in a:
         del figures["adaptive"]
     if "psi_d" in a:
         figures["los"] = plot_los3d
+    if _waypoints(result) is not None:
+        figures["mission"] = plot_mission3d
     return figures
 
 

@@ -362,6 +362,8 @@ def _path3(section: Mapping[str, Any]) -> _core.Path3:
         if kind == "helix":
             s = section
             return _core.Helix(s["radius"], s["c"], s["z0"], s["dz"], center=s["center"])
+        if kind == "polyline3d":
+            return _core.Polyline3(section["points"], switch_radius=section["switch_radius"])
         return _core.Waypoints3(section["points"])
 
     return _qualified(make, "path")

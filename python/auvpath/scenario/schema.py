@@ -393,13 +393,31 @@ class Waypoints3Path(_Path):
     points: Points3 = Field(description="waypoints [[x, y, z], ...], m")
 
 
+class Polyline3Path(_Path):
+    """Straight legs between 3-D waypoints (MSS's waypoint missions); varpi = arc length. The 3-D
+    LOS controller's target moves to the next leg when the vehicle is within ``switch_radius`` of
+    the next waypoint (MSS's R_switch) or passes the leg's end."""
+
+    noun_kind = "polyline3d"
+    kind: Literal["polyline3d"]
+    points: Points3 = Field(description="waypoints [[x, y, z], ...], m (no vertical leg)")
+    switch_radius: Number = _field(
+        0.0, "R_switch, m, in [0, the shortest leg): the next leg starts inside it (0: at the leg's end)"
+    )
+
+
 PATHS_2D: dict[str, type[_Path]] = {
     "line": LinePath,
     "circle": CirclePath,
     "polynomial": PolynomialPath,
     "waypoints": WaypointsPath,
 }
-PATHS_3D: dict[str, type[_Path]] = {"line3d": Line3Path, "helix": HelixPath, "waypoints3d": Waypoints3Path}
+PATHS_3D: dict[str, type[_Path]] = {
+    "line3d": Line3Path,
+    "helix": HelixPath,
+    "waypoints3d": Waypoints3Path,
+    "polyline3d": Polyline3Path,
+}
 
 
 def _kinds(kinds: Mapping[str, Any]) -> str:
@@ -1450,6 +1468,14 @@ class Scenario3D(_Scenario):
 
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:
+        if self.path.kind == "polyline3d" and self.controller.kind != "los":
+            raise fail(
+                f" = 'polyline3d': straight legs have a tangent that jumps at each waypoint, and the "
+                f"{self.controller.kind} controller's Serret-Frenet guidance needs continuous c1, c2 "
+                "(SPEC section 8); use kind = 'waypoints3d' (the spline through the same waypoints) "
+                "or controller.kind = 'los'",
+                at="path.kind",
+            )
         self._fill()
         return self
 

@@ -60,6 +60,7 @@ LAYOUT: list[tuple[str, list[tuple[str, str]]]] = [
             ('kind = "line3d" (3-D)', "Line3Path"),
             ('kind = "helix" (3-D)', "HelixPath"),
             ('kind = "waypoints3d" (3-D)', "Waypoints3Path"),
+            ('kind = "polyline3d" (3-D)', "Polyline3Path"),
         ],
     ),
     (

@@ -158,6 +158,11 @@ def test_the_spline_through_the_waypoints_departs_from_the_legs_by_up_to_33_m():
     dist = np.linalg.norm(pts[:, None, :] - (a[None] + s[..., None] * ab[None]), axis=2).min(axis=1)
     print(f"spline vs legs: max distance {dist.max():.2f} m")
     assert 32.0 < dist.max() < 33.0
+    # Its depth overshoots the 100 m of waypoints 2 and 3 to about 115 m between them.
+    deepest = int(pts[:, 2].argmax())
+    print(f"spline: deepest {pts[deepest, 2]:.2f} m")
+    assert round(float(pts[deepest, 2])) == 115
+    assert spline.knots[2] < deepest * spline.knots[-1] / 20000 < spline.knots[3]
     curv = max(abs(spline.frame(m)["c1"]) for m in np.linspace(0.0, spline.knots[-1], 2001))
     print(f"max |c1| {curv:.5f} 1/m")
     assert curv < 0.003

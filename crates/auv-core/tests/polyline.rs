@@ -342,6 +342,11 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
         beta_c.abs() > 0.1 && alpha_c.abs() > 0.03,
         "the current is felt"
     );
+    // The values docs/mss-mission.md prints.
+    assert_eq!(
+        ((beta_c * 1e4).round(), (alpha_c * 1e4).round()),
+        (-1681.0, 607.0)
+    );
 
     let frozen = mission(Los3Config {
         gamma_h: 1e-12,

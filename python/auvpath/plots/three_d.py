@@ -340,7 +340,8 @@ def plot_mission3d(result: Result, ax: _AxesArg = None) -> Figure:
     vertical-track errors with the times the target passes each waypoint, and the
     actuator commands (delta_r, delta_s when the run has them, else tau_u, tau_q,
     tau_r as fractions of their limits). Four Axes, or the ones given."""
-    _require_3d(result, "plot_mission3d")
+    if result.dimension not in (3, 6) or "ye" not in result.arrays:
+        raise ValueError("plot_mission3d: a run of a 3-D controller (the Do & Pan vehicle or the steered REMUS 100)")
     wp = _waypoints(result)
     if wp is None:
         raise ValueError("plot_mission3d: the path is not a waypoint path (path.kind = 'polyline3d' or 'waypoints3d')")
@@ -393,7 +394,12 @@ def plot_mission3d(result: Result, ax: _AxesArg = None) -> Figure:
         if "delta_r" in a and "delta_s" in a:
             for name, label in (("delta_r", "δ_r (rudder)"), ("delta_s", "δ_s (stern planes)")):
                 act.plot(t, np.degrees(a[name]), lw=1.0, label=label)
-            _finish(act, "fin command [deg]", "actuator commands", xlabel="t [s]")
+            extra = None
+            if "rpm" in a:
+                extra = act.twinx()
+                extra.plot(t, a["rpm"], color="0.5", lw=0.8, label="n (propeller, right axis)")
+                extra.set_ylabel("n [rpm]")
+            _finish(act, "fin command [deg]", "actuator commands", xlabel="t [s]", extra=extra)
         else:
             limits = _limits3(result) or (1.0, 1.0, 1.0)
             for (name, label, _), lim in zip(_CHANNEL_LABELS, limits, strict=True):

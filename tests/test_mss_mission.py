@@ -203,6 +203,16 @@ def test_polyline_needs_the_los_controller():
     def fuzzy(d: dict) -> None:
         d["controller"] = {"kind": "fuzzy", "config": "practical", "u_d": 2.0}
 
-    with pytest.raises(auvpath.ConfigError, match=r"^path\.kind = 'polyline3d'.*waypoints3d"):
-        _load(fuzzy)
+    def on_do_pan(d: dict) -> None:
+        fuzzy(d)
+        d["disturbance"] = {"kind": "current", "velocity": d["vehicle"].pop("current")}
+        d["vehicle"] = {"model": "do_pan"}
+
+    for mod in (fuzzy, on_do_pan):  # the steered REMUS 100 and the Do & Pan vehicle
+        with pytest.raises(auvpath.ConfigError, match=r"^path\.kind = 'polyline3d'.*waypoints3d"):
+            _load(mod)
     _load(lambda d: None)  # the bundled one loads
+    d = copy.deepcopy(_toml("remus100_mss_alos"))
+    on_do_pan(d)
+    d["controller"] = _toml("remus100_mss_alos")["controller"]
+    assert auvpath.load_scenario(d).dimension == 3  # the ALOS mission on the Do & Pan plant loads

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from auvpath import Scenario, load_scenario, simulate
+from auvpath import ConfigError, Scenario, load_scenario, simulate
 from helpers import rejects
 
 LINE = {"kind": "line", "start": [0.0, 0.0], "heading": 0.0}
@@ -112,3 +112,58 @@ def test_ground_velocity_removes_the_robust_controllers_offset():
 
 def test_velocity_choices_are_checked():
     rejects({"path": LINE, "controller": {"kind": "dynamic", "velocity": "bottom"}}, "controller.velocity")
+
+
+@pytest.mark.parametrize("velocity", ["water", "ground"])
+def test_3d_step_loop_in_a_current_hands_the_water_velocity(velocity):
+    """A step loop in a current reproduces simulate() when it feeds the plant's
+    water-relative velocity before each step (``observe_water_velocity``), as the
+    core's loop does; without it the controller uses the state's ν (over ground)
+    in both layers and the run differs (for either velocity: the kinetic layer
+    is water-relative in both)."""
+    sc = load_scenario("z21_case1_current_fuzzy", **{"simulation.duration": 20.0, "controller.velocity": velocity})
+    result = simulate(sc)
+    dt = sc["simulation.dt"]
+
+    def loop(feed: bool) -> np.ndarray:
+        built = sc.build()
+        state, ys = list(built.initial), []
+        for k in range(len(result)):
+            nu_r = built.plant.water_velocity(state, k * dt)
+            assert nu_r is not None
+            if feed:
+                built.controller.observe_water_velocity(nu_r)
+            command = built.controller.step(state, dt)
+            ys.append(state[1])
+            state = built.plant.step(state, command, dt, t=k * dt)
+        return np.array(ys)
+
+    np.testing.assert_array_equal(loop(True), result.y)
+    assert np.max(np.abs(loop(False) - result.y)) > 1e-3
+    still = load_scenario("z21_case1_a_practical").build()
+    assert still.plant.water_velocity(list(still.initial)) is None
+
+
+def test_3d_velocity_is_a_controller_key():
+    for kind in ("fuzzy", "fsmc"):
+        sc = load_scenario("z21_case1_a_practical", **{"controller.kind": kind, "controller.velocity": "ground"})
+        assert sc["controller.velocity"] == "ground"
+    assert load_scenario("z21_case1_a_practical")["controller.velocity"] == "water"
+    with pytest.raises(ConfigError) as e:
+        load_scenario("z21_case1_a_practical", **{"controller.velocity": "bottom"})
+    assert e.value.key == "controller.velocity"
+    with pytest.raises(ConfigError) as e:
+        load_scenario("z21_case1_current_alos", **{"controller.velocity": "ground"})
+    assert e.value.key == "controller.velocity"
+
+
+def test_3d_water_and_ground_numbers_of_the_page():
+    """docs/currents.md: on Z21 Case 1 in a 0.3 m/s cross current the fuzzy
+    controller keeps 0.262 m with the water velocity and 0.7 mm with the ground
+    velocity (mean y_e over the last 20 %; the equilibrium it matches is checked
+    in crates/auv-core/tests/current3.rs)."""
+    water = simulate("z21_case1_current_fuzzy").metrics_3d()["steady_ye"]
+    ground = simulate("z21_case1_current_fuzzy_ground").metrics_3d()["steady_ye"]
+    page = " ".join((Path(__file__).resolve().parents[1] / "docs" / "currents.md").read_text(encoding="utf-8").split())
+    assert f"keeps {water:.3g} m with the water velocity and {abs(ground) * 1e3:.1g} mm with the ground velocity" in page
+    assert water > 100 * abs(ground)

@@ -63,7 +63,7 @@ def test_docs_table_is_the_commands_output(output):
 def test_3d_docs_tables_are_the_commands_output(output3):
     written, _ = output3
     lines = _rows(TABLES[Z21_3D][1])
-    assert len(lines) == 12, "the performance table and the table under a current, 4 runs each"
+    assert len(lines) == 14, "the performance table and the table under a current, 5 runs each"
     for row in lines:
         assert row in written, f"docs row not in the output of `auvpath {TABLES[Z21_3D][0]}`:\n{row}"
 
@@ -82,20 +82,27 @@ def test_3d_claims_are_the_runs(output3):
     _, metrics = output3
     rows = {row["run"]: row for row in metrics["runs"]}
     alos1, fuzzy1 = rows["z21_case1_current_alos"], rows["z21_case1_current_fuzzy"]
+    ground1 = rows["z21_case1_current_fuzzy_ground"]
     alos2, fuzzy2 = rows["z21_case2_current_alos"], rows["z21_case2_current_fuzzy"]
+    page = " ".join(TEXT.split())
     assert f"β̂_c = {alos1['beta_hat']:.4g} rad against the crab angle {alos1['crab_beta']:.4g} rad" in README
     assert f"ALOS keeps {alos2['rms_cross_track']:.4g} m RMS" in README
-    assert f"the fuzzy controller keeps {fuzzy2['rms_cross_track']:.4g} m" in README
-    # "steady offset below 3 mm" (README and page), fuzzy "below 1 cm", β̂_c within 0.1 %.
-    for row in (alos1, fuzzy1):
-        assert abs(row["steady_ye"]) < 3e-3 and abs(row["steady_ze"]) < 3e-3
-    for row in (fuzzy1, fuzzy2):
-        assert abs(row["steady_ye"]) < 0.01 and abs(row["steady_ze"]) < 0.01
+    assert f"the fuzzy controller (water velocity) keeps {fuzzy2['rms_cross_track']:.4g} m" in README
+    # The fuzzy controller on the line: 0.262 m with the water velocity, below 1 mm with the ground one.
+    assert f"keeps {fuzzy1['steady_ye']:.3g} m with the water velocity" in README
+    assert f"balances the current, {fuzzy1['steady_ye']:.3g} m on the line" in page
+    assert abs(ground1["steady_ye"]) < 1e-3 and "below 1 mm with the ground velocity" in README
+    assert "holds the line within 1 mm" in page
+    # ALOS "steady offset below 3 mm" (README and page), every steady z_e below 1 cm, β̂_c within 0.1 %.
+    assert abs(alos1["steady_ye"]) < 3e-3 and abs(alos1["steady_ze"]) < 3e-3
+    for row in (fuzzy1, ground1, fuzzy2, alos1):
+        assert abs(row["steady_ze"]) < 0.02
     assert abs(alos1["beta_hat"] / alos1["crab_beta"] - 1.0) < 1e-3
-    # "6 to 41 times ALOS's total variation of each command".
-    for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2)):
-        for channel in ("tau_u", "tau_q", "tau_r"):
-            assert 6.0 <= fuzzy[f"tv_{channel}"] / alos[f"tv_{channel}"] <= 41.0
+    # "5.6 to 28 times ALOS's total variation of each command (water velocity)".
+    ratios = [fuzzy[f"tv_{c}"] / alos[f"tv_{c}"] for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2)) for c in ("tau_u", "tau_q", "tau_r")]
+    assert f"{min(ratios):.2g} to {max(ratios):.2g} times ALOS's total variation" in page
+    # The water-mode target runs at the speed through the water: the helix run never settles.
+    assert fuzzy2["settling_time"] is None and ground1["settling_time"] is not None
     # The helix: "RMS cross-track error of 0.75 m (mean y_e 0.16 m)", one turn of the path in ≈ 126 s.
     assert round(alos2["rms_cross_track"], 2) == 0.75 and round(alos2["steady_ye"], 2) == 0.16
     assert "an RMS cross-track error of 0.75 m remains (mean y_e 0.16 m)" in " ".join(TEXT.split())

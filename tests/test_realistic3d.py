@@ -33,7 +33,16 @@ def _rms(a: np.ndarray) -> float:
     return float(np.sqrt(np.nanmean(a**2)))
 
 
-@pytest.mark.parametrize("scenario", ["z21_case1_a_practical", "z21_case1_a_fsmc", "z21_case1_current_alos"])
+@pytest.mark.parametrize(
+    "scenario",
+    [
+        "z21_case1_a_practical",
+        "z21_case1_a_fsmc",
+        "z21_case1_current_alos",
+        "z21_case1_current_fuzzy",  # the water-relative velocity from the measurement (here the state)
+        "z21_case1_current_fuzzy_ground",
+    ],
+)
 def test_ideal_sensors_give_the_plain_arrays_bit_for_bit(scenario):
     plain = auvpath.simulate(scenario, **SHORT)
     with pytest.raises(KeyError):

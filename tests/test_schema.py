@@ -44,7 +44,9 @@ def test_defaults_are_the_cores_presets():
             )
             ctrl = sc["controller"]
             assert {k: ctrl[k] for k in preset} == preset, (kind, config)
-            assert set(ctrl) == {"kind", "config", "model", "model_error", *preset}
+            # velocity: the core's default (VelocityRef::Water), the binding's keyword default
+            assert set(ctrl) == {"kind", "config", "model", "model_error", "velocity", *preset}
+            assert ctrl["velocity"] == "water"
 
 
 def test_the_robust_bounds_default_is_the_binding_signature_default():

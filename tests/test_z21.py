@@ -20,7 +20,7 @@ OTHER_FUZZY = ["z21_case2_practical_si", "z21_case2_mismatched_practical"]
 PAPER = ["z21_case1_a_paper", "z21_case2_paper"]
 FSMC = ["z21_case1_a_fsmc", "z21_case2_fsmc"]
 #: Issue 9: the Z21 cases in an ocean current, fuzzy against 3-D ALOS (tests/test_los3.py, test_docs_los.py).
-CURRENT = [f"z21_case{c}_current_{k}" for c in (1, 2) for k in ("fuzzy", "alos")]
+CURRENT = [f"z21_case{c}_current_{k}" for c in (1, 2) for k in ("fuzzy", "alos")] + ["z21_case1_current_fuzzy_ground"]
 #: Issue 10: Z21 Case 1 with sensor noise (tests/test_realistic3d.py).
 REALISTIC = ["z21_case1_sensor_noise"]
 BUNDLED_3D = sorted(n for n in auvpath.bundled_scenarios() if n.startswith("z21_"))

@@ -626,6 +626,9 @@ class DoPanPlant:
         """One control period from time ``t``: ``substeps`` RK4 steps over ``dt``, command held."""
     def applied(self, command: Sequence[float]) -> _Vec3:
         """The forces that act for a command (saturated)."""
+    def water_velocity(self, state: Sequence[float], t: float = 0.0) -> _Vec3 | None:
+        """In a current, the velocity relative to the water (u_r, v_r, w_r) of
+        ``state`` at time ``t`` (the state's ν is over ground); None without one."""
 
 @disjoint_base
 class Path3:
@@ -671,7 +674,10 @@ class FuzzyController:
     ``"si"`` otherwise). ``rate_limit`` 0 or inf: no limit. ``boundary`` and
     ``g_max`` belong to the practical laws, ``dead_zone`` to
     ``"practical"``. ``model`` gives the inertia scale of
-    ``units = "acceleration"`` (default: the Do & Pan preset)."""
+    ``units = "acceleration"`` (default: the Do & Pan preset). ``velocity``:
+    the kinematic layer's velocity in a current, ``"water"`` (the
+    water-relative one, as the kinetic layer) or ``"ground"`` (the state's
+    ν, over ground)."""
 
     def __new__(
         cls,
@@ -713,6 +719,7 @@ class FuzzyController:
         span: Sequence[float] | None = None,
         units: str | None = None,
         model: DoPan | None = None,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> _Vec3:
         """One tick: the commanded forces at ``state``; adapts and advances varpi by ``dt``."""
@@ -731,6 +738,10 @@ class FuzzyController:
         call ``observe_rates(plant.derivative(state, last_command, t))`` before each step."""
     def observe_rates(self, xdot: Sequence[float]) -> None:
         """Feed the plant's state derivative (IMU reading) for the next step."""
+    def observe_water_velocity(self, nu_r: Sequence[float]) -> None:
+        """Feed the water-relative velocity (u_r, v_r, w_r) that goes with the
+        next step's state (``plant.water_velocity(state, t)`` in a current;
+        without it a step uses the state's velocity)."""
     def reset(self) -> None:
         """Back to the initial state."""
 
@@ -740,7 +751,8 @@ class FsmcController:
     nominal ``model``: ``step(state, dt) -> (tau_u, tau_q, tau_r)``.
     ``config`` picks the kinematic layer ("practical" or "paper"); other
     keywords override (``None``: the preset's value); ``t_fd`` is the time
-    constant of its filtered derivatives of q_d, r_d."""
+    constant of its filtered derivatives of q_d, r_d; ``velocity`` as
+    FuzzyController's."""
 
     def __new__(
         cls,
@@ -774,6 +786,7 @@ class FsmcController:
         zeta_rf: float | None = None,
         span: Sequence[float] | None = None,
         t_fd: float | None = None,
+        velocity: str = "water",
     ) -> Self: ...
     def step(self, state: Sequence[float], dt: float) -> _Vec3:
         """One tick: the commanded forces at ``state``; advances varpi by ``dt``."""
@@ -789,6 +802,8 @@ class FsmcController:
         """Whether the controller reads the IMU (see FuzzyController.uses_rates)."""
     def observe_rates(self, xdot: Sequence[float]) -> None:
         """Feed the plant's state derivative (IMU reading) for the next step."""
+    def observe_water_velocity(self, nu_r: Sequence[float]) -> None:
+        """Feed the water-relative velocity (see FuzzyController.observe_water_velocity)."""
     def reset(self) -> None:
         """Back to the initial state."""
 

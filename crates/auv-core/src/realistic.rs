@@ -7,6 +7,7 @@
 //! ```text
 //! for k = 0, 1, …, N:      t_k = k·dt
 //!     y_k = sensors(x_k)                          (x_{k−L} + σ⊙n_k, or none with probability p)
+//!     (a state over ground in a current: controller.observe_water_velocity(ν_r(y_k)))
 //!     (command_k, status_k) = supervisor.step(y_k, dt)
 //!     applied_k = actuators(command_k)           (rate limit, then magnitude limit)
 //!     controller.observe_applied(command_k, applied_k)   (anti-windup; ticks that ran the law)
@@ -361,6 +362,13 @@ where
                 .observe_rates(&plant.derivative(t, &x, &held));
         }
         let y = sensors.measure(&x);
+        // A state over ground in a current (the 5-DOF plant): the DVL's
+        // water-track reading goes with the measurement, formed from it
+        // (its attitude and velocity, with their noise and latency) and the
+        // current at t_k.
+        if let Some(nu_r) = y.as_ref().and_then(|y| plant.water_velocity(t, y)) {
+            supervisor.inner_mut().observe_water_velocity(&nu_r);
+        }
         let tick = match supervisor.step(y.as_ref(), cfg.dt) {
             Ok(tick) => tick,
             Err(error) => {

@@ -2,6 +2,8 @@
 //!
 //! ```text
 //! for k = 0, 1, …, N:      t_k = k·dt
+//!     (IMU: controller.observe_rates(ẋ_k); a state over ground in a current:
+//!      controller.observe_water_velocity(ν_r,k), Plant::water_velocity)
 //!     (command_k, diag_k) = controller.step(x_k, dt)      (advances μ and estimates)
 //!     record (t_k, x_k, command_k, diag_k)
 //!     if k < N: x_{k+1} = RK4 over dt in `substeps` steps, command_k held
@@ -140,6 +142,10 @@ where
         }
         if imu {
             controller.observe_rates(&plant.derivative(t, &x, &held));
+        }
+        // A state over ground in a current: the water-relative velocity beside it.
+        if let Some(nu_r) = plant.water_velocity(t, &x) {
+            controller.observe_water_velocity(&nu_r);
         }
         let (command, diagnostics) = match controller.step(&x, cfg.dt) {
             Ok(out) => out,

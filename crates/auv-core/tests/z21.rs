@@ -158,6 +158,10 @@ struct OpenLoop<P> {
     /// θ_ref = θ0 + θ1 t + 0.02 sin(0.2 t); ψ_ref = ψ0 + ψ1 t + 0.05 sin(0.3 t).
     theta_ref: (f64, f64),
     psi_ref: (f64, f64),
+    /// The target's ṡ from the velocity relative to this current (inertial
+    /// NED, m/s) instead of the ground velocity (None): the target of a
+    /// layer that guides on the water-relative velocity.
+    target_water: Option<[f64; 3]>,
 }
 
 impl<P: Path<3>> OpenLoop<P> {
@@ -174,7 +178,14 @@ impl<P: Path<3>> OpenLoop<P> {
     fn deriv(&self, t: f64, z: &Z) -> Z {
         let (x, varpi) = split(z);
         let xd = self.plant.derivative(t, &x, &self.input(t, &x));
-        let (_, _, sdot) = geometry(&self.path, &x, varpi, self.k1);
+        let mut xt = x;
+        if let Some(vc) = self.target_water {
+            let nu_c = current_body(&vc, x[3], x[4]);
+            for i in 0..3 {
+                xt[5 + i] -= nu_c[i];
+            }
+        }
+        let (_, _, sdot) = geometry(&self.path, &xt, varpi, self.k1);
         join(&xd, sdot / self.path.speed(varpi))
     }
     fn step(&self, t: f64, z: &Z, h: f64) -> Z {
@@ -380,6 +391,7 @@ fn guidance_identities_hold_along_a_plant_trajectory_on_the_helix() {
         surge: (80.0, 20.0),
         theta_ref: (0.05, 0.006),
         psi_ref: (PI / 2.0 + 0.15, 0.025),
+        target_water: None,
     };
     let x0 = state(
         [81.5, -1.0, 51.5, 0.05, PI / 2.0 + 0.15],
@@ -399,6 +411,7 @@ fn guidance_identities_hold_along_a_plant_trajectory_on_a_climbing_turning_splin
         surge: (80.0, 20.0),
         theta_ref: (0.12, 0.004),
         psi_ref: (0.15, 0.04),
+        target_water: None,
     };
     let x0 = state(
         [2.0, -1.5, 1.0, 0.12, 0.15],
@@ -1163,6 +1176,7 @@ fn guidance_identities_hold_in_a_current_with_the_plants_ground_nu() {
         surge: (80.0, 20.0),
         theta_ref: (0.05, 0.006),
         psi_ref: (PI / 2.0 + 0.15, 0.025),
+        target_water: None,
     };
     let x0 = state(
         [81.5, -1.0, 51.5, 0.05, PI / 2.0 + 0.15],
@@ -1203,4 +1217,131 @@ fn guidance_identities_hold_in_a_current_with_the_plants_ground_nu() {
     }
     eprintln!("helix in a current: the water-relative error rate misses D[d_e] by up to {miss:.3} m/s (|V_c| = 0.39 m/s)");
     assert!(miss > 0.1, "{miss:e}");
+}
+
+/// The `velocity` of the Z21 controllers in a current (SPEC §8, §13),
+/// along the plant trajectory of the previous test (helix, V_c = (0.3,
+/// −0.25, 0.05) m/s NED): the adaptive fuzzy controller stepped with the
+/// state (ν over ground) and the water-relative ν_r = ν − R_IBᵀV_c
+/// (`step_with_water_velocity`, IMU flow rates), fresh at (x, ϖ) each time,
+/// the virtual target moving as that mode's layer moves it.
+/// * `"ground"`: the approach-angle rates its law uses (read back from its
+///   flight-path rates: ψ̇_app = ω_ψ + k3(ψ_e − ψ_app) + y_e v_t cosθ_e
+///   f(ψ_e, ψ_app)/γ, θ̇_app = ω_θ + k2(θ_e − θ_app) − z_e v_t f(θ_e, θ_app)/γ)
+///   are the central differences of ψ_app(y_e), θ_app(z_e) along the
+///   trajectory: its ḋ_e is the exact rate of the geometric errors (SPEC §8).
+/// * Both: the IMU α̇, β̇ are D[α], D[β] of the mode's own velocity (for a
+///   constant current d/dt(R_IB ν_r) = a_I), with the tolerances of
+///   `check_identities`; the kinetic error u_e = u_r − u_d.
+/// * `"water"`: its approach-angle rates miss D[ψ_app] by the current's
+///   part (> 0.01 rad/s somewhere: the negative control).
+#[test]
+fn velocity_modes_in_a_current_give_the_rates_of_their_velocity() {
+    use auv_core::control::{Controller, VelocityRef};
+    use auv_core::guidance::three::ApproachAngles3;
+    let vc = [0.3, -0.25, 0.05];
+    let x0 = state(
+        [81.5, -1.0, 51.5, 0.05, PI / 2.0 + 0.15],
+        [2.0, -0.05, 0.04, 0.01, 0.04],
+    );
+    let kc = Kinematic3Config {
+        flow_rates: FlowRates::Imu,
+        ..Kinematic3Config::PRACTICAL
+    };
+    let cfg = FuzzyConfig {
+        kinematic: kc,
+        ..FuzzyConfig::PRACTICAL
+    };
+    let approach = ApproachAngles3::new(kc.psi_a, kc.theta_a, kc.k_psi, kc.k_theta).unwrap();
+    let water_nu = |x: &State3| -> [f64; 3] {
+        let nu_c = current_body(&vc, x[3], x[4]);
+        [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2]]
+    };
+    let (h, tau, size) = (0.01, 1e-4, 100.0);
+    let (mut app, mut flow_g, mut flow_w) =
+        ([Worst::default(); 2], Worst::default(), Worst::default());
+    let mut miss: f64 = 0.0;
+    for (mode, label) in [
+        (VelocityRef::Ground, "ground"),
+        (VelocityRef::Water, "water"),
+    ] {
+        let lp = OpenLoop {
+            plant: DoPanPlant::new(DoPan::do_pan(), Disturbance::Current { velocity: vc }).unwrap(),
+            path: Helix::z21_case2(),
+            k1: kc.k1,
+            surge: (80.0, 20.0),
+            theta_ref: (0.05, 0.006),
+            psi_ref: (PI / 2.0 + 0.15, 0.025),
+            target_water: (mode == VelocityRef::Water).then_some(vc),
+        };
+        // ψ_app(y_e), θ_app(z_e) of the geometric errors, then α, β of the mode's velocity.
+        let sig = |_t: f64, z: &Z| -> [f64; 4] {
+            let (mut x, varpi) = split(z);
+            let (_, e, _) = geometry(&lp.path, &x, varpi, lp.k1);
+            if mode == VelocityRef::Water {
+                let nr = water_nu(&x);
+                x[5] = nr[0];
+                x[6] = nr[1];
+                x[7] = nr[2];
+            }
+            let (_, ef, _) = geometry(&lp.path, &x, varpi, lp.k1);
+            [
+                approach.psi_app(e.d_e[1]).0,
+                approach.theta_app(e.d_e[2]).0,
+                ef.alpha,
+                ef.beta,
+            ]
+        };
+        let step = |t: f64, z: &Z, h: f64| lp.step(t, z, h);
+        let mut z = join(&x0, 0.0);
+        for k in 0..=2000 {
+            let t = k as f64 * h;
+            if k % 50 == 0 {
+                let (x, varpi) = split(&z);
+                let nu_r = water_nu(&x);
+                assert_eq!(lp.plant.water_velocity(t, &x), Some(nu_r));
+                let (d1, d2) = central(&step, &sig, t, &z, tau, &[3]);
+                let at = format!("t = {t:.1} {label}");
+                let mut c = AdaptiveFuzzy::new(&lp.path, cfg, varpi)
+                    .unwrap()
+                    .with_velocity(mode);
+                assert_eq!(c.velocity(), mode);
+                c.observe_rates(&lp.plant.derivative(t, &x, &lp.input(t, &x)));
+                let (_, d) = c.step_with_water_velocity(&x, &nu_r, h).unwrap();
+                let o = d.kin;
+                assert_eq!(d.errors[0], nu_r[0] - o.u_d, "{at}: u_e water-relative");
+                let psi_app_dot = o.omega_psi
+                    + kc.k3 * (o.psi_e - o.psi_app)
+                    + o.ye * o.vt * o.theta_e.cos() * sin_difference_quotient(o.psi_e, o.psi_app)
+                        / kc.gamma;
+                let theta_app_dot = o.omega_theta + kc.k2 * (o.theta_e - o.theta_app)
+                    - o.ze * o.vt * sin_difference_quotient(o.theta_e, o.theta_app) / kc.gamma;
+                let w = if mode == VelocityRef::Ground {
+                    &mut flow_g
+                } else {
+                    &mut flow_w
+                };
+                let tol = fd_tol(d1[2], d2[2], o.alphadot, size, tau);
+                w.check(&format!("{at}: IMU alpha-dot"), d1[2], o.alphadot, tol);
+                let tol = fd_tol(d1[3], d2[3], o.betadot, size, tau);
+                w.check(&format!("{at}: IMU beta-dot"), d1[3], o.betadot, tol);
+                for (i, rate) in [psi_app_dot, theta_app_dot].into_iter().enumerate() {
+                    if mode == VelocityRef::Ground {
+                        let tol = fd_tol(d1[i], d2[i], rate, size, tau);
+                        let what = ["psi_app", "theta_app"][i];
+                        app[i].check(&format!("{at}: d/dt {what}"), d1[i], rate, tol);
+                    } else {
+                        miss = miss.max((d1[i] - rate).abs());
+                    }
+                }
+            }
+            z = lp.step(t, &z, h);
+        }
+    }
+    eprintln!(
+        "velocity modes in a current: ground |D[psi_app] - law|, |D[theta_app] - law| <= {:.1e}, {:.1e} (err/tol {:.2}, {:.2}); IMU flow rates ground {:.1e} ({:.2}), water {:.1e} ({:.2}); the water mode's approach-angle rates miss by up to {miss:.3} rad/s",
+        app[0].err, app[1].err, app[0].ratio, app[1].ratio, flow_g.err, flow_g.ratio, flow_w.err,
+        flow_w.ratio
+    );
+    assert!(miss > 0.01, "{miss:e}");
 }

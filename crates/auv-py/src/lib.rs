@@ -707,7 +707,7 @@ fn diagnostics_dict<'py>(py: Python<'py>, d: &Diagnostics2) -> PyResult<Bound<'p
 }
 
 /// The kinematic layer's velocity: "water" or "ground".
-fn parse_velocity(s: &str) -> PyResult<VelocityRef> {
+pub(crate) fn parse_velocity(s: &str) -> PyResult<VelocityRef> {
     match s {
         "water" => Ok(VelocityRef::Water),
         "ground" => Ok(VelocityRef::Ground),

@@ -4,16 +4,16 @@
 
 use crate::presets::{Config3, CONFIGS_3D};
 use crate::{
-    config_err, controller_class, matrix, named_dict, partial, plant_derivative, plant_step,
-    push_row, rebuild, reduce, run_config, run_dict, run_err, type_name, with_overrides,
-    ConfigError, Rebuild,
+    config_err, controller_class, matrix, named_dict, parse_velocity, partial, plant_derivative,
+    plant_step, push_row, rebuild, reduce, run_config, run_dict, run_err, type_name,
+    with_overrides, ConfigError, Rebuild,
 };
 use auv_core::control::{
     AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FsmcConfig, FuzzyConfig, FuzzyLaw,
     FuzzySmc, Kinematic3Config, Los3, Los3Config, Los3Diagnostics, Los3Guidance,
 };
 use auv_core::model::{
-    Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Series, VelocitySeries,
+    Disturbance, DoPan, DoPanParams, DoPanPlant, Forces3, Plant, Series, VelocitySeries,
 };
 use auv_core::path::{Frame3, Helix, Line3, Path, Path3, Spline3};
 use auv_core::sim::{run, Outcome, SimConfig};
@@ -278,6 +278,15 @@ impl PyDoPanPlant {
     fn applied(&self, command: [f64; 3]) -> (f64, f64, f64) {
         let f = self.inner.applied(&forces(command));
         (f.tau_u, f.tau_q, f.tau_r)
+    }
+
+    /// In a current, the velocity relative to the water (u_r, v_r, w_r) of
+    /// `state` at time `t` (a DVL in water-track); `None` without one.
+    #[pyo3(signature = (state, t = 0.0))]
+    fn water_velocity(&self, state: [f64; 10], t: f64) -> Option<(f64, f64, f64)> {
+        self.inner
+            .water_velocity(t, &State::from(state))
+            .map(|[u, v, w]| (u, v, w))
     }
 }
 
@@ -588,7 +597,7 @@ controller_class! {
         zeta_xiu = None, zeta_Du = None, zeta_gu = None, zeta_xiq = None, zeta_Dq = None, zeta_gq = None,
         zeta_xir = None, zeta_Dr = None, zeta_gr = None,
         boundary = None, g_max = None, dead_zone = None, g0 = None, D0 = None, span = None, units = None,
-        model = None
+        model = None, velocity = "water"
     ))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
@@ -630,13 +639,15 @@ controller_class! {
         span: Option<[f64; 3]>,
         units: Option<&str>,
         model: Option<PyRef<'_, PyDoPan>>,
+        velocity: &str,
     ) -> PyResult<Self> {
         let r = rebuild!(py, Self, (path), {
             config, varpi0, flow_rates, u_d, k1, k2, k3, psi_a, theta_a, k_psi, k_theta,
             gamma, rate_limit, cos_theta_e, t_f, pitch_limit, k4, k5, k6,
             zeta_xiu, zeta_Du, zeta_gu, zeta_xiq, zeta_Dq, zeta_gq, zeta_xir, zeta_Dr, zeta_gr,
-            boundary, g_max, dead_zone, g0, D0, span, units, model
+            boundary, g_max, dead_zone, g0, D0, span, units, model, velocity
         });
+        let velocity = parse_velocity(velocity)?;
         let mut c = fuzzy_preset(config)?;
         let ka = KinArgs {
             u_d,
@@ -723,7 +734,7 @@ controller_class! {
             }
         };
         AdaptiveFuzzy::new(path.inner.clone(), c, varpi0)
-            .map(|c| Self::wrap(c, r))
+            .map(|c| Self::wrap(c.with_velocity(velocity), r))
             .map_err(config_err)
     }
 
@@ -761,6 +772,12 @@ controller_class! {
     fn observe_rates(&mut self, xdot: [f64; 10]) {
         self.inner.observe_rates(&State::from(xdot));
     }
+
+    /// Feed the water-relative velocity (u_r, v_r, w_r) that goes with the
+    /// next step's state (`plant.water_velocity(state, t)` in a current).
+    fn observe_water_velocity(&mut self, nu_r: [f64; 3]) {
+        self.inner.observe_water_velocity(&nu_r);
+    }
     }
 }
 
@@ -778,7 +795,7 @@ controller_class! {
         u_d = None, k1 = None, k2 = None, k3 = None, psi_a = None, theta_a = None, k_psi = None, k_theta = None,
         gamma = None, rate_limit = None, cos_theta_e = None, t_f = None, pitch_limit = None,
         k1f = None, k2f = None, k3f = None, k4f = None, k5f = None, k6f = None,
-        zeta_uf = None, zeta_qf = None, zeta_rf = None, span = None, t_fd = None
+        zeta_uf = None, zeta_qf = None, zeta_rf = None, span = None, t_fd = None, velocity = "water"
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -812,12 +829,14 @@ controller_class! {
         zeta_rf: Option<f64>,
         span: Option<[f64; 3]>,
         t_fd: Option<f64>,
+        velocity: &str,
     ) -> PyResult<Self> {
         let r = rebuild!(py, Self, (model, path), {
             config, varpi0, flow_rates, u_d, k1, k2, k3, psi_a, theta_a, k_psi, k_theta,
             gamma, rate_limit, cos_theta_e, t_f, pitch_limit, k1f, k2f, k3f, k4f, k5f, k6f,
-            zeta_uf, zeta_qf, zeta_rf, span, t_fd
+            zeta_uf, zeta_qf, zeta_rf, span, t_fd, velocity
         });
+        let velocity = parse_velocity(velocity)?;
         let base = fsmc_kinematic(config)?;
         let mut c = FsmcConfig::Z21;
         let ka = KinArgs {
@@ -845,7 +864,7 @@ controller_class! {
         set(&mut c.span, span);
         set(&mut c.t_f, t_fd);
         FuzzySmc::new(model.inner, path.inner.clone(), c, varpi0)
-            .map(|c| Self::wrap(c, r))
+            .map(|c| Self::wrap(c.with_velocity(velocity), r))
             .map_err(config_err)
     }
 
@@ -872,6 +891,12 @@ controller_class! {
     /// Feed the plant's state derivative (IMU reading) for the next step.
     fn observe_rates(&mut self, xdot: [f64; 10]) {
         self.inner.observe_rates(&State::from(xdot));
+    }
+
+    /// Feed the water-relative velocity (u_r, v_r, w_r) that goes with the
+    /// next step's state (`plant.water_velocity(state, t)` in a current).
+    fn observe_water_velocity(&mut self, nu_r: [f64; 3]) {
+        self.inner.observe_water_velocity(&nu_r);
     }
     }
 }

@@ -520,7 +520,10 @@ class Result:
                 samples. The 3-D states are over ground, so once the vehicle holds a
                 straight line these are its horizontal and vertical crab angles
                 psi_p - psi and theta - theta_p (in a constant current, those the
-                current forces).
+                current forces). A fuzzy or FSMC run records the flow angles of the
+                velocity its kinematic layer uses: with ``controller.velocity =
+                "water"`` in a current, those of the velocity through the water
+                (the sideslip and angle of attack), not the crab angles.
             ``beta_hat``, ``alpha_hat`` (rad)
                 The 3-D LOS controller's final estimates of them: ``beta_hat``,
                 ``alpha_hat`` (ALOS); ``atan(kappa_h y_int / lookahead_h)``,

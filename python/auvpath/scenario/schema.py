@@ -526,6 +526,12 @@ _VELOCITY_DOC = (
 )
 
 
+_VELOCITY_DOC_3D = (
+    "the kinematic layer's velocity in a current: 'water' (DVL water-track) or 'ground' (the 5-DOF "
+    "state's velocity over ground: DVL bottom-lock / GNSS); the kinetic layer stays water-relative"
+)
+
+
 class KinematicController(_Controller2):
     """LS07 Prop. 1: the kinematic (yaw-rate) law; u and r commanded directly."""
 
@@ -756,6 +762,7 @@ def _controller3(kind: str, config: str) -> type[_Controller3]:
         kind_of, doc = _KEYS_3D[key]
         optional = key == "t_f"  # dropped with flow_rates = "imu"
         fields[key] = (kind_of | None if optional else kind_of, _field(value, doc))
+    fields["velocity"] = (choice("water", "ground"), _field("water", _VELOCITY_DOC_3D))
     return create_model(  # type: ignore[no-any-return]
         f"{kind.capitalize()}{config.capitalize()}Controller",
         __base__=_Controller3,

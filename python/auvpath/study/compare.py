@@ -264,7 +264,9 @@ class Comparison:
                 "",
                 (
                     "Crab angles: the flow angles β, α of SPEC §8 from the (over-ground) state, on a straight line "
-                    "ψ_p − ψ and θ − θ_p; estimates: the LOS controller's final β̂_c, α̂_c (ILOS: the angles "
+                    "ψ_p − ψ and θ − θ_p (a fuzzy or FSMC run with controller.velocity = 'water': those of the "
+                    "velocity through the water its kinematic layer uses, the sideslip and angle of attack); "
+                    "estimates: the LOS controller's final β̂_c, α̂_c (ILOS: the angles "
                     "atan(κ y_int/Δ), atan(κ z_int/Δ) its integrators supply)."
                 ),
             ]

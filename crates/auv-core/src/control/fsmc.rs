@@ -14,10 +14,21 @@
 //! disturbance written g_j ξ*ᵀS_j. q̇_d, ṙ_d by filtered differentiation;
 //! u̇_d = 0 (constant u_d). The fuzzy bases are those of the adaptive
 //! controller ([`FuzzyBasis`]).
+//!
+//! Velocity (SPEC §13; [`FuzzySmc::with_velocity`]), as the adaptive fuzzy
+//! controller: the kinetic layer (u_e = u_r − u_d, and the nominal model's
+//! f evaluated on ν_r = ν − R_IBᵀV_c, where the physics acts) uses the
+//! water-relative velocity handed beside the state; the kinematic layer ν_r
+//! ([`VelocityRef::Water`], the default) or the state's ground ν
+//! ([`VelocityRef::Ground`]). For a constant current ν̇_r = f(ν_r) + gτ
+//! exactly (the plant's kinetics), so the model is the same as in still
+//! water.
 
 use super::fuzzy::{FuzzyBasis, NODES};
-use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, RateFilter};
-use super::Controller;
+use super::kinematic3::{
+    guidance_velocity, Diagnostics3, Kinematic3, Kinematic3Config, RateFilter,
+};
+use super::{Controller, VelocityRef};
 use crate::error::{non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPan, Forces3};
@@ -78,6 +89,9 @@ pub struct FuzzySmc<P, T: Real = f64> {
     rho: [T; 3],
     qd_f: RateFilter<T>,
     rd_f: RateFilter<T>,
+    velocity: VelocityRef,
+    /// ν_r of [`Controller::observe_water_velocity`] for the next tick.
+    water: Option<[T; 3]>,
 }
 
 impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
@@ -95,7 +109,21 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
             rho: [T::c(0.0); 3],
             qd_f: RateFilter::new(cfg.t_f, false),
             rd_f: RateFilter::new(cfg.t_f, false),
+            velocity: VelocityRef::Water,
+            water: None,
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`];
+    /// module documentation).
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.velocity = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.velocity
     }
 
     /// ρ̂ = ξ̂ᵀS of the last tick, per channel [u, q, r].
@@ -121,19 +149,65 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
     type Command = Forces3<T>;
     type Diagnostics = Diagnostics3<T>;
 
+    /// [`FuzzySmc::step_with_water_velocity`] with the ν_r of the last
+    /// [`Controller::observe_water_velocity`], or the state's ν (no current).
     fn step(
         &mut self,
         x: &SVector<T, 10>,
         dt: T,
     ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
-        let k = self.kin.step(x, dt)?;
+        let nu_r = self.water.take().unwrap_or([x[5], x[6], x[7]]);
+        self.step_with_water_velocity(x, &nu_r, dt)
+    }
+
+    fn reset(&mut self) {
+        self.kin.reset();
+        self.xi = [SVector::zeros(); 3];
+        self.rho = [T::c(0.0); 3];
+        self.qd_f.reset();
+        self.rd_f.reset();
+        self.water = None;
+    }
+    fn uses_rates(&self) -> bool {
+        self.kin.uses_rates()
+    }
+    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
+        self.kin.observe_rates(xdot)
+    }
+    fn observe_water_velocity(&mut self, nu_r: &[T; 3]) {
+        self.water = Some(*nu_r);
+    }
+}
+
+impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
+    /// One tick from the state `x` (ν over ground) and the water-relative
+    /// velocity `nu_r` = (u_r, v_r, w_r) (body axes, m/s): the kinematic
+    /// layer on ν_r or ν ([`Self::with_velocity`]), the kinetic layer on ν_r.
+    pub fn step_with_water_velocity(
+        &mut self,
+        x: &SVector<T, 10>,
+        nu_r: &[T; 3],
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
+        // The state with the water-relative velocity: what the kinetics act on.
+        let mut xr = *x;
+        xr[5] = nu_r[0];
+        xr[6] = nu_r[1];
+        xr[7] = nu_r[2];
+        if !nu_r.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteState);
+        }
+        let nu = guidance_velocity(self.velocity, x, nu_r);
+        let k = self.kin.step_with_velocity(x, &nu, dt)?;
         let qd_dot = self.qd_f.update(k.q_d, dt);
         let rd_dot = self.rd_f.update(k.r_d, dt);
-        let free = self.model.kinetics(x, &Forces3::default(), &[T::c(0.0); 5]);
+        let free = self
+            .model
+            .kinetics(&xr, &Forces3::default(), &[T::c(0.0); 5]);
         let f = [free[0], free[3], free[4]];
         let p = self.model.params();
         let g = [T::c(1.0) / p.m11, T::c(1.0) / p.m55, T::c(1.0) / p.m66];
-        let e = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
+        let e = [nu_r[0] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
         let kf = &self.cfg.kf;
         let couple_u = k.xe * math::cos(k.theta_e) * math::cos(k.psi_e) / math::cos(k.alpha);
         let v = [
@@ -164,20 +238,6 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
             },
             Diagnostics3 { kin: k, errors: e },
         ))
-    }
-
-    fn reset(&mut self) {
-        self.kin.reset();
-        self.xi = [SVector::zeros(); 3];
-        self.rho = [T::c(0.0); 3];
-        self.qd_f.reset();
-        self.rd_f.reset();
-    }
-    fn uses_rates(&self) -> bool {
-        self.kin.uses_rates()
-    }
-    fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
-        self.kin.observe_rates(xdot)
     }
 }
 

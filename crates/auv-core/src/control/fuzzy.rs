@@ -56,9 +56,21 @@
 //! advanced by forward Euler over the control period after the command
 //! ([`FuzzyConfig::channel_law`] gives the law of one tick as a pure
 //! function: the command and the estimates' rates).
+//!
+//! ## Velocity (SPEC §13; [`AdaptiveFuzzy::with_velocity`])
+//!
+//! The 5-DOF plant's ν is over ground; in a current the vehicle's velocity
+//! through the water is ν_r = ν − R_IBᵀV_c (a DVL in water-track), handed
+//! beside the state ([`AdaptiveFuzzy::step_with_water_velocity`], or
+//! [`Controller::observe_water_velocity`] in the simulation loops). The
+//! kinetic layer always uses ν_r: u_e = u_r − u_d (q and r are the same
+//! over ground and through the water). The kinematic layer (SPEC §8) uses
+//! ν_r with [`VelocityRef::Water`] (the default) and the state's ground ν
+//! with [`VelocityRef::Ground`]. Without a current ν_r = ν and both are
+//! the law as before, bit for bit.
 
-use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config};
-use super::Controller;
+use super::kinematic3::{guidance_velocity, Diagnostics3, Kinematic3, Kinematic3Config};
+use super::{Controller, VelocityRef};
 use crate::error::{finite, non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPanParams, Forces3};
@@ -429,6 +441,9 @@ pub struct AdaptiveFuzzy<P, T: Real = f64> {
     cfg: FuzzyConfig<T>,
     basis: [FuzzyBasis<T>; 3],
     ch: [Channel<T>; 3],
+    velocity: VelocityRef,
+    /// ν_r of [`Controller::observe_water_velocity`] for the next tick.
+    water: Option<[T; 3]>,
 }
 
 impl<P: Path<3, T>, T: Real> AdaptiveFuzzy<P, T> {
@@ -442,7 +457,65 @@ impl<P: Path<3, T>, T: Real> AdaptiveFuzzy<P, T> {
             cfg,
             basis,
             ch: Self::initial_channels(&cfg),
+            velocity: VelocityRef::Water,
+            water: None,
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`];
+    /// module documentation).
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.velocity = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.velocity
+    }
+
+    /// One tick from the state `x` (ν over ground) and the water-relative
+    /// velocity `nu_r` = (u_r, v_r, w_r) (body axes, m/s): the kinematic
+    /// layer on ν_r or ν ([`Self::with_velocity`]), the kinetic layer on ν_r.
+    pub fn step_with_water_velocity(
+        &mut self,
+        x: &SVector<T, 10>,
+        nu_r: &[T; 3],
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
+        if !nu_r.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteState);
+        }
+        let nu = guidance_velocity(self.velocity, x, nu_r);
+        let k = self.kin.step_with_velocity(x, &nu, dt)?;
+        let errors = [nu_r[0] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
+        let mut tau = [T::c(0.0); 3];
+        let mut next = self.ch;
+        let g_max = self.cfg.law.g_max();
+        for i in 0..3 {
+            let s = self.basis[i].eval(errors[i]);
+            let law = self.cfg.channel_law(i, &s, &self.ch[i], errors[i]);
+            tau[i] = law.tau;
+            next[i] = self.ch[i].advanced(&law, dt, g_max);
+        }
+        if !tau.iter().all(|t| t.is_finite()) {
+            return Err(RunError::NonFiniteCommand);
+        }
+        if !next
+            .iter()
+            .all(|c| c.g.is_finite() && c.d.is_finite() && c.xi.iter().all(|v| v.is_finite()))
+        {
+            return Err(RunError::NonFiniteEstimate);
+        }
+        self.ch = next;
+        Ok((
+            Forces3 {
+                tau_u: tau[0],
+                tau_q: tau[1],
+                tau_r: tau[2],
+            },
+            Diagnostics3 { kin: k, errors },
+        ))
     }
 
     fn initial_channels(cfg: &FuzzyConfig<T>) -> [Channel<T>; 3] {
@@ -473,45 +546,24 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for AdaptiveFuzzy<P, T> {
     type Command = Forces3<T>;
     type Diagnostics = Diagnostics3<T>;
 
+    /// [`AdaptiveFuzzy::step_with_water_velocity`] with the ν_r of the last
+    /// [`Controller::observe_water_velocity`], or the state's ν (no current).
     fn step(
         &mut self,
         x: &SVector<T, 10>,
         dt: T,
     ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
-        let k = self.kin.step(x, dt)?;
-        let errors = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
-        let mut tau = [T::c(0.0); 3];
-        let mut next = self.ch;
-        let g_max = self.cfg.law.g_max();
-        for i in 0..3 {
-            let s = self.basis[i].eval(errors[i]);
-            let law = self.cfg.channel_law(i, &s, &self.ch[i], errors[i]);
-            tau[i] = law.tau;
-            next[i] = self.ch[i].advanced(&law, dt, g_max);
-        }
-        if !tau.iter().all(|t| t.is_finite()) {
-            return Err(RunError::NonFiniteCommand);
-        }
-        if !next
-            .iter()
-            .all(|c| c.g.is_finite() && c.d.is_finite() && c.xi.iter().all(|v| v.is_finite()))
-        {
-            return Err(RunError::NonFiniteEstimate);
-        }
-        self.ch = next;
-        Ok((
-            Forces3 {
-                tau_u: tau[0],
-                tau_q: tau[1],
-                tau_r: tau[2],
-            },
-            Diagnostics3 { kin: k, errors },
-        ))
+        let nu_r = self.water.take().unwrap_or([x[5], x[6], x[7]]);
+        self.step_with_water_velocity(x, &nu_r, dt)
     }
 
     fn reset(&mut self) {
         self.kin.reset();
         self.ch = Self::initial_channels(&self.cfg);
+        self.water = None;
+    }
+    fn observe_water_velocity(&mut self, nu_r: &[T; 3]) {
+        self.water = Some(*nu_r);
     }
     fn uses_rates(&self) -> bool {
         self.kin.uses_rates()

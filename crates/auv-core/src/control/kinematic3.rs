@@ -22,7 +22,7 @@
 //! Option: exact rates from the IMU (the plant's accelerations and angular
 //! rates, [`Controller::observe_rates`]).
 
-use super::{check_mu0, Controller};
+use super::{check_mu0, Controller, VelocityRef};
 use crate::error::{finite, positive, Error, RunError};
 use crate::guidance::advance_target;
 use crate::guidance::three::{
@@ -275,22 +275,54 @@ impl<P: Path<3, T>, T: Real> Kinematic3<P, T> {
 
     /// Geometry and errors at state `x` and parameter `varpi`.
     pub fn errors(&self, x: &SVector<T, 10>, varpi: T) -> Result<Geometry3<T>, RunError> {
+        self.errors_with(x, &state_velocity(x), varpi)
+    }
+
+    /// Geometry and errors at the position and attitude of `x`, with `nu` =
+    /// (u, v, w) (body axes) the velocity the guidance uses (the state's, or
+    /// the water-relative one: [`Self::step_with_velocity`]).
+    pub fn errors_with(
+        &self,
+        x: &SVector<T, 10>,
+        nu: &Vector3<T>,
+        varpi: T,
+    ) -> Result<Geometry3<T>, RunError> {
         let frame = Frame3::from_point(&self.path.point(varpi))
             .ok_or(RunError::PathNotRegular { mu: varpi.to_f64() })?;
         let (theta, psi) = (x[3], x[4]);
         let j = rotation(theta, psi);
-        let v_i = j * Vector3::new(x[5], x[6], x[7]);
+        let v_i = j * nu;
         let p = Vector3::new(x[0], x[1], x[2]);
         Ok((frame, errors3(&p, theta, psi, &v_i, &frame), j))
     }
 
     /// One tick of the kinematic layer: q_d, r_d and diagnostics; advances
-    /// ϖ and the rate filters by `dt`.
+    /// ϖ and the rate filters by `dt`. The guidance uses the state's
+    /// velocity ([`Self::step_with_velocity`] with ν of `x`).
     pub fn step(&mut self, x: &SVector<T, 10>, dt: T) -> Result<Kinematic3Out<T>, RunError> {
+        self.step_with_velocity(x, &state_velocity(x), dt)
+    }
+
+    /// One tick with `nu` = (u, v, w) (body axes, m/s) the velocity of the
+    /// guidance (SPEC §8: v_I = R_IB ν, the errors' velocity direction ψ_e,
+    /// θ_e, the flow angles α, β, v_t, ṡ, ḋ_e all from it): the ground
+    /// velocity (the 5-DOF plant's ν) or the water-relative ν_r (SPEC §13).
+    /// Position, attitude and q, r are those of `x`. With IMU flow rates the
+    /// inertial acceleration a_I is formed from `x` and the plant's
+    /// derivative (what an IMU measures); for a constant current
+    /// d/dt(R_IB ν_r) = d/dt(R_IB ν) = a_I, so the rates are exact for either
+    /// velocity (a sampled current's V̇_c, which no IMU sees, is left out of
+    /// the water-relative one).
+    pub fn step_with_velocity(
+        &mut self,
+        x: &SVector<T, 10>,
+        nu: &Vector3<T>,
+        dt: T,
+    ) -> Result<Kinematic3Out<T>, RunError> {
         if !(dt > T::c(0.0) && dt.is_finite()) {
             return Err(RunError::InvalidTimeStep { dt: dt.to_f64() });
         }
-        if !x.iter().all(|v| v.is_finite()) {
+        if !(x.iter().all(|v| v.is_finite()) && nu.iter().all(|v| v.is_finite())) {
             return Err(RunError::NonFiniteState);
         }
         let theta = x[3];
@@ -299,7 +331,7 @@ impl<P: Path<3, T>, T: Real> Kinematic3<P, T> {
                 theta: theta.to_f64(),
             });
         }
-        let (frame, e, j) = self.errors(x, self.varpi)?;
+        let (frame, e, j) = self.errors_with(x, nu, self.varpi)?;
         let vt = e.vt;
         if !(vt >= T::c(super::MIN_SPEED)) {
             return Err(RunError::SpeedTooLow { vt: vt.to_f64() });
@@ -371,8 +403,30 @@ impl<P: Path<3, T>, T: Real> Kinematic3<P, T> {
     }
 }
 
+/// The velocity (u, v, w) of the state `x`.
+#[inline]
+fn state_velocity<T: Real>(x: &SVector<T, 10>) -> Vector3<T> {
+    Vector3::new(x[5], x[6], x[7])
+}
+
+/// The velocity a 3-D kinematic layer guides on (SPEC §13): the
+/// water-relative `nu_r` = (u_r, v_r, w_r) with [`VelocityRef::Water`], the
+/// state's ν (the 5-DOF plant's, over ground) with [`VelocityRef::Ground`].
+#[inline]
+pub fn guidance_velocity<T: Real>(
+    mode: VelocityRef,
+    x: &SVector<T, 10>,
+    nu_r: &[T; 3],
+) -> Vector3<T> {
+    match mode {
+        VelocityRef::Water => Vector3::from(*nu_r),
+        VelocityRef::Ground => state_velocity(x),
+    }
+}
+
 /// Exact α̇, β̇ from the plant's state derivative (IMU): with
-/// a_I = J ν̇ + (∂J/∂θ θ̇ + ∂J/∂ψ ψ̇) ν and v̇_F = R_IFᵀ a_I − ω_F × v_F,
+/// a_I = J ν̇ + (∂J/∂θ θ̇ + ∂J/∂ψ ψ̇) ν (ν, ν̇ of the plant's state) and
+/// v̇_F = R_IFᵀ a_I − ω_F × v_F (v_F of the guidance velocity, `e`),
 /// α̇ = θ̇_e + c2 ṡ − q, β̇ = ψ̇_e + c1 ṡ − r/cosθ.
 fn flow_rates_from_imu<T: Real>(
     x: &SVector<T, 10>,

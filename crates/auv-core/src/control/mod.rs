@@ -22,7 +22,8 @@ pub use fsmc::{FsmcConfig, FuzzySmc};
 pub use fuzzy::{AdaptiveFuzzy, Channel, ChannelLaw, FuzzyBasis, FuzzyConfig, FuzzyLaw};
 pub use kinematic::{layer1_in_current, Kinematic, Layer1};
 pub use kinematic3::{
-    Diagnostics3, FlowRates, Geometry3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
+    guidance_velocity, Diagnostics3, FlowRates, Geometry3, Kinematic3, Kinematic3Config,
+    Kinematic3Out, RateFilter,
 };
 pub use los::{Los, LosConfig, LosDiagnostics, LosGuidance, LosSignals};
 pub use los3::{Los3, Los3Config, Los3Diagnostics, Los3Guidance, Los3Signals};
@@ -68,6 +69,15 @@ pub trait Controller<const N: usize, T: Real = f64> {
     /// Receive the state derivative at the coming tick's measurement (called
     /// by [`crate::sim::run`] when [`Self::uses_rates`]).
     fn observe_rates(&mut self, _xdot: &SVector<T, N>) {}
+
+    /// Receive the velocity relative to the water, (u_r, v_r, w_r) in body
+    /// axes (m/s), that goes with the coming tick's measurement, when the
+    /// measured state's velocity is over ground ([`crate::model::Plant::water_velocity`]:
+    /// the 5-DOF plant in a current, SPEC §13). Called by [`crate::sim::run`]
+    /// and [`crate::realistic::run_realistic`] before the tick; the Z21
+    /// controllers use it in the next [`Self::step`] and then forget it
+    /// (without one a tick uses the state's velocity). Default: nothing.
+    fn observe_water_velocity(&mut self, _nu_r: &[T; 3]) {}
 
     /// Recover from a measurement gap longer than the fault policy's limit
     /// ([`FaultPolicy::gap_limit`]): reset the integrators of tracking errors
@@ -123,16 +133,21 @@ impl<T: Real> FiniteCommand for crate::model::Forces3<T> {
     }
 }
 
-/// Which velocity the kinematic (guidance) layer of a 2-D law uses (SPEC §13).
+/// Which velocity the kinematic (guidance) layer of a Lapierre-type law uses
+/// (SPEC §13); the kinetic layer always uses the water-relative one.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum VelocityRef {
-    /// The water-relative (u, v) of the measurement (a DVL in water-track).
+    /// The water-relative velocity (a DVL in water-track): in 2-D the (u, v)
+    /// of the measurement; in 3-D the ν_r handed beside the state
+    /// ([`Controller::observe_water_velocity`], or
+    /// `step_with_water_velocity` of [`AdaptiveFuzzy`] and [`FuzzySmc`]).
     #[default]
     Water,
-    /// The ground velocity (a DVL in bottom-lock, GNSS at the surface), read
-    /// from the plant's (ẋ, ẏ) before each tick
-    /// ([`Controller::observe_rates`]); the kinetic layer keeps the
-    /// water-relative (u, v).
+    /// The ground velocity (a DVL in bottom-lock, GNSS at the surface): in
+    /// 2-D read from the plant's (ẋ, ẏ) before each tick
+    /// ([`Controller::observe_rates`]); in 3-D the state's ν (the 5-DOF
+    /// plant's ν is over ground). The kinetic layer keeps the water-relative
+    /// velocity.
     Ground,
 }
 

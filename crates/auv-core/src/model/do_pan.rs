@@ -421,6 +421,29 @@ impl<T: Real> DoPanPlant<T> {
     pub fn applied(&self, cmd: &Forces3<T>) -> Forces3<T> {
         self.vehicle.saturate(cmd)
     }
+
+    /// The current in body axes ν_c = R_IBᵀ(θ, ψ) V_c(t) at attitude
+    /// (`theta`, `psi`) (`None`: no current).
+    #[inline]
+    pub fn current_in_body(&self, t: T, theta: T, psi: T) -> Option<Vector3<T>> {
+        #[cfg(not(feature = "alloc"))]
+        let _ = t;
+        match &self.disturbance {
+            Disturbance::Current { velocity } => Some(current_body(velocity, theta, psi)),
+            #[cfg(feature = "alloc")]
+            Disturbance::CurrentSeries(series) => {
+                Some(current_body(&series.velocity(t), theta, psi))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// ν_r = ν − ν_c: the translational velocity of `x` relative to the water
+/// whose velocity in body axes is `nu_c`.
+#[inline]
+fn relative<T: Real>(x: &State3<T>, nu_c: &Vector3<T>) -> [T; 3] {
+    [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2]]
 }
 
 impl<T: Real> Plant<10, T> for DoPanPlant<T> {
@@ -436,7 +459,8 @@ impl<T: Real> Plant<10, T> for DoPanPlant<T> {
             Disturbance::Current { velocity } => {
                 // Hydrodynamics on ν_r = ν − ν_c; ν̇ = ν̇_r + ν̇_c.
                 let nu_c = current_body(velocity, theta, psi);
-                let nu_r = [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2], q, r];
+                let [ur, vr, wr] = relative(x, &nu_c);
+                let nu_r = [ur, vr, wr, q, r];
                 let a = veh.kinetics_at(theta, nu_r, &applied, &[T::c(0.0); 5]);
                 let c = current_body_rate(&nu_c, theta, q, r);
                 [a[0] + c[0], a[1] + c[1], a[2] + c[2], a[3], a[4]]
@@ -445,7 +469,8 @@ impl<T: Real> Plant<10, T> for DoPanPlant<T> {
             Disturbance::CurrentSeries(series) => {
                 // As above with V_c(t); ν̇_c = −ω_e × ν_c + R_IBᵀ V̇_c.
                 let nu_c = current_body(&series.velocity(t), theta, psi);
-                let nu_r = [x[5] - nu_c[0], x[6] - nu_c[1], x[7] - nu_c[2], q, r];
+                let [ur, vr, wr] = relative(x, &nu_c);
+                let nu_r = [ur, vr, wr, q, r];
                 let a = veh.kinetics_at(theta, nu_r, &applied, &[T::c(0.0); 5]);
                 let c = current_body_rate(&nu_c, theta, q, r)
                     + current_body(&series.acceleration(t), theta, psi);
@@ -466,6 +491,15 @@ impl<T: Real> Plant<10, T> for DoPanPlant<T> {
             acc[3],
             acc[4],
         ])
+    }
+
+    /// In a current, ν_r = ν − R_IBᵀ(θ, ψ) V_c(t) of the state `x` (its
+    /// attitude and ground velocity; the equation the kinetics use), what a
+    /// DVL in water-track reports; `None` without a current (ν_r = ν).
+    #[inline]
+    fn water_velocity(&self, t: T, x: &State3<T>) -> Option<[T; 3]> {
+        self.current_in_body(t, x[3], x[4])
+            .map(|nu_c| relative(x, &nu_c))
     }
 }
 

@@ -47,6 +47,19 @@ pub trait Plant<const N: usize, T: Real = f64> {
     #[inline]
     fn hold(&self, _x: &mut SVector<T, N>, _input: &Self::Input) {}
 
+    /// The velocity relative to the water, (u_r, v_r, w_r) in body axes
+    /// (m/s), at time `t` for a state `x` whose velocity channels are over
+    /// ground (the 5-DOF plant in a current, SPEC §13: a DVL in water-track);
+    /// `None` when the state's velocity is itself the water-relative one
+    /// (no current, or a plant whose states are water-relative, as the 2-D
+    /// plants). The simulation loops hand it to the controller
+    /// ([`crate::control::Controller::observe_water_velocity`]). Default:
+    /// `None`.
+    #[inline]
+    fn water_velocity(&self, _t: T, _x: &SVector<T, N>) -> Option<[T; 3]> {
+        None
+    }
+
     /// Integrate over one control period `dt` with the input held, by
     /// `substeps` RK4 steps (≥ 1).
     #[inline]

@@ -10,10 +10,10 @@ use crate::realistic::counts_dict;
 use crate::{config_err, matrix, run_config, run_dict, type_name, ConfigError};
 use auv_core::control::supervisor::{DEFAULT_GAP_LIMIT, DEFAULT_TIMEOUT};
 use auv_core::control::{
-    AdaptiveFuzzy, Controller, Diagnostics3, FaultCounts, FaultPolicy, FuzzySmc, Los3,
-    Los3Diagnostics, Status, Supervisor,
+    guidance_velocity, AdaptiveFuzzy, Controller, Diagnostics3, FaultCounts, FaultPolicy, FuzzySmc,
+    Los3, Los3Diagnostics, Status, Supervisor, VelocityRef,
 };
-use auv_core::model::{DoPanPlant, Forces3};
+use auv_core::model::{DoPanPlant, Forces3, Plant};
 use auv_core::path::Path3;
 use auv_core::realistic::{run_realistic, Ideal, RealSample, SensorConfig, Sensors};
 use auv_core::sim::{Outcome, SimConfig};
@@ -56,23 +56,34 @@ fn ran(s: Status) -> bool {
 /// The Lapierre-layer controllers (fuzzy, FSMC): their kinematic layer.
 trait Layered: Controller<10, Command = Forces3, Diagnostics = Diagnostics3> {
     fn layer(&self) -> &auv_core::control::Kinematic3<Path3>;
+    fn mode(&self) -> VelocityRef;
 }
 impl Layered for AdaptiveFuzzy<Path3> {
     fn layer(&self) -> &auv_core::control::Kinematic3<Path3> {
         self.kinematic()
+    }
+    fn mode(&self) -> VelocityRef {
+        self.velocity()
     }
 }
 impl Layered for FuzzySmc<Path3> {
     fn layer(&self) -> &auv_core::control::Kinematic3<Path3> {
         self.kinematic()
     }
+    fn mode(&self) -> VelocityRef {
+        self.velocity()
+    }
 }
 
 /// The diagnostics of a fuzzy or FSMC tick with the path errors of the true
 /// state (metrics use these) at the tick's target ϖ (the law's ϖ when it ran,
 /// else the held target); the law's own errors are returned for
-/// `*_measured`.
-fn true_diagnostics<C: Layered>(s: &RealSample<'_, 10, C>) -> (Diagnostics3, [f64; 3]) {
+/// `*_measured`. The velocity angles and v_t are those of the velocity the
+/// layer guides on (`guidance_velocity`), the true state's ν or ν_r.
+fn true_diagnostics<C: Layered>(
+    s: &RealSample<'_, 10, C>,
+    plant: &DoPanPlant,
+) -> (Diagnostics3, [f64; 3]) {
     let mut d = *s.diagnostics;
     let measured = [d.kin.xe, d.kin.ye, d.kin.ze];
     let k = s.controller.layer();
@@ -81,7 +92,10 @@ fn true_diagnostics<C: Layered>(s: &RealSample<'_, 10, C>) -> (Diagnostics3, [f6
     } else {
         k.varpi()
     };
-    match k.errors(s.state, varpi) {
+    let x = s.state;
+    let nu_r = plant.water_velocity(s.t, x).unwrap_or([x[5], x[6], x[7]]);
+    let nu = guidance_velocity(s.controller.mode(), x, &nu_r);
+    match k.errors_with(x, &nu, varpi) {
         Ok((_, e, _)) => {
             d.kin.varpi = varpi;
             (d.kin.xe, d.kin.ye, d.kin.ze) = (e.d_e[0], e.d_e[1], e.d_e[2]);
@@ -187,7 +201,7 @@ pub fn simulate_3d_realistic<'py>(
         let (r, o, e) = py.detach(move || {
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
-                let (d, m) = true_diagnostics(s);
+                let (d, m) = true_diagnostics(s, &p);
                 rec.push(s.t, s.state, s.command, &p.applied(s.command), &d);
                 extra.push(s.status, ran(s.status), m);
                 for ch in s.controller.channels() {
@@ -206,7 +220,7 @@ pub fn simulate_3d_realistic<'py>(
         let (r, o, e) = py.detach(move || {
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
-                let (d, m) = true_diagnostics(s);
+                let (d, m) = true_diagnostics(s, &p);
                 rec.push(s.t, s.state, s.command, &p.applied(s.command), &d);
                 extra.push(s.status, ran(s.status), m);
                 rec.fuzzy.extend_from_slice(&s.controller.rho());

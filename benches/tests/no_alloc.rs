@@ -318,3 +318,61 @@ fn actuated_six_dof_rk4_does_not_allocate() {
     assert!(ok);
     assert_eq!(n, 0, "{n} allocations in 500 actuated RK4 steps");
 }
+
+/// Issue 9 item 4: the Z21 controllers in a current, either velocity, through
+/// the simulation loop (the plant's water-relative velocity handed beside the
+/// state each tick) and the explicit `step_with_water_velocity`: no allocation.
+#[test]
+fn z21_ticks_with_the_water_velocity_do_not_allocate() {
+    use auv_core::control::{
+        AdaptiveFuzzy, FsmcConfig, FuzzyConfig, FuzzySmc, Kinematic3Config, VelocityRef,
+    };
+    use auv_core::model::{Disturbance, DoPan, DoPanPlant, Plant};
+    use auv_core::path::{Line3, Path3};
+    use auv_core::sim::{run, SimConfig};
+
+    let veh = DoPan::do_pan();
+    let plant = DoPanPlant::new(
+        veh,
+        Disturbance::Current {
+            velocity: [0.0, 0.3, 0.0],
+        },
+    )
+    .unwrap();
+    let path: Path3 = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0])
+        .unwrap()
+        .into();
+    let x0 =
+        nalgebra::SVector::<f64, 10>::from([10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0]);
+    let fcfg = FsmcConfig {
+        kinematic: Kinematic3Config::PRACTICAL,
+        ..FsmcConfig::Z21
+    };
+    for mode in [VelocityRef::Water, VelocityRef::Ground] {
+        let mut fuzzy = AdaptiveFuzzy::new(path.clone(), FuzzyConfig::PRACTICAL, 10.0)
+            .unwrap()
+            .with_velocity(mode);
+        let mut fsmc = FuzzySmc::new(veh, path.clone(), fcfg, 10.0)
+            .unwrap()
+            .with_velocity(mode);
+        let cfg = SimConfig::new(0.05, 50.0, 1).unwrap();
+        let (n, ok) = count(|| {
+            let mut ok = true;
+            let out = run(&plant, &mut fuzzy, &x0, &cfg, |s| {
+                ok &= s.state.iter().all(|v| v.is_finite())
+            });
+            ok &= out.failure.is_none();
+            let mut x = x0;
+            for k in 0..1000 {
+                let t = k as f64 * 0.01;
+                let nu_r = plant.water_velocity(t, &x).unwrap();
+                let (c, _) = fsmc.step_with_water_velocity(&x, &nu_r, 0.01).unwrap();
+                x = plant.step(t, &x, &c, 0.01, 1);
+                ok &= x.iter().all(|v| v.is_finite());
+            }
+            ok
+        });
+        assert!(ok);
+        assert_eq!(n, 0, "{mode:?}: {n} allocations");
+    }
+}

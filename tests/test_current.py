@@ -165,5 +165,7 @@ def test_3d_water_and_ground_numbers_of_the_page():
     water = simulate("z21_case1_current_fuzzy").metrics_3d()["steady_ye"]
     ground = simulate("z21_case1_current_fuzzy_ground").metrics_3d()["steady_ye"]
     page = " ".join((Path(__file__).resolve().parents[1] / "docs" / "currents.md").read_text(encoding="utf-8").split())
-    assert f"keeps {water:.3g} m with the water velocity and {abs(ground) * 1e3:.1g} mm with the ground velocity" in page
+    assert (
+        f"keeps {water:.3g} m with the water velocity and {abs(ground) * 1e3:.1g} mm with the ground velocity" in page
+    )
     assert water > 100 * abs(ground)

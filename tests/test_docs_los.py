@@ -99,7 +99,11 @@ def test_3d_claims_are_the_runs(output3):
         assert abs(row["steady_ze"]) < 0.02
     assert abs(alos1["beta_hat"] / alos1["crab_beta"] - 1.0) < 1e-3
     # "5.6 to 28 times ALOS's total variation of each command (water velocity)".
-    ratios = [fuzzy[f"tv_{c}"] / alos[f"tv_{c}"] for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2)) for c in ("tau_u", "tau_q", "tau_r")]
+    ratios = [
+        fuzzy[f"tv_{c}"] / alos[f"tv_{c}"]
+        for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2))
+        for c in ("tau_u", "tau_q", "tau_r")
+    ]
     assert f"{min(ratios):.2g} to {max(ratios):.2g} times ALOS's total variation" in page
     # The water-mode target runs at the speed through the water: the helix run never settles.
     assert fuzzy2["settling_time"] is None and ground1["settling_time"] is not None

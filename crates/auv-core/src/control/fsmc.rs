@@ -20,10 +20,21 @@
 //! filters restarted) and the q̇_d, ṙ_d filters restart; ξ̂ is kept (ρ̂
 //! estimates the disturbance, which a gap does not change). The bumpless
 //! start moves each ξ̂ along S so that the first command is the applied one.
+//!
+//! Velocity (SPEC §13; [`FuzzySmc::with_velocity`]), as the adaptive fuzzy
+//! controller: the kinetic layer (u_e = u_r − u_d, and the nominal model's
+//! f evaluated on ν_r = ν − R_IBᵀV_c, where the physics acts) uses the
+//! water-relative velocity handed beside the state; the kinematic layer ν_r
+//! ([`VelocityRef::Water`], the default) or the state's ground ν
+//! ([`VelocityRef::Ground`]). For a constant current ν̇_r = f(ν_r) + gτ
+//! exactly (the plant's kinetics), so the model is the same as in still
+//! water.
 
 use super::fuzzy::{FuzzyBasis, NODES};
-use super::kinematic3::{Diagnostics3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter};
-use super::Controller;
+use super::kinematic3::{
+    guidance_velocity, Diagnostics3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
+};
+use super::{Controller, VelocityRef};
 use crate::error::{non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPan, Forces3};
@@ -84,6 +95,9 @@ pub struct FuzzySmc<P, T: Real = f64> {
     rho: [T; 3],
     qd_f: RateFilter<T>,
     rd_f: RateFilter<T>,
+    velocity: VelocityRef,
+    /// ν_r of [`Controller::observe_water_velocity`] for the next tick.
+    water: Option<[T; 3]>,
 }
 
 impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
@@ -101,7 +115,21 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
             rho: [T::c(0.0); 3],
             qd_f: RateFilter::new(cfg.t_f, false),
             rd_f: RateFilter::new(cfg.t_f, false),
+            velocity: VelocityRef::Water,
+            water: None,
         })
+    }
+
+    /// The velocity the kinematic layer uses (default [`VelocityRef::Water`];
+    /// module documentation).
+    pub fn with_velocity(mut self, velocity: VelocityRef) -> Self {
+        self.velocity = velocity;
+        self
+    }
+
+    /// The velocity the kinematic layer uses.
+    pub fn velocity(&self) -> VelocityRef {
+        self.velocity
     }
 
     /// ρ̂ = ξ̂ᵀS of the last tick, per channel [u, q, r].
@@ -125,21 +153,24 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
 
 impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
     /// The bracket v of each channel's law (τ_j = v_j/g_j − ρ̂_j), the gains
-    /// g and the errors e at `x`, from the kinematic layer's tick `k` and the
-    /// filtered q̇_d, ṙ_d. Pure.
+    /// g and the errors e at `xr` (the state with the water-relative ν_r in
+    /// place of ν: what the kinetics act on), from the kinematic layer's tick
+    /// `k` and the filtered q̇_d, ṙ_d. Pure.
     #[inline]
     fn model_part(
         &self,
-        x: &SVector<T, 10>,
+        xr: &SVector<T, 10>,
         k: &Kinematic3Out<T>,
         qd_dot: T,
         rd_dot: T,
     ) -> ([T; 3], [T; 3], [T; 3]) {
-        let free = self.model.kinetics(x, &Forces3::default(), &[T::c(0.0); 5]);
+        let free = self
+            .model
+            .kinetics(xr, &Forces3::default(), &[T::c(0.0); 5]);
         let f = [free[0], free[3], free[4]];
         let p = self.model.params();
         let g = [T::c(1.0) / p.m11, T::c(1.0) / p.m55, T::c(1.0) / p.m66];
-        let e = [x[5] - k.u_d, x[8] - k.q_d, x[9] - k.r_d];
+        let e = [xr[5] - k.u_d, xr[8] - k.q_d, xr[9] - k.r_d];
         let kf = &self.cfg.kf;
         let couple_u = k.xe * math::cos(k.theta_e) * math::cos(k.psi_e) / math::cos(k.alpha);
         let v = [
@@ -149,21 +180,25 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
         ];
         (v, g, e)
     }
-}
 
-impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
-    type Command = Forces3<T>;
-    type Diagnostics = Diagnostics3<T>;
-
-    fn step(
+    /// One tick from the state `x` (ν over ground) and the water-relative
+    /// velocity `nu_r` = (u_r, v_r, w_r) (body axes, m/s): the kinematic
+    /// layer on ν_r or ν ([`Self::with_velocity`]), the kinetic layer on ν_r.
+    pub fn step_with_water_velocity(
         &mut self,
         x: &SVector<T, 10>,
+        nu_r: &[T; 3],
         dt: T,
     ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
-        let k = self.kin.step(x, dt)?;
+        if !nu_r.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteState);
+        }
+        let xr = with_water_velocity(x, nu_r);
+        let nu = guidance_velocity(self.velocity, x, nu_r);
+        let k = self.kin.step_with_velocity(x, &nu, dt)?;
         let qd_dot = self.qd_f.update(k.q_d, dt);
         let rd_dot = self.rd_f.update(k.r_d, dt);
-        let (v, g, e) = self.model_part(x, &k, qd_dot, rd_dot);
+        let (v, g, e) = self.model_part(&xr, &k, qd_dot, rd_dot);
         let mut tau = [T::c(0.0); 3];
         let mut xi = self.xi;
         for i in 0..3 {
@@ -188,6 +223,32 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
             Diagnostics3 { kin: k, errors: e },
         ))
     }
+}
+
+/// The state `x` with the water-relative velocity `nu_r` in place of ν.
+#[inline]
+fn with_water_velocity<T: Real>(x: &SVector<T, 10>, nu_r: &[T; 3]) -> SVector<T, 10> {
+    let mut xr = *x;
+    xr[5] = nu_r[0];
+    xr[6] = nu_r[1];
+    xr[7] = nu_r[2];
+    xr
+}
+
+impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Diagnostics3<T>;
+
+    /// [`FuzzySmc::step_with_water_velocity`] with the ν_r of the last
+    /// [`Controller::observe_water_velocity`], or the state's ν (no current).
+    fn step(
+        &mut self,
+        x: &SVector<T, 10>,
+        dt: T,
+    ) -> Result<(Forces3<T>, Diagnostics3<T>), RunError> {
+        let nu_r = self.water.take().unwrap_or([x[5], x[6], x[7]]);
+        self.step_with_water_velocity(x, &nu_r, dt)
+    }
 
     fn reset(&mut self) {
         self.kin.reset();
@@ -195,6 +256,7 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
         self.rho = [T::c(0.0); 3];
         self.qd_f.reset();
         self.rd_f.reset();
+        self.water = None;
     }
 
     /// After a measurement gap: the kinematic layer recovers
@@ -219,9 +281,12 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
     /// ξ̂_j += S_j (v_j/g_j − τ_a,j − ξ̂_jᵀS_j)/|S_j|².
     fn bumpless_start(&mut self, x: &SVector<T, 10>, applied: &Forces3<T>) -> Result<(), RunError> {
         self.recover(x)?;
-        // The first tick: the filters just restarted read 0 for any dt.
-        let k = self.kin.peek(x, T::c(1.0))?;
-        let (v, g, e) = self.model_part(x, &k, T::c(0.0), T::c(0.0));
+        // The first tick (the filters just restarted read 0 for any dt), on
+        // the velocities `step` would use: the last observed ν_r, or ν.
+        let nu_r = self.water.unwrap_or([x[5], x[6], x[7]]);
+        let nu = guidance_velocity(self.velocity, x, &nu_r);
+        let k = self.kin.peek(x, &nu, T::c(1.0))?;
+        let (v, g, e) = self.model_part(&with_water_velocity(x, &nu_r), &k, T::c(0.0), T::c(0.0));
         let tau = [applied.tau_u, applied.tau_q, applied.tau_r];
         let mut xi = self.xi;
         for i in 0..3 {
@@ -243,6 +308,9 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {
     }
     fn observe_rates(&mut self, xdot: &SVector<T, 10>) {
         self.kin.observe_rates(xdot)
+    }
+    fn observe_water_velocity(&mut self, nu_r: &[T; 3]) {
+        self.water = Some(*nu_r);
     }
 }
 

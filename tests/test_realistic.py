@@ -73,6 +73,18 @@ def test_bad_periods_are_config_errors():
         _core.SupervisedController(_core.Infante())  # type: ignore[arg-type]
 
 
+@pytest.mark.parametrize("name", ["ls07_dropouts", "z21_case1_sensor_noise"])
+def test_a_gap_limit_shorter_than_a_tick_is_a_config_error(name):
+    """Every measured tick is dt after the last: a gap_limit below dt would
+    recover (re-project, reset) at every tick."""
+    dt = auvpath.load_scenario(name)["simulation"]["dt"]
+    auvpath.load_scenario(name, **{"faults.gap_limit": dt})  # one tick: allowed
+    with pytest.raises(auvpath.ConfigError) as info:
+        auvpath.load_scenario(name, **{"faults.gap_limit": dt / 2})
+    assert info.value.key == "faults.gap_limit"
+    assert "simulation.dt" in str(info.value)
+
+
 def test_bumpless_switch_to_the_robust_controller_in_flight():
     """After 30 s of the dynamic controller the robust one takes over: its
     first command is the applied one (a cold start jumps)."""

@@ -1456,8 +1456,22 @@ class Scenario2D(_Scenario):
                 "force-driven controllers (kind = 'dynamic' or 'robust'); remove it",
                 at=f"vehicle.{given}",
             )
+        _gap_after_tick(self.faults, self.simulation)
         self._fill()
         return self
+
+
+def _gap_after_tick(faults: Faults | None, simulation: Simulation) -> None:
+    """A gap is time without a valid measurement, and a measured tick is
+    already ``simulation.dt`` after the last one: a ``gap_limit`` below dt
+    would make every tick a gap (status ``recovered``, the target
+    re-projected and the integrators reset at every tick)."""
+    if faults is not None and faults.gap_limit < simulation.dt:
+        raise fail(
+            f" = {faults.gap_limit}: shorter than one tick (simulation.dt = {simulation.dt}), so every "
+            "tick would count as a gap; allowed: gap_limit >= simulation.dt",
+            at="faults.gap_limit",
+        )
 
 
 def _legs_need_los(path: Any, controller: Any) -> None:
@@ -1489,6 +1503,7 @@ class Scenario3D(_Scenario):
     @model_validator(mode="after")
     def _cross(self) -> Scenario3D:
         _legs_need_los(self.path, self.controller)
+        _gap_after_tick(self.faults, self.simulation)
         self._fill()
         return self
 

@@ -71,9 +71,12 @@ def autopilot_arg(sc: Scenario) -> tuple[float, ...] | None:
 
 
 def steered_options(sc: Scenario, built: Any = None) -> dict[str, Any]:
-    """The keywords of ``_core.simulate_steered`` (the plant, the autopilot and, with
-    ``[actuators]``, the dynamics and initial positions of ``built``)."""
-    out: dict[str, Any] = {"plant": sc["vehicle.plant"], "autopilot": autopilot_arg(sc)}
+    """The keywords of ``_core.simulate_steered`` / ``simulate_steered3`` (the plant, the
+    depth autopilot of a 2-D controller and, with ``[actuators]``, the dynamics and initial
+    positions of ``built``). A 3-D controller holds the depth itself: no autopilot."""
+    out: dict[str, Any] = {"plant": sc["vehicle.plant"]}
+    if not is_steered3(sc.to_dict()):
+        out["autopilot"] = autopilot_arg(sc)
     if built is not None and built.dynamics is not None:
         out.update(dynamics=built.dynamics, actuators=built.actuators)
     return out
@@ -84,30 +87,11 @@ def is_steered(sc: Scenario) -> bool:
     return sc.dimension == 6 and sc["controller.kind"] != "open_loop"
 
 
-def _steered3(sc: Scenario, built: Any) -> Result:
-    sim = sc["simulation"]
-    extra: dict[str, Any] = {"plant": sc["vehicle.plant"]}
-    if built.dynamics is not None:
-        extra.update(dynamics=built.dynamics, actuators=built.actuators)
-    try:
-        output = _core.simulate_steered3(
-            built.plant,
-            built.controller,
-            built.initial,
-            sim["dt"],
-            sim["duration"],
-            sim["substeps"],
-            **extra,
-        )
-    except ConfigError as e:
-        raise requalify(e, "simulation") from None
-    return Result.from_core(output, scenario=sc)
-
-
 def _steered(sc: Scenario, built: Any) -> Result:
     sim = sc["simulation"]
     try:
-        output = _core.simulate_steered(
+        run = _core.simulate_steered3 if is_steered3(sc.to_dict()) else _core.simulate_steered
+        output = run(
             built.plant,
             built.controller,
             built.initial,
@@ -168,7 +152,7 @@ def run_built(sc: Scenario, built: Built, options: Mapping[str, Any] | None = No
     """
     sim = sc["simulation"]
     if is_steered(sc):  # the REMUS 100 under a 2-D or a 3-D controller
-        return _steered3(sc, built) if is_steered3(sc.to_dict()) else _steered(sc, built)
+        return _steered(sc, built)
     try:
         if built.dynamics is not None:  # a 6-DOF run with [actuators]
             output = _core.simulate_6dof_actuated(

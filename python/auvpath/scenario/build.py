@@ -467,41 +467,26 @@ def _vehicle6(section: Mapping[str, Any]) -> _core.Remus100:
         raise ConfigError(message, key=key) from None
 
 
-def _build_steered(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    """A 2-D controller on the REMUS 100: its model, ``[controller.model_error]`` included,
-    relative to the design model of the reduction (``design_params``), as a 2-D plant's."""
+def _build_steered(data: Mapping[str, Any], errors: _Errors, three: bool) -> Built | None:
+    """A controller on the REMUS 100: its model, ``[controller.model_error]`` included,
+    relative to the design model of the reduction at u_d — the Infante form for a 2-D
+    controller (``design_params``), the 5-DOF Do & Pan form for a 3-D one
+    (``design_params3``) — as a 2-D or 3-D plant's."""
     plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
     section = data.get("actuators")
     dynamics = _dynamics(data, errors)
     if plant is None or (section is not None and dynamics is None):
         return None
-    design = dict(data, vehicle=_core.remus100_design_params(plant, data["controller"]["u_d"]))
-    model = errors.attempt(lambda: _model2(design))
-    path = errors.attempt(lambda: _path2(data["path"]))
+    reduce = _core.remus100_do_pan_params if three else _core.remus100_design_params
+    design = dict(data, vehicle=reduce(plant, data["controller"]["u_d"]))
+    # (the model, path and controller of one dimension: 2-D or 3-D together)
+    model: Any = errors.attempt(lambda: _model3(design) if three else _model2(design))
+    path: Any = errors.attempt(lambda: _path3(data["path"]) if three else _path2(data["path"]))
     controller = None
     if model is not None and path is not None:
-        controller = errors.attempt(lambda: _controller2(design, model, path))
-    if model is None or path is None or controller is None:
-        return None
-    initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)
-    positions = None if section is None else tuple(section["initial"])
-    return Built(plant, path, controller, initial, model, dynamics=dynamics, actuators=positions)  # type: ignore[arg-type]
-
-
-def _build_steered3(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    """A 3-D controller on the REMUS 100: its model, ``[controller.model_error]`` included,
-    relative to the 5-DOF design model of the reduction (``design_params3``), as a 3-D plant's."""
-    plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
-    section = data.get("actuators")
-    dynamics = _dynamics(data, errors)
-    if plant is None or (section is not None and dynamics is None):
-        return None
-    design = dict(data, vehicle=_core.remus100_do_pan_params(plant, data["controller"]["u_d"]))
-    model = errors.attempt(lambda: _model3(design))
-    path = errors.attempt(lambda: _path3(data["path"]))
-    controller = None
-    if model is not None and path is not None:
-        controller = errors.attempt(lambda: _controller3(design, path, model))
+        controller = errors.attempt(
+            lambda: _controller3(design, path, model) if three else _controller2(design, model, path)
+        )
     if model is None or path is None or controller is None:
         return None
     initial = tuple(data["initial"][k] for k in STATE_KEYS_6DOF)
@@ -525,10 +510,8 @@ def _dynamics(data: Mapping[str, Any], errors: _Errors) -> _core.ActuatorDynamic
 
 
 def _build6(data: Mapping[str, Any], errors: _Errors) -> Built | None:
-    if is_steered3(data):
-        return _build_steered3(data, errors)
     if data["controller"]["kind"] != "open_loop":
-        return _build_steered(data, errors)
+        return _build_steered(data, errors, three=is_steered3(data))
     plant = errors.attempt(lambda: _vehicle6(data["vehicle"]))
     controller = errors.attempt(lambda: _qualified(lambda: _openloop(data["controller"]), "controller"))
     section = data.get("actuators")

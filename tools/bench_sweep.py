@@ -35,6 +35,20 @@ study's. The quantities:
     ``lj08_runs`` runs of the design on every core (``threads`` default,
     automatic chunk size) against ``lj08_runs x bare_run / cores``
     (target <= 1.1; 10,000 runs at full scale).
+``python_part_pct``
+    The share of a chunk's time that is not its batch-kernel call (the
+    overrides, the core objects, the seeds, the metrics' rows): one
+    automatic-size chunk of the LJ08 design run by the worker function on
+    one thread, ``100 (T_chunk - T_kernel) / T_chunk`` (best of the
+    repetitions). On every core this part runs beside the pool's threads
+    and adds to the wall time what it takes of a core.
+``machine_scaling``
+    What the machine itself gives two runs at once, with no sweep: two
+    processes start the same bare loop (the ``runs`` rows, one thread each)
+    at the same instant; ``2 x`` the one-process time over the slower of
+    the two. A sweep's 2-thread speed-up cannot exceed it; on a VM whose two
+    cores share a physical core or a busy host it drops well below 2, and
+    the speed-up and the LJ08 ratio with it.
 ``dask_ratio``
     In-process throughput at the automatic chunk size against a Dask
     ``LocalCluster(n_workers=2, threads_per_worker=1, processes=True)``'s
@@ -45,7 +59,11 @@ study's. The quantities:
     runs a ``memory_runs``-run metrics-only sweep (the scenario cut to 5 s;
     two design columns) (target < 500 MB for 100,000 runs).
 
-Times are the best of ``--repeat`` repetitions, interleaved. The machine's
+Times are the best of ``--repeat`` repetitions, interleaved: each
+repetition times the bare runs, the 1- and 2-thread sweeps, the two
+processes of ``machine_scaling`` and the LJ08 Monte Carlo in turn, so that
+a ratio's two sides are the best the machine gave each within the same
+minutes. The machine's
 load average (``os.getloadavg``) is recorded before and after: on a shared
 machine the ratios are what to look at, and the integrator re-measures on
 an idle one.
@@ -89,6 +107,8 @@ ROWS: list[tuple[str, str, str, str, tuple[str, float] | None]] = [
     ("lj08_wall_s", "LJ08 Monte Carlo, wall time", "s", "{:.1f}", None),
     ("lj08_ideal_s", "runs x bare run / cores", "s", "{:.1f}", None),
     ("lj08_ratio", "LJ08 wall / ideal", "x", "{:.2f}", ("<=", 1.1)),
+    ("python_part_pct", "a chunk's time outside its batch-kernel call", "%", "{:.1f}", None),
+    ("machine_scaling", "the machine: two bare single-thread processes at once", "x", "{:.2f}", None),
     ("dask_runs", "runs of the Dask measurement", "", "{:d}", None),
     ("inprocess_runs_per_s", "in-process, automatic chunk size", "runs/s", "{:.1f}", None),
     ("dask_runs_per_s", "Dask LocalCluster, 2 workers", "runs/s", "{:.1f}", None),
@@ -110,6 +130,86 @@ MEMORY_CHILD = textwrap.dedent(
     print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
     """
 )
+
+#: One of the two processes of ``machine_scaling``: builds the design's first
+#: ``n`` runs, waits for the common start time, times the bare loop.
+SCALING_CHILD = textwrap.dedent(
+    """
+    import sys, time
+    from auvpath import _core, load_scenario, sweep
+    n, start = int(sys.argv[1]), float(sys.argv[2])
+    study = sweep.load_study(%r)
+    base = load_scenario(%r)
+    design = sweep.sample(study.space, n, method="sobol", seed=study.seed)
+    built = [load_scenario(base, **row).build() for row in design.to_dict("records")]
+    s = base["simulation"]
+    while time.time() < start:
+        time.sleep(0.001)
+    t = time.perf_counter()
+    for b in built:
+        _core.simulate_2d(b.plant, b.controller, b.initial, s["dt"], s["duration"], s["substeps"])
+    print(time.perf_counter() - t)
+    """
+)
+
+
+def python_part(base: Any, design: Any, metrics: list[str]) -> float:
+    """One automatic-size chunk of ``design`` through the worker function on
+    one thread: the share (%) of its time outside the batch-kernel call."""
+    import copy
+
+    from auvpath.study import sweep as impl
+
+    size = impl.auto_chunk_size(base, len(design), 1, recording=False)
+    rows = design.iloc[:size]
+    task = impl._Task(
+        scenario=base.to_dict(),
+        run_ids=list(range(size)),
+        design=rows,
+        seed=0,
+        metrics=metrics,
+        record=None,
+        threads=1,
+        on_error="record",
+        fast=impl._fast_rows(base, rows),
+    )
+    kernel = impl._batch
+    spent = [0.0]
+
+    def timed(*a: Any, **k: Any) -> Any:
+        t = time.perf_counter()
+        try:
+            return kernel(*a, **k)
+        finally:
+            spent[0] += time.perf_counter() - t
+
+    impl._batch = timed
+    try:
+        t = time.perf_counter()
+        impl._run_chunk(copy.deepcopy(task))
+        total = time.perf_counter() - t
+    finally:
+        impl._batch = kernel
+    return 100.0 * (total - spent[0]) / total
+
+
+def two_processes(n: int) -> float:
+    """The slower of two processes' bare loops over ``n`` runs, started together (s)."""
+    child = SCALING_CHILD % (STUDY, SCENARIO)
+    start = time.time() + 6.0  # both import and build before it
+    procs = [
+        subprocess.Popen([sys.executable, "-c", child, str(n), repr(start)], stdout=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
+    times = []
+    for p in procs:
+        text, _ = p.communicate()
+        if p.returncode != 0:
+            raise SystemExit(f"machine_scaling: a child process failed ({p.returncode})")
+        times.append(float(text.strip().splitlines()[-1]))
+    if time.time() < start:
+        raise SystemExit("machine_scaling: the children finished before their start time")
+    return max(times)
 
 
 def show(fmt: str, value: float) -> str:
@@ -159,11 +259,16 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
     def swept(threads: int | None, **kw: Any) -> Any:
         return lambda: sweep.run(base, design, metrics=metrics, threads=threads, progress=False, **kw)
 
-    t_bare, t1, t2 = (float("inf"),) * 3
+    big = sweep.sample(study.space, args.lj08, method="sobol", seed=study.seed)
+    t_bare, t1, t2, t_pair, t_big, py_part = (float("inf"),) * 6
     for _ in range(args.repeat):  # interleaved: the load changes slowly
         t_bare = min(t_bare, best(bare, 1, "bare"))
         t1 = min(t1, best(swept(1), 1, "sweep"))
         t2 = min(t2, best(swept(2), 1))
+        t_pair = min(t_pair, two_processes(n))
+        py_part = min(py_part, python_part(base, big, metrics))
+        t_big = min(t_big, best(lambda: sweep.run(base, big, metrics=metrics, progress=False), 1))
+        log(f"repetition: bare {t_bare / n * 1e3:.2f} ms/run, LJ08 {t_big:.1f} s (best so far)")
     one = t_bare / n
     out.update(
         bare_run_ms=one * 1e3,
@@ -176,11 +281,13 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
     )
     log(f"bare {one * 1e3:.2f} ms/run; 1 thread {n / t1:.1f} runs/s; 2 threads {n / t2:.1f} runs/s")
 
-    big = sweep.sample(study.space, args.lj08, method="sobol", seed=study.seed)
-    t = best(lambda: sweep.run(base, big, metrics=metrics, progress=False), 1)
+    t = t_big
     ideal = args.lj08 * one / cores
     out.update(lj08_runs=args.lj08, lj08_wall_s=t, lj08_ideal_s=ideal, lj08_ratio=t / ideal)
-    log(f"LJ08 {args.lj08} runs: {t:.1f} s, ideal {ideal:.1f} s")
+    out.update(python_part_pct=py_part, machine_scaling=2.0 * t_bare / t_pair)
+    log(
+        f"LJ08 {args.lj08} runs: {t:.1f} s, ideal {ideal:.1f} s; the machine's 2-process scaling {2 * t_bare / t_pair:.2f}"
+    )
 
     from distributed import Client, LocalCluster
 
@@ -201,9 +308,7 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
     log(f"Dask {dn / t_dask:.1f} runs/s, in-process {dn / t_in:.1f} runs/s")
 
     child = MEMORY_CHILD % (SCENARIO, metrics)
-    done = subprocess.run(
-        [sys.executable, "-c", child, str(args.memory)], check=True, capture_output=True, text=True
-    )
+    done = subprocess.run([sys.executable, "-c", child, str(args.memory)], check=True, capture_output=True, text=True)
     out.update(memory_runs=args.memory, peak_rss_mb=float(done.stdout.strip().splitlines()[-1]))
     log(f"{args.memory}-run metrics-only sweep: peak RSS {out['peak_rss_mb']:.0f} MB")
     out["load_after"] = os.getloadavg()[0]

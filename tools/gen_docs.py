@@ -274,10 +274,15 @@ def studies(dpi: int) -> None:
 
     cur = docs_run("z21_current_sweep")
     v = np.array([list(x) for x in cur.table["disturbance.velocity"]])
-    speed = np.round(np.hypot(v[:, 0], v[:, 1]), 6)
-    direction = np.round(np.degrees(np.arctan2(v[:, 1], v[:, 0])) % 360.0, 3)
+    # The spec lists the vectors to 6 decimals, so |V| is 0.2 only to about
+    # 1e-6 (0.141421 sqrt 2 = 0.199999): the grid's speeds to the mm/s and
+    # directions to 0.1 deg, else one speed splits into two half-empty rows.
+    speed = np.round(np.hypot(v[:, 0], v[:, 1]), 3)
+    direction = np.round(np.degrees(np.arctan2(v[:, 1], v[:, 0])) % 360.0, 1)
     frame = cur.table.assign(speed=speed, direction=direction)
-    grid = frame.pivot_table(index="speed", columns="direction", values="rms_cross_track_last_40")
+    grid = frame.pivot_table(index="speed", columns="direction", values="rms_cross_track_last_40", dropna=False)
+    if grid.shape != (3, 8) or grid.isna().to_numpy().any():
+        raise SystemExit(f"z21_current_sweep: the speed x direction grid is {grid.shape} with gaps, not 3 x 8 full")
     fig, ax = plt.subplots(figsize=(6, 3.2))
     mesh = ax.pcolormesh(grid.columns.to_numpy(float), grid.index.to_numpy(float), grid.to_numpy(), shading="nearest")
     fig.colorbar(mesh, ax=ax, label="rms cross-track, last 40 s (m)")

@@ -98,7 +98,7 @@ def test_3d_claims_are_the_runs(output3):
     for row in (fuzzy1, ground1, fuzzy2, alos1):
         assert abs(row["steady_ze"]) < 0.02
     assert abs(alos1["beta_hat"] / alos1["crab_beta"] - 1.0) < 1e-3
-    # "5.6 to 28 times ALOS's total variation of each command (water velocity)".
+    # "5.6 to 29 times ALOS's total variation of each command (water velocity)".
     ratios = [
         fuzzy[f"tv_{c}"] / alos[f"tv_{c}"]
         for fuzzy, alos in ((fuzzy1, alos1), (fuzzy2, alos2))
@@ -107,9 +107,13 @@ def test_3d_claims_are_the_runs(output3):
     assert f"{min(ratios):.2g} to {max(ratios):.2g} times ALOS's total variation" in page
     # The water-mode target runs at the speed through the water: the helix run never settles.
     assert fuzzy2["settling_time"] is None and ground1["settling_time"] is not None
-    # The helix: "RMS cross-track error of 0.75 m (mean y_e 0.16 m)", one turn of the path in ≈ 126 s.
-    assert round(alos2["rms_cross_track"], 2) == 0.75 and round(alos2["steady_ye"], 2) == 0.16
-    assert "an RMS cross-track error of 0.75 m remains (mean y_e 0.16 m)" in " ".join(TEXT.split())
+    # The helix: "RMS cross-track error of 0.70 m (mean y_e −0.05 m)", one turn of the path in ≈ 126 s.
+    assert round(alos2["rms_cross_track"], 2) == 0.70 and round(alos2["steady_ye"], 2) == -0.05
+    assert "an RMS cross-track error of 0.70 m remains (mean y_e −0.05 m)" in " ".join(TEXT.split())
+    # Every 3-D surge loop regulates the speed through the water: the final |u_r − u_d| is the
+    # loop's error (at most 1.0 cm/s), not the current's surge component.
+    for row in (fuzzy1, ground1, alos1, fuzzy2, alos2):
+        assert row["final_u_error"] <= 0.0101, row["run"]
     helix = load_scenario("z21_case2_current_alos")["path"]
     speed = math.hypot(helix["radius"] * helix["c"], helix["dz"])
     period = 2.0 * math.pi / (helix["c"] * 4.0 / speed)

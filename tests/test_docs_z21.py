@@ -71,7 +71,7 @@ def test_fsmc_comparison_prose_is_its_table():
     assert ratio("RMS cross-track, last 40 % [m]") == pytest.approx(1.0, abs=0.02)
     assert ratio("disturbance peak [m]") > 10.0
     assert float(fuzzy["recovery [s]"]) == 0.0 and round(float(fsmc["recovery [s]"]), 1) == 7.2
-    assert ratio("final abs(u − u_d) [m/s]") > 1.0
+    assert ratio("final abs(u_r − u_d) [m/s]") > 1.0
     assert ratio("TV τ_r [N·m]") > 100.0
     fuzzy_page = " ".join(SECTION.split())
     for phrase in ("the same steady cross-track", "more than 10× larger", "a 7.2 s recovery", "more than 100× larger"):

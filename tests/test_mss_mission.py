@@ -132,15 +132,15 @@ def test_alos_estimates_reach_the_crab_angles_and_without_adaptation_an_offset_r
     assert abs(alpha_hat - alpha) < 3e-3 and alpha_hat - alpha_c > 1e-3
     assert abs(beta_c) > 0.1 and abs(alpha_c) > 0.03
     # The values docs/mss-mission.md prints.
-    assert (round(beta_hat, 3), round(beta_c, 3)) == (-0.144, -0.144)
-    assert (round(alpha_hat, 3), round(alpha, 3), round(alpha_c, 3)) == (0.055, 0.056, 0.052)
+    assert (round(beta_hat, 3), round(beta_c, 3)) == (-0.138, -0.138)
+    assert (round(alpha_hat, 3), round(alpha, 3), round(alpha_c, 3)) == (0.053, 0.054, 0.050)
     # gamma -> 0: the estimates stay at 0 and the last leg keeps Delta_h tan(beta_c).
     frozen = _run(name, **_FROZEN)
     m = _last_leg(frozen)
     ye = float(frozen.ye[m].mean())
     want = 20.0 * np.tan(beta_c)
     print(f"gamma -> 0: last-leg mean y_e {ye:.4f} m, Delta_h tan(beta_c) = {want:.4f} m")
-    assert abs(ye / want - 1.0) < 0.01 and round(ye, 2) == -2.89
+    assert abs(ye / want - 1.0) < 0.01 and round(ye, 2) == -2.79
 
 
 def test_fuzzy_follows_the_spline_through_the_waypoints():
@@ -153,6 +153,11 @@ def test_fuzzy_follows_the_spline_through_the_waypoints():
     rms = float(np.sqrt(np.mean(r.ye[late] ** 2 + r.ze[late] ** 2)))
     print(f"fuzzy RMS cross-track from 100 s: {rms:.4f} m")
     assert rms < 0.06
+    # docs/mss-mission.md: with the water velocity in its kinematic layer the target runs at
+    # the speed through the water, and the waypoints are passed 0.7 to 1.2 m off.
+    water, _ = _closest(_run("remus100_mss_fuzzy", **{"controller.velocity": "water"}), wp)
+    print("fuzzy, water velocity: closest approach per waypoint [m]:", np.round(water, 3))
+    assert (round(float(water[1:].min()), 1), round(float(water[1:].max()), 1)) == (0.7, 1.2)
 
 
 def test_the_spline_through_the_waypoints_departs_from_the_legs_by_up_to_33_m():

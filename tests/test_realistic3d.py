@@ -209,17 +209,17 @@ def test_gaps_reinitialise_the_3d_target_at_the_foot_of_the_normal():
 def test_a_short_gap_limit_costs_the_3d_alos_its_integrators():
     # docs/realistic.md: 50 % dropouts, gap_limit 0.12 s on the helix in a
     # current: 142 recoveries in 60 s, each restarting the autopilots'
-    # integrals; largest |ye| over the last 20 s 2.0 m against 0.74 m.
+    # integrals; largest |ye| over the last 20 s 1.3 m against 0.90 m.
     over = {**ON_HELIX, "simulation.duration": 60.0, "sensors.dropout": 0.5, "faults.timeout": 10.0}
     r = auvpath.simulate("z21_case2_current_alos", **over, **{"faults.gap_limit": 0.12})
     n = auvpath.simulate("z21_case2_current_alos", **over, **{"faults.gap_limit": 1e9})
     assert r.ok and n.ok
     assert r.info["faults"]["recovered"] == 142 and n.info["faults"]["recovered"] == 0
     late = r.t >= 40.0
-    assert f"{np.abs(r.ye[late]).max():.1f}" == "2.0"
-    assert f"{np.abs(n.ye[late]).max():.2f}" == "0.74"
+    assert f"{np.abs(r.ye[late]).max():.1f}" == "1.3"
+    assert f"{np.abs(n.ye[late]).max():.2f}" == "0.90"
     page = " ".join(PAGE.split())
-    for text in ("(142 recoveries in 60 s)", "0.74 m (never recovering) to 2.0 m"):
+    for text in ("(142 recoveries in 60 s)", "0.90 m (never recovering) to 1.3 m"):
         assert text in page, text
 
 

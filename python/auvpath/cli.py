@@ -198,7 +198,7 @@ def _summary3(result: Any, m: dict[str, Any], threshold: float) -> str:
         ("settling time", f"{_fmt(m['settling_time'], 's')} (cross-track and |x_e| < {threshold:g} m)"),
         ("final x_e/y_e/z_e", ", ".join(_fmt(m[k], "m", ".3e") for k in ("final_xe", "final_ye", "final_ze"))),
         ("rms cross-track", f"{_fmt(m['rms_cross_track_last_40'], 'm', '.3e')} (last 40 %)"),
-        ("final |u - u_d|", _fmt(m["final_u_error"], "m/s", ".3e")),
+        ("final |u_r - u_d|", _fmt(m["final_u_error"], "m/s", ".3e")),
         ("max |theta|", _fmt(m["max_abs_theta"], "rad", ".3f")),
         ("disturbance", f"peak {_fmt(m['disturbance_peak'], 'm', '.3f')}, recovery {_fmt(m['recovery_time'], 's')}"),
         ("saturated", f"{saturation} (tau_u, tau_q, tau_r commanded beyond the limit)"),

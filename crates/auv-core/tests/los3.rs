@@ -218,6 +218,9 @@ struct Steady {
     beta: f64,
     alpha: f64,
     est: [f64; 2],
+    /// Mean u_r − u_d (the water-relative surge error) and u − u_d (over ground), m/s.
+    u_err_water: f64,
+    u_err_ground: f64,
 }
 
 fn case1_in_a_cross_current(cfg: Los3Config) -> Steady {
@@ -234,7 +237,7 @@ fn case1_in_a_cross_current(cfg: Los3Config) -> Steady {
     let mut c = Los3::new(DoPan::do_pan(), path, cfg, 10.0).unwrap();
     let sim = SimConfig::new(0.05, 300.0, 1).unwrap();
     let x0 = State3::from([10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0]);
-    let (mut n, mut s) = (0usize, [0.0f64; 5]);
+    let (mut n, mut s) = (0usize, [0.0f64; 7]);
     let mut est = [0.0; 2];
     let out = run(&plant, &mut c, &x0, &sim, |k| {
         if k.t >= 240.0 {
@@ -246,6 +249,9 @@ fn case1_in_a_cross_current(cfg: Los3Config) -> Steady {
             s[2] += ye * ye + ze * ze;
             s[3] += g.beta;
             s[4] += g.alpha;
+            let nu_r = plant.water_velocity(k.t, k.state).unwrap();
+            s[5] += nu_r[0] - cfg.u_d;
+            s[6] += k.state[5] - cfg.u_d;
             est = k.diagnostics.estimates;
         }
     });
@@ -258,6 +264,8 @@ fn case1_in_a_cross_current(cfg: Los3Config) -> Steady {
         beta: s[3] / n,
         alpha: s[4] / n,
         est,
+        u_err_water: s[5] / n,
+        u_err_ground: s[6] / n,
     }
 }
 
@@ -286,6 +294,24 @@ fn alos_3d_cross_current_number_and_negative_controls() {
         (ok.beta / (0.3f64 / 4.0).asin() - 1.0).abs() <= 0.01,
         "{}",
         ok.beta
+    );
+
+    // The surge autopilot regulates the speed through the water (SPEC §13:
+    // the kinetic layer on ν_r, where the plant's kinetics act): u_r → u_d,
+    // while the ground surge differs by the current's body-x component
+    // u_c = V⊥ sin ψ = −0.3 sin β ≈ −0.022 m/s (the vehicle heads ψ = −β,
+    // into the current).
+    eprintln!(
+        "  surge: mean u_r - u_d {:.2e} m/s, mean u - u_d {:.4} m/s (-0.3 sin beta = {:.4})",
+        ok.u_err_water,
+        ok.u_err_ground,
+        -0.3 * ok.beta.sin()
+    );
+    assert!(ok.u_err_water.abs() <= 1e-3, "{}", ok.u_err_water);
+    assert!(
+        (ok.u_err_ground / (-0.3 * ok.beta.sin()) - 1.0).abs() <= 0.05,
+        "{}",
+        ok.u_err_ground
     );
 
     // γ → 0: β̂_c stays ≈ 0 and the steady offset is Δ_h tan β (within 5 %).
@@ -330,4 +356,30 @@ fn alos_3d_cross_current_number_and_negative_controls() {
         bound.ye
     );
     assert!(bound.rms > 0.05 && (bound.est[0] / bound.beta - 1.0).abs() > 0.05);
+}
+
+/// Without a current the plant hands no water velocity and the controller
+/// steps on the state's own ν: `step_with_water_velocity(x, ν)` is `step(x)`,
+/// bit for bit; a non-finite ν_r is a typed status.
+#[test]
+fn water_velocity_step_is_the_plain_step_in_still_water() {
+    let plant = DoPanPlant::new(DoPan::do_pan(), Disturbance::None).unwrap();
+    let path: Path3 = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0])
+        .unwrap()
+        .into();
+    let mut x = State3::from([10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(plant.water_velocity(0.0, &x), None);
+    let (mut a, mut b) = (
+        los3(Los3Guidance::Alos, path.clone()),
+        los3(Los3Guidance::Alos, path.clone()),
+    );
+    for k in 0..400 {
+        let nu = [x[5], x[6], x[7]];
+        let one = a.step(&x, 0.05).unwrap();
+        assert_eq!(one, b.step_with_water_velocity(&x, &nu, 0.05).unwrap());
+        x = plant.step(k as f64 * 0.05, &x, &one.0, 0.05, 1);
+    }
+    let e =
+        los3(Los3Guidance::Ilos, path).step_with_water_velocity(&x, &[f64::NAN, 0.0, 0.0], 0.05);
+    assert_eq!(e.unwrap_err(), auv_core::RunError::NonFiniteState);
 }

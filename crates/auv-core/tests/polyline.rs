@@ -244,24 +244,22 @@ fn mission(cfg: Los3Config) -> Mission {
 }
 
 /// The crab angles a constant current V_c forces on the leg with unit
-/// tangent t when the surge speed over ground is u (the plant's ν is over
-/// ground, its ν_r = ν − ν_c; in steady straight flight ν_r = (u_r, 0, 0)):
-/// the heading ψ and pitch θ whose body axis d = (cos θ cos ψ, cos θ sin ψ,
-/// −sin θ) satisfies u_r d + V_c ∥ t and u = u_r + V_c·d (solved by fixed
-/// point on u_r), as β_c = ψ_p − ψ and α_c = θ − θ_p (Fossen's signs, those
-/// of ψ_d = ψ_p − β̂_c, θ_d = θ_p + α̂_c).
-fn crab_angles(t: Vector3<f64>, vc: Vector3<f64>, u: f64) -> (f64, f64) {
+/// tangent t when the surge speed through the water is u_r (the plant's ν is
+/// over ground, its ν_r = ν − ν_c; in steady straight flight ν_r = (u_r, 0,
+/// 0), and the surge autopilot holds u_r = u_d): the heading ψ and pitch θ
+/// whose body axis d = (cos θ cos ψ, cos θ sin ψ, −sin θ) satisfies
+/// u_r d + V_c ∥ t, i.e. d = (λ t − V_c)/u_r with |d| = 1,
+/// λ = t·V_c + √((t·V_c)² − |V_c|² + u_r²) — as β_c = ψ_p − ψ and
+/// α_c = θ − θ_p (Fossen's signs, those of ψ_d = ψ_p − β̂_c,
+/// θ_d = θ_p + α̂_c); and the surge over ground that goes with them,
+/// u = u_r + V_c·d.
+fn crab_angles(t: Vector3<f64>, vc: Vector3<f64>, ur: f64) -> (f64, f64, f64) {
     let tv = t.dot(&vc);
-    let mut ur = u;
-    let mut d = t;
-    for _ in 0..100 {
-        let lambda = tv + (tv * tv - vc.norm_squared() + ur * ur).sqrt();
-        d = (t * lambda - vc) / ur;
-        ur = u - vc.dot(&d);
-    }
+    let lambda = tv + (tv * tv - vc.norm_squared() + ur * ur).sqrt();
+    let d = (t * lambda - vc) / ur;
     let (psi, theta) = (d[1].atan2(d[0]), (-d[2]).asin());
     let (psi_p, theta_p) = (t[1].atan2(t[0]), (-t[2]).atan2(t[0].hypot(t[1])));
-    (wrap_angle(psi_p - psi), theta - theta_p)
+    (wrap_angle(psi_p - psi), theta - theta_p, ur + vc.dot(&d))
 }
 
 fn mss_config() -> Los3Config {
@@ -284,7 +282,8 @@ fn mss_config() -> Los3Config {
 /// below 0.15 m (leg 0, started at 1 m/s with zero estimates, below 4 m);
 /// β̂_c, α̂_c end at the crab angles the current forces on the last leg.
 /// Without adaptation (γ → 0) the last leg keeps the offset Δ_h tan β_c
-/// (within 1 %) and every leg stays more than 3 m off.
+/// (within 1 %) and every leg stays more than 2.5 m off (the last leg's
+/// Δ_h tan β_c is 2.79 m: the crab angles of a 2 m/s speed through the water).
 #[test]
 fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
     let m = mission(mss_config());
@@ -332,12 +331,15 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
         0.5 * 30f64.to_radians().sin(),
         0.1,
     );
-    let (beta_c, alpha_c) = crab_angles(t, vc, m.u);
+    let (beta_c, alpha_c, u_ground) = crab_angles(t, vc, mss_config().u_d);
     eprintln!(
-        "last leg, 1300-1400 s: beta_hat {:.5} vs beta_c {beta_c:.5} rad, alpha_hat {:.5} vs alpha_c {alpha_c:.5} rad (u = {:.4} m/s), mean y_e {:.2e} m",
+        "last leg, 1300-1400 s: beta_hat {:.5} vs beta_c {beta_c:.5} rad, alpha_hat {:.5} vs alpha_c {alpha_c:.5} rad (mean u over ground {:.4} m/s, predicted {u_ground:.4}), mean y_e {:.2e} m",
         m.est[0], m.est[1], m.u, m.ye
     );
     assert!((m.est[0] - beta_c).abs() < 1e-4 && (m.est[1] - alpha_c).abs() < 1e-4);
+    // The surge autopilot holds the speed through the water: the ground surge
+    // is the one its crab angles imply.
+    assert!((m.u - u_ground).abs() < 1e-3, "{} vs {u_ground}", m.u);
     assert!(
         beta_c.abs() > 0.1 && alpha_c.abs() > 0.03,
         "the current is felt"
@@ -345,7 +347,7 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
     // The values docs/mss-mission.md prints.
     assert_eq!(
         ((beta_c * 1e4).round(), (alpha_c * 1e4).round()),
-        (-1681.0, 607.0)
+        (-1384.0, 500.0)
     );
 
     let frozen = mission(Los3Config {
@@ -364,7 +366,7 @@ fn mss_mission_alos_reaches_every_waypoint_and_learns_the_crab_angles() {
         frozen.ye
     );
     assert!(
-        frozen.straight.iter().all(|(ye, _)| *ye > 3.0),
+        frozen.straight.iter().all(|(ye, _)| *ye > 2.5),
         "the 0.15 m bound must fail on every leg without adaptation: {:?}",
         frozen.straight
     );

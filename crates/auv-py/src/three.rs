@@ -1081,7 +1081,7 @@ controller_class! {
 
 // ---------------------------------------------------------------- whole run
 
-pub const COLUMNS_3D: [&str; 35] = [
+pub const COLUMNS_3D: [&str; 38] = [
     "t",
     "x",
     "y",
@@ -1117,13 +1117,16 @@ pub const COLUMNS_3D: [&str; 35] = [
     "tau_q_applied",
     "tau_r_applied",
     "vt",
+    "u_r",
+    "v_r",
+    "w_r",
 ];
 
 /// The three actuated channels (commanded columns; `<name>_applied` after saturation).
 pub const CHANNELS_3D: [&str; 3] = ["tau_u", "tau_q", "tau_r"];
 
 struct Record3 {
-    cols: [Vec<f64>; 35],
+    cols: [Vec<f64>; 38],
     /// Per-channel histories (N×3): D̂, ĝ, ξ̂ᵀS (fuzzy) or ρ̂ (FSMC).
     d_hat: Vec<f64>,
     g_hat: Vec<f64>,
@@ -1156,10 +1159,12 @@ impl Record3 {
     /// of the Lapierre kinematic layer it has not (psi_app, theta_app,
     /// alphadot, betadot, V) are NaN.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn push_los(
         &mut self,
         t: f64,
         x: &State,
+        nu_r: [f64; 3],
         cmd: &Forces3,
         applied: &Forces3,
         u_d: f64,
@@ -1203,13 +1208,24 @@ impl Record3 {
             applied.tau_q,
             applied.tau_r,
             g.vt,
+            nu_r[0],
+            nu_r[1],
+            nu_r[2],
         ];
         push_row(&mut self.cols, row);
         let extra = [g.psi_d, g.theta_d, d.estimates[0], d.estimates[1]];
         push_row(&mut self.los, extra);
     }
     #[inline]
-    fn push(&mut self, t: f64, x: &State, cmd: &Forces3, applied: &Forces3, d: &Diagnostics3) {
+    fn push(
+        &mut self,
+        t: f64,
+        x: &State,
+        nu_r: [f64; 3],
+        cmd: &Forces3,
+        applied: &Forces3,
+        d: &Diagnostics3,
+    ) {
         let k = &d.kin;
         let row = [
             t,
@@ -1247,9 +1263,19 @@ impl Record3 {
             applied.tau_q,
             applied.tau_r,
             k.vt,
+            nu_r[0],
+            nu_r[1],
+            nu_r[2],
         ];
         push_row(&mut self.cols, row);
     }
+}
+
+/// The velocity through the water of the recorded (true) state: ν_r of the
+/// plant in a current (SPEC §13), else the state's ν.
+#[inline]
+pub(crate) fn water(plant: &DoPanPlant, t: f64, x: &State) -> [f64; 3] {
+    plant.water_velocity(t, x).unwrap_or([x[5], x[6], x[7]])
 }
 
 fn run3<C, S>(
@@ -1267,7 +1293,14 @@ where
     let mut rec = Record3::new(n);
     let out = run(plant, ctrl, x0, cfg, |s| {
         let applied = plant.applied(s.command);
-        rec.push(s.t, s.state, s.command, &applied, s.diagnostics);
+        rec.push(
+            s.t,
+            s.state,
+            water(plant, s.t, s.state),
+            s.command,
+            &applied,
+            s.diagnostics,
+        );
         extra(&mut rec, s.controller);
     });
     (rec, out)
@@ -1332,7 +1365,15 @@ pub fn simulate_3d<'py>(
             let mut rec = Record3::los(n);
             let out = run(&p, &mut ctrl, &x0, &cfg, |s| {
                 let applied = p.applied(s.command);
-                rec.push_los(s.t, s.state, s.command, &applied, u_d, s.diagnostics);
+                rec.push_los(
+                    s.t,
+                    s.state,
+                    water(&p, s.t, s.state),
+                    s.command,
+                    &applied,
+                    u_d,
+                    s.diagnostics,
+                );
             });
             (rec, out)
         });

@@ -176,13 +176,19 @@ def plot_errors3d(result: Result, ax: _AxesArg = None, *, threshold: float = 0.5
 
 
 def plot_velocities3d(result: Result, ax: _AxesArg = None) -> Figure:
-    """Surge u with u_d; sway v and heave w; pitch rate q with q_d; yaw rate r
-    with r_d (four panels; given fewer Axes, the first ones)."""
+    """Surge u with u_d (and, in a current, the surge through the water u_r
+    that the surge loop regulates to u_d); sway v and heave w; pitch rate q
+    with q_d; yaw rate r with r_d (four panels; given fewer Axes, the first
+    ones)."""
     _require_3d(result, "plot_velocities3d")
     axes = _axes(ax, 4, height=2.3)
     t = result.t
+    surge: tuple[tuple[str, str, str], ...] = (("u", "u (surge, over ground)", "tab:blue"),)
+    water = result.arrays.get("u_r")
+    if water is not None and not np.array_equal(water, result.u):
+        surge += (("u_r", "u_r (through the water)", "tab:green"),)
     panels = (
-        ((("u", "u (surge)", "tab:blue"), ("u_d", "u_d", "k")), "u [m/s]"),
+        ((*surge, ("u_d", "u_d", "k")), "u [m/s]"),
         ((("v", "v (sway)", "tab:blue"), ("w", "w (heave)", "tab:orange")), "v, w [m/s]"),
         ((("q", "q (pitch rate)", "tab:blue"), ("q_d", "q_d (virtual input)", "k")), "q [rad/s]"),
         ((("r", "r (yaw rate)", "tab:blue"), ("r_d", "r_d (virtual input)", "k")), "r [rad/s]"),

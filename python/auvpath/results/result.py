@@ -115,7 +115,9 @@ class Result:
     t                   s       sample time
     x, y, z             m       position (NED: z is depth, positive down)
     theta, psi          rad     pitch, yaw
-    u, v, w             m/s     surge, sway, heave
+    u, v, w             m/s     surge, sway, heave (body axes, over ground)
+    u_r, v_r, w_r       m/s     the same through the water: nu - R_IB^T V_c in
+                                a current (SPEC section 13), u, v, w without one
     q, r                rad/s   pitch rate, yaw rate
     varpi               --      path parameter of the virtual target
     xe, ye, ze          m       errors in the path frame (along, cross, vertical)
@@ -497,7 +499,12 @@ class Result:
                 RMS of the cross-track error over the samples with
                 ``t >= t_0 + 0.6 (t_end - t_0)`` (the last 40 %).
             ``final_u_error`` (m/s)
-                ``|u - u_d|`` at the last sample.
+                ``|u_r - u_d|`` at the last sample: the surge loop's error. Every
+                3-D controller regulates the speed through the water (its kinetic
+                layer acts on nu_r, SPEC section 13), so in a current this is
+                ``u_r``, not the surge over ground ``u``; without a current they
+                are equal (``u`` for a file without ``u_r``, written by an
+                earlier version).
             ``max_abs_theta`` (rad)
                 Largest ``|theta|``.
             ``disturbance_peak`` (m), ``recovery_time`` (s)
@@ -580,7 +587,7 @@ class Result:
             "final_ze": last(a["ze"]),
             "final_cross_track": last(cross),
             "rms_cross_track_last_40": rms,
-            "final_u_error": float(abs(a["u"][-1] - a["u_d"][-1])) if n else None,
+            "final_u_error": float(abs(a.get("u_r", a["u"])[-1] - a["u_d"][-1])) if n else None,
             "max_abs_theta": peak_abs(a["theta"]),
             "disturbance_peak": peak,
             "recovery_time": recovery,

@@ -91,7 +91,7 @@ COLUMNS_3D: dict[str, tuple[str, str]] = {
     "status": ("status", ""),
     "settling_time": ("settling time [s]", ".2f"),
     "rms_cross_track": ("RMS cross-track, last 40 % [m]", ".3e"),
-    "final_u_error": ("final abs(u − u_d) [m/s]", ".3f"),
+    "final_u_error": ("final abs(u_r − u_d) [m/s]", ".3f"),
     "max_abs_theta": ("max abs(θ) [rad]", ".3f"),
     "disturbance_peak": ("disturbance peak [m]", ".3f"),
     "recovery_time": ("recovery [s]", ".2f"),

@@ -34,7 +34,7 @@ use super::fuzzy::{FuzzyBasis, NODES};
 use super::kinematic3::{
     guidance_velocity, Diagnostics3, Kinematic3, Kinematic3Config, Kinematic3Out, RateFilter,
 };
-use super::{Controller, VelocityRef};
+use super::{with_water_velocity, Controller, VelocityRef};
 use crate::error::{non_negative, positive, Error, RunError};
 use crate::math;
 use crate::model::{DoPan, Forces3};
@@ -223,16 +223,6 @@ impl<P: Path<3, T>, T: Real> FuzzySmc<P, T> {
             Diagnostics3 { kin: k, errors: e },
         ))
     }
-}
-
-/// The state `x` with the water-relative velocity `nu_r` in place of ν.
-#[inline]
-fn with_water_velocity<T: Real>(x: &SVector<T, 10>, nu_r: &[T; 3]) -> SVector<T, 10> {
-    let mut xr = *x;
-    xr[5] = nu_r[0];
-    xr[6] = nu_r[1];
-    xr[7] = nu_r[2];
-    xr
 }
 
 impl<P: Path<3, T>, T: Real> Controller<10, T> for FuzzySmc<P, T> {

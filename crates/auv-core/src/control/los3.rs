@@ -45,13 +45,24 @@
 //! 2-D. The bumpless start back-calculates ∫ψ̃, ∫θ̃ so that the first τ_r,
 //! τ_q are the applied ones.
 //!
+//! Velocity (SPEC §13). The 5-DOF plant's ν is over ground; in a current
+//! its kinetics act on ν_r = ν − R_IBᵀV_c. The autopilots are kinetic: the
+//! surge law regulates the speed through the water, u_r → u_d, and the
+//! nominal model's drift f_∇ is evaluated at ν_r, where the physics acts —
+//! both on the ν_r handed beside the state
+//! ([`Controller::observe_water_velocity`], or
+//! [`Los3::step_with_water_velocity`]), as the Z21 laws' kinetic layer. The
+//! guidance is geometric: d_e from the position, its exact rate ḋ_e (and
+//! v_t, ṡ) from the state's ground velocity. Without a current ν_r = ν and
+//! nothing changes.
+//!
 //! On a path of straight legs ([`Polyline3`](crate::path::Polyline3), MSS's
 //! waypoint missions) the target switches to the next leg when it passes
 //! the leg's end or, first, when the vehicle is within the switching radius
 //! of the next waypoint ([`Path::switch_leg`], at the start of a tick); the
 //! estimates and integrals are kept across a switch, as MSS keeps β̂_c, α̂_c.
 
-use super::{check_input, Controller};
+use super::{check_input, with_water_velocity, Controller};
 use crate::error::{finite, non_negative, positive, Error, RunError};
 use crate::guidance::three::{errors3, errors3_rate};
 use crate::guidance::{advance_target, project_target};
@@ -256,6 +267,8 @@ pub struct Los3<P, T: Real = f64> {
     integrals: [T; 2],
     filters: [T; 2],
     last: Option<[T; 2]>,
+    /// ν_r of the last [`Controller::observe_water_velocity`], for the next tick.
+    water: Option<[T; 3]>,
 }
 
 impl<P: Path<3, T>, T: Real> Los3<P, T> {
@@ -273,6 +286,7 @@ impl<P: Path<3, T>, T: Real> Los3<P, T> {
             integrals: [T::zero(); 2],
             filters: [T::zero(); 2],
             last: None,
+            water: None,
         })
     }
 
@@ -360,14 +374,20 @@ impl<P: Path<3, T>, T: Real> Los3<P, T> {
             rates,
         })
     }
-}
 
-impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
-    type Command = Forces3<T>;
-    type Diagnostics = Los3Diagnostics<T>;
-
-    fn step(&mut self, x: &State3<T>, dt: T) -> Result<(Forces3<T>, Los3Diagnostics<T>), RunError> {
+    /// One tick from the state `x` (ν over ground) and the water-relative
+    /// velocity `nu_r` = (u_r, v_r, w_r) (body axes, m/s): the guidance on
+    /// the state, the autopilots on ν_r (the module's Velocity section).
+    pub fn step_with_water_velocity(
+        &mut self,
+        x: &State3<T>,
+        nu_r: &[T; 3],
+        dt: T,
+    ) -> Result<(Forces3<T>, Los3Diagnostics<T>), RunError> {
         check_input(x, dt)?;
+        if !nu_r.iter().all(|v| v.is_finite()) {
+            return Err(RunError::NonFiniteState);
+        }
         // A path of straight legs (Polyline3) moves the target on to the next
         // leg inside MSS's switching radius; every smooth path leaves ϖ.
         // The estimates β̂_c, α̂_c and the integrals carry over (as in MSS).
@@ -379,7 +399,7 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         }
         let g = self.guidance(x, self.varpi, self.estimates)?;
         let c = self.cfg;
-        let (theta, psi, u, q, r) = (x[3], x[4], x[5], x[8], x[9]);
+        let (theta, psi, u, q, r) = (x[3], x[4], nu_r[0], x[8], x[9]);
         let r_d = math::cos(theta) * g.psi_d_dot;
         let q_d = g.theta_d_dot;
         // Filtered backward differences of (r_d, q_d).
@@ -393,7 +413,11 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         let psi_t = math::wrap_angle(psi - g.psi_d);
         let theta_t = math::wrap_angle(theta - g.theta_d);
         // The model's drift accelerations (zero input, no disturbance).
-        let f0 = self.model.kinetics(x, &Forces3::default(), &[T::zero(); 5]);
+        let f0 = self.model.kinetics(
+            &with_water_velocity(x, nu_r),
+            &Forces3::default(),
+            &[T::zero(); 5],
+        );
         let p = self.model.params();
         let cmd = Forces3 {
             tau_u: p.m11 * (-c.k_u * (u - c.u_d) - f0[0]),
@@ -443,6 +467,22 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         self.varpi = next_varpi;
         Ok((cmd, diag))
     }
+}
+
+impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
+    type Command = Forces3<T>;
+    type Diagnostics = Los3Diagnostics<T>;
+
+    /// [`Los3::step_with_water_velocity`] with the ν_r of the last
+    /// [`Controller::observe_water_velocity`], or the state's ν (no current).
+    fn step(&mut self, x: &State3<T>, dt: T) -> Result<(Forces3<T>, Los3Diagnostics<T>), RunError> {
+        let nu_r = self.water.take().unwrap_or([x[5], x[6], x[7]]);
+        self.step_with_water_velocity(x, &nu_r, dt)
+    }
+
+    fn observe_water_velocity(&mut self, nu_r: &[T; 3]) {
+        self.water = Some(*nu_r);
+    }
 
     fn reset(&mut self) {
         self.varpi = self.varpi0;
@@ -450,6 +490,7 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         self.integrals = [T::zero(); 2];
         self.filters = [T::zero(); 2];
         self.last = None;
+        self.water = None;
     }
 
     /// After a measurement gap: ϖ re-initialised at the foot of the normal
@@ -489,7 +530,13 @@ impl<P: Path<3, T>, T: Real> Controller<10, T> for Los3<P, T> {
         let q_d = g.theta_d_dot;
         let psi_t = math::wrap_angle(psi - g.psi_d);
         let theta_t = math::wrap_angle(theta - g.theta_d);
-        let f0 = self.model.kinetics(x, &Forces3::default(), &[T::zero(); 5]);
+        // The coming tick's ν_r (observed before it), as its step will use.
+        let nu_r = self.water.unwrap_or([x[5], x[6], x[7]]);
+        let f0 = self.model.kinetics(
+            &with_water_velocity(x, &nu_r),
+            &Forces3::default(),
+            &[T::zero(); 5],
+        );
         let p = self.model.params();
         let solve = |k_i: T, rest: T| {
             if k_i > T::zero() {

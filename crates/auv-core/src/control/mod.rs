@@ -294,6 +294,16 @@ pub(crate) fn check_input<T: Real, const N: usize>(
     Ok(())
 }
 
+/// The state `x` with the water-relative velocity `nu_r` in place of ν.
+#[inline]
+pub(crate) fn with_water_velocity<T: Real>(x: &SVector<T, 10>, nu_r: &[T; 3]) -> SVector<T, 10> {
+    let mut xr = *x;
+    xr[5] = nu_r[0];
+    xr[6] = nu_r[1];
+    xr[7] = nu_r[2];
+    xr
+}
+
 /// Validate an initial virtual-target parameter.
 pub(crate) fn check_mu0<T: Real>(mu0: T) -> Result<T, Error> {
     finite("mu0", mu0)

@@ -322,16 +322,20 @@ where
             };
             controller.observe_rates(&d10);
         }
+        // The velocity through the water: the allocation's, and the one a
+        // 3-D law's kinetic layer (and a "water" kinematic layer) acts on
+        // (SPEC §13), handed to it before the tick as in sim::run.
+        let nu_r = match plant {
+            SteeredPlant3::Reduced(r) => r.relative_velocity(&x10).1,
+            _ => vehicle.body().relative_velocity(&x, &current),
+        };
+        controller.observe_water_velocity(&[nu_r[0], nu_r[1], nu_r[2]]);
         let (demand, diagnostics) = match controller.step(&x10, cfg.dt) {
             Ok(out) => out,
             Err(error) => {
                 failure = Some(Failure { step: k, t, error });
                 break;
             }
-        };
-        let nu_r = match plant {
-            SteeredPlant3::Reduced(r) => r.relative_velocity(&x10).1,
-            _ => vehicle.body().relative_velocity(&x, &current),
         };
         let allocated = alloc.allocate3(&nu_r, &demand);
         controller.observe_applied(&demand, &allocated.achieved);

@@ -114,14 +114,15 @@ def test_velocity_choices_are_checked():
     rejects({"path": LINE, "controller": {"kind": "dynamic", "velocity": "bottom"}}, "controller.velocity")
 
 
-@pytest.mark.parametrize("velocity", ["water", "ground"])
-def test_3d_step_loop_in_a_current_hands_the_water_velocity(velocity):
+@pytest.mark.parametrize("scenario, velocity", [("z21_case1_current_fuzzy", "water"), ("z21_case1_current_fuzzy", "ground"), ("z21_case1_current_alos", None)])
+def test_3d_step_loop_in_a_current_hands_the_water_velocity(scenario, velocity):
     """A step loop in a current reproduces simulate() when it feeds the plant's
     water-relative velocity before each step (``observe_water_velocity``), as the
     core's loop does; without it the controller uses the state's ν (over ground)
     in both layers and the run differs (for either velocity: the kinetic layer
-    is water-relative in both)."""
-    sc = load_scenario("z21_case1_current_fuzzy", **{"simulation.duration": 20.0, "controller.velocity": velocity})
+    is water-relative in both; the 3-D LOS autopilots too)."""
+    over = {} if velocity is None else {"controller.velocity": velocity}
+    sc = load_scenario(scenario, **{"simulation.duration": 20.0, **over})
     result = simulate(sc)
     dt = sc["simulation.dt"]
 
@@ -140,8 +141,18 @@ def test_3d_step_loop_in_a_current_hands_the_water_velocity(velocity):
 
     np.testing.assert_array_equal(loop(True), result.y)
     assert np.max(np.abs(loop(False) - result.y)) > 1e-3
+    # The record's velocity through the water is the plant's, sample by sample.
+    built = sc.build()
+    for k in range(0, len(result), 97):
+        state = [float(result.arrays[n][k]) for n in ("x", "y", "z", "theta", "psi", "u", "v", "w", "q", "r")]
+        want = built.plant.water_velocity(state, float(result.t[k]))
+        assert (result.u_r[k], result.v_r[k], result.w_r[k]) == want
+    assert np.max(np.abs(result.u_r - result.u)) > 1e-3
     still = load_scenario("z21_case1_a_practical").build()
     assert still.plant.water_velocity(list(still.initial)) is None
+    calm = simulate("z21_case1_a_practical", **{"simulation.duration": 5.0})
+    for a, b in (("u_r", "u"), ("v_r", "v"), ("w_r", "w")):
+        assert calm.arrays[a].tobytes() == calm.arrays[b].tobytes()  # without a current ν_r = ν
 
 
 def test_3d_velocity_is_a_controller_key():

@@ -883,6 +883,10 @@ class Los3Controller:
     @property
     def guidance(self) -> str:
         """The guidance law: "alos" or "ilos"."""
+    def observe_water_velocity(self, nu_r: Sequence[float]) -> None:
+        """Feed the water-relative velocity (u_r, v_r, w_r) that goes with the
+        next step's state (``plant.water_velocity(state, t)`` in a current):
+        the autopilots act on it (without it a step uses the state's velocity)."""
     def reset(self) -> None:
         """Back to the initial state."""
 

@@ -1076,6 +1076,13 @@ controller_class! {
             Los3Guidance::Ilos => "ilos",
         }
     }
+
+    /// Feed the water-relative velocity (u_r, v_r, w_r) that goes with the
+    /// next step's state (`plant.water_velocity(state, t)` in a current): the
+    /// autopilots act on it.
+    fn observe_water_velocity(&mut self, nu_r: [f64; 3]) {
+        self.inner.observe_water_velocity(&nu_r);
+    }
     }
 }
 

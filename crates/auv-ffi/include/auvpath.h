@@ -1380,6 +1380,21 @@ uint32_t auv_fuzzy_f64_observe_rates(AuvFuzzyF64 *c, const double *xdot);
 // As [`auv_fuzzy_f64_observe_rates`].
 uint32_t auv_fuzzy_f32_observe_rates(AuvFuzzyF32 *c, const float *xdot);
 
+// The velocity through the water (3 doubles: u_r, v_r, w_r in body axes,
+// m/s) for the coming tick, in a current: the next tick that runs the law
+// uses it and forgets it; a non-finite one is refused
+// (`AUV_E_NON_FINITE_STATE`, nothing kept).
+//
+// # Safety
+// `c` initialised; `nu_r` NULL or 3 readable doubles.
+uint32_t auv_fuzzy_f64_observe_water_velocity(AuvFuzzyF64 *c, const double *nu_r);
+
+// [`auv_fuzzy_f64_observe_water_velocity`] in `f32`.
+//
+// # Safety
+// As [`auv_fuzzy_f64_observe_water_velocity`].
+uint32_t auv_fuzzy_f32_observe_water_velocity(AuvFuzzyF32 *c, const float *nu_r);
+
 // One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no
 // measurement arrived) after the actual `dt` seconds, under the fault
 // policy: writes the command to `cmd` and, if `diag` is not NULL, the
@@ -1757,6 +1772,23 @@ uint32_t auv_do_pan_f32_step(const AuvDoPanF32 *p,
                              float dt,
                              uint32_t substeps,
                              AuvForces3F32 *applied);
+
+// The velocity through the water (u_r, v_r, w_r) of the plant at time `t`
+// and state `x` (10 doubles) into `nu_r` (3 doubles): the value to hand a
+// controller's `observe_water_velocity` in simulation.
+//
+// # Safety
+// `p` initialised; `x` NULL or 10 readable doubles; `nu_r` NULL or 3 writable doubles.
+uint32_t auv_do_pan_f64_water_velocity(const AuvDoPanF64 *p,
+                                       double t,
+                                       const double *x,
+                                       double *nu_r);
+
+// [`auv_do_pan_f64_water_velocity`] in `f32`.
+//
+// # Safety
+// As [`auv_do_pan_f64_water_velocity`].
+uint32_t auv_do_pan_f32_water_velocity(const AuvDoPanF32 *p, float t, const float *x, float *nu_r);
 
 // The parameter the last rejected plant configuration named ("" if none).
 //

@@ -1,11 +1,19 @@
 //! The 3-D adaptive fuzzy controller with saturation, Z21 (SPEC §8–9), on
 //! its kinematic (guidance) layer.
+//!
+//! Currents (SPEC §13): the 5-DOF state's velocity is over ground. A vehicle
+//! that also measures its velocity through the water (a DVL in water-track)
+//! hands it with `auv_fuzzy_*_observe_water_velocity` before the tick: the
+//! kinetic layer acts on it (u_e = u_r − u_d), and so does the kinematic
+//! layer (the core's default water-velocity mode). Without it a tick uses
+//! the state's velocity in both layers. In simulation
+//! `auv_do_pan_*_water_velocity` gives the plant's.
 
 use crate::config::{AuvForces3, AuvForces3F32, AuvForces3F64, AuvPath3, Path3Ffi};
 use crate::fault;
 use crate::object::{self, Object};
 use crate::state::{self, part, Rejected, Slot};
-use crate::{Prec, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
+use crate::{Prec, AUV_E_NON_FINITE_STATE, AUV_E_NOT_CONFIGURED, AUV_E_NULL, AUV_OK};
 use auv_core::control::{
     supervisor, AdaptiveFuzzy, Controller, Diagnostics3, FlowRates, FuzzyConfig, FuzzyLaw,
     Kinematic3Config, Supervisor,
@@ -383,6 +391,38 @@ pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32
     AUV_OK
 }
 
+/// The velocity through the water ν_r = (u_r, v_r, w_r) (body axes, m/s: a
+/// DVL in water-track) that goes with the coming tick's measurement, when the
+/// measured state's velocity is over ground (SPEC §13; the core's
+/// `Controller::observe_water_velocity`). The next tick that runs the law
+/// uses it (its kinetic layer always; its kinematic layer with the
+/// water-velocity mode, the default) and forgets it; without one a tick uses
+/// the state's velocity. A non-finite ν_r is refused
+/// (`AUV_E_NON_FINITE_STATE`) and nothing is kept.
+///
+/// # Safety
+/// `c` initialised; `nu_r` NULL or 3 readable values.
+pub(crate) unsafe fn observe_water_velocity<T: Prec, W>(c: *mut W, nu_r: *const T) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let nu_r = match unsafe { state::read_array::<T, 3>(nu_r) } {
+        Ok(v) => v,
+        Err(e) => return e,
+    };
+    let Some(slot) = s.value.as_mut() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    if !nu_r.iter().all(|v| v.is_finite()) {
+        return AUV_E_NON_FINITE_STATE;
+    }
+    slot.ctrl.inner_mut().observe_water_velocity(&nu_r);
+    AUV_OK
+}
+
 impl<T: Prec> Object<10> for FuzzySlot<T> {
     type T = T;
     type Ctrl = AdaptiveFuzzy<Path3Ffi<T>, T>;
@@ -519,6 +559,35 @@ pub unsafe extern "C" fn auv_fuzzy_f64_observe_rates(c: *mut AuvFuzzyF64, xdot: 
 pub unsafe extern "C" fn auv_fuzzy_f32_observe_rates(c: *mut AuvFuzzyF32, xdot: *const f32) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
     unsafe { observe_rates::<f32, _>(c, xdot) }
+}
+
+/// The velocity through the water (3 doubles: u_r, v_r, w_r in body axes,
+/// m/s) for the coming tick, in a current: the next tick that runs the law
+/// uses it and forgets it; a non-finite one is refused
+/// (`AUV_E_NON_FINITE_STATE`, nothing kept).
+///
+/// # Safety
+/// `c` initialised; `nu_r` NULL or 3 readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f64_observe_water_velocity(
+    c: *mut AuvFuzzyF64,
+    nu_r: *const f64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_water_velocity::<f64, _>(c, nu_r) }
+}
+
+/// [`auv_fuzzy_f64_observe_water_velocity`] in `f32`.
+///
+/// # Safety
+/// As [`auv_fuzzy_f64_observe_water_velocity`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_fuzzy_f32_observe_water_velocity(
+    c: *mut AuvFuzzyF32,
+    nu_r: *const f32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { observe_water_velocity::<f32, _>(c, nu_r) }
 }
 
 /// One control tick from the measured state `x` = [x, y, z, θ, ψ, u, v, w, q, r] (NULL: no

@@ -280,6 +280,43 @@ pub(crate) unsafe fn do_pan_configure<T: Prec, W>(p: *mut W, cfg: *const AuvDoPa
     }
 }
 
+/// The velocity through the water at time `t` and state `x` (10 values):
+/// ν_r = ν − R_IBᵀV_c in body axes under `AUV_DISTURBANCE_CURRENT`, the
+/// state's (u, v, w) otherwise; written to `nu_r` (3 values).
+///
+/// # Safety
+/// `p` NULL or initialised; `x` NULL or 10 readable values; `nu_r` NULL or 3 writable values.
+pub(crate) unsafe fn do_pan_water_velocity<T: Prec, W>(
+    p: *const W,
+    t: T,
+    x: *const T,
+    nu_r: *mut T,
+) -> u32 {
+    // SAFETY: the caller's contract.
+    let s = match unsafe { state::get::<DoPanSlot<T>, _>(p) } {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    // SAFETY: the caller's contract.
+    let x = match unsafe { state::read_array::<T, 10>(x) } {
+        Ok(x) => SVector::<T, 10>::from(x),
+        Err(e) => return e,
+    };
+    if nu_r.is_null() {
+        return AUV_E_NULL;
+    }
+    let Some(DoPanSlot(plant)) = s.value.as_ref() else {
+        return AUV_E_NOT_CONFIGURED;
+    };
+    if !(t.is_finite() && x.iter().all(|v| v.is_finite())) {
+        return AUV_E_NON_FINITE_STATE;
+    }
+    let out = plant.water_velocity(t, &x).unwrap_or([x[5], x[6], x[7]]);
+    // SAFETY: nu_r non-NULL (checked) and, by the caller's contract, writable.
+    unsafe { state::write_array::<T, 3>(nu_r, out) };
+    AUV_OK
+}
+
 /// Integrate `x` = [x, y, z, θ, ψ, u, v, w, q, r] in place from time `t`
 /// over `dt` with the commanded `cmd` held (saturated by the plant;
 /// `substeps` RK4 steps); the applied forces go to `applied` if not NULL.
@@ -577,6 +614,38 @@ pub unsafe extern "C" fn auv_do_pan_f32_step(
 ) -> u32 {
     // SAFETY: the caller's contract, which is the internal function's.
     unsafe { do_pan_step::<f32, _>(p, t, x, cmd, dt, substeps, applied) }
+}
+
+/// The velocity through the water (u_r, v_r, w_r) of the plant at time `t`
+/// and state `x` (10 doubles) into `nu_r` (3 doubles): the value to hand a
+/// controller's `observe_water_velocity` in simulation.
+///
+/// # Safety
+/// `p` initialised; `x` NULL or 10 readable doubles; `nu_r` NULL or 3 writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f64_water_velocity(
+    p: *const AuvDoPanF64,
+    t: f64,
+    x: *const f64,
+    nu_r: *mut f64,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { do_pan_water_velocity::<f64, _>(p, t, x, nu_r) }
+}
+
+/// [`auv_do_pan_f64_water_velocity`] in `f32`.
+///
+/// # Safety
+/// As [`auv_do_pan_f64_water_velocity`].
+#[no_mangle]
+pub unsafe extern "C" fn auv_do_pan_f32_water_velocity(
+    p: *const AuvDoPanF32,
+    t: f32,
+    x: *const f32,
+    nu_r: *mut f32,
+) -> u32 {
+    // SAFETY: the caller's contract, which is the internal function's.
+    unsafe { do_pan_water_velocity::<f32, _>(p, t, x, nu_r) }
 }
 
 /// The parameter the last rejected plant configuration named ("" if none).

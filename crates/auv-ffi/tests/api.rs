@@ -321,6 +321,93 @@ fn fuzzy_and_do_pan_steps_are_the_core_steps() {
     }
 }
 
+/// In a current (0.3 m/s across the Z21 Case 1 line) the C fuzzy controller
+/// fed the plant's velocity through the water before each step
+/// (`auv_do_pan_f64_water_velocity`, then `auv_fuzzy_f64_observe_water_velocity`)
+/// gives the core's `sim::run` commands bit for bit; without it the commands
+/// differ (the state's ground velocity in both layers). A non-finite ν_r is
+/// refused and not kept; NULL is `AUV_E_NULL`.
+#[test]
+fn fuzzy_in_a_current_takes_the_water_velocity() {
+    let mut cfg = MaybeUninit::uninit();
+    let mut pcfg = MaybeUninit::uninit();
+    let new = || {
+        Box::new(AuvFuzzyF64 {
+            opaque: [0; AUV_FUZZY_F64_WORDS],
+        })
+    };
+    let (mut fed, mut blind) = (new(), new());
+    let mut p = Box::new(AuvDoPanF64 {
+        opaque: [0; AUV_DO_PAN_F64_WORDS],
+    });
+    let current = [0.0, 0.3, 0.0];
+    let plant =
+        DoPanPlant::new(DoPan::do_pan(), Disturbance::Current { velocity: current }).unwrap();
+    let line = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0]).unwrap();
+    let mut core = AdaptiveFuzzy::new(line, FuzzyConfig::PRACTICAL, 10.0).unwrap();
+    // SAFETY: valid storage and pointers.
+    unsafe {
+        assert_eq!(auv_fuzzy_f64_default_config(cfg.as_mut_ptr()), AUV_OK);
+        let mut cfg = cfg.assume_init();
+        cfg.varpi0 = 10.0;
+        for c in [&mut fed, &mut blind] {
+            assert_eq!(auv_fuzzy_f64_init(&mut **c), AUV_OK);
+            assert_eq!(auv_fuzzy_f64_configure(&mut **c, &cfg), AUV_OK);
+        }
+        assert_eq!(auv_do_pan_f64_default_config(pcfg.as_mut_ptr()), AUV_OK);
+        let mut pcfg = pcfg.assume_init();
+        pcfg.disturbance = AUV_DISTURBANCE_CURRENT;
+        pcfg.current = current;
+        assert_eq!(auv_do_pan_f64_init(&mut *p), AUV_OK);
+        assert_eq!(auv_do_pan_f64_configure(&mut *p, &pcfg), AUV_OK);
+        let bad = [f64::NAN, 0.0, 0.0];
+        assert_eq!(
+            auv_fuzzy_f64_observe_water_velocity(&mut *fed, bad.as_ptr()),
+            AUV_E_NON_FINITE_STATE
+        );
+        assert_eq!(
+            auv_fuzzy_f64_observe_water_velocity(&mut *fed, std::ptr::null()),
+            AUV_E_NULL
+        );
+        let mut x = X0_3;
+        let mut xc = SVector::<f64, 10>::from(X0_3);
+        let mut apart = 0.0f64;
+        for k in 0..400 {
+            let t = k as f64 * 0.05;
+            let mut nu_r = [0.0; 3];
+            assert_eq!(
+                auv_do_pan_f64_water_velocity(&*p, t, x.as_ptr(), nu_r.as_mut_ptr()),
+                AUV_OK
+            );
+            assert_eq!(Some(nu_r), plant.water_velocity(t, &xc));
+            assert_eq!(
+                auv_fuzzy_f64_observe_water_velocity(&mut *fed, nu_r.as_ptr()),
+                AUV_OK
+            );
+            let (mut cmd, mut other) = (AuvForces3F64::default(), AuvForces3F64::default());
+            let null = std::ptr::null_mut();
+            assert_eq!(
+                auv_fuzzy_f64_step(&mut *fed, x.as_ptr(), 0.05, &mut cmd, null),
+                AUV_OK
+            );
+            assert_eq!(
+                auv_fuzzy_f64_step(&mut *blind, x.as_ptr(), 0.05, &mut other, null),
+                AUV_OK
+            );
+            core.observe_water_velocity(&nu_r);
+            let (want, _) = core.step(&xc, 0.05).unwrap();
+            assert_eq!(Forces3::from(cmd), want, "tick {k}");
+            apart = apart.max((other.tau_r - cmd.tau_r).abs());
+            let st =
+                auv_do_pan_f64_step(&*p, t, x.as_mut_ptr(), &cmd, 0.05, 1, std::ptr::null_mut());
+            assert_eq!(st, AUV_OK);
+            xc = plant.step(t, &xc, &want, 0.05, 1);
+            assert_eq!(SVector::<f64, 10>::from(x), xc);
+        }
+        assert!(apart > 1.0, "without ν_r the yaw moment differs: {apart}");
+    }
+}
+
 /// After a measurement gap beyond `gap_limit` (the default 0.5 s) the C
 /// fuzzy controller recovers: the recovered tick's target is the foot of the
 /// normal from the vehicle on the Z21 Case 1 line (ϖ = x, the arc length

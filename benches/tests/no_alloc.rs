@@ -241,7 +241,13 @@ fn a_million_realistic_ticks_do_not_allocate() {
     let ctrl = Backstepping::new(plant, path, Gains2::LS07, 0.0).unwrap();
     let mut sup = Supervisor::new(ctrl, FaultPolicy::<Forces2>::default());
     let noise = [0.1, 0.1, 0.01, 0.02, 0.02, 0.005];
-    let mut sensors = Sensors::new(SensorConfig::new(noise, 2, 0.1).unwrap(), 0);
+    let mut sensors = Sensors::new(
+        SensorConfig::new(noise, 2, 0.1)
+            .unwrap()
+            .with_outages(&[[0.3, 0.6]])
+            .unwrap(),
+        0,
+    );
     let mut act = Limited2::new(ActuatorLimits2::new(2000.0, 2000.0, 1e4, 1e4).unwrap());
     let cfg = SimConfig::new(0.01, 1e4, 1).unwrap();
     assert_eq!(cfg.steps, 1_000_000);

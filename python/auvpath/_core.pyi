@@ -403,6 +403,7 @@ def simulate_2d(
     sensors: tuple[Sequence[float], int, float] | None = None,
     faults: tuple[float, float, Sequence[float]] | None = None,
     seed: int = 0,
+    outages: Sequence[Sequence[float]] | None = None,
 ) -> dict[str, Any]:
     """Whole run with the GIL released; in the ``current`` if given (else
     still water).
@@ -419,7 +420,9 @@ def simulate_2d(
     Realistic conditions (SPEC section 13; any of them selects the realistic
     loop): ``limits`` = (F_max, Gamma_max, F_rate_max, Gamma_rate_max), inf for
     none; ``sensors`` = (noise std devs of the 6 states, latency in ticks,
-    dropout probability); ``faults`` = (timeout, gap_limit, safe_command);
+    dropout probability); ``outages`` = scheduled outage windows
+    [[start, end], ...] s (at most 8: no measurement while start <= t < end);
+    ``faults`` = (timeout, gap_limit, safe_command);
     ``seed`` of the sensors' random stream. Such a run also returns
     ``F_applied``, ``Gamma_applied``, ``fault_status`` (0 ok, 1 hold, 2 stale,
     3 recovered), ``y1_measured`` (NaN where the law did not run) and
@@ -921,6 +924,7 @@ def simulate_3d_realistic(
     sensors: tuple[Sequence[float], int, float] | None = None,
     faults: tuple[float, float, Sequence[float]] | None = None,
     seed: int = 0,
+    outages: Sequence[Sequence[float]] | None = None,
 ) -> dict[str, Any]:
     """A 3-D run in the realistic loop (SPEC section 13; docs/realistic.md), GIL released.
 

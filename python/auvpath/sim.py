@@ -37,6 +37,8 @@ def realistic_options(sc: Scenario) -> dict[str, Any]:
     sensors = _optional(sc, "sensors")
     if sensors is not None:
         out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+        if sensors.get("outages"):
+            out["outages"] = [list(w) for w in sensors["outages"]]
     faults = _optional(sc, "faults")
     if faults is not None:
         out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
@@ -53,6 +55,8 @@ def realistic_options_3d(sc: Scenario) -> dict[str, Any]:
     sensors = _optional(sc, "sensors")
     if sensors is not None:
         out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+        if sensors.get("outages"):
+            out["outages"] = [list(w) for w in sensors["outages"]]
     faults = _optional(sc, "faults")
     if faults is not None:
         out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])

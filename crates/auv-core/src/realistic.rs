@@ -1,12 +1,13 @@
 //! Realistic conditions in the simulation loop (SPEC §13): the controller
 //! sees a measurement, not the state (Gaussian noise per channel, a latency
-//! of k ticks, dropouts), and the plant receives what the actuators can give
+//! of k ticks, random dropouts and scheduled outages), and the plant receives what the actuators can give
 //! (magnitude and rate limits), under the fault policy of
 //! [`crate::control::Supervisor`].
 //!
 //! ```text
 //! for k = 0, 1, …, N:      t_k = k·dt
-//!     y_k = sensors(x_k)                          (x_{k−L} + σ⊙n_k, or none with probability p)
+//!     y_k = sensors(t_k, x_k)                     (x_{k−L} + σ⊙n_k; none with probability p,
+//!                                                  and none when t_k is in an outage window)
 //!     (a state over ground in a current: controller.observe_water_velocity(ν_r(y_k)))
 //!     (command_k, status_k) = supervisor.step(y_k, dt)
 //!     applied_k = actuators(command_k)           (rate limit, then magnitude limit)
@@ -18,7 +19,9 @@
 //! `simulation.seed`): a run is reproducible. Per tick the sensors draw one
 //! uniform for the dropout (when p > 0), then one standard normal per channel
 //! (when any σ > 0, Box–Muller), whether or not the tick drops out, so the
-//! noise of a tick does not depend on the dropouts before it. Nothing
+//! noise of a tick does not depend on the dropouts before it; a scheduled
+//! outage draws nothing of its own, so adding one changes no other tick's
+//! measurement. Nothing
 //! allocates: the latency buffer is a fixed array of [`MAX_LATENCY`] + 1
 //! states.
 
@@ -34,6 +37,9 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// Largest sensor latency, ticks.
 pub const MAX_LATENCY: usize = 64;
 
+/// Most scheduled outage windows of one run.
+pub const MAX_OUTAGES: usize = 8;
+
 /// What the simulated sensors do to the state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorConfig<const N: usize, T: Real = f64> {
@@ -45,6 +51,13 @@ pub struct SensorConfig<const N: usize, T: Real = f64> {
     pub latency: usize,
     /// Probability that a tick has no measurement, in [0, 1].
     pub dropout: f64,
+    /// Scheduled outages (s): a tick whose time t is in [start, end) of one
+    /// of the first `outage_count` windows has no measurement — a
+    /// deterministic loss (a DVL losing bottom lock, an acoustic link down)
+    /// beside the random dropouts. Set by [`Self::with_outages`].
+    pub outages: [[T; 2]; MAX_OUTAGES],
+    /// How many of `outages` are in use.
+    pub outage_count: usize,
 }
 
 impl<const N: usize, T: Real> SensorConfig<N, T> {
@@ -72,7 +85,52 @@ impl<const N: usize, T: Real> SensorConfig<N, T> {
             noise,
             latency,
             dropout,
+            outages: [[T::c(0.0); 2]; MAX_OUTAGES],
+            outage_count: 0,
         })
+    }
+
+    /// These settings with the scheduled outage `windows` [start, end) (s):
+    /// at most [`MAX_OUTAGES`], each with 0 ≤ start < end (start finite; end
+    /// may be infinite: the measurements never come back). Windows may
+    /// overlap; a tick is out when it is in any.
+    pub fn with_outages(mut self, windows: &[[T; 2]]) -> Result<Self, Error> {
+        if windows.len() > MAX_OUTAGES {
+            return Err(Error::OutOfRange {
+                field: "outages",
+                value: windows.len() as f64,
+                allowed: "at most 8 windows",
+            });
+        }
+        for w in windows {
+            let (start, end) = (w[0], w[1]);
+            if !(start.is_finite() && start >= T::c(0.0)) {
+                return Err(Error::OutOfRange {
+                    field: "outages",
+                    value: start.to_f64(),
+                    allowed: "windows [start, end) s with 0 <= start < end",
+                });
+            }
+            if !(end > start) {
+                return Err(Error::OutOfRange {
+                    field: "outages",
+                    value: end.to_f64(),
+                    allowed: "windows [start, end) s with 0 <= start < end",
+                });
+            }
+        }
+        self.outages = [[T::c(0.0); 2]; MAX_OUTAGES];
+        self.outages[..windows.len()].copy_from_slice(windows);
+        self.outage_count = windows.len();
+        Ok(self)
+    }
+
+    /// Whether time `t` is in a scheduled outage.
+    #[inline]
+    pub fn in_outage(&self, t: T) -> bool {
+        self.outages[..self.outage_count]
+            .iter()
+            .any(|w| t >= w[0] && t < w[1])
     }
 
     /// Perfect sensors: the state itself, every tick.
@@ -81,6 +139,8 @@ impl<const N: usize, T: Real> SensorConfig<N, T> {
             noise: [T::c(0.0); N],
             latency: 0,
             dropout: 0.0,
+            outages: [[T::c(0.0); 2]; MAX_OUTAGES],
+            outage_count: 0,
         }
     }
 }
@@ -119,7 +179,7 @@ impl<const N: usize, T: Real> Sensors<N, T> {
         &self.cfg
     }
 
-    /// Ticks without a measurement so far.
+    /// Ticks without a measurement so far (random dropouts and scheduled outages).
     pub fn dropouts(&self) -> u64 {
         self.dropouts
     }
@@ -146,8 +206,9 @@ impl<const N: usize, T: Real> Sensors<N, T> {
         rho * c
     }
 
-    /// The measurement of the tick whose true state is `x` (`None`: dropped).
-    pub fn measure(&mut self, x: &SVector<T, N>) -> Option<SVector<T, N>> {
+    /// The measurement of the tick at time `t` whose true state is `x`
+    /// (`None`: dropped, or in a scheduled outage).
+    pub fn measure(&mut self, t: T, x: &SVector<T, N>) -> Option<SVector<T, N>> {
         let cap = MAX_LATENCY + 1;
         self.head = if self.len == 0 {
             0
@@ -159,6 +220,7 @@ impl<const N: usize, T: Real> Sensors<N, T> {
         let back = self.cfg.latency.min(self.len - 1);
         let mut y = self.history[(self.head + cap - back) % cap];
         let dropped = self.cfg.dropout > 0.0 && self.uniform() < self.cfg.dropout;
+        let dropped = self.cfg.in_outage(t) | dropped;
         if self.noisy {
             for i in 0..N {
                 let n = self.normal();
@@ -361,7 +423,7 @@ where
                 .inner_mut()
                 .observe_rates(&plant.derivative(t, &x, &held));
         }
-        let y = sensors.measure(&x);
+        let y = sensors.measure(t, &x);
         // A state over ground in a current (the 5-DOF plant): the DVL's
         // water-track reading goes with the measurement, formed from it
         // (its attitude and velocity, with their noise and latency) and the
@@ -415,9 +477,9 @@ mod tests {
         let (mut m, mut m2) = ([0.0; 2], [0.0; 2]);
         let mut differs = false;
         for _ in 0..n {
-            let ya = a.measure(&x).unwrap();
-            assert_eq!(Some(ya), b.measure(&x));
-            differs |= Some(ya) != c.measure(&x);
+            let ya = a.measure(0.0, &x).unwrap();
+            assert_eq!(Some(ya), b.measure(0.0, &x));
+            differs |= Some(ya) != c.measure(0.0, &x);
             for i in 0..2 {
                 let e = ya[i] - x[i];
                 m[i] += e / n as f64;
@@ -440,12 +502,12 @@ mod tests {
     fn latency_delays_by_whole_ticks_and_dropouts_have_their_rate() {
         let mut s = Sensors::new(SensorConfig::<1>::new([0.0], 3, 0.0).unwrap(), 0);
         let out: [f64; 6] =
-            core::array::from_fn(|k| s.measure(&SVector::from([k as f64])).unwrap()[0]);
+            core::array::from_fn(|k| s.measure(0.0, &SVector::from([k as f64])).unwrap()[0]);
         assert_eq!(out, [0.0, 0.0, 0.0, 0.0, 1.0, 2.0]);
         let mut s = Sensors::new(SensorConfig::<1>::new([0.0], 0, 0.1).unwrap(), 3);
         let n = 20_000;
         let dropped = (0..n)
-            .filter(|_| s.measure(&SVector::from([0.0])).is_none())
+            .filter(|_| s.measure(0.0, &SVector::from([0.0])).is_none())
             .count();
         assert_eq!(dropped as u64, s.dropouts());
         let p = dropped as f64 / n as f64;
@@ -464,6 +526,62 @@ mod tests {
         assert_eq!(
             SensorConfig::<1>::new([0.0], 0, 1.5).unwrap_err().field(),
             "dropout"
+        );
+    }
+
+    /// A scheduled outage drops exactly the ticks with t in [start, end) of
+    /// its windows and draws nothing of its own: with noise and random
+    /// dropouts, every other tick's measurement is the one without outages.
+    #[test]
+    fn outages_drop_their_windows_and_leave_the_stream_alone() {
+        let base = SensorConfig::<2>::new([0.3, 0.1], 1, 0.2).unwrap();
+        let windows = [[0.5, 0.8], [2.0, 2.05], [0.7, 1.0]];
+        let cfg = base.with_outages(&windows).unwrap();
+        let (mut plain, mut out) = (Sensors::new(base, 11), Sensors::new(cfg, 11));
+        let dt = 0.05;
+        let mut scheduled = 0u64;
+        for k in 0..100 {
+            let t = k as f64 * dt;
+            let x = SVector::<f64, 2>::new(t, -t);
+            let (a, b) = (plain.measure(t, &x), out.measure(t, &x));
+            let inside = windows.iter().any(|w| t >= w[0] && t < w[1]);
+            assert_eq!(cfg.in_outage(t), inside, "t = {t}");
+            if inside {
+                assert_eq!(b, None, "t = {t}");
+                scheduled += u64::from(a.is_some());
+            } else {
+                assert_eq!(a, b, "t = {t}");
+            }
+        }
+        // [0.5, 1.0) at 0.05 s: ticks 10..=19; [2.0, 2.05): tick 40.
+        assert_eq!(
+            (0..100).filter(|k| cfg.in_outage(*k as f64 * dt)).count(),
+            11
+        );
+        assert_eq!(out.dropouts(), plain.dropouts() + scheduled);
+        // Windows: 0 <= start < end (end may be infinite), at most MAX_OUTAGES.
+        let never = base.with_outages(&[[3.0, f64::INFINITY]]).unwrap();
+        assert!(never.in_outage(1e9) && !never.in_outage(2.999));
+        for bad in [
+            [-1.0, 2.0],
+            [2.0, 2.0],
+            [f64::NAN, 1.0],
+            [0.0, f64::NAN],
+            [f64::INFINITY, f64::INFINITY],
+        ] {
+            assert_eq!(
+                base.with_outages(&[bad]).unwrap_err().field(),
+                "outages",
+                "{bad:?}"
+            );
+        }
+        let many = [[0.0, 1.0]; MAX_OUTAGES + 1];
+        assert_eq!(base.with_outages(&many).unwrap_err().field(), "outages");
+        assert_eq!(
+            base.with_outages(&many[..MAX_OUTAGES])
+                .unwrap()
+                .outage_count,
+            MAX_OUTAGES
         );
     }
 

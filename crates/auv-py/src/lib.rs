@@ -1586,7 +1586,8 @@ pub(crate) fn run_2d_online(
 /// Realistic conditions (SPEC §13; any of them switches the run to the
 /// realistic loop, `docs/realistic.md`): `limits` = (F_max, Gamma_max,
 /// F_rate_max, Gamma_rate_max) with `inf` for none; `sensors` = (noise σ of
-/// the six states, latency in ticks, dropout probability); `faults` =
+/// the six states, latency in ticks, dropout probability); `outages` =
+/// scheduled outage windows [[start, end], ...] s; `faults` =
 /// (timeout, gap_limit, safe_command); `seed` the random stream's. The
 /// realistic run also returns `F_applied`, `Gamma_applied`, `fault_status`
 /// (0 ok, 1 hold, 2 stale, 3 recovered), `y1_measured` (NaN where the law did
@@ -1594,7 +1595,7 @@ pub(crate) fn run_2d_online(
 /// `frozen`, ticks of adaptation undone for F, Γ); its `s1`,
 /// `y1`, `psi_e` are those of the true state.
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None, *, limits = None, sensors = None, faults = None, seed = 0))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, current = None, *, limits = None, sensors = None, faults = None, seed = 0, outages = None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_2d<'py>(
     py: Python<'py>,
@@ -1609,13 +1610,14 @@ fn simulate_2d<'py>(
     sensors: Option<([f64; 6], usize, f64)>,
     faults: Option<(f64, f64, [f64; 2])>,
     seed: u64,
+    outages: Option<Vec<[f64; 2]>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     let x0 = Vector6::from(initial);
     let current = current_arg(current.as_ref())?;
-    if limits.is_some() || sensors.is_some() || faults.is_some() {
+    if limits.is_some() || sensors.is_some() || faults.is_some() || outages.is_some() {
         let plant = plant_arg(plant)?;
-        let opts = realistic::Options::new(limits, sensors, faults, seed)?;
+        let opts = realistic::Options::new(limits, sensors, faults, seed, outages.as_deref())?;
         let (rec, extra, outcome, adaptive, los) =
             realistic::simulate(py, plant, controller, current, &opts, x0, cfg)?;
         let rows = rec.cols[0].len();

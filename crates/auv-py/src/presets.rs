@@ -14,7 +14,7 @@ use auv_core::control::{
 };
 use auv_core::model::disturbance::Z21_SUDDEN_WINDOW;
 use auv_core::model::{DoPanParams, InfanteParams, RichTerms};
-use auv_core::realistic::MAX_LATENCY;
+use auv_core::realistic::{MAX_LATENCY, MAX_OUTAGES};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -237,7 +237,7 @@ pub fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             "timeout" => auv_core::control::supervisor::DEFAULT_TIMEOUT,
             "gap_limit" => auv_core::control::supervisor::DEFAULT_GAP_LIMIT,
         }),
-        "sensors" => dict!(py, { "max_latency" => MAX_LATENCY }),
+        "sensors" => dict!(py, { "max_latency" => MAX_LATENCY, "max_outages" => MAX_OUTAGES }),
         "autopilot" => dict!(py, {
             "k_z" => DepthGains::REMUS100.k_z,
             "k_zi" => DepthGains::REMUS100.k_zi,

@@ -41,6 +41,7 @@ impl Options {
         sensors: Option<([f64; 6], usize, f64)>,
         faults: Option<(f64, f64, [f64; 2])>,
         seed: u64,
+        outages: Option<&[[f64; 2]]>,
     ) -> PyResult<Self> {
         let limits = limits
             .map(|l| ActuatorLimits2::new(l[0], l[1], l[2], l[3]))
@@ -51,7 +52,9 @@ impl Options {
             Some((noise, latency, dropout)) => {
                 SensorConfig::new(noise, latency, dropout).map_err(config_err)?
             }
-        };
+        }
+        .with_outages(outages.unwrap_or(&[]))
+        .map_err(config_err)?;
         let faults = faults.unwrap_or((
             auv_core::control::supervisor::DEFAULT_TIMEOUT,
             auv_core::control::supervisor::DEFAULT_GAP_LIMIT,

@@ -46,6 +46,7 @@ __all__ = [
     "rows",
     "show",
     "vector",
+    "windows",
 ]
 
 
@@ -211,6 +212,37 @@ def intervals(n: int) -> Any:
         return [_interval(v, f"[{i}]") for i, v in enumerate(items)]
 
     return _type(check, _array(_INTERVAL_SCHEMA, n))
+
+
+def windows(most: int, unit: str = "s") -> Any:
+    """A list of at most ``most`` time windows [start, end) with
+    0 <= start < end (start finite; end may be ``inf``)."""
+    expected = f"a list of windows [[start, end], ...] ({unit})"
+
+    def window(value: Any, at: str) -> list[float]:
+        items = _sequence(value, f"a window [start, end] ({unit})", at)
+        if len(items) != 2:
+            raise fail(f": has {len(items)} entries, expected a window [start, end] ({unit})", at)
+        start = _number(items[0], f"{at}[0]")
+        end = items[1]
+        if isinstance(end, bool) or not isinstance(end, numbers.Real):
+            raise _wrong_type(end, "a number (inf allowed)", f"{at}[1]")
+        end = float(end)
+        if math.isnan(end):
+            raise fail(" = nan: not a number, expected a number (inf allowed)", f"{at}[1]")
+        if not 0.0 <= start < end:
+            raise fail(f" = [{show(items[0])}, {show(items[1])}]: out of range, allowed 0 <= start < end ({unit})", at)
+        return [start, end]
+
+    def check(value: Any) -> list[list[float]]:
+        items = _sequence(value, expected)
+        if len(items) > most:
+            raise fail(f": has {len(items)} windows, allowed at most {most}")
+        return [window(v, f"[{i}]") for i, v in enumerate(items)]
+
+    schema = _array(_array({"type": "number"}, 2))
+    schema["maxItems"] = most
+    return _type(check, schema)
 
 
 def rows(n: int) -> Any:

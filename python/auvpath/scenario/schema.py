@@ -65,6 +65,7 @@ from auvpath.scenario.fields import (
     rows,
     show,
     vector,
+    windows,
 )
 
 #: The core's defaults and presets (see :func:`auvpath._core.presets`).
@@ -1077,6 +1078,7 @@ STATE_KEYS_2D = ("x", "y", "psi", "u", "v", "r")
 #: The 3-D (5-DOF Do & Pan) state, in the order of the noise list.
 STATE_KEYS_3D = ("x", "y", "z", "theta", "psi", "u", "v", "w", "q", "r")
 _MAX_LATENCY = PRESETS["sensors"]["max_latency"]
+_MAX_OUTAGES = PRESETS["sensors"]["max_outages"]
 _FAULTS = PRESETS["faults"]
 
 
@@ -1151,6 +1153,11 @@ class Sensors2(Section):
     dropout: Annotated[
         Any, PlainValidator(_probability), WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})
     ] = _field(0.0, "probability that a tick has no measurement")
+    outages: windows(_MAX_OUTAGES) = _field(
+        [],
+        "scheduled outages [[start, end], ...] s: no measurement while start <= t < end "
+        f"(at most {_MAX_OUTAGES} windows; end may be inf), beside the random dropouts",
+    )
 
 
 class Faults(Section):

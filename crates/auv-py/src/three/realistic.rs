@@ -162,9 +162,11 @@ where
 /// of the true state) plus `fault_status` (0 ok, 1 hold, 2 stale,
 /// 3 recovered), `xe_measured`, `ye_measured`, `ze_measured` (the
 /// controller's own errors, NaN where the law did not run) and `faults` =
-/// dict(ok, hold, stale, recovered, dropouts).
+/// dict(ok, hold, stale, recovered, dropouts). `outages`: scheduled outage
+/// windows [[start, end], ...] s (at most 8; no measurement while
+/// start <= t < end).
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, sensors = None, faults = None, seed = 0))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, sensors = None, faults = None, seed = 0, outages = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_3d_realistic<'py>(
     py: Python<'py>,
@@ -177,6 +179,7 @@ pub fn simulate_3d_realistic<'py>(
     sensors: Option<([f64; 10], usize, f64)>,
     faults: Option<(f64, f64, [f64; 3])>,
     seed: u64,
+    outages: Option<Vec<[f64; 2]>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     if initial[3].abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
@@ -190,7 +193,9 @@ pub fn simulate_3d_realistic<'py>(
         Some((noise, latency, dropout)) => {
             SensorConfig::new(noise, latency, dropout).map_err(config_err)?
         }
-    };
+    }
+    .with_outages(outages.as_deref().unwrap_or(&[]))
+    .map_err(config_err)?;
     let (timeout, gap_limit, safe) =
         faults.unwrap_or((DEFAULT_TIMEOUT, DEFAULT_GAP_LIMIT, [0.0; 3]));
     let policy = FaultPolicy::new(timeout, gap_limit, forces(safe)).map_err(config_err)?;

@@ -1162,21 +1162,21 @@ impl Record3 {
             los: std::array::from_fn(|_| Vec::with_capacity(n)),
         }
     }
-    /// One sample of a LOS run: the columns the LOS controller has; those
-    /// of the Lapierre kinematic layer it has not (psi_app, theta_app,
-    /// alphadot, betadot, V) are NaN.
+    /// One sample of a LOS run on `plant` (the true state `x`; its velocity
+    /// through the water and the applied forces from the plant): the columns
+    /// the LOS controller has; those of the Lapierre kinematic layer it has
+    /// not (psi_app, theta_app, alphadot, betadot, V) are NaN.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn push_los(
+    pub(crate) fn push_los(
         &mut self,
+        plant: &DoPanPlant,
         t: f64,
         x: &State,
-        nu_r: [f64; 3],
         cmd: &Forces3,
-        applied: &Forces3,
         u_d: f64,
         d: &Los3Diagnostics,
     ) {
+        let (nu_r, applied) = (water(plant, t, x), plant.applied(cmd));
         let g = &d.signals;
         let nan = f64::NAN;
         let row = [
@@ -1223,16 +1223,18 @@ impl Record3 {
         let extra = [g.psi_d, g.theta_d, d.estimates[0], d.estimates[1]];
         push_row(&mut self.los, extra);
     }
+    /// One sample on `plant` (the true state `x`; its velocity through the
+    /// water and the applied forces from the plant).
     #[inline]
-    fn push(
+    pub(crate) fn push(
         &mut self,
+        plant: &DoPanPlant,
         t: f64,
         x: &State,
-        nu_r: [f64; 3],
         cmd: &Forces3,
-        applied: &Forces3,
         d: &Diagnostics3,
     ) {
+        let (nu_r, applied) = (water(plant, t, x), plant.applied(cmd));
         let k = &d.kin;
         let row = [
             t,
@@ -1299,15 +1301,7 @@ where
 {
     let mut rec = Record3::new(n);
     let out = run(plant, ctrl, x0, cfg, |s| {
-        let applied = plant.applied(s.command);
-        rec.push(
-            s.t,
-            s.state,
-            water(plant, s.t, s.state),
-            s.command,
-            &applied,
-            s.diagnostics,
-        );
+        rec.push(plant, s.t, s.state, s.command, s.diagnostics);
         extra(&mut rec, s.controller);
     });
     (rec, out)
@@ -1371,16 +1365,7 @@ pub fn simulate_3d<'py>(
         let (rec, outcome) = py.detach(move || {
             let mut rec = Record3::los(n);
             let out = run(&p, &mut ctrl, &x0, &cfg, |s| {
-                let applied = p.applied(s.command);
-                rec.push_los(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &applied,
-                    u_d,
-                    s.diagnostics,
-                );
+                rec.push_los(&p, s.t, s.state, s.command, u_d, s.diagnostics);
             });
             (rec, out)
         });

@@ -5,9 +5,7 @@
 //! `auv_core::control::Supervisor`. A child of `three` so that it records
 //! into the same `Record3` as `simulate_3d`.
 
-use super::{
-    forces, los3_estimate_names, water, PyFsmc, PyFuzzy, PyLos3, Record3, State, COLUMNS_3D,
-};
+use super::{forces, los3_estimate_names, PyFsmc, PyFuzzy, PyLos3, Record3, State, COLUMNS_3D};
 use crate::realistic::counts_dict;
 use crate::{config_err, matrix, run_config, run_dict, type_name, ConfigError};
 use auv_core::control::supervisor::{DEFAULT_GAP_LIMIT, DEFAULT_TIMEOUT};
@@ -209,14 +207,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_diagnostics(s, &p);
-                rec.push(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    &d,
-                );
+                rec.push(&p, s.t, s.state, s.command, &d);
                 extra.push(s.status, ran(s.status), m);
                 for ch in s.controller.channels() {
                     rec.d_hat.push(ch.d);
@@ -235,14 +226,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_diagnostics(s, &p);
-                rec.push(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    &d,
-                );
+                rec.push(&p, s.t, s.state, s.command, &d);
                 extra.push(s.status, ran(s.status), m);
                 rec.fuzzy.extend_from_slice(&s.controller.rho());
             });
@@ -259,15 +243,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::los(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_los(s);
-                rec.push_los(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    u_d,
-                    &d,
-                );
+                rec.push_los(&p, s.t, s.state, s.command, u_d, &d);
                 extra.push(s.status, ran(s.status), m);
             });
             (extra.counts, extra.dropouts) = (counts, dropouts);

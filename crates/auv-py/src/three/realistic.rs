@@ -5,9 +5,7 @@
 //! `auv_core::control::Supervisor`. A child of `three` so that it records
 //! into the same `Record3` as `simulate_3d`.
 
-use super::{
-    forces, los3_estimate_names, water, PyFsmc, PyFuzzy, PyLos3, Record3, State, COLUMNS_3D,
-};
+use super::{forces, los3_estimate_names, PyFsmc, PyFuzzy, PyLos3, Record3, State, COLUMNS_3D};
 use crate::realistic::counts_dict;
 use crate::{config_err, matrix, run_config, run_dict, type_name, ConfigError};
 use auv_core::control::supervisor::{DEFAULT_GAP_LIMIT, DEFAULT_TIMEOUT};
@@ -162,9 +160,11 @@ where
 /// of the true state) plus `fault_status` (0 ok, 1 hold, 2 stale,
 /// 3 recovered), `xe_measured`, `ye_measured`, `ze_measured` (the
 /// controller's own errors, NaN where the law did not run) and `faults` =
-/// dict(ok, hold, stale, recovered, dropouts).
+/// dict(ok, hold, stale, recovered, dropouts). `outages`: scheduled outage
+/// windows [[start, end], ...] s (at most 8; no measurement while
+/// start <= t < end).
 #[pyfunction]
-#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, sensors = None, faults = None, seed = 0))]
+#[pyo3(signature = (plant, controller, initial, dt, duration, substeps = 1, *, sensors = None, faults = None, seed = 0, outages = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_3d_realistic<'py>(
     py: Python<'py>,
@@ -177,6 +177,7 @@ pub fn simulate_3d_realistic<'py>(
     sensors: Option<([f64; 10], usize, f64)>,
     faults: Option<(f64, f64, [f64; 3])>,
     seed: u64,
+    outages: Option<Vec<[f64; 2]>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = run_config(&initial, dt, duration, substeps)?;
     if initial[3].abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
@@ -190,7 +191,9 @@ pub fn simulate_3d_realistic<'py>(
         Some((noise, latency, dropout)) => {
             SensorConfig::new(noise, latency, dropout).map_err(config_err)?
         }
-    };
+    }
+    .with_outages(outages.as_deref().unwrap_or(&[]))
+    .map_err(config_err)?;
     let (timeout, gap_limit, safe) =
         faults.unwrap_or((DEFAULT_TIMEOUT, DEFAULT_GAP_LIMIT, [0.0; 3]));
     let policy = FaultPolicy::new(timeout, gap_limit, forces(safe)).map_err(config_err)?;
@@ -204,14 +207,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_diagnostics(s, &p);
-                rec.push(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    &d,
-                );
+                rec.push(&p, s.t, s.state, s.command, &d);
                 extra.push(s.status, ran(s.status), m);
                 for ch in s.controller.channels() {
                     rec.d_hat.push(ch.d);
@@ -230,14 +226,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::new(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_diagnostics(s, &p);
-                rec.push(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    &d,
-                );
+                rec.push(&p, s.t, s.state, s.command, &d);
                 extra.push(s.status, ran(s.status), m);
                 rec.fuzzy.extend_from_slice(&s.controller.rho());
             });
@@ -254,15 +243,7 @@ pub fn simulate_3d_realistic<'py>(
             let mut rec = Record3::los(n);
             let (o, counts, dropouts) = go(&p, ctrl, policy, sensors, seed, &x0, &cfg, |s| {
                 let (d, m) = true_los(s);
-                rec.push_los(
-                    s.t,
-                    s.state,
-                    water(&p, s.t, s.state),
-                    s.command,
-                    &p.applied(s.command),
-                    u_d,
-                    &d,
-                );
+                rec.push_los(&p, s.t, s.state, s.command, u_d, &d);
                 extra.push(s.status, ran(s.status), m);
             });
             (extra.counts, extra.dropouts) = (counts, dropouts);

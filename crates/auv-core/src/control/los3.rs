@@ -29,7 +29,7 @@
 //! ```text
 //! τ_r = m66 (ṙ_d − k_r (r − r_d) − k_ψ ψ̃ − k_iψ ∫ψ̃ − f_r),   ψ̃ = ssa(ψ − ψ_d)
 //! τ_q = m55 (q̇_d − k_q (q − q_d) − k_θ θ̃ − k_iθ ∫θ̃ − f_q),   θ̃ = ssa(θ − θ_d)
-//! τ_u = m11 (−k_u (u − u_d) − f_u)
+//! τ_u = m11 (−k_u (u_r − u_d) − f_u)     (u_r = u without a current; see Velocity)
 //! ```
 //!
 //! ṙ_d, q̇_d are filtered backward differences (T_f, as in 2-D). Anti-windup:

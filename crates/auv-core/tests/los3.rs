@@ -383,3 +383,41 @@ fn water_velocity_step_is_the_plain_step_in_still_water() {
         los3(Los3Guidance::Ilos, path).step_with_water_velocity(&x, &[f64::NAN, 0.0, 0.0], 0.05);
     assert_eq!(e.unwrap_err(), auv_core::RunError::NonFiniteState);
 }
+
+/// `reset` restores the initial state: after 200 ticks in a current, with a
+/// water velocity observed and not yet used, the reset controller's ticks
+/// are a fresh controller's, bit for bit (ϖ, estimates, integrals, filters
+/// and the pending ν_r all cleared).
+#[test]
+fn reset_restores_the_initial_state() {
+    let plant = DoPanPlant::new(
+        DoPan::do_pan(),
+        Disturbance::Current {
+            velocity: [0.0, 0.3, 0.0],
+        },
+    )
+    .unwrap();
+    let path: Path3 = Line3::new([0.0, 5.0, 50.0], [1.0, 0.0, 0.0])
+        .unwrap()
+        .into();
+    let x0 = State3::from([10.0, 10.0, 55.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0]);
+    let mut used = los3(Los3Guidance::Alos, path.clone());
+    let mut x = x0;
+    for k in 0..200 {
+        let t = k as f64 * 0.05;
+        used.observe_water_velocity(&plant.water_velocity(t, &x).unwrap());
+        let (cmd, _) = used.step(&x, 0.05).unwrap();
+        x = plant.step(t, &x, &cmd, 0.05, 1);
+    }
+    assert_ne!(used.varpi(), 0.0);
+    assert_ne!(used.estimates(), [0.0; 2]);
+    used.observe_water_velocity(&[9.0, 9.0, 9.0]);
+    used.reset();
+    let mut fresh = los3(Los3Guidance::Alos, path);
+    let mut x = x0;
+    for _ in 0..5 {
+        let a = used.step(&x, 0.05).unwrap();
+        assert_eq!(a, fresh.step(&x, 0.05).unwrap());
+        x = plant.step(0.0, &x, &a.0, 0.05, 1);
+    }
+}

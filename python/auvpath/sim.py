@@ -24,6 +24,21 @@ def _optional(sc: Scenario, key: str) -> Any:
         return None
 
 
+def _sensors_and_faults(sc: Scenario) -> dict[str, Any]:
+    """The ``sensors``, ``outages`` and ``faults`` keywords of both realistic
+    loops (SPEC section 13) from ``[sensors]`` and ``[faults]``."""
+    out: dict[str, Any] = {}
+    sensors = _optional(sc, "sensors")
+    if sensors is not None:
+        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
+        if sensors.get("outages"):
+            out["outages"] = [list(w) for w in sensors["outages"]]
+    faults = _optional(sc, "faults")
+    if faults is not None:
+        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    return out
+
+
 def realistic_options(sc: Scenario) -> dict[str, Any]:
     """The realistic keywords of ``_core.simulate_2d`` (SPEC section 13): actuator
     limits from ``[vehicle]``, ``[sensors]``, ``[faults]`` and the seed; none when
@@ -34,14 +49,7 @@ def realistic_options(sc: Scenario) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if any(v is not None for v in given):
         out["limits"] = [math.inf if v is None else v for v in given]
-    sensors = _optional(sc, "sensors")
-    if sensors is not None:
-        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
-        if sensors.get("outages"):
-            out["outages"] = [list(w) for w in sensors["outages"]]
-    faults = _optional(sc, "faults")
-    if faults is not None:
-        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    out.update(_sensors_and_faults(sc))
     if out:
         out["seed"] = sc["simulation"]["seed"]
     return out
@@ -51,15 +59,7 @@ def realistic_options_3d(sc: Scenario) -> dict[str, Any]:
     """The keywords of ``_core.simulate_3d_realistic`` (SPEC section 13): ``[sensors]``,
     ``[faults]`` and the seed; none when the scenario has neither (the plain
     ``_core.simulate_3d``, bit for bit as before)."""
-    out: dict[str, Any] = {}
-    sensors = _optional(sc, "sensors")
-    if sensors is not None:
-        out["sensors"] = (sensors["noise"], sensors["latency"], sensors["dropout"])
-        if sensors.get("outages"):
-            out["outages"] = [list(w) for w in sensors["outages"]]
-    faults = _optional(sc, "faults")
-    if faults is not None:
-        out["faults"] = (faults["timeout"], faults["gap_limit"], faults["safe_command"])
+    out = _sensors_and_faults(sc)
     if out:
         out["seed"] = sc["simulation"]["seed"]
     return out

@@ -368,27 +368,46 @@ pub(crate) unsafe fn default_config<T: Prec>(out: *mut AuvFuzzyConfig<T>) -> u32
     AUV_OK
 }
 
-/// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
-/// accelerations and angular rates) at the coming tick's measurement.
+/// An `observe_*` call: the configured controller of `c` and the `K` values
+/// at `p` handed to `f` — the statuses of a bad block or pointer first, then
+/// `AUV_E_NOT_CONFIGURED`.
 ///
 /// # Safety
-/// `c` initialised; `xdot` NULL or 10 readable doubles.
-pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32 {
+/// `c` initialised; `p` NULL or `K` readable values.
+unsafe fn observe<T: Prec, W, const K: usize>(
+    c: *mut W,
+    p: *const T,
+    f: impl FnOnce(&mut AdaptiveFuzzy<Path3Ffi<T>, T>, [T; K]) -> u32,
+) -> u32 {
     // SAFETY: the caller's contract.
     let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
         Ok(s) => s,
         Err(e) => return e,
     };
     // SAFETY: the caller's contract.
-    let xdot = match unsafe { state::read_array::<T, 10>(xdot) } {
-        Ok(v) => SVector::<T, 10>::from(v),
+    let values = match unsafe { state::read_array::<T, K>(p) } {
+        Ok(v) => v,
         Err(e) => return e,
     };
     let Some(slot) = s.value.as_mut() else {
         return AUV_E_NOT_CONFIGURED;
     };
-    slot.ctrl.inner_mut().observe_rates(&xdot);
-    AUV_OK
+    f(slot.ctrl.inner_mut(), values)
+}
+
+/// With `AUV_FLOW_RATES_IMU`: the state derivative ẋ (10 doubles, the IMU's
+/// accelerations and angular rates) at the coming tick's measurement.
+///
+/// # Safety
+/// `c` initialised; `xdot` NULL or 10 readable doubles.
+pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32 {
+    // SAFETY: the caller's contract, which is `observe`'s.
+    unsafe {
+        observe::<T, W, 10>(c, xdot, |ctrl, xdot| {
+            ctrl.observe_rates(&SVector::from(xdot));
+            AUV_OK
+        })
+    }
 }
 
 /// The velocity through the water ν_r = (u_r, v_r, w_r) (body axes, m/s: a
@@ -403,24 +422,16 @@ pub(crate) unsafe fn observe_rates<T: Prec, W>(c: *mut W, xdot: *const T) -> u32
 /// # Safety
 /// `c` initialised; `nu_r` NULL or 3 readable values.
 pub(crate) unsafe fn observe_water_velocity<T: Prec, W>(c: *mut W, nu_r: *const T) -> u32 {
-    // SAFETY: the caller's contract.
-    let s = match unsafe { state::get_mut::<FuzzySlot<T>, _>(c) } {
-        Ok(s) => s,
-        Err(e) => return e,
-    };
-    // SAFETY: the caller's contract.
-    let nu_r = match unsafe { state::read_array::<T, 3>(nu_r) } {
-        Ok(v) => v,
-        Err(e) => return e,
-    };
-    let Some(slot) = s.value.as_mut() else {
-        return AUV_E_NOT_CONFIGURED;
-    };
-    if !nu_r.iter().all(|v| v.is_finite()) {
-        return AUV_E_NON_FINITE_STATE;
+    // SAFETY: the caller's contract, which is `observe`'s.
+    unsafe {
+        observe::<T, W, 3>(c, nu_r, |ctrl, nu_r| {
+            if !nu_r.iter().all(|v| v.is_finite()) {
+                return AUV_E_NON_FINITE_STATE;
+            }
+            ctrl.observe_water_velocity(&nu_r);
+            AUV_OK
+        })
     }
-    slot.ctrl.inner_mut().observe_water_velocity(&nu_r);
-    AUV_OK
 }
 
 impl<T: Prec> Object<10> for FuzzySlot<T> {

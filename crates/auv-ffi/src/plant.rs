@@ -311,9 +311,8 @@ pub(crate) unsafe fn do_pan_water_velocity<T: Prec, W>(
     if !(t.is_finite() && x.iter().all(|v| v.is_finite())) {
         return AUV_E_NON_FINITE_STATE;
     }
-    let out = plant.water_velocity(t, &x).unwrap_or([x[5], x[6], x[7]]);
     // SAFETY: nu_r non-NULL (checked) and, by the caller's contract, writable.
-    unsafe { state::write_array::<T, 3>(nu_r, out) };
+    unsafe { state::write_array::<T, 3>(nu_r, plant.velocity_through_water(t, &x)) };
     AUV_OK
 }
 

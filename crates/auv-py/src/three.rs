@@ -1176,7 +1176,7 @@ impl Record3 {
         u_d: f64,
         d: &Los3Diagnostics,
     ) {
-        let (nu_r, applied) = (water(plant, t, x), plant.applied(cmd));
+        let (nu_r, applied) = (plant.velocity_through_water(t, x), plant.applied(cmd));
         let g = &d.signals;
         let nan = f64::NAN;
         let row = [
@@ -1234,7 +1234,7 @@ impl Record3 {
         cmd: &Forces3,
         d: &Diagnostics3,
     ) {
-        let (nu_r, applied) = (water(plant, t, x), plant.applied(cmd));
+        let (nu_r, applied) = (plant.velocity_through_water(t, x), plant.applied(cmd));
         let k = &d.kin;
         let row = [
             t,
@@ -1278,13 +1278,6 @@ impl Record3 {
         ];
         push_row(&mut self.cols, row);
     }
-}
-
-/// The velocity through the water of the recorded (true) state: ν_r of the
-/// plant in a current (SPEC §13), else the state's ν.
-#[inline]
-pub(crate) fn water(plant: &DoPanPlant, t: f64, x: &State) -> [f64; 3] {
-    plant.water_velocity(t, x).unwrap_or([x[5], x[6], x[7]])
 }
 
 fn run3<C, S>(

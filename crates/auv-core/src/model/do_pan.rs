@@ -437,6 +437,14 @@ impl<T: Real> DoPanPlant<T> {
             _ => None,
         }
     }
+
+    /// The velocity through the water (u_r, v_r, w_r) of the state `x` at
+    /// time `t`: ν_r = ν − R_IBᵀV_c in a current ([`Plant::water_velocity`]),
+    /// the state's own ν otherwise — what a DVL in water-track reads.
+    #[inline]
+    pub fn velocity_through_water(&self, t: T, x: &State3<T>) -> [T; 3] {
+        self.water_velocity(t, x).unwrap_or([x[5], x[6], x[7]])
+    }
 }
 
 /// ν_r = ν − ν_c: the translational velocity of `x` relative to the water
